@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// Adaptive global sliding-mode guidance (the paper's §3, eqs 14–25, SPEC §5).
+///
+/// Errors are actual minus reference: x1 = r_{1:2} − η_{1:2}, x2 = ṙ_{1:2} − η̇_{1:2},
+/// x3 = r3 − η3, x4 = ṙ3 − η̇3, x5 = ψ − η4, x6 = ψ̇ − η̇4. Sliding variables
+/// s = σ − e^{−λt} σ(0) with σ1 = C1 x1 + x2, σ2 = C2 x3 + x4, σ3 = C3 x5 + x6 (eqs 14–16).
+/// Laws (20)–(22): u_{1:2} quasi-sliding with sat, u3 and u4 switching with sign; switching gains
+/// adapted monotonically (23)–(25). The same class, through its options, is also the conventional
+/// adaptive SMC (no global term), the fixed-gain SMC (no adaptation) and the unit-vector variant.
+
+#include "wayguide/guidance/guidance.hpp"
+#include "wayguide/guidance/reduced_model.hpp"
+
+namespace wayguide {
+
+/// How the x–y channel saturates its sliding variable.
+enum class SaturationMode {
+  Componentwise,  ///< sat_i = s_i/ε inside |s_i| ≤ ε, sign(s_i) outside; adapts while ‖s1‖ > ε√2
+  UnitVector,     ///< s / max(‖s‖, ε); adapts while ‖s1‖ > ε
+};
+
+struct AgsmcParams {
+  Eigen::Vector2d C1{1.0, 1.0};              ///< diag(C1), 1/s
+  double C2 = 1.0;                           ///< 1/s
+  double C3 = 1.0;                           ///< 1/s
+  Eigen::Vector3d lambda{1.0, 1.0, 1.0};     ///< λ1..3 of the global term, 1/s
+  Eigen::Vector3d gamma{1.0, 1.0, 1.0};      ///< adaptation rates γ1..3 (0 freezes κ)
+  Eigen::Vector3d kappa0{0.0, 0.0, 0.0};     ///< κ(0) (m/s², m/s², rad/s²)
+  Eigen::Vector3d epsilon{0.081, 0.006, 0.01};  ///< boundary layers ε1..3
+  SaturationMode saturation = SaturationMode::Componentwise;
+  bool global = true;  ///< false: s = σ (conventional adaptive SMC, Huang et al. 2008)
+
+  /// Throws std::invalid_argument naming the parameter and the bad value.
+  void validate() const;
+};
+
+class AgsmcGuidance final : public Guidance {
+ public:
+  AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains& model,
+                std::string name = "agsmc");
+
+  void reset(const GuidanceInput& initial) override;
+  GuidanceCommand update(const GuidanceInput& input) override;
+  std::string name() const override { return name_; }
+  GuidanceDiagnostics diagnostics() const override;
+
+  const Eigen::Vector3d& switching_gain() const { return kappa_; }
+  const AgsmcParams& params() const { return params_; }
+
+ private:
+  struct Errors {
+    Eigen::Vector2d x1, x2;
+    double x3, x4, x5, x6;
+  };
+  Errors errors(const GuidanceInput& in) const;
+
+  AgsmcParams params_;
+  ReducedModelGains model_;
+  std::string name_;
+  Eigen::Vector2d sigma1_0_ = Eigen::Vector2d::Zero();
+  double sigma2_0_ = 0.0;
+  double sigma3_0_ = 0.0;
+  Eigen::Vector3d kappa_ = Eigen::Vector3d::Zero();
+  Eigen::Vector4d s_ = Eigen::Vector4d::Zero();
+  double last_t_ = 0.0;
+};
+
+/// The paper's unsupervised guidance (Fig. 4 baseline): r̄ = η_{1:3}, ψ̄ = η4.
+class UnsupervisedGuidance final : public Guidance {
+ public:
+  void reset(const GuidanceInput& /*initial*/) override {}
+  GuidanceCommand update(const GuidanceInput& input) override;
+  std::string name() const override { return "unsupervised"; }
+};
+
+}  // namespace wayguide

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// The role of a guidance law (the paper's supervisory outer loop, Fig. 1): from the measured
+/// vehicle state and the reference η to position and heading commands for the inner loops.
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wayguide/control/inner_loop.hpp"
+#include "wayguide/guidance/reference_filter.hpp"
+#include "wayguide/guidance/waypoint_supervisor.hpp"
+
+namespace wayguide {
+
+/// The mission as the supervisor sees it now, for laws that look ahead (the MPC).
+struct MissionView {
+  const std::vector<Waypoint>* waypoints = nullptr;
+  std::size_t active_index = 0;
+  Eigen::Vector4d active_target = Eigen::Vector4d::Zero();  ///< heading unwrapped
+  const ReferenceFilter* reference_filter = nullptr;        ///< state and pole of η
+  SupervisorParams supervisor;
+};
+
+/// What a guidance law receives every guidance step.
+struct GuidanceInput {
+  double t = 0.0;                    ///< s since the start of the flight
+  Vector3 r_g = Vector3::Zero();     ///< measured position, m
+  Vector3 v_g = Vector3::Zero();     ///< measured velocity, m/s
+  double heading = 0.0;              ///< measured ψ, rad, in (−π, π]
+  double heading_rate = 0.0;         ///< measured ψ̇, rad/s
+  ReferenceSample reference;         ///< η, η̇, η̈ at t
+  MissionView mission;
+};
+
+/// Internal signals worth logging; empty for laws without them.
+struct GuidanceDiagnostics {
+  bool has_sliding_variables = false;
+  Eigen::Vector4d sliding_variable = Eigen::Vector4d::Zero();  ///< (s1x, s1y, s2, s3)
+  bool has_switching_gains = false;
+  Eigen::Vector3d switching_gain = Eigen::Vector3d::Zero();    ///< (κ1, κ2, κ3)
+};
+
+/// Thrown by a guidance law whose solver failed beyond what its own fallback can absorb; the
+/// simulator ends the run with MissionStatus::SolverFailed and this message.
+class SolverFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Guidance {
+ public:
+  virtual ~Guidance() = default;
+
+  /// Called once at t = 0, before the first update, with the initial measurement.
+  virtual void reset(const GuidanceInput& initial) = 0;
+
+  /// The command at `input.t`. Called once per guidance step with increasing t.
+  virtual GuidanceCommand update(const GuidanceInput& input) = 0;
+
+  /// Short name, as on the command line ("agsmc", "unsupervised", ...).
+  virtual std::string name() const = 0;
+
+  virtual GuidanceDiagnostics diagnostics() const { return {}; }
+
+  /// Per-run statistics to add to metrics.json; a key "a.b" nests as {"a": {"b": ...}}.
+  virtual std::vector<std::pair<std::string, double>> statistics() const { return {}; }
+};
+
+}  // namespace wayguide

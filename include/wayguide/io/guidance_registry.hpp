@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// Guidance laws by name. Each law registers a builder that reads its own parameters from the
+/// scenario's `guidance.<name>` mapping; the MPC, planners' and other targets register theirs
+/// from their own code (`register_mpc_guidance(registry)`), so the core never depends on them.
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wayguide/guidance/guidance.hpp"
+#include "wayguide/guidance/reduced_model.hpp"
+#include "wayguide/io/yaml_util.hpp"
+#include "wayguide/sim/environment.hpp"
+
+namespace wayguide::io {
+
+/// What a builder may need besides its own parameters.
+struct GuidanceContext {
+  ReducedModelGains model;     ///< the guidance's reduced-model gains (nominal or identified)
+  double step = 0.01;          ///< the simulation/guidance step T, s
+  Environment environment;     ///< obstacles, for laws with keep-out constraints
+  double vehicle_mass = 1.0;   ///< kg, for thrust limits
+  double gravity = 9.81;       ///< m/s²
+  double max_total_thrust = 0; ///< N, 4 k_f ω_max²
+  double rho_hat = -1.0;       ///< identified disturbance bound (input-referred), < 0 if unknown
+};
+
+using GuidanceBuilder =
+    std::function<std::unique_ptr<Guidance>(YamlMap& params, const GuidanceContext& context)>;
+
+class GuidanceRegistry {
+ public:
+  /// The registry with every law the core has (agsmc, unsupervised and their variants).
+  static GuidanceRegistry with_core_laws();
+
+  void add(const std::string& name, const std::string& description, GuidanceBuilder builder);
+  bool contains(const std::string& name) const { return builders_.count(name) > 0; }
+  std::vector<std::string> names() const;
+  const std::string& description(const std::string& name) const;
+
+  /// Builds `name` from `params` (the scenario's guidance.<name> mapping, possibly empty);
+  /// throws ConfigError for an unknown name or a bad parameter.
+  std::unique_ptr<Guidance> build(const std::string& name, YamlMap& params,
+                                  const GuidanceContext& context) const;
+
+ private:
+  struct Entry {
+    std::string description;
+    GuidanceBuilder builder;
+  };
+  std::map<std::string, Entry> builders_;
+};
+
+}  // namespace wayguide::io

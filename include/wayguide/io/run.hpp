@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// Running a scenario with one or more guidance laws and writing the results (`wayguide run`).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "wayguide/io/guidance_registry.hpp"
+#include "wayguide/io/results.hpp"
+#include "wayguide/io/scenario.hpp"
+
+namespace wayguide::io {
+
+/// The context a scenario gives its guidance builders.
+GuidanceContext guidance_context(const Scenario& scenario);
+
+/// Builds `guidance` for `scenario` (parameters from guidance.<name>) and flies it once.
+RunResult run_guidance(const Scenario& scenario, const std::string& guidance,
+                       const GuidanceRegistry& registry, StepObserver* observer = nullptr);
+
+struct RunOptions {
+  std::filesystem::path out_dir = "results/paper";
+  bool write_timeseries = true;
+  bool reproducible = false;  ///< no wall-clock fields in the files
+  bool plots = true;          ///< run tools/plot_run.py on the folder afterwards
+  bool progress = true;       ///< one line per guidance law on stderr
+};
+
+/// Runs every named law on the scenario and writes DIR/<law>/{timeseries.csv,metrics.json},
+/// DIR/summary.{md,csv} and, with plots, DIR/figures/. Throws for bad input before anything runs.
+std::vector<SummaryRow> run_and_write(const Scenario& scenario,
+                                      const std::vector<std::string>& guidance,
+                                      const GuidanceRegistry& registry, const RunOptions& options);
+
+/// Runs the plotting script on a results folder; returns false (with a warning on stderr) when
+/// /usr/bin/python3 or matplotlib is missing or the script fails.
+bool make_figures(const std::filesystem::path& results_dir);
+
+}  // namespace wayguide::io

@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// Scenario files (YAML): vehicle, inner loops, reference, waypoints, disturbances, guidance laws
+/// and their parameters, environment, duration. docs/scenarios.md lists every key.
+/// `experiments/paper/scenario.yaml` is the paper's scenario and `paper_scenario()` the same
+/// built in.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "wayguide/guidance/reduced_model.hpp"
+#include "wayguide/sim/simulator.hpp"
+#include "wayguide/io/yaml_util.hpp"
+#include "wayguide/vehicle/disturbance.hpp"
+
+namespace wayguide::io {
+
+/// A scenario as read from its file: the simulation configuration plus what is built per run
+/// (guidance laws and disturbances are built fresh for every run from these nodes).
+struct Scenario {
+  std::string name = "paper";
+  std::string file = "<built-in>";    ///< where it was read from, for messages
+  std::string directory = ".";        ///< relative paths in the file resolve against this
+  SimulationConfig sim;
+  ReducedModelGains guidance_model;   ///< the gains the guidance designs on
+  std::vector<std::string> guidance_names;  ///< laws to run by default
+  YAML::Node guidance_params;         ///< mapping name → parameters (may be null)
+  YAML::Node disturbances;            ///< the `disturbances` list (may be null: none)
+  YAML::Node extra;                   ///< top-level keys owned by other targets (planning, ...)
+  double rho_hat = -1.0;              ///< identified disturbance bound, when a model file gave one
+};
+
+/// Reads and validates a scenario file. Unknown keys, wrong types, NaN, non-positive masses or
+/// gains, an empty waypoint list: a ConfigError naming the file, the line and the key.
+Scenario load_scenario(const std::string& file);
+
+/// Parses a scenario from YAML text (`file` is used in messages and to resolve relative paths).
+Scenario parse_scenario(const std::string& text, const std::string& file);
+
+/// The paper's scenario (SPEC §1–§6), identical to experiments/paper/scenario.yaml.
+Scenario paper_scenario();
+
+/// Builds the scenario's disturbance (the sum of its `disturbances` list).
+std::unique_ptr<Disturbance> build_disturbance(const Scenario& scenario);
+
+/// Builds one disturbance term from a YAML mapping with a `type` key. Types are registered in
+/// src/io/disturbance_config.cpp: none, sinusoid, constant, step (and more as they land).
+std::unique_ptr<Disturbance> build_disturbance_term(YamlMap& map);
+
+/// Top-level keys that another target reads itself (e.g. "planning"); register before loading.
+void allow_extra_scenario_key(const std::string& key);
+
+}  // namespace wayguide::io

@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// The disturbance library (SPEC §6): sinusoids (the paper's default), constants, steps and sums.
+/// Forces are in ground coordinates (N), torques in body coordinates (N m).
+
+#include <memory>
+#include <vector>
+
+#include "wayguide/vehicle/disturbance.hpp"
+
+namespace wayguide {
+
+/// Per-axis `a_i sin(ω_i t + φ_i)`.
+struct SinusoidAxes {
+  Vector3 amplitude = Vector3::Zero();          ///< N or N m
+  Vector3 angular_frequency = Vector3::Ones();  ///< ω, rad/s
+  Vector3 phase = Vector3::Zero();              ///< φ, rad
+  Vector3 evaluate(double t) const;
+};
+
+/// The paper's disturbance: f_d = 0.2 sin(t) N on each ground axis, τ_d = 0.01 sin(2t) N m on
+/// each body axis (SPEC §6), with configurable amplitudes, frequencies and phases.
+class SinusoidalDisturbance final : public Disturbance {
+ public:
+  SinusoidalDisturbance(const SinusoidAxes& force_g, const SinusoidAxes& torque_b);
+  /// SPEC §6 defaults.
+  static SinusoidalDisturbance paper();
+  Wrench wrench(double t, const PlantState& state) const override;
+  const SinusoidAxes& force() const { return force_; }
+  const SinusoidAxes& torque() const { return torque_; }
+
+ private:
+  SinusoidAxes force_;
+  SinusoidAxes torque_;
+};
+
+/// A constant wrench.
+class ConstantDisturbance final : public Disturbance {
+ public:
+  explicit ConstantDisturbance(const Wrench& wrench) : wrench_(wrench) {}
+  Wrench wrench(double t, const PlantState& state) const override;
+
+ private:
+  Wrench wrench_;
+};
+
+/// Zero before `start_time` (s), `wrench` from then on (until `end_time`, if finite).
+class StepDisturbance final : public Disturbance {
+ public:
+  StepDisturbance(double start_time, double end_time, const Wrench& wrench);
+  Wrench wrench(double t, const PlantState& state) const override;
+
+ private:
+  double start_time_;
+  double end_time_;
+  Wrench wrench_;
+};
+
+/// The sum of several disturbances.
+class SumDisturbance final : public Disturbance {
+ public:
+  void add(std::unique_ptr<Disturbance> term) { terms_.push_back(std::move(term)); }
+  Wrench wrench(double t, const PlantState& state) const override;
+  void reset(std::uint64_t seed, double duration) override;
+  std::size_t size() const { return terms_.size(); }
+
+ private:
+  std::vector<std::unique_ptr<Disturbance>> terms_;
+};
+
+}  // namespace wayguide

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// Per-run metrics, accumulated online so that campaigns need no time series.
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wayguide/control/inner_loop.hpp"
+#include "wayguide/guidance/guidance.hpp"
+
+namespace wayguide {
+
+/// The metrics of metrics.json. NaN means "not defined for this run" and is written as null.
+struct RunMetrics {
+  std::size_t waypoints_total = 0;
+  std::size_t waypoints_reached = 0;
+  std::vector<double> waypoint_reach_time_s;
+  std::vector<double> kappa_final;  ///< empty for laws without switching gains
+  double rms_tracking_error_m = std::numeric_limits<double>::quiet_NaN();
+  double rms_tracking_error_after_first_waypoint_m = std::numeric_limits<double>::quiet_NaN();
+  double max_tracking_error_m = std::numeric_limits<double>::quiet_NaN();
+  double max_tracking_error_first_5s_m = std::numeric_limits<double>::quiet_NaN();
+  double rms_heading_error_rad = std::numeric_limits<double>::quiet_NaN();
+  std::array<double, 4> command_total_variation{};  ///< Σ|Δu| of (r̄1, r̄2, r̄3, ψ̄)
+  std::vector<double> min_distance_to_waypoint_m;
+  double min_clearance_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN without obstacles
+  double max_tilt_rad = 0.0;
+  std::size_t rotor_saturation_steps = 0;  ///< steps with at least one rotor clamped
+  std::size_t steps = 0;
+  double flight_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::vector<std::pair<std::string, double>> guidance_statistics;
+};
+
+/// Accumulates RunMetrics step by step.
+class MetricsAccumulator {
+ public:
+  explicit MetricsAccumulator(const std::vector<Waypoint>& waypoints);
+
+  void add_step(double t, const Vector3& r_g, double heading, double tilt,
+                const ReferenceSample& reference, const GuidanceCommand& command,
+                bool rotor_saturated, bool after_first_waypoint);
+  void add_clearance(double clearance);
+
+  /// Completes the metrics: reach times, κ, guidance statistics.
+  RunMetrics finish(const std::vector<double>& reach_times, const Guidance& guidance,
+                    double flight_time) const;
+
+ private:
+  const std::vector<Waypoint>& waypoints_;
+  RunMetrics m_;
+  double sum_sq_ = 0.0;
+  double sum_sq_after_ = 0.0;
+  std::size_t count_after_ = 0;
+  double sum_sq_heading_ = 0.0;
+  bool have_previous_ = false;
+  Eigen::Vector4d previous_command_ = Eigen::Vector4d::Zero();
+};
+
+}  // namespace wayguide

@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// The common simulator: the 6-DOF plant, the paper's inner loops, a disturbance, the reference
+/// filter and waypoint supervisor, and one guidance law, stepped together at T (SPEC §1–§4).
+/// Every guidance law runs against the same configuration, so their results compare.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wayguide/control/inner_loop.hpp"
+#include "wayguide/guidance/guidance.hpp"
+#include "wayguide/sim/environment.hpp"
+#include "wayguide/sim/metrics.hpp"
+#include "wayguide/vehicle/disturbance.hpp"
+#include "wayguide/vehicle/params.hpp"
+#include "wayguide/vehicle/plant.hpp"
+
+namespace wayguide {
+
+/// How a run ended.
+enum class MissionStatus {
+  Completed,     ///< every waypoint reached (and held, where the mission asks)
+  TimedOut,      ///< the time ran out before every waypoint was reached
+  Diverged,      ///< non-finite state or command, or an error beyond its bound
+  Collided,      ///< the vehicle's sphere touched an obstacle
+  SolverFailed,  ///< the guidance's solver failed beyond its fallback
+};
+const char* to_string(MissionStatus status);
+
+/// When a flight ends.
+struct EndCondition {
+  enum class Mode {
+    FixedDuration,      ///< run `duration` s (the paper's 40 s)
+    AfterLastWaypoint,  ///< stop `hold_time` s after the last waypoint, fail at `time_limit`
+  };
+  Mode mode = Mode::FixedDuration;
+  double duration = 40.0;    ///< s
+  double hold_time = 2.0;    ///< s
+  double time_limit = 120.0; ///< s
+};
+
+/// Bounds past which a run is declared diverged.
+struct DivergenceParams {
+  double max_tracking_error = 3.0;  ///< ‖r − η_{1:3}‖ bound, m
+  double max_tilt = 1.3;            ///< bound on the angle between z_b and z_g, rad
+};
+
+/// What the guidance sees: the true state, or a corrupted one (noise, delay).
+class MeasurementModel {
+ public:
+  virtual ~MeasurementModel() = default;
+  /// Position, velocity, heading and heading rate as seen by the guidance at `t`.
+  virtual void measure(double t, const PlantState& truth, GuidanceInput& out) = 0;
+  virtual void reset(std::uint64_t seed) { (void)seed; }
+};
+
+/// The ideal measurement: the true state.
+class PerfectMeasurement final : public MeasurementModel {
+ public:
+  void measure(double t, const PlantState& truth, GuidanceInput& out) override;
+};
+
+struct SimulationConfig {
+  double step = 0.01;  ///< T, s: plant RK4, inner loops and guidance all run at this step
+  VehicleParams vehicle;                          ///< the plant
+  std::optional<VehicleParams> controller_vehicle;  ///< what the inner loops believe (default: the plant)
+  InnerLoopGains inner_loop;
+  ReferenceFilterParams reference;
+  SupervisorParams supervisor;
+  std::vector<Waypoint> waypoints;
+  Vector3 initial_position = Vector3::Zero();  ///< m
+  double initial_heading = 0.0;                ///< rad
+  EndCondition end;
+  DivergenceParams divergence;
+  Environment environment;
+  std::uint64_t seed = 1;
+
+  /// Throws std::invalid_argument naming the field and the bad value.
+  void validate() const;
+};
+
+/// One row of the time series (logged before the step is applied).
+struct StepRecord {
+  double t = 0.0;
+  PlantState state;
+  Vector3 euler = Vector3::Zero();  ///< 1-2-3 angles of D^{b/g}, rad
+  GuidanceCommand command;
+  ReferenceSample reference;
+  GuidanceDiagnostics diagnostics;
+  std::size_t active_waypoint = 0;
+  RotorCommand rotors;
+};
+
+/// Receives every step (the CSV writer is one).
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  virtual void on_step(const StepRecord& record) = 0;
+};
+
+struct RunResult {
+  MissionStatus status = MissionStatus::Completed;
+  std::string reason;
+  RunMetrics metrics;
+};
+
+/// Runs one flight. The guidance, disturbance and measurement are reset at the start; the same
+/// configuration and seed give the same result bit for bit. Never throws for what happens in
+/// flight: a non-finite value or a failed solver ends the run with its status.
+RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturbance& disturbance,
+                   StepObserver* observer = nullptr, MeasurementModel* measurement = nullptr);
+
+}  // namespace wayguide

@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// The interface of an external disturbance acting on the plant (the `f_d`, `τ_d` of eqs 1–3).
+/// Implementations live in sim/disturbances.hpp.
+
+#include <cstdint>
+#include <memory>
+
+#include "wayguide/vehicle/state.hpp"
+
+namespace wayguide {
+
+class Disturbance {
+ public:
+  virtual ~Disturbance() = default;
+
+  /// Disturbance force (ground, N) and torque (body, N m) at time `t` (s) in state `state`.
+  /// Called at every RK4 stage, so it must be a pure function of its arguments once `reset` has
+  /// run: the same (t, state) gives the same wrench.
+  virtual Wrench wrench(double t, const PlantState& state) const = 0;
+
+  /// Prepares a flight of `duration` s with the given seed (random disturbances draw here).
+  virtual void reset(std::uint64_t seed, double duration) {
+    (void)seed;
+    (void)duration;
+  }
+};
+
+/// No disturbance at all.
+class NoDisturbance final : public Disturbance {
+ public:
+  Wrench wrench(double /*t*/, const PlantState& /*state*/) const override { return {}; }
+};
+
+}  // namespace wayguide

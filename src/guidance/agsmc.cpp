@@ -1,0 +1,141 @@
+#include "wayguide/guidance/agsmc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "wayguide/math/rotation.hpp"
+
+namespace wayguide {
+namespace {
+
+void require(bool ok, const char* name, double value, const char* what) {
+  if (!ok) {
+    std::ostringstream msg;
+    msg << "agsmc." << name << " must be " << what << ", got " << value;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+double sat(double s, double eps) { return std::abs(s) <= eps ? s / eps : sign(s); }
+
+}  // namespace
+
+void AgsmcParams::validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  require(positive(C1.x()), "C1[0]", C1.x(), "> 0");
+  require(positive(C1.y()), "C1[1]", C1.y(), "> 0");
+  require(positive(C2), "C2", C2, "> 0");
+  require(positive(C3), "C3", C3, "> 0");
+  static const char* kLambda[3] = {"lambda[0]", "lambda[1]", "lambda[2]"};
+  static const char* kGamma[3] = {"gamma[0]", "gamma[1]", "gamma[2]"};
+  static const char* kKappa[3] = {"kappa0[0]", "kappa0[1]", "kappa0[2]"};
+  static const char* kEps[3] = {"epsilon[0]", "epsilon[1]", "epsilon[2]"};
+  for (int i = 0; i < 3; ++i) {
+    require(positive(lambda[i]), kLambda[i], lambda[i], "> 0");
+    require(nonnegative(gamma[i]), kGamma[i], gamma[i], ">= 0");
+    require(nonnegative(kappa0[i]), kKappa[i], kappa0[i], ">= 0");
+    require(positive(epsilon[i]), kEps[i], epsilon[i], "> 0");
+  }
+}
+
+AgsmcGuidance::AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains& model,
+                             std::string name)
+    : params_((params.validate(), params)), model_((model.validate(), model)), name_(std::move(name)) {}
+
+AgsmcGuidance::Errors AgsmcGuidance::errors(const GuidanceInput& in) const {
+  const ReferenceSample& ref = in.reference;
+  Errors e;
+  e.x1 = in.r_g.head<2>() - ref.eta.head<2>();
+  e.x2 = in.v_g.head<2>() - ref.eta_dot.head<2>();
+  e.x3 = in.r_g.z() - ref.eta[kChannelZ];
+  e.x4 = in.v_g.z() - ref.eta_dot[kChannelZ];
+  // η4 is continuous (unwrapped); ψ is measured in (−π, π]: compare on the circle.
+  e.x5 = wrap_angle(in.heading - ref.eta[kChannelHeading]);
+  e.x6 = in.heading_rate - ref.eta_dot[kChannelHeading];
+  return e;
+}
+
+void AgsmcGuidance::reset(const GuidanceInput& initial) {
+  const Errors e = errors(initial);
+  sigma1_0_ = params_.C1.cwiseProduct(e.x1) + e.x2;
+  sigma2_0_ = params_.C2 * e.x3 + e.x4;
+  sigma3_0_ = params_.C3 * e.x5 + e.x6;
+  kappa_ = params_.kappa0;
+  s_.setZero();
+  last_t_ = initial.t;
+}
+
+GuidanceCommand AgsmcGuidance::update(const GuidanceInput& in) {
+  const Errors e = errors(in);
+  const ReferenceSample& ref = in.reference;
+  const double t = in.t;
+  const double dt = t - last_t_;
+  last_t_ = t;
+
+  const Eigen::Vector4d& k = model_.stiffness;
+  const Eigen::Vector4d& c = model_.damping;
+  const Eigen::Vector3d decay = params_.global
+                                    ? Eigen::Vector3d((-params_.lambda.array() * t).exp())
+                                    : Eigen::Vector3d::Zero();
+
+  // eqs (14)–(16)
+  const Eigen::Vector2d sigma1 = params_.C1.cwiseProduct(e.x1) + e.x2;
+  const double sigma2 = params_.C2 * e.x3 + e.x4;
+  const double sigma3 = params_.C3 * e.x5 + e.x6;
+  const Eigen::Vector2d s1 = sigma1 - decay[0] * sigma1_0_;
+  const double s2 = sigma2 - decay[1] * sigma2_0_;
+  const double s3 = sigma3 - decay[2] * sigma3_0_;
+  s_ << s1, s2, s3;
+
+  // f2, f4, f6 of eqs (9), (11), (13)
+  const Eigen::Vector2d f2 = -k.head<2>().cwiseProduct(e.x1) - c.head<2>().cwiseProduct(e.x2) -
+                             k.head<2>().cwiseProduct(ref.eta.head<2>()) -
+                             c.head<2>().cwiseProduct(ref.eta_dot.head<2>()) - ref.eta_ddot.head<2>();
+  const double f4 = -k[2] * e.x3 - c[2] * e.x4 - k[2] * ref.eta[2] - c[2] * ref.eta_dot[2] -
+                    ref.eta_ddot[2];
+  const double f6 = -k[3] * e.x5 - c[3] * e.x6 - k[3] * ref.eta[3] - c[3] * ref.eta_dot[3] -
+                    ref.eta_ddot[3];
+
+  Eigen::Vector2d sat1;
+  double adapt1_threshold;
+  if (params_.saturation == SaturationMode::Componentwise) {
+    sat1 << sat(s1.x(), params_.epsilon[0]), sat(s1.y(), params_.epsilon[0]);
+    adapt1_threshold = params_.epsilon[0] * std::sqrt(2.0);
+  } else {
+    sat1 = s1 / std::max(s1.norm(), params_.epsilon[0]);
+    adapt1_threshold = params_.epsilon[0];
+  }
+
+  // eqs (20)–(22); −Ṗσ(0) = λ e^{−λt} σ(0)
+  const Eigen::Vector3d lam_decay = params_.lambda.cwiseProduct(decay);
+  GuidanceCommand cmd;
+  cmd.position_g.head<2>() =
+      -(params_.C1.cwiseProduct(e.x2) + f2 + lam_decay[0] * sigma1_0_ + kappa_[0] * sat1)
+           .cwiseQuotient(k.head<2>());
+  cmd.position_g.z() =
+      -(params_.C2 * e.x4 + f4 + lam_decay[1] * sigma2_0_ + kappa_[1] * sign(s2)) / k[2];
+  cmd.heading = -(params_.C3 * e.x6 + f6 + lam_decay[2] * sigma3_0_ + kappa_[2] * sign(s3)) / k[3];
+
+  // eqs (23)–(25), explicit Euler at the guidance rate: κ never decreases.
+  const double n1 = s1.norm();
+  if (n1 > adapt1_threshold) kappa_[0] += dt * params_.gamma[0] * n1;
+  if (std::abs(s2) > params_.epsilon[1]) kappa_[1] += dt * params_.gamma[1] * std::abs(s2);
+  if (std::abs(s3) > params_.epsilon[2]) kappa_[2] += dt * params_.gamma[2] * std::abs(s3);
+  return cmd;
+}
+
+GuidanceDiagnostics AgsmcGuidance::diagnostics() const {
+  GuidanceDiagnostics d;
+  d.has_sliding_variables = true;
+  d.sliding_variable = s_;
+  d.has_switching_gains = true;
+  d.switching_gain = kappa_;
+  return d;
+}
+
+}  // namespace wayguide

@@ -1,0 +1,63 @@
+#include "wayguide/guidance/waypoint_supervisor.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace wayguide {
+
+void SupervisorParams::validate() const {
+  if (!(std::isfinite(acceptance_radius) && acceptance_radius > 0.0)) {
+    std::ostringstream msg;
+    msg << "waypoints.acceptance_radius must be > 0, got " << acceptance_radius;
+    throw std::invalid_argument(msg.str());
+  }
+  if (!(std::isfinite(heading_tolerance) && heading_tolerance > 0.0)) {
+    std::ostringstream msg;
+    msg << "waypoints.heading_tolerance must be > 0, got " << heading_tolerance;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+WaypointSupervisor::WaypointSupervisor(std::vector<Waypoint> waypoints,
+                                       const SupervisorParams& params)
+    : waypoints_(std::move(waypoints)), params_((params.validate(), params)) {
+  if (waypoints_.empty()) throw std::invalid_argument("the waypoint list is empty");
+  for (std::size_t i = 0; i < waypoints_.size(); ++i) {
+    if (!waypoints_[i].position_g.allFinite() || !std::isfinite(waypoints_[i].heading)) {
+      std::ostringstream msg;
+      msg << "waypoint " << i << " is not finite";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+}
+
+void WaypointSupervisor::reset(double reference_heading) {
+  reach_times_.clear();
+  activate(0, reference_heading);
+}
+
+void WaypointSupervisor::activate(std::size_t index, double reference_heading) {
+  active_ = index;
+  const Waypoint& w = waypoints_[index];
+  target_ << w.position_g, reference_heading + wrap_angle(w.heading - reference_heading);
+}
+
+bool WaypointSupervisor::within_acceptance(const Waypoint& w, const Vector3& r_g,
+                                           double heading) const {
+  return (r_g - w.position_g).norm() <= params_.acceptance_radius &&
+         std::abs(wrap_angle(heading - w.heading)) <= params_.heading_tolerance;
+}
+
+bool WaypointSupervisor::update(double t, const Vector3& r_g, double heading,
+                                double reference_heading) {
+  if (all_reached() || !within_acceptance(waypoints_[active_], r_g, heading)) return false;
+  reach_times_.push_back(t);
+  if (active_ + 1 < waypoints_.size()) {
+    activate(active_ + 1, reference_heading);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace wayguide

@@ -1,0 +1,69 @@
+#include "wayguide/sim/disturbances.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace wayguide {
+
+Vector3 SinusoidAxes::evaluate(double t) const {
+  return {amplitude.x() * std::sin(angular_frequency.x() * t + phase.x()),
+          amplitude.y() * std::sin(angular_frequency.y() * t + phase.y()),
+          amplitude.z() * std::sin(angular_frequency.z() * t + phase.z())};
+}
+
+SinusoidalDisturbance::SinusoidalDisturbance(const SinusoidAxes& force_g,
+                                             const SinusoidAxes& torque_b)
+    : force_(force_g), torque_(torque_b) {
+  for (const SinusoidAxes* axes : {&force_, &torque_}) {
+    if (!axes->amplitude.allFinite() || !axes->angular_frequency.allFinite() ||
+        !axes->phase.allFinite())
+      throw std::invalid_argument("sinusoidal disturbance: amplitude, frequency and phase must be finite");
+  }
+}
+
+SinusoidalDisturbance SinusoidalDisturbance::paper() {
+  SinusoidAxes force;
+  force.amplitude = Vector3::Constant(0.2);
+  force.angular_frequency = Vector3::Constant(1.0);
+  SinusoidAxes torque;
+  torque.amplitude = Vector3::Constant(0.01);
+  torque.angular_frequency = Vector3::Constant(2.0);
+  return SinusoidalDisturbance(force, torque);
+}
+
+Wrench SinusoidalDisturbance::wrench(double t, const PlantState& /*state*/) const {
+  return {force_.evaluate(t), torque_.evaluate(t)};
+}
+
+Wrench ConstantDisturbance::wrench(double /*t*/, const PlantState& /*state*/) const {
+  return wrench_;
+}
+
+StepDisturbance::StepDisturbance(double start_time, double end_time, const Wrench& wrench)
+    : start_time_(start_time), end_time_(end_time), wrench_(wrench) {
+  if (!std::isfinite(start_time) || !(end_time > start_time))
+    throw std::invalid_argument("step disturbance: need a finite start time before the end time");
+}
+
+Wrench StepDisturbance::wrench(double t, const PlantState& /*state*/) const {
+  if (t >= start_time_ && t < end_time_) return wrench_;
+  return {};
+}
+
+Wrench SumDisturbance::wrench(double t, const PlantState& state) const {
+  Wrench total;
+  for (const auto& term : terms_) {
+    const Wrench w = term->wrench(t, state);
+    total.force_g += w.force_g;
+    total.torque_b += w.torque_b;
+  }
+  return total;
+}
+
+void SumDisturbance::reset(std::uint64_t seed, double duration) {
+  // Each term draws from its own stream so that adding a term does not change the others.
+  std::uint64_t k = 0;
+  for (auto& term : terms_) term->reset(seed ^ (0x9E3779B97F4A7C15ULL * ++k), duration);
+}
+
+}  // namespace wayguide

@@ -1,0 +1,77 @@
+#include "wayguide/sim/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "wayguide/math/rotation.hpp"
+
+namespace wayguide {
+
+MetricsAccumulator::MetricsAccumulator(const std::vector<Waypoint>& waypoints)
+    : waypoints_(waypoints) {
+  m_.waypoints_total = waypoints.size();
+  m_.min_distance_to_waypoint_m.assign(waypoints.size(), std::numeric_limits<double>::infinity());
+  m_.max_tracking_error_m = 0.0;
+  m_.max_tracking_error_first_5s_m = 0.0;
+}
+
+void MetricsAccumulator::add_step(double t, const Vector3& r_g, double heading, double tilt,
+                                  const ReferenceSample& reference, const GuidanceCommand& command,
+                                  bool rotor_saturated, bool after_first_waypoint) {
+  const double e = (r_g - reference.eta.head<3>()).norm();
+  sum_sq_ += e * e;
+  m_.max_tracking_error_m = std::max(m_.max_tracking_error_m, e);
+  if (t < 5.0) m_.max_tracking_error_first_5s_m = std::max(m_.max_tracking_error_first_5s_m, e);
+  if (after_first_waypoint) {
+    sum_sq_after_ += e * e;
+    ++count_after_;
+  }
+  const double eh = wrap_angle(heading - reference.eta[3]);
+  sum_sq_heading_ += eh * eh;
+
+  const Eigen::Vector4d u(command.position_g.x(), command.position_g.y(), command.position_g.z(),
+                          command.heading);
+  if (have_previous_) {
+    for (int i = 0; i < 4; ++i)
+      m_.command_total_variation[static_cast<std::size_t>(i)] += std::abs(u[i] - previous_command_[i]);
+  }
+  previous_command_ = u;
+  have_previous_ = true;
+
+  for (std::size_t i = 0; i < waypoints_.size(); ++i)
+    m_.min_distance_to_waypoint_m[i] =
+        std::min(m_.min_distance_to_waypoint_m[i], (r_g - waypoints_[i].position_g).norm());
+  m_.max_tilt_rad = std::max(m_.max_tilt_rad, tilt);
+  if (rotor_saturated) ++m_.rotor_saturation_steps;
+  ++m_.steps;
+}
+
+void MetricsAccumulator::add_clearance(double clearance) {
+  m_.min_clearance_m = std::isnan(m_.min_clearance_m) ? clearance : std::min(m_.min_clearance_m, clearance);
+}
+
+RunMetrics MetricsAccumulator::finish(const std::vector<double>& reach_times,
+                                      const Guidance& guidance, double flight_time) const {
+  RunMetrics m = m_;
+  const double n = static_cast<double>(std::max<std::size_t>(m.steps, 1));
+  if (m.steps > 0) {
+    m.rms_tracking_error_m = std::sqrt(sum_sq_ / n);
+    m.rms_heading_error_rad = std::sqrt(sum_sq_heading_ / n);
+  } else {
+    m.max_tracking_error_m = std::numeric_limits<double>::quiet_NaN();
+    m.max_tracking_error_first_5s_m = std::numeric_limits<double>::quiet_NaN();
+  }
+  if (count_after_ > 0)
+    m.rms_tracking_error_after_first_waypoint_m =
+        std::sqrt(sum_sq_after_ / static_cast<double>(count_after_));
+  m.waypoint_reach_time_s = reach_times;
+  m.waypoints_reached = reach_times.size();
+  const GuidanceDiagnostics d = guidance.diagnostics();
+  if (d.has_switching_gains)
+    m.kappa_final.assign(d.switching_gain.data(), d.switching_gain.data() + 3);
+  m.guidance_statistics = guidance.statistics();
+  m.flight_time_s = flight_time;
+  return m;
+}
+
+}  // namespace wayguide

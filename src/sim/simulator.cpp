@@ -1,0 +1,216 @@
+#include "wayguide/sim/simulator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "wayguide/sim/metrics.hpp"
+
+namespace wayguide {
+
+const char* to_string(MissionStatus status) {
+  switch (status) {
+    case MissionStatus::Completed: return "completed";
+    case MissionStatus::TimedOut: return "timed_out";
+    case MissionStatus::Diverged: return "diverged";
+    case MissionStatus::Collided: return "collided";
+    case MissionStatus::SolverFailed: return "solver_failed";
+  }
+  return "unknown";
+}
+
+void PerfectMeasurement::measure(double /*t*/, const PlantState& truth, GuidanceInput& out) {
+  out.r_g = truth.r_g;
+  out.v_g = truth.v_g;
+  const HeadingMeasurement h = measure_heading(truth);
+  out.heading = h.heading;
+  out.heading_rate = h.heading_rate;
+}
+
+void SimulationConfig::validate() const {
+  const auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (!(std::isfinite(step) && step > 0.0)) {
+    std::ostringstream msg;
+    msg << "simulation.step must be > 0, got " << step;
+    fail(msg.str());
+  }
+  vehicle.validate();
+  if (controller_vehicle) controller_vehicle->validate();
+  inner_loop.validate();
+  reference.validate();
+  supervisor.validate();
+  if (waypoints.empty()) fail("the waypoint list is empty");
+  if (!initial_position.allFinite() || !std::isfinite(initial_heading))
+    fail("the initial position and heading must be finite");
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (end.mode == EndCondition::Mode::FixedDuration && !positive(end.duration))
+    fail("simulation.duration must be > 0");
+  if (end.mode == EndCondition::Mode::AfterLastWaypoint &&
+      (!positive(end.time_limit) || !(std::isfinite(end.hold_time) && end.hold_time >= 0.0)))
+    fail("simulation.time_limit must be > 0 and simulation.hold_time >= 0");
+  if (!positive(divergence.max_tracking_error)) fail("divergence.max_tracking_error must be > 0");
+  if (!positive(divergence.max_tilt)) fail("divergence.max_tilt must be > 0");
+  environment.validate();
+}
+
+namespace {
+
+std::string describe_waypoint(const std::vector<Waypoint>& w, std::size_t i, double closest) {
+  std::ostringstream msg;
+  msg << "waypoint " << i + 1 << " of " << w.size() << " (" << w[i].position_g.x() << ", "
+      << w[i].position_g.y() << ", " << w[i].position_g.z() << ", heading " << w[i].heading
+      << ") not reached; closest approach " << closest << " m";
+  return msg.str();
+}
+
+double tilt_of(const PlantState& s) {
+  return std::acos(std::clamp(s.D_bg(2, 2), -1.0, 1.0));  // angle between z_b and z_g
+}
+
+}  // namespace
+
+RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturbance& disturbance,
+                   StepObserver* observer, MeasurementModel* measurement) {
+  config.validate();
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  const MultirotorPlant plant(config.vehicle);
+  const CascadedInnerLoop inner_loop(config.controller_vehicle.value_or(config.vehicle),
+                                     config.inner_loop);
+  ReferenceFilter reference(config.reference);
+  WaypointSupervisor supervisor(config.waypoints, config.supervisor);
+  PerfectMeasurement perfect;
+  MeasurementModel& sensor = measurement ? *measurement : perfect;
+
+  const double T = config.step;
+  const double horizon = config.end.mode == EndCondition::Mode::FixedDuration
+                             ? config.end.duration
+                             : config.end.time_limit;
+  const auto max_steps = static_cast<std::size_t>(std::llround(horizon / T));
+
+  PlantState state = plant.hover_state(config.initial_position, config.initial_heading);
+  reference.reset(Eigen::Vector4d(config.initial_position.x(), config.initial_position.y(),
+                                  config.initial_position.z(), config.initial_heading));
+  supervisor.reset(config.initial_heading);
+  disturbance.reset(config.seed, horizon);
+  sensor.reset(config.seed);
+
+  MetricsAccumulator metrics(config.waypoints);
+  const bool check_clearance = !config.environment.obstacles.empty();
+
+  RunResult result;
+  result.status = MissionStatus::TimedOut;
+  GuidanceInput input;
+  input.mission.waypoints = &supervisor.waypoints();
+  input.mission.reference_filter = &reference;
+  input.mission.supervisor = config.supervisor;
+  StepRecord record;
+  double last_reach_time = 0.0;
+  bool finished = false;
+  std::size_t k = 0;
+
+  const auto end_with = [&](MissionStatus status, std::string reason) {
+    result.status = status;
+    result.reason = std::move(reason);
+    finished = true;
+  };
+
+  for (; k < max_steps && !finished; ++k) {
+    const double t = static_cast<double>(k) * T;
+    input.t = t;
+    sensor.measure(t, state, input);
+    supervisor.update(t, input.r_g, input.heading, reference.sample().eta[3]);
+    input.reference = reference.sample();
+    input.mission.active_index = supervisor.active_index();
+    input.mission.active_target = supervisor.target();
+
+    GuidanceCommand command;
+    try {
+      if (k == 0) guidance.reset(input);
+      command = guidance.update(input);
+    } catch (const SolverFailure& e) {
+      end_with(MissionStatus::SolverFailed, e.what());
+      break;
+    }
+    if (!command.position_g.allFinite() || !std::isfinite(command.heading)) {
+      std::ostringstream msg;
+      msg << "guidance '" << guidance.name() << "' produced a non-finite command at t = " << t << " s";
+      end_with(MissionStatus::Diverged, msg.str());
+      break;
+    }
+
+    const InnerLoopOutput inner = inner_loop.compute(state, command);
+    bool saturated = false;
+    for (bool s : inner.rotors.saturated) saturated = saturated || s;
+    metrics.add_step(t, state.r_g, measure_heading(state).heading, tilt_of(state), input.reference,
+                     command, saturated, supervisor.reached_count() > 0);
+    if (check_clearance) metrics.add_clearance(config.environment.clearance(state.r_g));
+
+    if (observer) {
+      record.t = t;
+      record.state = state;
+      record.euler = angles123_from_dcm(state.D_bg);
+      record.command = command;
+      record.reference = input.reference;
+      record.diagnostics = guidance.diagnostics();
+      record.active_waypoint = supervisor.active_index();
+      record.rotors = inner.rotors;
+      observer->on_step(record);
+    }
+
+    if (config.end.mode == EndCondition::Mode::AfterLastWaypoint && supervisor.all_reached()) {
+      last_reach_time = supervisor.reach_times().back();
+      if (t - last_reach_time >= config.end.hold_time) {
+        end_with(MissionStatus::Completed, "every waypoint reached and held");
+        ++k;
+        break;
+      }
+    }
+
+    plant.step(t, T, inner.rotors, disturbance, state);
+    reference.step(supervisor.target(), T);
+
+    const double t_next = static_cast<double>(k + 1) * T;
+    if (!state.all_finite()) {
+      std::ostringstream msg;
+      msg << "the plant state became non-finite at t = " << t_next << " s";
+      end_with(MissionStatus::Diverged, msg.str());
+    } else if (const double e = (state.r_g - reference.sample().eta.head<3>()).norm();
+               e > config.divergence.max_tracking_error) {
+      std::ostringstream msg;
+      msg << "tracking error " << e << " m exceeds divergence.max_tracking_error = "
+          << config.divergence.max_tracking_error << " m at t = " << t_next << " s";
+      end_with(MissionStatus::Diverged, msg.str());
+    } else if (const double tilt = tilt_of(state); tilt > config.divergence.max_tilt) {
+      std::ostringstream msg;
+      msg << "tilt " << tilt << " rad exceeds divergence.max_tilt = " << config.divergence.max_tilt
+          << " rad at t = " << t_next << " s";
+      end_with(MissionStatus::Diverged, msg.str());
+    } else if (check_clearance && config.environment.clearance(state.r_g) <= 0.0) {
+      std::ostringstream msg;
+      msg << "collision at t = " << t_next << " s at (" << state.r_g.x() << ", " << state.r_g.y()
+          << ", " << state.r_g.z() << ")";
+      end_with(MissionStatus::Collided, msg.str());
+    }
+  }
+
+  const double flight_time = static_cast<double>(k) * T;
+  result.metrics = metrics.finish(supervisor.reach_times(), guidance, flight_time);
+  if (!finished) {
+    if (supervisor.all_reached()) {
+      result.status = MissionStatus::Completed;
+      result.reason = "every waypoint reached";
+    } else {
+      const std::size_t i = supervisor.reached_count();
+      result.status = MissionStatus::TimedOut;
+      result.reason = describe_waypoint(config.waypoints, i, result.metrics.min_distance_to_waypoint_m[i]);
+    }
+  }
+  result.metrics.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace wayguide
