@@ -33,22 +33,9 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 # ---- the core: math → vehicle → control → guidance → sim. Eigen only. -----------------------
-add_library(wayguide_core
-  src/math/rotation.cpp
-  src/vehicle/params.cpp
-  src/vehicle/mixer.cpp
-  src/vehicle/plant.cpp
-  src/control/inner_loop.cpp
-  src/guidance/reduced_model.cpp
-  src/guidance/reference_filter.cpp
-  src/guidance/waypoint_supervisor.cpp
-  src/guidance/agsmc.cpp
-  src/guidance/unsupervised.cpp
-  src/sim/disturbance.cpp
-  src/sim/environment.cpp
-  src/sim/metrics.cpp
-  src/sim/simulator.cpp
-)
+file(GLOB WAYGUIDE_CORE_SOURCES CONFIGURE_DEPENDS
+  src/math/*.cpp src/vehicle/*.cpp src/control/*.cpp src/guidance/*.cpp src/sim/*.cpp)
+add_library(wayguide_core ${WAYGUIDE_CORE_SOURCES})
 add_library(wayguide::core ALIAS wayguide_core)
 target_include_directories(wayguide_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -56,14 +43,8 @@ target_link_libraries(wayguide_core PUBLIC Eigen3::Eigen)
 target_compile_options(wayguide_core PRIVATE ${WAYGUIDE_WARNINGS})
 
 # ---- io: configuration files and result files (yaml-cpp, nlohmann_json, fmt) -----------------
-add_library(wayguide_io
-  src/io/yaml_util.cpp
-  src/io/scenario.cpp
-  src/io/atomic_file.cpp
-  src/io/results.cpp
-  src/io/guidance_registry.cpp
-  src/io/run.cpp
-)
+file(GLOB WAYGUIDE_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+add_library(wayguide_io ${WAYGUIDE_IO_SOURCES})
 add_library(wayguide::io ALIAS wayguide_io)
 target_link_libraries(wayguide_io PUBLIC wayguide_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(wayguide_io PRIVATE ${WAYGUIDE_WARNINGS})
@@ -71,7 +52,6 @@ target_compile_definitions(wayguide_io PUBLIC
   WAYGUIDE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # ---- targets that each confine one heavy dependency ------------------------------------------
-set(WAYGUIDE_EXTENSION_LIBS "")
 if(WAYGUIDE_WITH_MPC AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpc/CMakeLists.txt)
   add_subdirectory(mpc)
 endif()
@@ -82,17 +62,26 @@ if(WAYGUIDE_WITH_ESTIMATORS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimators/CM
   add_subdirectory(estimators)
 endif()
 
-# ---- the `wayguide` command ------------------------------------------------------------------
-file(GLOB WAYGUIDE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
-add_executable(wayguide ${WAYGUIDE_CLI_SOURCES})
-target_link_libraries(wayguide PRIVATE wayguide_io CLI11::CLI11 Threads::Threads ${WAYGUIDE_EXTENSION_LIBS})
-target_compile_options(wayguide PRIVATE ${WAYGUIDE_WARNINGS})
-foreach(ext IN ITEMS MPC PLANNERS ESTIMATORS)
-  string(TOLOWER ${ext} ext_lower)
-  if(TARGET wayguide_${ext_lower})
-    target_compile_definitions(wayguide PRIVATE WAYGUIDE_HAS_${ext}=1)
+# ---- the application layer (commands) and the `wayguide` executable --------------------------
+# src/cli/*.cpp except main.cpp form wayguide_app, which the end-to-end tests link too. Command
+# files of optional targets guard their bodies with WAYGUIDE_HAS_<TARGET>.
+file(GLOB WAYGUIDE_APP_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+list(REMOVE_ITEM WAYGUIDE_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/main.cpp)
+add_library(wayguide_app ${WAYGUIDE_APP_SOURCES})
+target_include_directories(wayguide_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
+target_link_libraries(wayguide_app PUBLIC wayguide_io CLI11::CLI11 Threads::Threads)
+target_compile_options(wayguide_app PRIVATE ${WAYGUIDE_WARNINGS})
+foreach(ext IN ITEMS mpc planners estimators)
+  string(TOUPPER ${ext} ext_upper)
+  if(TARGET wayguide_${ext})
+    target_link_libraries(wayguide_app PUBLIC wayguide_${ext})
+    target_compile_definitions(wayguide_app PUBLIC WAYGUIDE_HAS_${ext_upper}=1)
   endif()
 endforeach()
+
+add_executable(wayguide src/cli/main.cpp)
+target_link_libraries(wayguide PRIVATE wayguide_app)
+target_compile_options(wayguide PRIVATE ${WAYGUIDE_WARNINGS})
 
 if(WAYGUIDE_BUILD_TESTS)
   enable_testing()
