@@ -50,6 +50,14 @@ target_link_libraries(wayguide_io PUBLIC wayguide_core yaml-cpp nlohmann_json::n
 target_compile_options(wayguide_io PRIVATE ${WAYGUIDE_WARNINGS})
 target_compile_definitions(wayguide_io PUBLIC
   WAYGUIDE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The paper's scenario file is built in as the default scenario, so the two cannot drift apart.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/experiments/paper/scenario.yaml WAYGUIDE_PAPER_YAML)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc.tmp
+  "constexpr const char* kPaperScenarioYaml = R\"wayguide(${WAYGUIDE_PAPER_YAML})wayguide\";\n")
+file(COPY_FILE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc.tmp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc ONLY_IF_DIFFERENT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS experiments/paper/scenario.yaml)
+target_include_directories(wayguide_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # ---- targets that each confine one heavy dependency ------------------------------------------
 if(WAYGUIDE_WITH_MPC AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpc/CMakeLists.txt)
@@ -78,6 +86,10 @@ foreach(ext IN ITEMS mpc planners estimators)
     target_compile_definitions(wayguide_app PUBLIC WAYGUIDE_HAS_${ext_upper}=1)
   endif()
 endforeach()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/cmd_campaign.cpp)
+  target_compile_definitions(wayguide_app PUBLIC WAYGUIDE_HAS_CAMPAIGN=1)
+endif()
 
 add_executable(wayguide src/cli/main.cpp)
 target_link_libraries(wayguide PRIVATE wayguide_app)

@@ -18,7 +18,9 @@ io::GuidanceRegistry make_registry();
 void prepare_scenario(io::Scenario& scenario);
 
 void add_run_command(CLI::App& app);
+#ifdef WAYGUIDE_HAS_CAMPAIGN
 void add_campaign_command(CLI::App& app);
+#endif
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 void add_identify_command(CLI::App& app);
 #endif

@@ -41,6 +41,10 @@ Scenario load_scenario(const std::string& file);
 /// Parses a scenario from YAML text (`file` is used in messages and to resolve relative paths).
 Scenario parse_scenario(const std::string& text, const std::string& file);
 
+/// Parses an already loaded YAML tree (campaigns edit the tree, then parse it here, so every
+/// override goes through the same validation).
+Scenario parse_scenario_node(const YAML::Node& root, const std::string& file);
+
 /// The paper's scenario (SPEC §1–§6), identical to experiments/paper/scenario.yaml.
 Scenario paper_scenario();
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <initializer_list>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -53,7 +54,7 @@ class YamlMap {
   const YAML::Node& yaml() const { return node_; }
 
  private:
-  YAML::Node get(const std::string& key);
+  std::optional<YAML::Node> get(const std::string& key);
   double to_number(const YAML::Node& value, const std::string& key) const;
 
   YAML::Node node_;

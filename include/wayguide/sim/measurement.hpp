@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// What the guidance sees when it is not the true state: white Gaussian noise on position,
+/// velocity, heading and heading rate, and a pure transport delay (the guidance at t sees the
+/// noisy measurement taken at t − delay; before the first such sample, the initial one).
+/// The inner loops still use the true state: this models the guidance's own sensing (e.g. a
+/// motion-capture or GNSS position fed to the supervisory loop), not the autopilot's.
+
+#include <cstdint>
+#include <deque>
+
+#include "wayguide/sim/random.hpp"
+#include "wayguide/sim/simulator.hpp"
+
+namespace wayguide {
+
+struct MeasurementParams {
+  double position_noise = 0.0;      ///< σ of each position component, m
+  double velocity_noise = 0.0;      ///< σ of each velocity component, m/s
+  double heading_noise = 0.0;       ///< σ of ψ, rad
+  double heading_rate_noise = 0.0;  ///< σ of ψ̇, rad/s
+  double delay = 0.0;               ///< s; rounded to whole guidance steps by when measure() is called
+
+  /// Throws std::invalid_argument naming the field and the bad value.
+  void validate() const;
+  bool ideal() const;  ///< no noise and no delay
+};
+
+class NoisyDelayedMeasurement final : public MeasurementModel {
+ public:
+  explicit NoisyDelayedMeasurement(const MeasurementParams& params);
+  /// Call at non-decreasing t. Noise is drawn once per call, at the time the sample is taken.
+  void measure(double t, const PlantState& truth, GuidanceInput& out) override;
+  void reset(std::uint64_t seed) override;
+  const MeasurementParams& params() const { return params_; }
+
+ private:
+  struct Sample {
+    double t;
+    Vector3 r_g, v_g;
+    double heading, heading_rate;
+  };
+  MeasurementParams params_;
+  SeededRandom rng_{0};
+  std::deque<Sample> buffer_;
+};
+
+}  // namespace wayguide

@@ -1,0 +1,88 @@
+#include "wayguide/io/guidance_registry.hpp"
+
+#include "wayguide/guidance/agsmc.hpp"
+
+namespace wayguide::io {
+namespace {
+
+AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
+  a.C1 = p.positive_vector("C1", a.C1, 2);
+  a.C2 = p.positive("C2", a.C2);
+  a.C3 = p.positive("C3", a.C3);
+  a.lambda = p.positive_vector("lambda", a.lambda, 3);
+  a.gamma = p.vector("gamma", a.gamma, 3);
+  a.kappa0 = p.vector("kappa0", a.kappa0, 3);
+  a.epsilon = p.positive_vector("epsilon", a.epsilon, 3);
+  const std::string sat = p.choice("saturation",
+                                   a.saturation == SaturationMode::Componentwise ? "componentwise" : "unit_vector",
+                                   {"componentwise", "unit_vector"});
+  a.saturation = sat == "componentwise" ? SaturationMode::Componentwise : SaturationMode::UnitVector;
+  a.global = p.boolean("global", a.global);
+  if (p.has("kappa0_from_rho")) {
+    // κ(0) at the bound the log implies (the proof of Prop. 1: κ1 > ‖B1‖ρ, κ2 > B2ρ, κ3 > B3ρ),
+    // so that the sliding mode holds from t = 0.
+    YamlMap k = p.map("kappa0_from_rho");
+    const double margin = k.positive("margin", 1.2);
+    const double rho = k.has("rho") ? k.nonnegative("rho", 0.0) : ctx.rho_hat;
+    k.finish();
+    if (rho < 0.0)
+      p.fail("kappa0_from_rho",
+             "no disturbance bound known: give kappa0_from_rho.rho or guidance_model.from_file "
+             "with a rho");
+    const double b1 = ctx.model.stiffness.head<2>().maxCoeff();  // ‖diag(K3,11, K3,22)‖₂
+    a.kappa0 = margin * rho * Eigen::Vector3d(b1, ctx.model.stiffness[2], ctx.model.stiffness[3]);
+  } else {
+    p.node("kappa0_from_rho");
+  }
+  try {
+    a.validate();
+  } catch (const std::invalid_argument& e) {
+    p.fail_here(e.what());
+  }
+  return a;
+}
+
+}  // namespace
+
+void GuidanceRegistry::add(const std::string& name, const std::string& description,
+                           GuidanceBuilder builder) {
+  builders_[name] = Entry{description, std::move(builder)};
+}
+
+std::vector<std::string> GuidanceRegistry::names() const {
+  std::vector<std::string> out;
+  for (const auto& [name, entry] : builders_) out.push_back(name);
+  return out;
+}
+
+const std::string& GuidanceRegistry::description(const std::string& name) const {
+  return builders_.at(name).description;
+}
+
+std::unique_ptr<Guidance> GuidanceRegistry::build(const std::string& name, YamlMap& params,
+                                                  const GuidanceContext& context) const {
+  const auto it = builders_.find(name);
+  if (it == builders_.end()) {
+    std::string known;
+    for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError("unknown guidance law '" + name + "' (known: " + known + ")");
+  }
+  std::unique_ptr<Guidance> g = it->second.builder(params, context);
+  params.finish();
+  return g;
+}
+
+GuidanceRegistry GuidanceRegistry::with_core_laws() {
+  GuidanceRegistry r;
+  r.add("agsmc", "adaptive global sliding-mode guidance (the paper, SPEC §5)",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, AgsmcParams{}), ctx.model, "agsmc");
+        });
+  r.add("unsupervised", "r̄ = η_{1:3}, ψ̄ = η4 (the paper's Fig. 4 baseline)",
+        [](YamlMap& /*p*/, const GuidanceContext& /*ctx*/) {
+          return std::make_unique<UnsupervisedGuidance>();
+        });
+  return r;
+}
+
+}  // namespace wayguide::io

@@ -1,0 +1,98 @@
+#include "wayguide/io/run.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "wayguide/io/atomic_file.hpp"
+
+namespace wayguide::io {
+
+GuidanceContext guidance_context(const Scenario& scenario) {
+  GuidanceContext ctx;
+  ctx.model = scenario.guidance_model;
+  ctx.step = scenario.sim.step;
+  ctx.environment = scenario.sim.environment;
+  ctx.vehicle_mass = scenario.sim.vehicle.mass;
+  ctx.gravity = scenario.sim.vehicle.gravity;
+  const RotorParams& rotor = scenario.sim.vehicle.rotor;
+  ctx.max_total_thrust = 4.0 * rotor.thrust_coefficient * rotor.max_speed * rotor.max_speed;
+  ctx.rho_hat = scenario.rho_hat;
+  return ctx;
+}
+
+namespace {
+
+std::unique_ptr<Guidance> build_guidance(const Scenario& scenario, const std::string& name,
+                                         const GuidanceRegistry& registry) {
+  YAML::Node params = scenario.guidance_params ? scenario.guidance_params[name] : YAML::Node();
+  YamlMap map(params, scenario.file, "guidance." + name);
+  return registry.build(name, map, guidance_context(scenario));
+}
+
+}  // namespace
+
+RunResult run_guidance(const Scenario& scenario, const std::string& guidance,
+                       const GuidanceRegistry& registry, StepObserver* observer) {
+  std::unique_ptr<Guidance> g = build_guidance(scenario, guidance, registry);
+  std::unique_ptr<Disturbance> d = build_disturbance(scenario);
+  return simulate(scenario.sim, *g, *d, observer);
+}
+
+std::vector<SummaryRow> run_and_write(const Scenario& scenario,
+                                      const std::vector<std::string>& guidance,
+                                      const GuidanceRegistry& registry, const RunOptions& options) {
+  if (guidance.empty()) throw ConfigError("no guidance law to run");
+  // Everything that can be wrong with the input is found before the first flight.
+  for (const std::string& name : guidance) (void)build_guidance(scenario, name, registry);
+  ensure_writable_directory(options.out_dir);
+  for (const std::string& name : guidance) ensure_writable_directory(options.out_dir / name);
+
+  std::vector<SummaryRow> rows;
+  std::size_t index = 0;
+  for (const std::string& name : guidance) {
+    ++index;
+    TimeseriesRecorder recorder;
+    const RunResult result =
+        run_guidance(scenario, name, registry, options.write_timeseries ? &recorder : nullptr);
+    const std::filesystem::path dir = options.out_dir / name;
+    if (options.write_timeseries) write_file_atomically(dir / "timeseries.csv", recorder.csv());
+    write_file_atomically(
+        dir / "metrics.json",
+        metrics_json(scenario.name, name, scenario.sim.seed, result, options.reproducible).dump(2) + "\n");
+    if (options.progress) {
+      std::cerr << fmt::format("[{}/{}] {:<14} {:<10} {}/{} waypoints, RMS error {:.4f} m, {:.2f} s\n",
+                               index, guidance.size(), name, to_string(result.status),
+                               result.metrics.waypoints_reached, result.metrics.waypoints_total,
+                               result.metrics.rms_tracking_error_m, result.metrics.wall_time_s);
+    }
+    rows.push_back({name, result});
+  }
+  write_file_atomically(options.out_dir / "summary.md", summary_markdown(scenario.name, rows));
+  write_file_atomically(options.out_dir / "summary.csv", summary_csv(rows));
+  if (options.plots) make_figures(options.out_dir);
+  return rows;
+}
+
+bool make_figures(const std::filesystem::path& results_dir) {
+  const std::filesystem::path script = std::filesystem::path(WAYGUIDE_SOURCE_DIR) / "tools" / "plot_run.py";
+  if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script)) {
+    std::cerr << "warning: no figures: /usr/bin/python3 or " << script << " is missing\n";
+    return false;
+  }
+  // Quote the folder for the shell; a single quote inside it is closed, escaped and reopened.
+  std::string quoted = "'";
+  for (char c : results_dir.string()) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted += "'";
+  const std::string command = "/usr/bin/python3 '" + script.string() + "' " + quoted;
+  const int rc = std::system(command.c_str());
+  if (rc != 0) {
+    std::cerr << "warning: the plotting script failed (" << command << "); the CSV and JSON results are complete\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace wayguide::io

@@ -1,0 +1,308 @@
+#include "wayguide/io/scenario.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "wayguide/io/model_file.hpp"
+#include "wayguide/sim/disturbances.hpp"
+
+namespace wayguide::io {
+namespace {
+
+#include "paper_scenario.inc"  // kPaperScenarioYaml: experiments/paper/scenario.yaml at build time
+
+std::mutex& extra_keys_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::set<std::string>& extra_keys() {
+  static std::set<std::string> keys = {"places", "planning"};  // planners/ reads these
+  return keys;
+}
+
+Vector3 vec3(YamlMap& map, const std::string& key, const Vector3& fallback) {
+  return map.vector(key, fallback, 3);
+}
+
+VehicleParams read_vehicle(YamlMap map) {
+  VehicleParams v;
+  v.mass = map.positive("mass", v.mass);
+  v.inertia_diagonal = map.positive_vector("inertia", v.inertia_diagonal, 3);
+  v.gravity = map.positive("gravity", v.gravity);
+  v.arm_length = map.positive("arm_length", v.arm_length);
+  v.half_frontal_angle = map.positive("half_frontal_angle", v.half_frontal_angle);
+  YamlMap rotor = map.map("rotor");
+  v.rotor.thrust_coefficient = rotor.positive("thrust_coefficient", v.rotor.thrust_coefficient);
+  v.rotor.drag_coefficient = rotor.positive("drag_coefficient", v.rotor.drag_coefficient);
+  v.rotor.min_speed = rotor.nonnegative("min_speed", v.rotor.min_speed);
+  v.rotor.max_speed = rotor.positive("max_speed", v.rotor.max_speed);
+  v.rotor.time_constant = rotor.positive("time_constant", v.rotor.time_constant);
+  rotor.finish();
+  map.finish();
+  try {
+    v.validate();
+  } catch (const std::invalid_argument& e) {
+    map.fail_here(e.what());
+  }
+  return v;
+}
+
+InnerLoopGains read_inner_loop(YamlMap map) {
+  InnerLoopGains g;
+  g.K1 = map.positive_vector("K1", g.K1, 3);
+  g.K2 = map.positive_vector("K2", g.K2, 3);
+  g.K3 = map.positive_vector("K3", g.K3, 3);
+  g.K4 = map.positive_vector("K4", g.K4, 3);
+  g.thrust_mode = map.choice("thrust", "norm", {"norm", "projection"}) == "norm"
+                      ? ThrustMode::Norm
+                      : ThrustMode::Projection;
+  map.finish();
+  return g;
+}
+
+std::vector<Waypoint> read_waypoint_list(YamlMap& map, const std::string& key) {
+  std::vector<Waypoint> list;
+  const std::vector<YAML::Node> items = map.sequence(key);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YAML::Node& item = items[i];
+    const std::string where = map.where(item) + ": " + map.path() + "." + key + "[" +
+                              std::to_string(i) + "]";
+    if (!item.IsSequence() || item.size() != 4)
+      throw ConfigError(where + ": a waypoint is a list [x, y, z, psi]");
+    Waypoint w;
+    for (std::size_t j = 0; j < 3; ++j)
+      w.position_g[static_cast<Eigen::Index>(j)] = parse_number(item[j], where + "[" + std::to_string(j) + "]");
+    w.heading = parse_number(item[3], where + "[3]");
+    list.push_back(w);
+  }
+  return list;
+}
+
+Obstacle read_obstacle(YamlMap map, std::size_t index) {
+  const std::string type = map.choice("type", "", {"box", "cylinder", "sphere"});
+  Obstacle o;
+  if (type == "box") {
+    BoxObstacle b;
+    b.min_corner = vec3(map, "min", b.min_corner);
+    b.max_corner = vec3(map, "max", b.max_corner);
+    o = b;
+  } else if (type == "cylinder") {
+    CylinderObstacle c;
+    c.center_xy = map.vector("center", c.center_xy, 2);
+    c.radius = map.positive("radius", 0.0);
+    c.z_min = map.number("z_min", c.z_min);
+    c.z_max = map.number("z_max", c.z_max);
+    o = c;
+  } else {
+    SphereObstacle s;
+    s.center = vec3(map, "center", s.center);
+    s.radius = map.positive("radius", 0.0);
+    o = s;
+  }
+  map.finish();
+  try {
+    validate_obstacle(o, index);
+  } catch (const std::invalid_argument& e) {
+    map.fail_here(e.what());
+  }
+  return o;
+}
+
+Environment read_environment(YamlMap map) {
+  Environment env;
+  if (map.has("bounds")) {
+    YamlMap b = map.map("bounds");
+    const Vector3 lo = vec3(b, "min", Vector3::Zero());
+    const Vector3 hi = vec3(b, "max", Vector3::Zero());
+    b.finish();
+    if (!(hi.array() > lo.array()).all()) b.fail_here("max must be > min on every axis");
+    env.bounds = std::make_pair(lo, hi);
+  } else {
+    map.node("bounds");
+  }
+  env.vehicle_radius = map.nonnegative("vehicle_radius", 0.0);
+  env.safety_clearance = map.nonnegative("safety_clearance", 0.0);
+  const std::vector<YAML::Node> obstacles = map.sequence("obstacles");
+  for (std::size_t i = 0; i < obstacles.size(); ++i)
+    env.obstacles.push_back(read_obstacle(
+        YamlMap(obstacles[i], map.file(), map.path() + ".obstacles[" + std::to_string(i) + "]"), i));
+  map.finish();
+  return env;
+}
+
+}  // namespace
+
+void allow_extra_scenario_key(const std::string& key) {
+  std::lock_guard<std::mutex> lock(extra_keys_mutex());
+  extra_keys().insert(key);
+}
+
+Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
+  Scenario sc;
+  sc.file = file;
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  sc.directory = dir.empty() ? "." : dir.string();
+  if (!root.IsMap()) throw ConfigError(file + ": a scenario is a YAML mapping of sections");
+  YamlMap top(root, file, "");
+
+  sc.name = top.string("name", std::filesystem::path(file).stem().string());
+  sc.sim.seed = top.unsigned_integer("seed", 1);
+
+  {
+    YamlMap s = top.map("simulation");
+    sc.sim.step = s.positive("step", 0.01);
+    const std::string end =
+        s.choice("end", "fixed_duration", {"fixed_duration", "after_last_waypoint"});
+    sc.sim.end.mode = end == "fixed_duration" ? EndCondition::Mode::FixedDuration
+                                              : EndCondition::Mode::AfterLastWaypoint;
+    sc.sim.end.duration = s.positive("duration", sc.sim.end.duration);
+    sc.sim.end.hold_time = s.nonnegative("hold_time", sc.sim.end.hold_time);
+    sc.sim.end.time_limit = s.positive("time_limit", sc.sim.end.time_limit);
+    sc.sim.initial_position = vec3(s, "initial_position", Vector3::Zero());
+    sc.sim.initial_heading = s.number("initial_heading", 0.0);
+    s.finish();
+    if (sc.sim.step > 0.1) s.fail("step", "must be <= 0.1 s for the inner loops to be stable");
+  }
+  {
+    YamlMap d = top.map("divergence");
+    sc.sim.divergence.max_tracking_error =
+        d.positive("max_tracking_error", sc.sim.divergence.max_tracking_error);
+    sc.sim.divergence.max_tilt = d.positive("max_tilt", sc.sim.divergence.max_tilt);
+    d.finish();
+  }
+  sc.sim.vehicle = read_vehicle(top.map("vehicle"));
+  if (top.has("controller_vehicle")) sc.sim.controller_vehicle = read_vehicle(top.map("controller_vehicle"));
+  else top.node("controller_vehicle");
+  sc.sim.inner_loop = read_inner_loop(top.map("inner_loop"));
+  {
+    YamlMap r = top.map("reference");
+    sc.sim.reference.pole = r.positive("pole", 1.0);
+    r.finish();
+  }
+  {
+    YamlMap w = top.map("waypoints");
+    sc.sim.supervisor.acceptance_radius = w.positive("acceptance_radius", 0.10);
+    sc.sim.supervisor.heading_tolerance = w.positive("heading_tolerance", 0.05);
+    sc.sim.waypoints = read_waypoint_list(w, "list");
+    const bool has_places = root["places"].IsDefined();
+    if (sc.sim.waypoints.empty() && !has_places)
+      w.fail("list", "the waypoint list is empty (give waypoints.list, or places to plan)");
+    w.finish();
+  }
+  if (top.has("environment")) sc.sim.environment = read_environment(top.map("environment"));
+  else top.node("environment");
+
+  // Disturbances: validated now by building them once, built again for every run.
+  sc.disturbances = top.node("disturbances");
+  if (sc.disturbances && !sc.disturbances.IsSequence())
+    top.fail("disturbances", "expected a list of disturbances, each with a type");
+  sc.file = file;
+  (void)build_disturbance(sc);
+
+  // The gains the guidance designs on: the inner loop's by default (SPEC §3).
+  sc.guidance_model.stiffness << sc.sim.inner_loop.K3, sc.sim.inner_loop.K1.z();
+  sc.guidance_model.damping << sc.sim.inner_loop.K4, sc.sim.inner_loop.K2.z();
+  if (top.has("guidance_model")) {
+    YamlMap gm = top.map("guidance_model");
+    if (gm.has("from_file")) {
+      std::filesystem::path model = gm.string("from_file", "");
+      if (model.is_relative()) model = std::filesystem::path(sc.directory) / model;
+      try {
+        const IdentifiedModel m = load_model_file(model.string());
+        sc.guidance_model = m.gains;
+        sc.rho_hat = m.rho;
+      } catch (const ConfigError& e) {
+        gm.fail("from_file", e.what());
+      }
+    }
+    sc.guidance_model.stiffness = gm.positive_vector("stiffness", sc.guidance_model.stiffness, 4);
+    sc.guidance_model.damping = gm.positive_vector("damping", sc.guidance_model.damping, 4);
+    if (gm.has("rho")) sc.rho_hat = gm.nonnegative("rho", 0.0);
+    else gm.node("rho");
+    gm.finish();
+  } else {
+    top.node("guidance_model");
+  }
+
+  {
+    YamlMap g = top.map("guidance");
+    const std::vector<YAML::Node> laws = g.sequence("laws");
+    for (const auto& law : laws) {
+      if (!law.IsScalar()) g.fail("laws", "expected a list of guidance names");
+      sc.guidance_names.push_back(law.Scalar());
+    }
+    if (sc.guidance_names.empty()) sc.guidance_names = {"agsmc", "unsupervised"};
+    YAML::Node params(YAML::NodeType::Map);
+    if (root["guidance"] && root["guidance"].IsMap()) {
+      for (const auto& item : root["guidance"]) {
+        const std::string key = item.first.as<std::string>();
+        if (key == "laws") continue;
+        if (!item.second.IsMap() && !item.second.IsNull())
+          g.fail(key, "the parameters of a guidance law are a mapping");
+        params[key] = item.second;
+        g.node(key);
+      }
+    }
+    sc.guidance_params = params;
+    g.finish();
+  }
+
+  {
+    std::lock_guard<std::mutex> lock(extra_keys_mutex());
+    YAML::Node extra(YAML::NodeType::Map);
+    for (const auto& key : extra_keys()) {
+      if (root[key]) {
+        extra[key] = root[key];
+        top.node(key);
+      }
+    }
+    sc.extra = extra;
+  }
+  top.finish();
+
+  try {
+    sc.sim.validate();
+  } catch (const std::invalid_argument& e) {
+    if (!(sc.sim.waypoints.empty() && sc.extra["places"])) throw ConfigError(file + ": " + e.what());
+  }
+  return sc;
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    std::ostringstream msg;
+    msg << file << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
+    throw ConfigError(msg.str());
+  }
+  return parse_scenario_node(root, file);
+}
+
+Scenario load_scenario(const std::string& file) {
+  return parse_scenario_node(load_yaml_file(file), file);
+}
+
+Scenario paper_scenario() {
+  Scenario sc = parse_scenario(kPaperScenarioYaml, "<built-in paper scenario>");
+  sc.directory = ".";
+  return sc;
+}
+
+std::unique_ptr<Disturbance> build_disturbance(const Scenario& scenario) {
+  auto sum = std::make_unique<SumDisturbance>();
+  if (scenario.disturbances && scenario.disturbances.IsSequence()) {
+    std::size_t i = 0;
+    for (const auto& item : scenario.disturbances) {
+      YamlMap map(item, scenario.file, "disturbances[" + std::to_string(i++) + "]");
+      sum->add(build_disturbance_term(map));
+    }
+  }
+  return sum;
+}
+
+}  // namespace wayguide::io
