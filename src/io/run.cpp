@@ -70,6 +70,10 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
     }
     rows.push_back({name, result});
   }
+  std::string waypoints = "x[m],y[m],z[m],psi[rad]\n";
+  for (const Waypoint& w : scenario.sim.waypoints)
+    waypoints += fmt::format("{},{},{},{}\n", w.position_g.x(), w.position_g.y(), w.position_g.z(), w.heading);
+  write_file_atomically(options.out_dir / "waypoints.csv", waypoints);
   write_file_atomically(options.out_dir / "summary.md", summary_markdown(scenario.name, rows));
   write_file_atomically(options.out_dir / "summary.csv", summary_csv(rows));
   if (options.plots) make_figures(options.out_dir);

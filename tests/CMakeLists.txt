@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Core and io tests: the core must build and pass with Eigen alone (plus io's parsers).
+file(GLOB WAYGUIDE_CORE_TESTS CONFIGURE_DEPENDS core/*.cpp io/*.cpp)
+add_executable(wayguide_tests ${WAYGUIDE_CORE_TESTS})
+target_link_libraries(wayguide_tests PRIVATE wayguide_app GTest::gtest_main)
+target_compile_definitions(wayguide_tests PRIVATE
+  WAYGUIDE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  WAYGUIDE_BINARY="$<TARGET_FILE:wayguide>")
+add_dependencies(wayguide_tests wayguide)
+gtest_discover_tests(wayguide_tests DISCOVERY_TIMEOUT 60)
+
+# Each optional target brings its own tests.
+foreach(part IN ITEMS mpc planners estimators campaign)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    if(part STREQUAL "campaign" OR TARGET wayguide_${part})
+      add_subdirectory(${part})
+    endif()
+  endif()
+endforeach()
