@@ -1,6 +1,9 @@
 #include "wayguide/io/guidance_registry.hpp"
 
+#include <cmath>
+
 #include "wayguide/guidance/agsmc.hpp"
+#include "wayguide/guidance/super_twisting.hpp"
 
 namespace wayguide::io {
 namespace {
@@ -42,6 +45,45 @@ AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
   return a;
 }
 
+SuperTwistingParams read_super_twisting(YamlMap& p) {
+  SuperTwistingParams a;
+  a.C1 = p.positive_vector("C1", a.C1, 2);
+  a.C2 = p.positive("C2", a.C2);
+  a.C3 = p.positive("C3", a.C3);
+  a.lambda = p.positive_vector("lambda", a.lambda, 3);
+  a.global = p.boolean("global", a.global);
+  a.alpha0 = p.vector("alpha0", a.alpha0, 3);
+  a.alpha_min = p.vector("alpha_min", a.alpha_min, 3);
+  a.alpha_max = p.vector("alpha_max", a.alpha_max, 3);
+  a.alpha_rate = p.vector("alpha_rate", a.alpha_rate, 3);
+  a.mu = p.vector("mu", a.mu, 3);
+  a.beta_epsilon = p.vector("beta_epsilon", a.beta_epsilon, 3);
+  a.beta_offset = p.vector("beta_offset", a.beta_offset, 3);
+  try {
+    a.validate();
+  } catch (const std::invalid_argument& e) {
+    p.fail_here(e.what());
+  }
+  return a;
+}
+
+// The fixed-gain SMC's κ from a known disturbance bound (docs/campaigns.md): a force bound F
+// (N per ground axis) and a torque bound τ (N m per body axis) give the bounds on σ̇ of
+// ‖(F, F)‖/m, F/m and τ/J33, times a margin; kappa0 or kappa0_from_rho still override.
+AgsmcParams fixed_gain_defaults(YamlMap& p, const GuidanceContext& ctx) {
+  YamlMap b = p.map("known_bound");
+  const double force = b.nonnegative("force", 0.2);
+  const double torque = b.nonnegative("torque", 0.01);
+  const double yaw_inertia = b.positive("yaw_inertia", 0.03);
+  const double margin = b.positive("margin", 1.2);
+  b.finish();
+  AgsmcParams a;
+  a.gamma.setZero();
+  a.kappa0 = margin * Eigen::Vector3d(std::sqrt(2.0) * force / ctx.vehicle_mass,
+                                      force / ctx.vehicle_mass, torque / yaw_inertia);
+  return a;
+}
+
 }  // namespace
 
 void GuidanceRegistry::add(const std::string& name, const std::string& description,
@@ -77,6 +119,28 @@ GuidanceRegistry GuidanceRegistry::with_core_laws() {
   r.add("agsmc", "adaptive global sliding-mode guidance (the paper, SPEC §5)",
         [](YamlMap& p, const GuidanceContext& ctx) {
           return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, AgsmcParams{}), ctx.model, "agsmc");
+        });
+  // The AGSMC's design choices one at a time (docs/campaigns.md).
+  r.add("asmc", "conventional adaptive SMC, s = sigma (Huang et al. 2008): AGSMC without the global term",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          AgsmcParams a;
+          a.global = false;
+          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, "asmc");
+        });
+  r.add("smc_fixed", "fixed-gain SMC (gamma = 0), kappa from the known disturbance bound",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          const AgsmcParams a = fixed_gain_defaults(p, ctx);
+          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, "smc_fixed");
+        });
+  r.add("agsmc_unit", "AGSMC with the unit-vector s/max(|s|, eps) in the x-y channel",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          AgsmcParams a;
+          a.saturation = SaturationMode::UnitVector;
+          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, "agsmc_unit");
+        });
+  r.add("super_twisting", "adaptive super-twisting (continuous second-order sliding mode)",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          return std::make_unique<SuperTwistingGuidance>(read_super_twisting(p), ctx.model);
         });
   r.add("unsupervised", "r̄ = η_{1:3}, ψ̄ = η4 (the paper's Fig. 4 baseline)",
         [](YamlMap& /*p*/, const GuidanceContext& /*ctx*/) {

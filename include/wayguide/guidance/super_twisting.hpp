@@ -39,8 +39,8 @@ struct SuperTwistingParams {
   /// the attitude loop and the sampling add keeps |s| > μ and α runs away (docs/campaigns.md).
   Eigen::Vector3d alpha_max{2.0, 2.0, 2.0};
   Eigen::Vector3d alpha_rate{0.5, 0.5, 0.5};    ///< ω_α, units of α per s (0 freezes α)
-  Eigen::Vector3d mu{0.05, 0.02, 0.02};    ///< boundary of the adaptation, units of s
-  Eigen::Vector3d beta_epsilon{0.1, 0.1, 0.1};  ///< ε_β of β = 2 ε_β α + λ_β + 4 ε_β²
+  Eigen::Vector3d mu{0.01, 0.01, 0.01};    ///< boundary of the adaptation, units of s
+  Eigen::Vector3d beta_epsilon{0.05, 0.05, 0.05};  ///< ε_β of β = 2 ε_β α + λ_β + 4 ε_β²
   Eigen::Vector3d beta_offset{0.0, 0.0, 0.0};   ///< λ_β, units of ṡ per s
 
   /// Throws std::invalid_argument naming the parameter and the bad value.

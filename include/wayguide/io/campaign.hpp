@@ -1,0 +1,113 @@
+#pragma once
+/// @file
+/// Campaigns: every combination of scenarios × settings (disturbances, mismatches, sweeps) ×
+/// guidance laws × seeds, flown on a pool of threads, one CSV row per run (docs/campaigns.md).
+///
+/// Each run's scenario is the scenario file's YAML tree with the setting's overrides applied
+/// (dotted paths such as `reference.pole` or `disturbances.0.force.amplitude`) and its seed set,
+/// then parsed by io::parse_scenario_node, so every override passes the scenario's validation.
+/// A run's result depends only on that tree, the law and the seed: runs.csv is byte-identical
+/// whatever the number of threads and whatever order runs finish in. Wall-clock times, which are
+/// not reproducible, go to timing.csv.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "wayguide/io/guidance_registry.hpp"
+#include "wayguide/io/scenario.hpp"
+#include "wayguide/sim/measurement.hpp"
+
+namespace wayguide::io {
+
+/// One flight of a campaign.
+struct CampaignRun {
+  std::size_t index = 0;         ///< position in the campaign's fixed order (rows sort by it)
+  std::size_t combination = 0;   ///< index into Campaign::combinations
+  std::string method;            ///< guidance law name
+  std::uint64_t seed = 1;
+  bool record_trajectory = false;
+  std::string hash;              ///< 16 hex digits of the run's configuration (for --resume)
+};
+
+/// A scenario with one setting applied: what every run of it shares except law and seed.
+struct CampaignCombination {
+  std::string scenario;          ///< the scenario's name
+  std::string scenario_file;     ///< path as resolved from the campaign file
+  std::string setting;           ///< the setting's name ("paper", "amplitude=2", ...)
+  std::string parameter;         ///< the swept parameter's name, empty when not a sweep
+  std::string value;             ///< the swept value as written, empty when not a sweep
+  std::string yaml;              ///< the scenario after the overrides, as YAML text
+  MeasurementParams measurement; ///< what the guidance sees
+};
+
+struct Campaign {
+  std::string name;
+  std::string description;
+  std::string file;
+  bool quick = false;
+  std::vector<CampaignCombination> combinations;
+  std::vector<CampaignRun> runs;
+};
+
+/// Reads a campaign file; `quick` applies its `quick:` section (few seeds, short flights).
+/// Throws ConfigError naming the file, line and key for anything malformed, and for any
+/// combination whose scenario does not parse or whose guidance law does not build.
+Campaign load_campaign(const std::string& file, bool quick, const GuidanceRegistry& registry);
+Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool quick,
+                        const GuidanceRegistry& registry);
+
+/// Applies `value` at the dotted `path` of `tree` (map keys, or indices into lists), creating
+/// maps as needed; throws ConfigError naming `where` and the path when a step is impossible.
+void set_yaml_path(YAML::Node tree, const std::string& path, const YAML::Node& value,
+                   const std::string& where);
+/// Multiplies every number under `path` by `factor`.
+void scale_yaml_path(YAML::Node tree, const std::string& path, double factor,
+                     const std::string& where);
+
+/// The columns of runs.csv, in order.
+const std::vector<std::string>& campaign_columns();
+
+/// What one run produced: its runs.csv line (no newline) and its wall time.
+struct CampaignRowResult {
+  std::string row;
+  double wall_time_s = 0.0;
+  bool success = false;
+  std::string trajectory_csv;  ///< only when the run records its trajectory
+};
+
+/// Flies one run. Never throws for what happens in flight or for an unexpected error inside
+/// the run: the row then has status "error" and the reason.
+CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun& run,
+                                     const GuidanceRegistry& registry,
+                                     const std::function<void(Scenario&)>& prepare = {});
+
+struct CampaignOptions {
+  std::filesystem::path out_dir = "results/campaign";
+  unsigned threads = 1;
+  bool resume = false;      ///< keep finished runs of DIR whose configuration hash matches
+  enum class Progress { Auto, Always, Never } progress = Progress::Auto;  ///< Auto: a TTY
+  bool write_trajectories = true;
+  std::function<void(Scenario&)> prepare;  ///< run on every scenario before it flies
+};
+
+struct CampaignSummary {
+  std::size_t total = 0;
+  std::size_t reused = 0;   ///< finished runs kept by --resume
+  std::size_t ran = 0;
+  std::size_t failed = 0;   ///< status other than completed, among all rows
+  double wall_time_s = 0.0;
+};
+
+/// Runs the campaign and writes DIR/runs.csv (sorted by run index, atomically), DIR/timing.csv,
+/// DIR/campaign.yaml (a copy) and DIR/trajectories/. Each finished run is appended and flushed
+/// to DIR/journal.csv, so that an interrupted campaign resumes (`resume`) without redoing it.
+CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& registry,
+                             const CampaignOptions& options);
+
+}  // namespace wayguide::io

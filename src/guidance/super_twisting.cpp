@@ -1,0 +1,153 @@
+#include "wayguide/guidance/super_twisting.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "wayguide/math/rotation.hpp"
+
+namespace wayguide {
+namespace {
+
+void require(bool ok, const std::string& name, double value, const char* what) {
+  if (!ok) {
+    std::ostringstream msg;
+    msg << "super_twisting." << name << " must be " << what << ", got " << value;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+// Channel j (x, y, z, ψ) → parameter group (x–y, z, ψ).
+constexpr int kGroup[4] = {0, 0, 1, 2};
+
+}  // namespace
+
+void SuperTwistingParams::validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  require(positive(C1.x()), "C1[0]", C1.x(), "> 0");
+  require(positive(C1.y()), "C1[1]", C1.y(), "> 0");
+  require(positive(C2), "C2", C2, "> 0");
+  require(positive(C3), "C3", C3, "> 0");
+  for (int i = 0; i < 3; ++i) {
+    const std::string idx = "[" + std::to_string(i) + "]";
+    require(positive(lambda[i]), "lambda" + idx, lambda[i], "> 0");
+    require(positive(alpha_min[i]), "alpha_min" + idx, alpha_min[i], "> 0");
+    require(std::isfinite(alpha_max[i]) && alpha_max[i] >= alpha_min[i], "alpha_max" + idx,
+            alpha_max[i], ">= alpha_min");
+    require(std::isfinite(alpha0[i]) && alpha0[i] >= alpha_min[i] && alpha0[i] <= alpha_max[i],
+            "alpha0" + idx, alpha0[i], "in [alpha_min, alpha_max]");
+    require(nonnegative(alpha_rate[i]), "alpha_rate" + idx, alpha_rate[i], ">= 0");
+    require(positive(mu[i]), "mu" + idx, mu[i], "> 0");
+    require(positive(beta_epsilon[i]), "beta_epsilon" + idx, beta_epsilon[i], "> 0");
+    require(nonnegative(beta_offset[i]), "beta_offset" + idx, beta_offset[i], ">= 0");
+  }
+}
+
+SuperTwistingGuidance::SuperTwistingGuidance(const SuperTwistingParams& params,
+                                             const ReducedModelGains& model, std::string name)
+    : params_((params.validate(), params)),
+      model_((model.validate(), model)),
+      name_(std::move(name)) {}
+
+namespace {
+
+struct ChannelErrors {
+  Eigen::Vector4d position;  ///< x1x, x1y, x3, x5
+  Eigen::Vector4d rate;      ///< x2x, x2y, x4, x6
+};
+
+ChannelErrors channel_errors(const GuidanceInput& in) {
+  const ReferenceSample& ref = in.reference;
+  ChannelErrors e;
+  e.position << in.r_g.x() - ref.eta[0], in.r_g.y() - ref.eta[1], in.r_g.z() - ref.eta[2],
+      wrap_angle(in.heading - ref.eta[kChannelHeading]);
+  e.rate << in.v_g.x() - ref.eta_dot[0], in.v_g.y() - ref.eta_dot[1], in.v_g.z() - ref.eta_dot[2],
+      in.heading_rate - ref.eta_dot[kChannelHeading];
+  return e;
+}
+
+Eigen::Vector4d slopes(const SuperTwistingParams& p) {
+  return {p.C1.x(), p.C1.y(), p.C2, p.C3};
+}
+
+}  // namespace
+
+Eigen::Vector3d SuperTwistingGuidance::beta() const {
+  const Eigen::Vector3d& e = params_.beta_epsilon;
+  return 2.0 * e.cwiseProduct(alpha_) + params_.beta_offset + 4.0 * e.cwiseProduct(e);
+}
+
+void SuperTwistingGuidance::reset(const GuidanceInput& initial) {
+  const ChannelErrors e = channel_errors(initial);
+  sigma0_ = slopes(params_).cwiseProduct(e.position) + e.rate;
+  v_.setZero();
+  alpha_ = params_.alpha0;
+  alpha_peak_ = alpha_;
+  s_.setZero();
+  last_t_ = initial.t;
+}
+
+GuidanceCommand SuperTwistingGuidance::update(const GuidanceInput& in) {
+  const ChannelErrors e = channel_errors(in);
+  const ReferenceSample& ref = in.reference;
+  const double t = in.t;
+  const double dt = t - last_t_;
+  last_t_ = t;
+
+  const Eigen::Vector4d& k = model_.stiffness;
+  const Eigen::Vector4d& c = model_.damping;
+  const Eigen::Vector4d C = slopes(params_);
+  const Eigen::Vector3d beta_now = beta();
+
+  Eigen::Vector4d u;
+  for (int j = 0; j < 4; ++j) {
+    const int g = kGroup[j];
+    const double decay = params_.global ? std::exp(-params_.lambda[g] * t) : 0.0;
+    const double sigma = C[j] * e.position[j] + e.rate[j];
+    const double s = sigma - decay * sigma0_[j];
+    s_[j] = s;
+    // f of eqs (9), (11), (13) for this channel.
+    const double f = -k[j] * e.position[j] - c[j] * e.rate[j] - k[j] * ref.eta[j] -
+                     c[j] * ref.eta_dot[j] - ref.eta_ddot[j];
+    const double twisting = alpha_[g] * std::sqrt(std::abs(s)) * sign(s) - v_[j];
+    u[j] = -(C[j] * e.rate[j] + f + params_.lambda[g] * decay * sigma0_[j] + twisting) / k[j];
+    // v̇ = −β sign(s), explicit Euler at the guidance rate; v enters the next command.
+    v_[j] -= dt * beta_now[g] * sign(s);
+  }
+
+  // Shtessel et al. (2012): α grows while outside the boundary, decays back inside it.
+  const double m[3] = {std::hypot(s_[0], s_[1]), std::abs(s_[2]), std::abs(s_[3])};
+  const double threshold[3] = {params_.mu[0] * std::sqrt(2.0), params_.mu[1], params_.mu[2]};
+  for (int g = 0; g < 3; ++g) {
+    const double direction = m[g] > threshold[g] ? 1.0 : -1.0;
+    alpha_[g] = std::clamp(alpha_[g] + dt * direction * params_.alpha_rate[g], params_.alpha_min[g],
+                           params_.alpha_max[g]);
+    alpha_peak_[g] = std::max(alpha_peak_[g], alpha_[g]);
+  }
+
+  GuidanceCommand cmd;
+  cmd.position_g = u.head<3>();
+  cmd.heading = u[3];
+  return cmd;
+}
+
+GuidanceDiagnostics SuperTwistingGuidance::diagnostics() const {
+  GuidanceDiagnostics d;
+  d.has_sliding_variables = true;
+  d.sliding_variable = s_;
+  d.has_switching_gains = true;
+  d.switching_gain = alpha_;
+  return d;
+}
+
+std::vector<std::pair<std::string, double>> SuperTwistingGuidance::statistics() const {
+  return {{"alpha_peak.xy", alpha_peak_[0]},
+          {"alpha_peak.z", alpha_peak_[1]},
+          {"alpha_peak.heading", alpha_peak_[2]}};
+}
+
+}  // namespace wayguide

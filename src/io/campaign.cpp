@@ -1,0 +1,726 @@
+#include "wayguide/io/campaign.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/results.hpp"
+#include "wayguide/io/run.hpp"
+#include "wayguide/math/rotation.hpp"
+
+namespace wayguide::io {
+namespace {
+
+// ---- small helpers ------------------------------------------------------------------------
+
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+std::string number_cell(double v) { return std::isfinite(v) ? format_number(v) : std::string(); }
+
+std::string csv_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += "\"\"";
+    else if (c == '\n' || c == '\r') out += ' ';
+    else out += c;
+  }
+  return out + "\"";
+}
+
+// A field needs quotes when it holds a comma, a quote or a line break.
+std::string text_cell(const std::string& text) {
+  return text.find_first_of(",\"\n\r") == std::string::npos ? text : csv_quoted(text);
+}
+
+// Splits one CSV line (RFC 4180 quoting, no embedded line breaks).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string field;
+  bool in_quotes = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (in_quotes) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        in_quotes = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      in_quotes = true;
+    } else if (c == ',') {
+      out.push_back(field);
+      field.clear();
+    } else {
+      field += c;
+    }
+  }
+  out.push_back(field);
+  return out;
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(path);
+  while (std::getline(in, part, '.')) parts.push_back(part);
+  return parts;
+}
+
+bool is_index(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+void set_at(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
+            const YAML::Node& value, const std::string& where, const std::string& path) {
+  const std::string& key = parts[i];
+  const bool last = i + 1 == parts.size();
+  if (node.IsSequence()) {
+    if (!is_index(key) || std::stoul(key) >= node.size())
+      throw ConfigError(where + ": override '" + path + "': '" + key + "' is not an index of a list of " +
+                        std::to_string(node.size()));
+    YAML::Node child = node[std::stoul(key)];
+    if (last) node[std::stoul(key)] = YAML::Clone(value);
+    else set_at(child, parts, i + 1, value, where, path);
+    return;
+  }
+  if (node.IsScalar())
+    throw ConfigError(where + ": override '" + path + "': '" + parts[i - 1] +
+                      "' is a value, not a mapping");
+  if (last) {
+    node[key] = YAML::Clone(value);
+    return;
+  }
+  if (!node[key] || node[key].IsNull()) node[key] = YAML::Node(YAML::NodeType::Map);
+  set_at(node[key], parts, i + 1, value, where, path);
+}
+
+void scale_all(YAML::Node node, double factor, const std::string& where) {
+  if (node.IsScalar()) {
+    const double v = parse_number(node, where);
+    node = format_number(v * factor);
+  } else if (node.IsSequence() || node.IsMap()) {
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) scale_all(node[i], factor, where);
+    } else {
+      for (auto it = node.begin(); it != node.end(); ++it) scale_all(it->second, factor, where);
+    }
+  }
+}
+
+YAML::Node find_path(YAML::Node node, const std::vector<std::string>& parts, const std::string& where,
+                     const std::string& path) {
+  YAML::Node cur = node;
+  for (const std::string& key : parts) {
+    YAML::Node next;
+    if (cur.IsSequence() && is_index(key) && std::stoul(key) < cur.size()) next = cur[std::stoul(key)];
+    else if (cur.IsMap() && cur[key]) next = cur[key];
+    else throw ConfigError(where + ": path '" + path + "' does not exist in the scenario");
+    cur.reset(next);
+  }
+  return cur;
+}
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+std::string sanitize(const std::string& text) {
+  std::string out;
+  for (char c : text) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
+  return out;
+}
+
+// ---- the campaign file ----------------------------------------------------------------------
+
+struct Setting {
+  std::string name;
+  std::string group;  // the sweep's name, or the setting's own name
+  std::string parameter;
+  std::string value;
+  std::vector<std::pair<std::string, YAML::Node>> set;  // path → value
+  std::vector<std::pair<std::string, double>> scale;    // path → factor
+  MeasurementParams measurement;
+};
+
+MeasurementParams read_measurement(YamlMap m) {
+  MeasurementParams p;
+  p.position_noise = m.nonnegative("position_noise", p.position_noise);
+  p.velocity_noise = m.nonnegative("velocity_noise", p.velocity_noise);
+  p.heading_noise = m.nonnegative("heading_noise", p.heading_noise);
+  p.heading_rate_noise = m.nonnegative("heading_rate_noise", p.heading_rate_noise);
+  p.delay = m.nonnegative("delay", p.delay);
+  m.finish();
+  return p;
+}
+
+std::vector<std::pair<std::string, YAML::Node>> read_overrides(YamlMap& map, const std::string& key) {
+  std::vector<std::pair<std::string, YAML::Node>> out;
+  const YAML::Node node = map.node(key);
+  if (!node) return out;
+  if (!node.IsMap()) map.fail(key, "expected a mapping of dotted paths to values");
+  for (const auto& item : node) out.emplace_back(item.first.as<std::string>(), item.second);
+  return out;
+}
+
+std::vector<Setting> read_settings(YamlMap& top) {
+  std::vector<Setting> out;
+  const std::vector<YAML::Node> items = top.sequence("settings");
+  if (items.empty()) {
+    Setting s;
+    s.name = s.group = "scenario";
+    out.push_back(s);
+    return out;
+  }
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    YamlMap m(items[i], top.file(), "settings[" + std::to_string(i) + "]");
+    Setting base;
+    base.set = read_overrides(m, "set");
+    base.measurement = read_measurement(m.map("measurement"));
+    if (m.has("sweep")) {
+      YamlMap sw = m.map("sweep");
+      const std::string name = sw.string("name", "");
+      if (name.empty()) sw.fail("name", "a sweep needs a name (it labels its settings)");
+      std::vector<std::string> paths;
+      for (const YAML::Node& p : sw.sequence("paths")) paths.push_back(p.as<std::string>());
+      if (sw.has("path")) paths.push_back(sw.string("path", ""));
+      if (paths.empty()) sw.fail_here("a sweep needs path (or paths)");
+      const bool by_scale = sw.has("scale");
+      const std::vector<YAML::Node> values = sw.sequence(by_scale ? "scale" : "values");
+      if (values.empty()) sw.fail_here("a sweep needs values (or scale), a non-empty list");
+      if (by_scale && sw.has("values")) sw.fail("values", "give values or scale, not both");
+      const std::string parameter = sw.string("parameter", by_scale ? name + "_scale" : paths.front());
+      sw.finish();
+      for (std::size_t k = 0; k < values.size(); ++k) {
+        Setting s = base;
+        s.group = name;
+        s.parameter = parameter;
+        s.value = scalar_text(values[k]);
+        s.name = name + "=" + s.value;
+        for (const std::string& p : paths) {
+          if (by_scale)
+            s.scale.emplace_back(p, parse_number(values[k], m.where(values[k]) + ": " + m.path() + ".sweep.scale"));
+          else
+            s.set.emplace_back(p, values[k]);
+        }
+        out.push_back(s);
+      }
+      if (m.has("name")) m.fail("name", "a sweep's settings are named by the sweep's name");
+    } else {
+      base.name = base.group = m.string("name", "");
+      if (base.name.empty()) m.fail("name", "every setting needs a name (or a sweep)");
+      out.push_back(base);
+    }
+    m.finish();
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t j = i + 1; j < out.size(); ++j)
+      if (out[i].name == out[j].name)
+        throw ConfigError(top.file() + ": two settings are named '" + out[i].name + "'");
+  return out;
+}
+
+std::vector<std::uint64_t> read_seeds(YamlMap& top, const std::string& key) {
+  std::vector<std::uint64_t> seeds;
+  const YAML::Node node = top.yaml()[key];
+  if (!node) {
+    top.node(key);
+    return {1};
+  }
+  if (node.IsMap()) {
+    YamlMap m = top.map(key);
+    const std::uint64_t first = m.unsigned_integer("first", 1);
+    const std::uint64_t count = m.unsigned_integer("count", 1);
+    m.finish();
+    if (count == 0) top.fail(key, "count must be >= 1");
+    for (std::uint64_t i = 0; i < count; ++i) seeds.push_back(first + i);
+  } else {
+    for (const YAML::Node& n : top.sequence(key)) {
+      try {
+        seeds.push_back(n.as<std::uint64_t>());
+      } catch (const YAML::Exception&) {
+        top.fail(key, "expected a list of non-negative integers or {first, count}");
+      }
+    }
+    if (seeds.empty()) top.fail(key, "expected at least one seed");
+  }
+  return seeds;
+}
+
+std::vector<std::string> read_names(YamlMap& map, const std::string& key) {
+  std::vector<std::string> out;
+  for (const YAML::Node& n : map.sequence(key)) {
+    if (!n.IsScalar()) map.fail(key, "expected a list of names");
+    out.push_back(n.Scalar());
+  }
+  return out;
+}
+
+bool selected(const std::vector<std::string>& chosen, const Setting& s) {
+  return chosen.empty() || std::find(chosen.begin(), chosen.end(), s.name) != chosen.end() ||
+         std::find(chosen.begin(), chosen.end(), s.group) != chosen.end();
+}
+
+void set_duration(YAML::Node tree, double duration, const std::string& where) {
+  const YAML::Node sim = tree["simulation"];
+  const bool after_last = sim && sim["end"] && sim["end"].Scalar() == "after_last_waypoint";
+  set_yaml_path(tree, after_last ? "simulation.time_limit" : "simulation.duration",
+                YAML::Node(format_number(duration)), where);
+}
+
+std::string measurement_text(const MeasurementParams& m) {
+  return fmt::format("{},{},{},{},{}", m.position_noise, m.velocity_noise, m.heading_noise,
+                     m.heading_rate_noise, m.delay);
+}
+
+// ---- the trajectory of one run, compact ---------------------------------------------------
+
+class TrajectoryRecorder final : public StepObserver {
+ public:
+  void on_step(const StepRecord& r) override {
+    out_ += format_number(r.t);
+    const auto put = [this](double v) { out_ += ',' + number_cell(v); };
+    for (int i = 0; i < 3; ++i) put(r.state.r_g[i]);
+    put(angles123_from_dcm(r.state.D_bg).z());
+    for (int i = 0; i < 4; ++i) put(r.reference.eta[i]);
+    for (int i = 0; i < 3; ++i) put(r.command.position_g[i]);
+    put(r.command.heading);
+    for (int i = 0; i < 3; ++i)
+      put(r.diagnostics.has_switching_gains ? r.diagnostics.switching_gain[i] : std::nan(""));
+    out_ += '\n';
+  }
+  std::string csv() const {
+    return "t[s],r_x[m],r_y[m],r_z[m],psi[rad],eta_x[m],eta_y[m],eta_z[m],eta_psi[rad],cmd_x[m],"
+           "cmd_y[m],cmd_z[m],cmd_psi[rad],gain1,gain2,gain3\n" + out_;
+  }
+
+ private:
+  std::string out_;
+};
+
+std::string trajectory_name(const CampaignCombination& c, const CampaignRun& r) {
+  return sanitize(c.scenario) + "__" + sanitize(c.setting) + "__" + sanitize(r.method) + "__seed" +
+         std::to_string(r.seed) + ".csv";
+}
+
+std::mutex& prepare_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+// ---- public -----------------------------------------------------------------------------------
+
+void set_yaml_path(YAML::Node tree, const std::string& path, const YAML::Node& value,
+                   const std::string& where) {
+  const std::vector<std::string> parts = split_path(path);
+  if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); }))
+    throw ConfigError(where + ": '" + path + "' is not a dotted path");
+  set_at(tree, parts, 0, value, where, path);
+}
+
+void scale_yaml_path(YAML::Node tree, const std::string& path, double factor,
+                     const std::string& where) {
+  YAML::Node target = find_path(tree, split_path(path), where, path);
+  scale_all(target, factor, where + ": " + path);
+}
+
+const std::vector<std::string>& campaign_columns() {
+  static const std::vector<std::string> columns = {
+      "run", "scenario", "setting", "parameter", "value", "method", "seed", "status",
+      "waypoints_reached", "waypoints_total", "completion_time_s", "rms_tracking_error_m",
+      "rms_tracking_error_after_first_waypoint_m", "max_tracking_error_m",
+      "max_tracking_error_first_5s_m", "rms_heading_error_rad", "command_tv_x_m", "command_tv_y_m",
+      "command_tv_z_m", "command_tv_heading_rad", "max_tilt_rad", "rotor_saturation_steps",
+      "min_clearance_m", "flight_time_s", "gain_final_1", "gain_final_2", "gain_final_3",
+      "reason", "config_hash"};
+  return columns;
+}
+
+Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool quick,
+                        const GuidanceRegistry& registry) {
+  if (!root.IsMap()) throw ConfigError(file + ": a campaign is a YAML mapping");
+  YamlMap top(root, file, "");
+  Campaign c;
+  c.file = file;
+  c.quick = quick;
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  c.name = top.string("name", std::filesystem::path(file).parent_path().filename().string());
+  c.description = top.string("description", "");
+
+  std::vector<std::string> scenario_files;
+  for (const YAML::Node& n : top.sequence("scenarios")) {
+    if (!n.IsScalar()) top.fail("scenarios", "expected a list of scenario file paths");
+    std::filesystem::path p = n.Scalar();
+    if (p.is_relative()) p = dir / p;
+    scenario_files.push_back(p.lexically_normal().string());
+  }
+  if (scenario_files.empty()) top.fail("scenarios", "expected at least one scenario file");
+  std::vector<std::string> methods = read_names(top, "methods");
+  if (methods.empty()) top.fail("methods", "expected at least one guidance law");
+  for (const std::string& m : methods)
+    if (!registry.contains(m)) {
+      std::string known;
+      for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
+      top.fail("methods", "unknown guidance law '" + m + "' (this build has: " + known + ")");
+    }
+  std::vector<std::uint64_t> seeds = read_seeds(top, "seeds");
+  std::vector<Setting> settings = read_settings(top);
+
+  std::optional<std::uint64_t> trajectory_seed;
+  std::vector<std::string> trajectory_settings;
+  if (top.has("trajectories")) {
+    YamlMap t = top.map("trajectories");
+    trajectory_seed = t.unsigned_integer("seed", seeds.front());
+    trajectory_settings = read_names(t, "settings");
+    t.finish();
+  } else {
+    top.node("trajectories");
+    trajectory_seed = seeds.front();
+    trajectory_settings = {settings.front().name};
+  }
+
+  std::optional<double> duration;
+  YamlMap q = top.map("quick");
+  if (quick) {
+    if (q.has("seeds")) {
+      const std::uint64_t n = q.unsigned_integer("seeds", 2);
+      if (n == 0) q.fail("seeds", "must be >= 1");
+      if (seeds.size() > n) seeds.resize(n);
+    }
+    if (q.has("duration")) duration = q.positive("duration", 10.0);
+    const std::vector<std::string> only = read_names(q, "settings");
+    std::vector<Setting> kept;
+    for (const Setting& s : settings)
+      if (selected(only, s)) kept.push_back(s);
+    if (kept.empty()) q.fail("settings", "selects none of the campaign's settings");
+    settings = kept;
+    const std::vector<std::string> only_methods = read_names(q, "methods");
+    if (!only_methods.empty()) methods = only_methods;
+    if (!trajectory_seed || std::find(seeds.begin(), seeds.end(), *trajectory_seed) == seeds.end())
+      trajectory_seed = seeds.front();
+  } else {
+    for (const char* k : {"seeds", "duration", "settings", "methods"}) q.node(k);
+  }
+  q.finish();
+  top.finish();
+
+  // Every combination is parsed, and every law built on it, before anything flies.
+  std::size_t index = 0;
+  for (const std::string& scenario_file : scenario_files) {
+    const YAML::Node original = load_yaml_file(scenario_file);
+    for (const Setting& s : settings) {
+      const std::string where = file + ": setting '" + s.name + "'";
+      YAML::Node tree = YAML::Clone(original);
+      for (const auto& [path, value] : s.set) set_yaml_path(tree, path, value, where);
+      for (const auto& [path, factor] : s.scale) scale_yaml_path(tree, path, factor, where);
+      if (duration) set_duration(tree, *duration, where);
+      YAML::Emitter emitter;
+      emitter << tree;
+      CampaignCombination combo;
+      combo.scenario_file = scenario_file;
+      combo.setting = s.name;
+      combo.parameter = s.parameter;
+      combo.value = s.value;
+      combo.yaml = emitter.c_str();
+      combo.measurement = s.measurement;
+      Scenario sc;
+      try {
+        sc = parse_scenario(combo.yaml, scenario_file);
+        for (const std::string& m : methods) {
+          YAML::Node params = sc.guidance_params ? sc.guidance_params[m] : YAML::Node();
+          YamlMap map(params, scenario_file, "guidance." + m);
+          (void)registry.build(m, map, guidance_context(sc));
+        }
+      } catch (const std::exception& e) {
+        throw ConfigError(where + " on " + scenario_file + ": " + e.what());
+      }
+      combo.scenario = sc.name;
+      c.combinations.push_back(combo);
+      const std::size_t ci = c.combinations.size() - 1;
+      const bool traj_setting = std::find(trajectory_settings.begin(), trajectory_settings.end(),
+                                          s.name) != trajectory_settings.end() ||
+                                std::find(trajectory_settings.begin(), trajectory_settings.end(),
+                                          s.group) != trajectory_settings.end();
+      for (const std::string& m : methods) {
+        for (std::uint64_t seed : seeds) {
+          CampaignRun r;
+          r.index = index++;
+          r.combination = ci;
+          r.method = m;
+          r.seed = seed;
+          r.record_trajectory = traj_setting && trajectory_seed && seed == *trajectory_seed;
+          r.hash = fnv1a_hex(combo.yaml + "\n" + m + "\n" + std::to_string(seed) + "\n" +
+                             measurement_text(combo.measurement));
+          c.runs.push_back(r);
+        }
+      }
+    }
+  }
+  return c;
+}
+
+Campaign load_campaign(const std::string& file, bool quick, const GuidanceRegistry& registry) {
+  return parse_campaign(load_yaml_file(file), file, quick, registry);
+}
+
+CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun& run,
+                                     const GuidanceRegistry& registry,
+                                     const std::function<void(Scenario&)>& prepare) {
+  const CampaignCombination& combo = campaign.combinations.at(run.combination);
+  const auto wall_start = std::chrono::steady_clock::now();
+  RunResult result;
+  std::string status;
+  TrajectoryRecorder trajectory;
+  try {
+    Scenario sc = parse_scenario(combo.yaml, combo.scenario_file);
+    sc.sim.seed = run.seed;
+    if (prepare) {
+      std::lock_guard<std::mutex> lock(prepare_mutex());
+      prepare(sc);
+    }
+    YAML::Node params = sc.guidance_params ? sc.guidance_params[run.method] : YAML::Node();
+    YamlMap map(params, sc.file, "guidance." + run.method);
+    std::unique_ptr<Guidance> guidance = registry.build(run.method, map, guidance_context(sc));
+    std::unique_ptr<Disturbance> disturbance = build_disturbance(sc);
+    NoisyDelayedMeasurement measurement(combo.measurement);
+    result = simulate(sc.sim, *guidance, *disturbance, run.record_trajectory ? &trajectory : nullptr,
+                      combo.measurement.ideal() ? nullptr : &measurement);
+    status = to_string(result.status);
+  } catch (const std::exception& e) {
+    result = RunResult{};
+    result.reason = e.what();
+    status = "error";
+  }
+  const RunMetrics& m = result.metrics;
+
+  CampaignRowResult out;
+  out.success = status == "completed";
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::string& row = out.row;
+  row = std::to_string(run.index);
+  const auto text = [&row](const std::string& s) { row += ',' + text_cell(s); };
+  const auto num = [&row](double v) { row += ',' + number_cell(v); };
+  text(combo.scenario);
+  text(combo.setting);
+  text(combo.parameter);
+  text(combo.value);
+  text(run.method);
+  row += ',' + std::to_string(run.seed);
+  text(status);
+  row += ',' + std::to_string(m.waypoints_reached) + ',' + std::to_string(m.waypoints_total);
+  const bool all_reached = m.waypoints_total > 0 && m.waypoints_reached == m.waypoints_total &&
+                           !m.waypoint_reach_time_s.empty();
+  num(all_reached ? m.waypoint_reach_time_s.back() : std::nan(""));
+  num(m.rms_tracking_error_m);
+  num(m.rms_tracking_error_after_first_waypoint_m);
+  num(m.max_tracking_error_m);
+  num(m.max_tracking_error_first_5s_m);
+  num(m.rms_heading_error_rad);
+  for (double tv : m.command_total_variation) num(tv);
+  num(m.max_tilt_rad);
+  row += ',' + std::to_string(m.rotor_saturation_steps);
+  num(m.min_clearance_m);
+  num(m.flight_time_s);
+  for (std::size_t i = 0; i < 3; ++i) num(i < m.kappa_final.size() ? m.kappa_final[i] : std::nan(""));
+  row += ',' + csv_quoted(result.reason);
+  row += ',' + run.hash;
+  if (run.record_trajectory && status != "error") out.trajectory_csv = trajectory.csv();
+  return out;
+}
+
+CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& registry,
+                             const CampaignOptions& options) {
+  namespace fs = std::filesystem;
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path dir = options.out_dir;
+  ensure_writable_directory(dir);
+  const bool any_trajectory =
+      options.write_trajectories &&
+      std::any_of(campaign.runs.begin(), campaign.runs.end(), [](const CampaignRun& r) { return r.record_trajectory; });
+  if (any_trajectory) ensure_writable_directory(dir / "trajectories");
+
+  const std::size_t n = campaign.runs.size();
+  std::vector<std::optional<std::string>> rows(n);
+  std::vector<double> wall(n, std::nan(""));
+  std::vector<char> success(n, 0);
+  const std::size_t columns = campaign_columns().size();
+
+  // What a previous attempt finished: runs.csv (+ timing.csv) and the journal of the last one.
+  std::size_t reused = 0;
+  if (options.resume) {
+    std::map<std::size_t, double> timing;
+    if (std::ifstream t(dir / "timing.csv"); t) {
+      std::string line;
+      std::getline(t, line);
+      while (std::getline(t, line)) {
+        const auto f = split_csv(line);
+        if (f.size() == 2 && is_index(f[0])) timing[std::stoul(f[0])] = std::strtod(f[1].c_str(), nullptr);
+      }
+    }
+    const auto take = [&](const std::vector<std::string>& f, const std::string& row, double w) {
+      if (f.size() != columns || !is_index(f[0])) return;
+      const std::size_t i = std::stoul(f[0]);
+      if (i >= n || f.back() != campaign.runs[i].hash) return;  // another configuration: redo
+      if (!rows[i]) ++reused;
+      rows[i] = row;
+      wall[i] = w;
+      success[i] = f[7] == "completed";
+    };
+    for (const char* name : {"runs.csv", "journal.csv"}) {
+      std::ifstream in(dir / name);
+      std::string line;
+      if (!std::getline(in, line)) continue;  // header
+      while (std::getline(in, line)) {
+        std::vector<std::string> f = split_csv(line);
+        if (std::string(name) == "journal.csv") {
+          // The journal's last field is the wall time; a torn last line has the wrong count.
+          if (f.size() != columns + 1) continue;
+          const double w = std::strtod(f.back().c_str(), nullptr);
+          const std::string row = line.substr(0, line.rfind(','));
+          f.pop_back();
+          take(f, row, w);
+        } else {
+          const std::size_t i = !f.empty() && is_index(f[0]) ? std::stoul(f[0]) : n;
+          take(f, line, timing.count(i) ? timing[i] : std::nan(""));
+        }
+      }
+    }
+  }
+
+  std::string header;
+  for (std::size_t i = 0; i < columns; ++i) header += (i ? "," : "") + campaign_columns()[i];
+
+  // The journal restarts with what was kept, then grows one flushed line per finished run.
+  {
+    std::string journal = header + ",wall_time_s\n";
+    for (std::size_t i = 0; i < n; ++i)
+      if (rows[i]) journal += *rows[i] + "," + number_cell(wall[i]) + "\n";
+    write_file_atomically(dir / "journal.csv", journal);
+  }
+  std::FILE* journal = std::fopen((dir / "journal.csv").c_str(), "a");
+  if (!journal) throw std::runtime_error("cannot append to '" + (dir / "journal.csv").string() + "'");
+
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!rows[i]) pending.push_back(i);
+
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const bool show = options.progress == CampaignOptions::Progress::Always ||
+                    (options.progress == CampaignOptions::Progress::Auto && tty);
+  std::mutex mutex;
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::size_t failed_now = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (rows[i] && !success[i]) ++failed_now;
+  std::exception_ptr fatal;
+  auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+
+  const auto print_progress = [&](bool final_line) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double left = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(pending.size() - done) : 0.0;
+    std::cerr << fmt::format("{}campaign '{}': {}/{} runs, {} failed, {:.1f} s elapsed, ~{:.0f} s left{}",
+                             tty ? "\r\033[K" : "", campaign.name, reused + done, n, failed_now, elapsed,
+                             left, final_line || !tty ? "\n" : "");
+    std::cerr.flush();
+  };
+
+  const auto worker = [&] {
+    for (;;) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= pending.size()) return;
+      const std::size_t i = pending[k];
+      const CampaignRun& run = campaign.runs[i];
+      CampaignRowResult r = run_campaign_entry(campaign, run, registry, options.prepare);
+      std::string trajectory_error;
+      if (!r.trajectory_csv.empty() && options.write_trajectories) {
+        try {
+          write_file_atomically(dir / "trajectories" / trajectory_name(campaign.combinations[run.combination], run),
+                                r.trajectory_csv);
+        } catch (const std::exception& e) {
+          trajectory_error = e.what();
+        }
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!trajectory_error.empty() && !fatal)
+        fatal = std::make_exception_ptr(std::runtime_error(trajectory_error));
+      rows[i] = r.row;
+      wall[i] = r.wall_time_s;
+      success[i] = r.success;
+      ++done;
+      if (!r.success) ++failed_now;
+      const std::string line = r.row + "," + number_cell(r.wall_time_s) + "\n";
+      std::fputs(line.c_str(), journal);
+      std::fflush(journal);
+      if (show && std::chrono::steady_clock::now() - last_print > std::chrono::milliseconds(200)) {
+        last_print = std::chrono::steady_clock::now();
+        print_progress(false);
+      }
+    }
+  };
+
+  unsigned threads = options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : options.threads;
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(pending.size(), 1)));
+  if (threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  std::fclose(journal);
+  if (fatal) std::rethrow_exception(fatal);
+
+  std::string runs_csv = header + "\n";
+  std::string timing_csv = "run,wall_time_s\n";
+  CampaignSummary summary;
+  summary.total = n;
+  summary.reused = reused;
+  summary.ran = done;
+  for (std::size_t i = 0; i < n; ++i) {
+    runs_csv += *rows[i] + "\n";
+    timing_csv += std::to_string(i) + "," + number_cell(wall[i]) + "\n";
+    if (!success[i]) ++summary.failed;
+  }
+  write_file_atomically(dir / "runs.csv", runs_csv);
+  write_file_atomically(dir / "timing.csv", timing_csv);
+  {
+    std::ifstream in(campaign.file);
+    std::stringstream text;
+    text << in.rdbuf();
+    write_file_atomically(dir / "campaign.yaml", text.str());
+  }
+  fs::remove(dir / "journal.csv");
+  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (show) print_progress(true);
+  return summary;
+}
+
+}  // namespace wayguide::io

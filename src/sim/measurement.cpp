@@ -1,0 +1,63 @@
+#include "wayguide/sim/measurement.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "wayguide/math/rotation.hpp"
+
+namespace wayguide {
+
+void MeasurementParams::validate() const {
+  const struct {
+    const char* name;
+    double value;
+  } fields[] = {{"measurement.position_noise", position_noise},
+                {"measurement.velocity_noise", velocity_noise},
+                {"measurement.heading_noise", heading_noise},
+                {"measurement.heading_rate_noise", heading_rate_noise},
+                {"measurement.delay", delay}};
+  for (const auto& f : fields) {
+    if (!(std::isfinite(f.value) && f.value >= 0.0)) {
+      std::ostringstream msg;
+      msg << f.name << " must be >= 0, got " << f.value;
+      throw std::invalid_argument(msg.str());
+    }
+  }
+}
+
+bool MeasurementParams::ideal() const {
+  return position_noise == 0.0 && velocity_noise == 0.0 && heading_noise == 0.0 &&
+         heading_rate_noise == 0.0 && delay == 0.0;
+}
+
+NoisyDelayedMeasurement::NoisyDelayedMeasurement(const MeasurementParams& params)
+    : params_((params.validate(), params)) {}
+
+void NoisyDelayedMeasurement::reset(std::uint64_t seed) {
+  rng_ = SeededRandom(derive_seed(seed, 0x6d656173ULL));
+  buffer_.clear();
+}
+
+void NoisyDelayedMeasurement::measure(double t, const PlantState& truth, GuidanceInput& out) {
+  const HeadingMeasurement h = measure_heading(truth);
+  Sample s{t, truth.r_g, truth.v_g, h.heading, h.heading_rate};
+  // Draw in a fixed order whatever the σ, so that changing one σ leaves the others' noise alone.
+  for (int i = 0; i < 3; ++i) s.r_g[i] += params_.position_noise * rng_.normal();
+  for (int i = 0; i < 3; ++i) s.v_g[i] += params_.velocity_noise * rng_.normal();
+  s.heading = wrap_angle(s.heading + params_.heading_noise * rng_.normal());
+  s.heading_rate += params_.heading_rate_noise * rng_.normal();
+  buffer_.push_back(s);
+
+  // Keep the newest sample not younger than t − delay (half a microsecond of slack absorbs the
+  // rounding of k·T), and drop everything older than it.
+  const double due = t - params_.delay + 5e-7;
+  while (buffer_.size() > 1 && buffer_[1].t <= due) buffer_.pop_front();
+  const Sample& seen = buffer_.front();
+  out.r_g = seen.r_g;
+  out.v_g = seen.v_g;
+  out.heading = seen.heading;
+  out.heading_rate = seen.heading_rate;
+}
+
+}  // namespace wayguide
