@@ -1,0 +1,16 @@
+# wayguide_estimators: closed-loop identification from flight logs (issue 4).
+# The only target that links Ceres. It depends on the core (Eigen) and yaml-cpp (column mappings,
+# model files), never on io/ or cli/, so that the core keeps building with Eigen alone.
+find_package(Ceres 2.0 REQUIRED)
+
+file(GLOB WAYGUIDE_ESTIMATORS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(wayguide_estimators ${WAYGUIDE_ESTIMATORS_SOURCES})
+add_library(wayguide::estimators ALIAS wayguide_estimators)
+target_include_directories(wayguide_estimators PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(wayguide_estimators
+  PUBLIC wayguide_core
+  PRIVATE Ceres::ceres yaml-cpp)
+if(DEFINED WAYGUIDE_WARNINGS)
+  target_compile_options(wayguide_estimators PRIVATE ${WAYGUIDE_WARNINGS})
+endif()

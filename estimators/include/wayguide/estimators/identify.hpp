@@ -1,0 +1,142 @@
+#pragma once
+/// @file
+/// Identification of the closed loop (model.hpp) and of the input-referred disturbance bound
+/// from a flight record, per channel:
+///
+/// 1. equation error: a linear least-squares fit of the smoothed acceleration on the regressors
+///    of the structure (delay and lag by a grid search), for the initial guess;
+/// 2. output error with Ceres: the model is simulated (RK4 at the record step) from the logged
+///    setpoints over short shooting segments, each with its own free initial state (multiple
+///    shooting, so that long logs and slow drifts do not break the fit), the position error is
+///    minimised with a robust (Huber) loss per segment, gains bounded positive;
+/// 3. standard errors from ceres::Covariance, scaled by the residual variance;
+/// 4. the disturbance `d̂(t)` that the fitted model leaves unexplained, input-referred as in
+///    eqs (6)–(7): `q̈ = a_c(q, q̇, u) + k d` (with a lag: `τ_l q⃛ + q̈ = a_c + k d`), so
+///    `d̂ = (τ_l q⃛ + q̈ − a_c)/k`, with q̈, q⃛ from the smoothed logged velocity;
+///    `ρ̂ = max_t ‖d̂(t)‖` over (γ, β) and a high quantile.
+///
+/// Fit quality on a validation record (gains fixed, initial state estimated, one free run):
+/// `nrmse_position = rms(q̂ − q) / rms(q − mean q)` and
+/// `nrmse_tracking_error = rms(ê − e) / rms(e)` with `e = q − u`, `ê = q̂ − u`.
+/// The record must be uniformly sampled (preprocess.hpp).
+
+#include <array>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "wayguide/estimators/flight_record.hpp"
+#include "wayguide/estimators/model.hpp"
+
+namespace wayguide::estimators {
+
+/// A fit that failed: the message says which channel and why; no model is to be written.
+class IdentificationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct IdentifyOptions {
+  ModelOptions model;
+  double shooting_segment_s = 4.0;    ///< length of one shooting segment, s
+  double robust_loss_scale = 0.05;    ///< Huber threshold on a segment's RMS error, m or rad
+  int max_iterations = 100;           ///< Levenberg–Marquardt iterations per channel
+  double smoothing_cutoff_hz = 4.0;   ///< zero-phase low-pass before differentiation, Hz
+  double rho_quantile_level = 0.99;   ///< the quantile of ‖d̂‖ reported beside its maximum
+  bool fit_disturbance_sinusoid = false;  ///< fit a + A sin(ω t + φ) to each d̂_i
+  double max_delay_s = 0.3;           ///< upper bound of τ_d, s
+  bool compute_covariance = true;
+
+  /// Throws std::invalid_argument naming the field and the value.
+  void validate() const;
+};
+
+/// A sinusoid fitted to one channel of d̂: offset + amplitude sin(ω t + phase).
+struct Sinusoid {
+  double offset = 0.0;
+  double amplitude = 0.0;
+  double angular_frequency = 0.0;  ///< rad/s
+  double phase = 0.0;              ///< rad, at the record's t = 0
+};
+
+/// Fit quality of a channel on one record.
+struct FitQuality {
+  double nrmse_position = std::numeric_limits<double>::quiet_NaN();
+  double nrmse_tracking_error = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct ChannelFit {
+  std::string name;                ///< x, y, z, heading
+  ParameterVector value{};         ///< see ParameterIndex
+  ParameterVector standard_error{};  ///< NaN where not estimated
+  ParameterVector initial_guess{};   ///< from the equation-error fit
+  std::array<bool, kParameterCount> estimated{};
+  FitQuality validation;           ///< on the validation part
+  std::optional<FitQuality> other_flight;  ///< on another flight, when given
+  double rms_residual = 0.0;       ///< RMS output error on the identification part, m or rad
+  int iterations = 0;
+  std::string solver_report;       ///< Ceres' brief report
+  double disturbance_max = 0.0;    ///< max |d̂_i|, m or rad
+  double disturbance_quantile = 0.0;
+  std::optional<Sinusoid> disturbance_sinusoid;
+};
+
+/// The input-referred disturbance the fitted model leaves unexplained.
+struct DisturbanceEstimate {
+  Eigen::VectorXd t;    ///< s
+  ChannelMatrix d_hat;  ///< (γ_x, γ_y, γ_z, β): m, m, m, rad
+  double rho = 0.0;     ///< max ‖d̂‖
+  double rho_quantile = 0.0;
+  double quantile_level = 0.99;
+};
+
+/// The model predicted on a record (for figures and NRMSEs).
+struct Prediction {
+  Eigen::VectorXd t;
+  ChannelMatrix measured;   ///< q
+  ChannelMatrix predicted;  ///< q̂
+  ChannelMatrix setpoint;   ///< u
+};
+
+struct Identification {
+  ModelOptions model;
+  std::array<ChannelFit, 4> channels;
+  DisturbanceEstimate disturbance;
+  Prediction validation_prediction;
+  std::optional<Prediction> other_flight_prediction;
+  std::vector<std::string> warnings;
+  double step = 0.0;  ///< s, of the identification record
+  double smoothing_cutoff_hz = 4.0;  ///< as in the options, reused by predict()
+  double identification_duration_s = 0.0;
+  double validation_duration_s = 0.0;
+};
+
+/// Identifies all four channels from `identification` and scores them on `validation`. Throws
+/// LogError for a record that is not uniformly sampled or too short for one shooting segment,
+/// IdentificationError when a channel's fit fails (non-finite, solver failure).
+Identification identify(const FlightRecord& identification, const FlightRecord& validation,
+                        const IdentifyOptions& options);
+
+/// The prediction of `record` by the fitted channels (initial state estimated per channel).
+Prediction predict(const Identification& fit, const FlightRecord& record);
+
+/// NRMSEs of a prediction, per channel.
+std::array<FitQuality, 4> fit_quality(const Prediction& prediction);
+
+/// Scores the fit on another flight of the same vehicle and stores it as `other_flight`.
+void evaluate_other_flight(Identification& fit, const FlightRecord& other);
+
+/// Simulates one channel from the initial state `x0` over the record's setpoints (RK4 at the
+/// record step, the delay interpolated): the model's position at each sample. For tests and for
+/// making logs from a known model.
+Eigen::VectorXd simulate_channel(const ParameterVector& parameters, const ModelOptions& model,
+                                 const std::array<double, kStateCount>& x0,
+                                 const Eigen::VectorXd& t, const Eigen::VectorXd& u,
+                                 const Eigen::VectorXd& u_dot, const Eigen::VectorXd& u_ddot);
+
+/// Zero-phase second-order Butterworth low-pass (forward and backward), cutoff in Hz.
+Eigen::VectorXd zero_phase_lowpass(const Eigen::VectorXd& y, double step, double cutoff_hz);
+
+}  // namespace wayguide::estimators

@@ -1,0 +1,689 @@
+#include "wayguide/estimators/identify.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <sstream>
+
+namespace wayguide::estimators {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const char* kChannelNames[4] = {"x", "y", "z", "heading"};
+
+inline double scalar(double x) { return x; }
+template <typename T, int N>
+double scalar(const ceres::Jet<T, N>& x) {
+  return x.a;
+}
+
+/// One channel's signals on a uniform grid, raw and smoothed.
+struct ChannelData {
+  double dt = 0.0;
+  Eigen::Index n = 0;
+  double hold_shift = 0.5;  ///< samples; 0.5 for a zero-order-hold setpoint, 0 for a sampled one
+  Eigen::VectorXd t, q, u, u_dot, u_ddot;  // measured position and setpoint (+ derivatives)
+  Eigen::VectorXd q_f, qd_f, qdd_f, qddd_f;  // smoothed position and derivatives
+};
+
+/// The setpoint at fractional sample index `s` (clamped to the record). A logged setpoint is
+/// what a digital controller held from its sample to the next (zero-order hold); it is read as
+/// the linear interpolation centred on the hold's jumps (half a sample later), which is unbiased
+/// for steps and still differentiable in the delay.
+template <typename T>
+ChannelInput<T> input_at(const ChannelData& d, const T& s_sample) {
+  const T s = s_sample - d.hold_shift;
+  const double sv = scalar(s);
+  if (sv <= 0.0) return {T(d.u(0)), T(d.u_dot(0)), T(d.u_ddot(0))};
+  const auto last = d.n - 1;
+  if (sv >= static_cast<double>(last)) return {T(d.u(last)), T(d.u_dot(last)), T(d.u_ddot(last))};
+  const auto i = static_cast<Eigen::Index>(std::floor(sv));
+  const T w = s - static_cast<double>(i);
+  auto lerp = [&](const Eigen::VectorXd& v) { return T(v(i)) + w * (v(i + 1) - v(i)); };
+  return {lerp(d.u), lerp(d.u_dot), lerp(d.u_ddot)};
+}
+
+/// RK4 over samples [b, e) from `x0`; writes q at each sample into `q_out` (e − b values).
+template <typename T>
+void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Index b,
+                      Eigen::Index e, bool lag, T* q_out) {
+  T x[kStateCount], k1[kStateCount], k2[kStateCount], k3[kStateCount], k4[kStateCount],
+      xs[kStateCount];
+  for (int i = 0; i < kStateCount; ++i) x[i] = x0[i];
+  const T delay_steps = p[kDelay] / d.dt;
+  const T h = T(d.dt);
+  q_out[0] = x[kQ];
+  for (Eigen::Index k = b; k + 1 < e; ++k) {
+    const T s0 = T(static_cast<double>(k)) - delay_steps;
+    const ChannelInput<T> in0 = input_at(d, s0);
+    const ChannelInput<T> in1 = input_at(d, T(s0 + 0.5));
+    const ChannelInput<T> in2 = input_at(d, T(s0 + 1.0));
+    channel_derivative(p, x, in0, lag, k1);
+    for (int i = 0; i < kStateCount; ++i) xs[i] = x[i] + 0.5 * h * k1[i];
+    channel_derivative(p, xs, in1, lag, k2);
+    for (int i = 0; i < kStateCount; ++i) xs[i] = x[i] + 0.5 * h * k2[i];
+    channel_derivative(p, xs, in1, lag, k3);
+    for (int i = 0; i < kStateCount; ++i) xs[i] = x[i] + h * k3[i];
+    channel_derivative(p, xs, in2, lag, k4);
+    for (int i = 0; i < kStateCount; ++i) {
+      x[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    q_out[k + 1 - b] = x[kQ];
+  }
+}
+
+/// Output error of one shooting segment: simulated minus measured position.
+struct SegmentCost {
+  const ChannelData* data;
+  Eigen::Index begin;
+  Eigen::Index end;
+  bool lag;
+
+  template <typename T>
+  bool operator()(T const* const* parameters, T* residuals) const {
+    simulate_segment(parameters[0], parameters[1], *data, begin, end, lag, residuals);
+    for (Eigen::Index k = begin; k < end; ++k) residuals[k - begin] -= data->q(k);
+    return true;
+  }
+};
+
+/// The same with fixed parameters: only the initial state is free (validation).
+struct InitialStateCost {
+  const ChannelData* data;
+  ParameterVector parameters;
+  bool lag;
+
+  template <typename T>
+  bool operator()(T const* const* x0, T* residuals) const {
+    T p[kParameterCount];
+    for (int i = 0; i < kParameterCount; ++i) p[i] = T(parameters[static_cast<std::size_t>(i)]);
+    simulate_segment(p, x0[0], *data, 0, data->n, lag, residuals);
+    for (Eigen::Index k = 0; k < data->n; ++k) residuals[k] -= data->q(k);
+    return true;
+  }
+};
+
+Eigen::VectorXd smooth_derivative(const Eigen::VectorXd& t, const Eigen::VectorXd& y, double dt,
+                                  double cutoff) {
+  return zero_phase_lowpass(differentiate(t, y), dt, cutoff);
+}
+
+ChannelData channel_data(const FlightRecord& r, int c, double cutoff_hz) {
+  ChannelData d;
+  d.n = r.size();
+  d.dt = (r.t(d.n - 1) - r.t(0)) / static_cast<double>(d.n - 1);
+  d.t = r.t;
+  d.q = r.position.col(c);
+  d.u = r.setpoint.col(c);
+  // Setpoint derivatives: logged where the log has them, else differentiated and smoothed.
+  d.u_dot = r.has_setpoint_velocity ? Eigen::VectorXd(r.setpoint_velocity.col(c))
+                                    : smooth_derivative(d.t, d.u, d.dt, cutoff_hz);
+  d.u_ddot = r.has_setpoint_acceleration ? Eigen::VectorXd(r.setpoint_acceleration.col(c))
+                                         : smooth_derivative(d.t, d.u_dot, d.dt, cutoff_hz);
+  d.q_f = zero_phase_lowpass(d.q, d.dt, cutoff_hz);
+  d.qd_f = zero_phase_lowpass(r.velocity.col(c), d.dt, cutoff_hz);
+  // Differences of the smoothed rate, not smoothed again: every term of the equation error and
+  // of d̂ must have passed through the same filter once, or steps leave a spurious residual.
+  d.qdd_f = differentiate(d.t, d.qd_f);
+  d.qddd_f = differentiate(d.t, d.qdd_f);
+  return d;
+}
+
+/// `v` delayed by `delay_steps` samples (linear interpolation, clamped at the start).
+Eigen::VectorXd delayed(const Eigen::VectorXd& v, double delay_steps) {
+  Eigen::VectorXd out(v.size());
+  for (Eigen::Index k = 0; k < v.size(); ++k) {
+    const double s = static_cast<double>(k) - delay_steps;
+    if (s <= 0.0) {
+      out(k) = v(0);
+      continue;
+    }
+    const auto i = static_cast<Eigen::Index>(std::floor(s));
+    const double w = s - static_cast<double>(i);
+    out(k) = i + 1 < v.size() ? (1 - w) * v(i) + w * v(i + 1) : v(v.size() - 1);
+  }
+  return out;
+}
+
+Eigen::VectorXd cumulative_integral(const Eigen::VectorXd& y, double dt) {
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(y.size());
+  for (Eigen::Index k = 1; k < y.size(); ++k) z(k) = z(k - 1) + 0.5 * dt * (y(k) + y(k - 1));
+  return z;
+}
+
+struct EquationErrorFit {
+  ParameterVector p{};
+  double integral_bias = 0.0;  ///< k_i z(0), when the structure has integral action
+  double cost = std::numeric_limits<double>::infinity();
+};
+
+/// Least squares of q̈ (+ τ_l q⃛) on the structure's regressors, grid over delay and lag.
+EquationErrorFit equation_error(const ChannelData& d, const ModelOptions& m,
+                                const IdentifyOptions& o) {
+  const auto free = free_parameters(m);
+  std::vector<double> delays{0.0};
+  if (m.delay) {
+    const double step = std::max(d.dt, 0.01);
+    for (double tau = step; tau <= o.max_delay_s + 1e-12; tau += step) delays.push_back(tau);
+  }
+  std::vector<double> lags{0.05};
+  if (m.lag) {
+    lags.clear();
+    for (double tau = 0.02; tau <= 0.4 + 1e-12; tau += 0.02) lags.push_back(tau);
+  }
+  // Columns: k, c, (k_i, bias), (f_v, f_a).
+  const bool integral = free[kIntegral];
+  const bool ff = free[kVelocityFeedforward];
+  const int cols = 2 + (integral ? 2 : 0) + (ff ? 2 : 0);
+  EquationErrorFit best;
+  // Trim the ends where the smoothing and differences are one-sided.
+  const Eigen::Index trim = std::min<Eigen::Index>(d.n / 10, static_cast<Eigen::Index>(0.5 / d.dt));
+  const Eigen::Index rows = d.n - 2 * trim;
+  for (double tau_d : delays) {
+    const double steps = tau_d / d.dt + d.hold_shift;
+    const Eigen::VectorXd u = zero_phase_lowpass(delayed(d.u, steps), d.dt, o.smoothing_cutoff_hz);
+    const Eigen::VectorXd ud = delayed(d.u_dot, steps);
+    const Eigen::VectorXd udd = delayed(d.u_ddot, steps);
+    Eigen::MatrixXd A(rows, cols);
+    const Eigen::VectorXd err = u - d.q_f;
+    const Eigen::VectorXd z = cumulative_integral(err, d.dt);
+    int c = 0;
+    A.col(c++) = err.segment(trim, rows);
+    A.col(c++) = -d.qd_f.segment(trim, rows);
+    if (integral) {
+      A.col(c++) = z.segment(trim, rows);
+      A.col(c++) = Eigen::VectorXd::Ones(rows);
+    }
+    if (ff) {
+      A.col(c++) = ud.segment(trim, rows);
+      A.col(c++) = udd.segment(trim, rows);
+    }
+    for (double tau_l : lags) {
+      Eigen::VectorXd y = d.qdd_f.segment(trim, rows);
+      if (m.lag) y += tau_l * d.qddd_f.segment(trim, rows);
+      const Eigen::VectorXd theta = A.colPivHouseholderQr().solve(y);
+      const double cost = (A * theta - y).squaredNorm();
+      if (cost < best.cost && theta.allFinite()) {
+        best.cost = cost;
+        best.p = ParameterVector{};
+        best.p[kLag] = tau_l;
+        best.p[kDelay] = tau_d;
+        int j = 0;
+        best.p[kStiffness] = theta(j++);
+        best.p[kDamping] = theta(j++);
+        if (integral) {
+          best.p[kIntegral] = theta(j++);
+          best.integral_bias = theta(j++);
+        }
+        if (ff) {
+          best.p[kVelocityFeedforward] = theta(j++);
+          best.p[kAccelerationFeedforward] = theta(j++);
+        }
+      }
+    }
+  }
+  return best;
+}
+
+struct Bounds {
+  double lower;
+  double upper;
+};
+Bounds parameter_bounds(int i, const IdentifyOptions& o) {
+  switch (i) {
+    case kStiffness: return {1e-3, 1e4};
+    case kDamping: return {1e-3, 1e4};
+    case kIntegral: return {0.0, 1e4};
+    case kVelocityFeedforward: return {0.0, 1e4};
+    case kAccelerationFeedforward: return {0.0, 10.0};
+    case kDelay: return {0.0, o.max_delay_s};
+    case kLag: return {0.005, 1.0};
+    default: return {-1e9, 1e9};
+  }
+}
+
+std::vector<std::pair<Eigen::Index, Eigen::Index>> shooting_segments(Eigen::Index n, double dt,
+                                                                     double length_s) {
+  const auto len = std::max<Eigen::Index>(10, static_cast<Eigen::Index>(std::round(length_s / dt)));
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> out;
+  for (Eigen::Index b = 0; b < n; b += len) out.emplace_back(b, std::min(n, b + len));
+  // A short tail joins the segment before it.
+  if (out.size() > 1 && out.back().second - out.back().first < len / 2) {
+    const auto end = out.back().second;
+    out.pop_back();
+    out.back().second = end;
+  }
+  return out;
+}
+
+/// Estimates the initial state of a free run over the whole record, parameters fixed.
+std::array<double, kStateCount> estimate_initial_state(const ChannelData& d,
+                                                       const ParameterVector& p,
+                                                       const ModelOptions& m, double z0_guess) {
+  std::array<double, kStateCount> x0{d.q(0), d.qd_f(0), z0_guess, d.qdd_f(0)};
+  ceres::Problem problem;
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<InitialStateCost, 4>(
+      new InitialStateCost{&d, p, m.lag});
+  cost->AddParameterBlock(kStateCount);
+  cost->SetNumResiduals(static_cast<int>(d.n));
+  problem.AddResidualBlock(cost, nullptr, x0.data());
+  const auto used = used_states(m);
+  std::vector<int> constant;
+  for (int i = 0; i < kStateCount; ++i) {
+    if (!used[static_cast<std::size_t>(i)]) constant.push_back(i);
+  }
+  if (!constant.empty()) {
+    problem.SetManifold(x0.data(), new ceres::SubsetManifold(kStateCount, constant));
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 30;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  return x0;
+}
+
+double rms(const Eigen::VectorXd& v) {
+  return v.size() ? std::sqrt(v.squaredNorm() / static_cast<double>(v.size())) : 0.0;
+}
+
+double quantile(std::vector<double> v, double level) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = level * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  const double w = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? (1 - w) * v[i] + w * v[i + 1] : v[i];
+}
+
+Sinusoid fit_sinusoid(const Eigen::VectorXd& t, const Eigen::VectorXd& y) {
+  auto solve = [&](double w, Eigen::Vector3d& theta) {
+    Eigen::MatrixXd A(t.size(), 3);
+    A.col(0).setOnes();
+    A.col(1) = (w * t.array()).sin().matrix();
+    A.col(2) = (w * t.array()).cos().matrix();
+    theta = A.colPivHouseholderQr().solve(y);
+    return (A * theta - y).squaredNorm();
+  };
+  const double span = std::max(t(t.size() - 1) - t(0), 1e-3);
+  const double w_min = 2.0 * M_PI / span;
+  const double w_max = 2.0 * M_PI * 5.0;
+  double best_w = w_min, best_cost = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d theta;
+  const int grid = 400;
+  for (int i = 0; i < grid; ++i) {
+    const double w = w_min * std::pow(w_max / w_min, static_cast<double>(i) / (grid - 1));
+    const double c = solve(w, theta);
+    if (c < best_cost) {
+      best_cost = c;
+      best_w = w;
+    }
+  }
+  // Golden-section refinement between the grid neighbours.
+  const double ratio = std::pow(w_max / w_min, 1.0 / (grid - 1));
+  double a = best_w / ratio, b = best_w * ratio;
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  for (int it = 0; it < 40; ++it) {
+    const double c1 = b - g * (b - a), c2 = a + g * (b - a);
+    if (solve(c1, theta) < solve(c2, theta)) b = c2;
+    else a = c1;
+  }
+  const double w = 0.5 * (a + b);
+  solve(w, theta);
+  Sinusoid s;
+  s.offset = theta(0);
+  s.amplitude = std::hypot(theta(1), theta(2));
+  s.angular_frequency = w;
+  s.phase = std::atan2(theta(2), theta(1));
+  return s;
+}
+
+void check_uniform(const FlightRecord& r) {
+  if (r.size() < 20) {
+    throw LogError(r.source + ": " + std::to_string(r.size()) +
+                   " samples are too few to identify from (at least 20)");
+  }
+  const double dt = (r.t(r.size() - 1) - r.t(0)) / static_cast<double>(r.size() - 1);
+  for (Eigen::Index k = 1; k < r.size(); ++k) {
+    if (std::abs(r.t(k) - r.t(k - 1) - dt) > 1e-6 * std::max(dt, 1.0) + 1e-9) {
+      throw LogError(r.source + ": not uniformly sampled at t = " + std::to_string(r.t(k)) +
+                     " s (resample it first)");
+    }
+  }
+  if (!r.position.allFinite() || !r.velocity.allFinite() || !r.setpoint.allFinite()) {
+    throw LogError(r.source + ": non-finite values in the record");
+  }
+}
+
+ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
+                       std::vector<std::string>& warnings, double& z0_out) {
+  ChannelFit fit;
+  fit.name = kChannelNames[c];
+  const ModelOptions& m = o.model;
+  const auto free = free_parameters(m);
+  fit.estimated = free;
+  const EquationErrorFit ee = equation_error(d, m, o);
+  ParameterVector theta = ee.p;
+  fit.initial_guess = ee.p;
+  if (!(theta[kStiffness] > 0.05) || !(theta[kDamping] > 0.05)) {
+    warnings.push_back(std::string("channel ") + fit.name +
+                       ": the equation-error fit gave non-positive gains (k = " +
+                       std::to_string(theta[kStiffness]) + ", c = " +
+                       std::to_string(theta[kDamping]) + "); starting from k = 1, c = 2");
+    theta[kStiffness] = 1.0;
+    theta[kDamping] = 2.0;
+  }
+  for (int i = 0; i < kParameterCount; ++i) {
+    const Bounds b = parameter_bounds(i, o);
+    theta[i] = std::clamp(theta[i], b.lower, b.upper);
+  }
+  if (!m.lag) theta[kLag] = 0.05;
+  if (!m.delay) theta[kDelay] = 0.0;
+
+  const auto segments = shooting_segments(d.n, d.dt, o.shooting_segment_s);
+  const Eigen::VectorXd z_path = cumulative_integral(d.u - d.q_f, d.dt);
+  const double z0 = (free[kIntegral] && theta[kIntegral] > 1e-6)
+                        ? ee.integral_bias / theta[kIntegral] : 0.0;
+  std::vector<std::array<double, kStateCount>> x0(segments.size());
+  ceres::Problem problem;
+  problem.AddParameterBlock(theta.data(), kParameterCount);
+  std::vector<int> constant_p;
+  for (int i = 0; i < kParameterCount; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) constant_p.push_back(i);
+  }
+  if (!constant_p.empty()) {
+    problem.SetManifold(theta.data(), new ceres::SubsetManifold(kParameterCount, constant_p));
+  }
+  for (int i = 0; i < kParameterCount; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    const Bounds b = parameter_bounds(i, o);
+    problem.SetParameterLowerBound(theta.data(), i, b.lower);
+    problem.SetParameterUpperBound(theta.data(), i, b.upper);
+  }
+  const auto used = used_states(m);
+  std::vector<int> constant_x;
+  for (int i = 0; i < kStateCount; ++i) {
+    if (!used[static_cast<std::size_t>(i)]) constant_x.push_back(i);
+  }
+  for (std::size_t j = 0; j < segments.size(); ++j) {
+    const auto [b, e] = segments[j];
+    x0[j] = {d.q(b), d.qd_f(b), z0 + z_path(b), d.qdd_f(b)};
+    if (!used[kZ]) x0[j][kZ] = 0.0;
+    if (!used[kA]) x0[j][kA] = 0.0;
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<SegmentCost, 4>(
+        new SegmentCost{&d, b, e, m.lag});
+    cost->AddParameterBlock(kParameterCount);
+    cost->AddParameterBlock(kStateCount);
+    cost->SetNumResiduals(static_cast<int>(e - b));
+    const double a = o.robust_loss_scale * std::sqrt(static_cast<double>(e - b));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(a), theta.data(), x0[j].data());
+    if (!constant_x.empty()) {
+      problem.SetManifold(x0[j].data(), new ceres::SubsetManifold(kStateCount, constant_x));
+    }
+  }
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_SCHUR;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = 1e-10;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-10;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  fit.iterations = static_cast<int>(summary.iterations.size());
+  fit.solver_report = summary.BriefReport();
+  bool finite = true;
+  for (double v : theta) finite = finite && std::isfinite(v);
+  if (!summary.IsSolutionUsable() || !finite) {
+    throw IdentificationError(std::string("channel ") + fit.name +
+                              ": the output-error fit failed: " + summary.BriefReport());
+  }
+  fit.value = theta;
+
+  // The raw residual variance scales the covariance (Ceres assumes unit-variance residuals).
+  double ssr = 0.0;
+  Eigen::Index count = 0;
+  for (std::size_t j = 0; j < segments.size(); ++j) {
+    const auto [b, e] = segments[j];
+    std::vector<double> q(static_cast<std::size_t>(e - b));
+    simulate_segment(theta.data(), x0[j].data(), d, b, e, m.lag, q.data());
+    for (Eigen::Index k = b; k < e; ++k) {
+      const double r = q[static_cast<std::size_t>(k - b)] - d.q(k);
+      ssr += r * r;
+    }
+    count += e - b;
+  }
+  fit.rms_residual = std::sqrt(ssr / static_cast<double>(count));
+  const auto n_free = static_cast<Eigen::Index>(
+      std::count(free.begin(), free.end(), true) +
+      static_cast<long>(segments.size()) * std::count(used.begin(), used.end(), true));
+  const double sigma2 = ssr / static_cast<double>(std::max<Eigen::Index>(count - n_free, 1));
+  fit.standard_error.fill(kNaN);
+  if (o.compute_covariance) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    co.num_threads = 1;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> blocks = {{theta.data(), theta.data()}};
+    if (covariance.Compute(blocks, &problem)) {
+      double cov[kParameterCount * kParameterCount];
+      covariance.GetCovarianceBlock(theta.data(), theta.data(), cov);
+      for (int i = 0; i < kParameterCount; ++i) {
+        if (free[static_cast<std::size_t>(i)]) {
+          fit.standard_error[i] = std::sqrt(std::max(0.0, cov[i * kParameterCount + i]) * sigma2);
+        }
+      }
+    } else {
+      warnings.push_back(std::string("channel ") + fit.name +
+                         ": the covariance could not be computed (the fit is rank-deficient)");
+    }
+  }
+  z0_out = x0.front()[kZ];
+  for (int i = 0; i < 2; ++i) {
+    if (std::isfinite(fit.standard_error[i]) && fit.standard_error[i] > 0.5 * fit.value[i]) {
+      warnings.push_back(std::string("channel ") + fit.name + ": " + parameter_name(i) +
+                         " is poorly determined (standard error " +
+                         std::to_string(fit.standard_error[i]) + " for a value of " +
+                         std::to_string(fit.value[i]) + "); is this channel excited?");
+    }
+  }
+  return fit;
+}
+
+/// d̂ of one channel: (τ_l q⃛ + q̈ − a_c)/k from the smoothed signals.
+Eigen::VectorXd disturbance_channel(const ChannelData& d, const ParameterVector& p,
+                                    const ModelOptions& m, double z0, double cutoff_hz) {
+  const double steps = p[kDelay] / d.dt + d.hold_shift;
+  // The setpoint is smoothed like the measured signals, so that both sides see the same filter.
+  const Eigen::VectorXd u = zero_phase_lowpass(delayed(d.u, steps), d.dt, cutoff_hz);
+  const Eigen::VectorXd ud = delayed(d.u_dot, steps);
+  const Eigen::VectorXd udd = delayed(d.u_ddot, steps);
+  const Eigen::VectorXd z = cumulative_integral(u - d.q_f, d.dt).array() + z0;
+  const bool integral = free_parameters(m)[kIntegral];
+  Eigen::VectorXd out(d.n);
+  for (Eigen::Index k = 0; k < d.n; ++k) {
+    const double commanded = p[kStiffness] * (u(k) - d.q_f(k)) - p[kDamping] * d.qd_f(k) +
+                             p[kVelocityFeedforward] * ud(k) +
+                             p[kAccelerationFeedforward] * udd(k) +
+                             (integral ? p[kIntegral] * z(k) : 0.0);
+    const double actual = d.qdd_f(k) + (m.lag ? p[kLag] * d.qddd_f(k) : 0.0);
+    out(k) = (actual - commanded) / p[kStiffness];
+  }
+  return out;
+}
+
+}  // namespace
+
+void IdentifyOptions::validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw std::invalid_argument(std::string("identify: ") + name + " must be > 0, got " +
+                                  std::to_string(v));
+    }
+  };
+  positive(shooting_segment_s, "shooting_segment_s");
+  positive(robust_loss_scale, "robust_loss_scale");
+  positive(smoothing_cutoff_hz, "smoothing_cutoff_hz");
+  positive(max_delay_s, "max_delay_s");
+  if (max_iterations < 1) {
+    throw std::invalid_argument("identify: max_iterations must be >= 1, got " +
+                                std::to_string(max_iterations));
+  }
+  if (!(rho_quantile_level > 0.0 && rho_quantile_level < 1.0)) {
+    throw std::invalid_argument("identify: rho_quantile_level must be in (0, 1), got " +
+                                std::to_string(rho_quantile_level));
+  }
+}
+
+Eigen::VectorXd zero_phase_lowpass(const Eigen::VectorXd& y, double step, double cutoff_hz) {
+  const Eigen::Index n = y.size();
+  if (n < 3 || cutoff_hz >= 0.45 / step) return y;  // at or above Nyquist: nothing to remove
+  // Bilinear-transform Butterworth biquad, prewarped.
+  const double wc = std::tan(M_PI * cutoff_hz * step);
+  const double k1 = std::sqrt(2.0) * wc, k2 = wc * wc;
+  const double a0 = 1.0 + k1 + k2;
+  const double b0 = k2 / a0, b1 = 2.0 * k2 / a0, b2 = k2 / a0;
+  const double a1 = 2.0 * (k2 - 1.0) / a0, a2 = (1.0 - k1 + k2) / a0;
+  auto pass = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd out(n);
+    // Start in steady state at the first value, so the ends do not ring.
+    double x1 = x(0), x2 = x(0), y1 = x(0), y2 = x(0);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double v = b0 * x(k) + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+      x2 = x1;
+      x1 = x(k);
+      y2 = y1;
+      y1 = v;
+      out(k) = v;
+    }
+    return out;
+  };
+  const Eigen::VectorXd forward = pass(y);
+  const Eigen::VectorXd backward = pass(forward.reverse());
+  return backward.reverse();
+}
+
+Eigen::VectorXd simulate_channel(const ParameterVector& parameters, const ModelOptions& model,
+                                 const std::array<double, kStateCount>& x0,
+                                 const Eigen::VectorXd& t, const Eigen::VectorXd& u,
+                                 const Eigen::VectorXd& u_dot, const Eigen::VectorXd& u_ddot) {
+  ChannelData d;
+  d.n = t.size();
+  d.dt = (t(d.n - 1) - t(0)) / static_cast<double>(d.n - 1);
+  d.t = t;
+  d.u = u;
+  d.u_dot = u_dot;
+  d.u_ddot = u_ddot;
+  Eigen::VectorXd q(d.n);
+  simulate_segment(parameters.data(), x0.data(), d, 0, d.n, model.lag, q.data());
+  return q;
+}
+
+std::array<FitQuality, 4> fit_quality(const Prediction& p) {
+  std::array<FitQuality, 4> out;
+  for (int c = 0; c < 4; ++c) {
+    const Eigen::VectorXd q = p.measured.col(c);
+    const Eigen::VectorXd err = p.predicted.col(c) - q;
+    const Eigen::VectorXd centred = q.array() - q.mean();
+    const Eigen::VectorXd tracking = q - p.setpoint.col(c);
+    out[c].nrmse_position = rms(err) / std::max(rms(centred), 1e-12);
+    out[c].nrmse_tracking_error = rms(err) / std::max(rms(tracking), 1e-12);
+  }
+  return out;
+}
+
+Prediction predict(const Identification& fit, const FlightRecord& record) {
+  const double cutoff_hz = fit.smoothing_cutoff_hz;
+  check_uniform(record);
+  Prediction p;
+  p.t = record.t;
+  p.measured = record.position;
+  p.setpoint = record.setpoint;
+  p.predicted = ChannelMatrix::Zero(record.size(), 4);
+  for (int c = 0; c < 4; ++c) {
+    const ChannelData d = channel_data(record, c, cutoff_hz);
+    const ParameterVector& theta = fit.channels[c].value;
+    const auto x0 = estimate_initial_state(d, theta, fit.model, 0.0);
+    Eigen::VectorXd q(d.n);
+    simulate_segment(theta.data(), x0.data(), d, 0, d.n, fit.model.lag, q.data());
+    p.predicted.col(c) = q;
+  }
+  return p;
+}
+
+void evaluate_other_flight(Identification& fit, const FlightRecord& other) {
+  fit.other_flight_prediction = predict(fit, other);
+  const auto q = fit_quality(*fit.other_flight_prediction);
+  for (int c = 0; c < 4; ++c) fit.channels[c].other_flight = q[c];
+}
+
+Identification identify(const FlightRecord& identification, const FlightRecord& validation,
+                        const IdentifyOptions& options) {
+  options.validate();
+  check_uniform(identification);
+  check_uniform(validation);
+  Identification out;
+  out.model = options.model;
+  out.smoothing_cutoff_hz = options.smoothing_cutoff_hz;
+  out.warnings = identification.warnings;
+  out.step = (identification.t(identification.size() - 1) - identification.t(0)) /
+             static_cast<double>(identification.size() - 1);
+  out.identification_duration_s = identification.duration();
+  out.validation_duration_s = validation.duration();
+  if (identification.duration() < options.shooting_segment_s) {
+    throw LogError(identification.source + ": the identification part lasts " +
+                   std::to_string(identification.duration()) +
+                   " s, shorter than one shooting segment (" +
+                   std::to_string(options.shooting_segment_s) + " s)");
+  }
+  out.disturbance.t = identification.t;
+  out.disturbance.d_hat = ChannelMatrix::Zero(identification.size(), 4);
+  out.disturbance.quantile_level = options.rho_quantile_level;
+  for (int c = 0; c < 4; ++c) {
+    const ChannelData d = channel_data(identification, c, options.smoothing_cutoff_hz);
+    const double excitation = rms(Eigen::VectorXd(d.u.array() - d.u.mean()));
+    if (excitation < 1e-3) {
+      out.warnings.push_back(std::string("channel ") + kChannelNames[c] +
+                             ": the setpoint hardly moves (RMS " + std::to_string(excitation) +
+                             "); its gains rest on the regulation response alone");
+    }
+    double z0 = 0.0;
+    out.channels[c] = fit_channel(d, c, options, out.warnings, z0);
+    out.disturbance.d_hat.col(c) =
+        disturbance_channel(d, out.channels[c].value, options.model, z0, options.smoothing_cutoff_hz);
+  }
+  // ‖d̂‖ over the four channels, trimmed at the ends where differences are one-sided.
+  const auto n = identification.size();
+  const Eigen::Index trim = std::min<Eigen::Index>(n / 10, static_cast<Eigen::Index>(0.5 / out.step));
+  std::vector<double> norms;
+  for (Eigen::Index k = trim; k < n - trim; ++k) norms.push_back(out.disturbance.d_hat.row(k).norm());
+  out.disturbance.rho = norms.empty() ? 0.0 : *std::max_element(norms.begin(), norms.end());
+  out.disturbance.rho_quantile = quantile(norms, options.rho_quantile_level);
+  for (int c = 0; c < 4; ++c) {
+    std::vector<double> a;
+    for (Eigen::Index k = trim; k < n - trim; ++k) a.push_back(std::abs(out.disturbance.d_hat(k, c)));
+    out.channels[c].disturbance_max = a.empty() ? 0.0 : *std::max_element(a.begin(), a.end());
+    out.channels[c].disturbance_quantile = quantile(a, options.rho_quantile_level);
+    if (options.fit_disturbance_sinusoid && n - 2 * trim > 10) {
+      out.channels[c].disturbance_sinusoid =
+          fit_sinusoid(identification.t.segment(trim, n - 2 * trim).array() - identification.t(0),
+                       out.disturbance.d_hat.col(c).segment(trim, n - 2 * trim));
+    }
+  }
+  out.validation_prediction = predict(out, validation);
+  const auto q = fit_quality(out.validation_prediction);
+  for (int c = 0; c < 4; ++c) out.channels[c].validation = q[c];
+  return out;
+}
+
+}  // namespace wayguide::estimators

@@ -1,0 +1,477 @@
+#include "wayguide/estimators/log_readers.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "wayguide/estimators/ulog.hpp"
+
+namespace wayguide::estimators {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::string drop_unit(const std::string& name) {
+  const auto open = name.rfind('[');
+  if (open == std::string::npos || name.back() != ']') return name;
+  return trim(name.substr(0, open));
+}
+
+std::string strip_brackets(const std::string& line, int fields, std::size_t row,
+                           const std::string& name) {
+  std::size_t pos = 0;
+  for (int i = 0; i < fields; ++i) {
+    const auto open = line.find('[', pos);
+    const auto close = line.find(']', open == std::string::npos ? pos : open);
+    if (open == std::string::npos || close == std::string::npos) {
+      throw LogError(name + ": line " + std::to_string(row) + ": expected " +
+                     std::to_string(fields) + " bracketed logger fields before the values");
+    }
+    pos = close + 1;
+  }
+  return line.substr(pos);
+}
+
+std::vector<std::string> split(const std::string& s, char delimiter) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(s);
+  while (std::getline(in, field, delimiter)) out.push_back(trim(field));
+  if (!s.empty() && s.back() == delimiter) out.emplace_back();
+  return out;
+}
+
+double parse_field(const std::string& field) {
+  if (field.empty()) return kNaN;
+  char* end = nullptr;
+  const double v = std::strtod(field.c_str(), &end);
+  if (end == field.c_str() || *end != '\0') return kNaN;
+  return v;
+}
+
+/// Resolves a mapped name ("a|b|c": the first alternative the header has) to a column index.
+class Header {
+ public:
+  Header(std::vector<std::string> names, bool ignore_units, std::string file)
+      : names_(std::move(names)), ignore_units_(ignore_units), file_(std::move(file)) {
+    for (auto& n : names_) n = ignore_units_ ? drop_unit(n) : n;
+  }
+
+  /// -1 when `mapped` is empty; throws LogError when required and absent.
+  int find(const std::string& mapped, const std::string& what, bool required) const {
+    if (mapped.empty()) {
+      if (required) throw LogError(file_ + ": no column is mapped to " + what);
+      return -1;
+    }
+    std::istringstream alternatives(mapped);
+    std::string alt;
+    while (std::getline(alternatives, alt, '|')) {
+      const std::string key = ignore_units_ ? drop_unit(trim(alt)) : trim(alt);
+      const auto it = std::find(names_.begin(), names_.end(), key);
+      if (it != names_.end()) return static_cast<int>(it - names_.begin());
+    }
+    if (!required) return -1;
+    std::string listing;
+    for (std::size_t i = 0; i < names_.size() && i < 12; ++i) {
+      listing += (i ? ", " : "") + names_[i];
+    }
+    if (names_.size() > 12) listing += ", ...";
+    throw LogError(file_ + ": missing column '" + mapped + "' (" + what + "); the header has: " +
+                   listing);
+  }
+
+ private:
+  std::vector<std::string> names_;
+  bool ignore_units_;
+  std::string file_;
+};
+
+const char* kAxis[3] = {"x", "y", "z"};
+
+}  // namespace
+
+void ColumnMapping::validate() const {
+  if (time.empty()) throw std::invalid_argument("mapping: 'time' must name a column");
+  for (int i = 0; i < 3; ++i) {
+    if (position[i].empty()) {
+      throw std::invalid_argument(std::string("mapping: 'position' ") + kAxis[i] +
+                                  " must name a column");
+    }
+    if (setpoint[i].empty()) {
+      throw std::invalid_argument(std::string("mapping: 'setpoint' ") + kAxis[i] +
+                                  " must name a column");
+    }
+  }
+  if (!(time_scale > 0.0) || !std::isfinite(time_scale)) {
+    throw std::invalid_argument("mapping: time_scale must be > 0, got " +
+                                std::to_string(time_scale));
+  }
+  if (!(length_scale > 0.0) || !std::isfinite(length_scale)) {
+    throw std::invalid_argument("mapping: length_scale must be > 0, got " +
+                                std::to_string(length_scale));
+  }
+  if (bracket_prefix_fields < 0) {
+    throw std::invalid_argument("mapping: bracket_prefix_fields must be >= 0, got " +
+                                std::to_string(bracket_prefix_fields));
+  }
+}
+
+ColumnMapping mapping_preset(const std::string& name) {
+  ColumnMapping m;
+  if (name == "wayguide") {
+    // timeseries.csv of `wayguide run` (io/results.cpp); units in brackets are ignored. The
+    // alternatives cover the spellings of the column names across versions of the writer.
+    m.ignore_units_in_names = true;
+    m.time = "t";
+    const char* r[3] = {"r_x", "r_y", "r_z"};
+    const char* v[3] = {"v_x", "v_y", "v_z"};
+    const char* c[3] = {"rbar_x|r_bar_x|command_x", "rbar_y|r_bar_y|command_y",
+                        "rbar_z|r_bar_z|command_z"};
+    for (int i = 0; i < 3; ++i) {
+      m.position[i] = r[i];
+      m.velocity[i] = v[i];
+      m.setpoint[i] = c[i];
+    }
+    m.heading = "psi|heading|alpha_3|alpha3|euler_3";
+    m.heading_rate = "psi_dot|heading_rate";
+    m.setpoint_heading = "psibar|psi_bar|command_psi|command_heading";
+    return m;
+  }
+  if (name == "acsl") {
+    // ACSL flight stack (andrealaffly/ACSL-flightstack-accessories): five bracketed logger
+    // fields, then values named by the header; the reference is "User-defined". Its frame is
+    // z-down (the thrust is logged negative along z, the altitude is negative in flight).
+    m.bracket_prefix_fields = 5;
+    m.time = "Current time [s]";
+    for (int i = 0; i < 3; ++i) {
+      const std::string a = kAxis[i];
+      m.position[i] = "Position " + a + " [m]";
+      m.velocity[i] = "Velocity " + a + " [m/s]";
+      m.setpoint[i] = "User-defined position " + a + " [m]";
+      m.setpoint_velocity[i] = "User-defined velocity " + a + " [m/s]";
+      m.setpoint_acceleration[i] = "User-defined acceleration " + a + " [m/s^2]";
+    }
+    m.heading = "Yaw [rad]";
+    m.heading_rate = "Yaw_dot [rad/s]";
+    m.setpoint_heading = "User-defined yaw [rad]";
+    m.setpoint_heading_rate = "User-defined yaw_dot [rad/s]";
+    m.setpoint_heading_acceleration = "User-defined yaw_dot_dot [rad/s^2]";
+    m.z_down = true;
+    m.heading_clockwise = true;
+    return m;
+  }
+  if (name == "nanobench") {
+    // NanoBench pid_aligned.csv (syediu/nanobench-iros2026): Vicon pose, yaw in degrees,
+    // setpoints sp_ctrltarget_*; no setpoint derivatives, heading rate derived.
+    m.time = "t";
+    const char* p[3] = {"px", "py", "pz"};
+    const char* v[3] = {"vx", "vy", "vz"};
+    const char* s[3] = {"sp_ctrltarget_x", "sp_ctrltarget_y", "sp_ctrltarget_z"};
+    for (int i = 0; i < 3; ++i) {
+      m.position[i] = p[i];
+      m.velocity[i] = v[i];
+      m.setpoint[i] = s[i];
+    }
+    m.heading = "yaw";
+    m.setpoint_heading = "sp_ctrltarget_yaw";
+    m.angles_in_degrees = true;
+    return m;
+  }
+  throw std::invalid_argument("unknown mapping preset '" + name +
+                              "' (known: wayguide, acsl, nanobench)");
+}
+
+namespace {
+
+void set_field(ColumnMapping& m, const std::string& key, const std::vector<std::string>& values,
+               const std::string& where) {
+  auto one = [&]() -> const std::string& {
+    if (values.size() != 1) {
+      throw std::invalid_argument(where + ": '" + key + "' takes one value, got " +
+                                  std::to_string(values.size()));
+    }
+    return values[0];
+  };
+  auto three = [&](std::string (&dst)[3]) {
+    if (values.size() != 3) {
+      throw std::invalid_argument(where + ": '" + key + "' takes three column names (x, y, z), got " +
+                                  std::to_string(values.size()));
+    }
+    for (int i = 0; i < 3; ++i) dst[i] = values[i];
+  };
+  auto number = [&]() {
+    const double v = parse_field(one());
+    if (!std::isfinite(v)) {
+      throw std::invalid_argument(where + ": '" + key + "' must be a number, got '" + one() + "'");
+    }
+    return v;
+  };
+  auto flag = [&]() {
+    const std::string& v = one();
+    if (v == "true" || v == "1" || v == "yes") return true;
+    if (v == "false" || v == "0" || v == "no") return false;
+    throw std::invalid_argument(where + ": '" + key + "' must be true or false, got '" + v + "'");
+  };
+  if (key == "time") m.time = one();
+  else if (key == "time_scale") m.time_scale = number();
+  else if (key == "position") three(m.position);
+  else if (key == "velocity") three(m.velocity);
+  else if (key == "heading") m.heading = one();
+  else if (key == "heading_rate") m.heading_rate = one();
+  else if (key == "setpoint") three(m.setpoint);
+  else if (key == "setpoint_heading") m.setpoint_heading = one();
+  else if (key == "setpoint_velocity") three(m.setpoint_velocity);
+  else if (key == "setpoint_heading_rate") m.setpoint_heading_rate = one();
+  else if (key == "setpoint_acceleration") three(m.setpoint_acceleration);
+  else if (key == "setpoint_heading_acceleration") m.setpoint_heading_acceleration = one();
+  else if (key == "length_scale") m.length_scale = number();
+  else if (key == "angles_in_degrees") m.angles_in_degrees = flag();
+  else if (key == "z_down") m.z_down = flag();
+  else if (key == "heading_clockwise") m.heading_clockwise = flag();
+  else if (key == "delimiter") {
+    const std::string& d = one();
+    if (d.size() != 1) throw std::invalid_argument(where + ": 'delimiter' must be one character");
+    m.delimiter = d[0];
+  } else if (key == "bracket_prefix_fields") m.bracket_prefix_fields = static_cast<int>(number());
+  else if (key == "ignore_units_in_names") m.ignore_units_in_names = flag();
+  else throw std::invalid_argument(where + ": unknown mapping key '" + key + "'");
+}
+
+}  // namespace
+
+ColumnMapping parse_column_mapping(const std::string& yaml_text, const std::string& file,
+                                   const ColumnMapping& base) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) throw std::invalid_argument(file + ": a column mapping must be a YAML mapping");
+  ColumnMapping m = base;
+  if (root["preset"]) m = mapping_preset(root["preset"].as<std::string>());
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (key == "preset") continue;
+    const std::string where = file + ":" + std::to_string(kv.first.Mark().line + 1);
+    std::vector<std::string> values;
+    if (kv.second.IsSequence()) {
+      for (const auto& v : kv.second) values.push_back(v.as<std::string>());
+    } else if (kv.second.IsScalar()) {
+      values.push_back(kv.second.as<std::string>());
+    } else {
+      throw std::invalid_argument(where + ": '" + key + "' must be a value or a list");
+    }
+    set_field(m, key, values, where);
+  }
+  return m;
+}
+
+void apply_mapping_override(ColumnMapping& mapping, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) {
+    throw std::invalid_argument("--map '" + assignment + "': expected key=value");
+  }
+  const std::string key = trim(assignment.substr(0, eq));
+  const std::string value = assignment.substr(eq + 1);
+  std::vector<std::string> values;
+  std::istringstream in(value);
+  std::string part;
+  while (std::getline(in, part, ':')) values.push_back(trim(part));
+  if (values.empty()) values.emplace_back();
+  set_field(mapping, key, values, "--map " + key);
+}
+
+FlightRecord parse_delimited_log(const std::string& text, const std::string& name,
+                                 const ColumnMapping& mapping) {
+  mapping.validate();
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_no = 0;
+  std::vector<std::string> header_names;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    header_names = split(strip_brackets(line, mapping.bracket_prefix_fields, line_no, name),
+                         mapping.delimiter);
+    break;
+  }
+  if (header_names.empty()) throw LogError(name + ": empty log (no header line)");
+  const Header header(header_names, mapping.ignore_units_in_names, name);
+
+  // Column indices of every quantity; -1 = not in the log.
+  struct Quantity {
+    int column[4] = {-1, -1, -1, -1};
+  };
+  const int time_col = header.find(mapping.time, "time", true);
+  Quantity pos, vel, sp, spv, spa;
+  for (int i = 0; i < 3; ++i) {
+    const std::string a = kAxis[i];
+    pos.column[i] = header.find(mapping.position[i], "position " + a, true);
+    vel.column[i] = header.find(mapping.velocity[i], "velocity " + a, !mapping.velocity[i].empty());
+    sp.column[i] = header.find(mapping.setpoint[i], "setpoint " + a, true);
+    spv.column[i] = header.find(mapping.setpoint_velocity[i], "setpoint velocity " + a,
+                                !mapping.setpoint_velocity[i].empty());
+    spa.column[i] = header.find(mapping.setpoint_acceleration[i], "setpoint acceleration " + a,
+                                !mapping.setpoint_acceleration[i].empty());
+  }
+  pos.column[3] = header.find(mapping.heading, "heading", !mapping.heading.empty());
+  vel.column[3] = header.find(mapping.heading_rate, "heading rate", !mapping.heading_rate.empty());
+  sp.column[3] = header.find(mapping.setpoint_heading, "setpoint heading",
+                             !mapping.setpoint_heading.empty());
+  spv.column[3] = header.find(mapping.setpoint_heading_rate, "setpoint heading rate",
+                              !mapping.setpoint_heading_rate.empty());
+  spa.column[3] = header.find(mapping.setpoint_heading_acceleration,
+                              "setpoint heading acceleration",
+                              !mapping.setpoint_heading_acceleration.empty());
+
+  std::vector<std::array<double, 21>> rows;
+  std::size_t dropped_nan = 0, dropped_repeat = 0;
+  double first_nan_time = kNaN;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    const auto fields =
+        split(strip_brackets(line, mapping.bracket_prefix_fields, line_no, name), mapping.delimiter);
+    auto get = [&](int col) {
+      if (col < 0) return 0.0;
+      if (static_cast<std::size_t>(col) >= fields.size()) return kNaN;
+      return parse_field(fields[col]);
+    };
+    std::array<double, 21> row{};
+    row[0] = get(time_col) * mapping.time_scale;
+    const Quantity* qs[5] = {&pos, &vel, &sp, &spv, &spa};
+    bool finite = std::isfinite(row[0]);
+    for (int q = 0; q < 5; ++q) {
+      for (int c = 0; c < 4; ++c) {
+        row[1 + q * 4 + c] = get(qs[q]->column[c]);
+        finite = finite && std::isfinite(row[1 + q * 4 + c]);
+      }
+    }
+    if (!finite) {
+      if (dropped_nan == 0) first_nan_time = row[0];
+      ++dropped_nan;
+      continue;
+    }
+    if (!rows.empty()) {
+      const double previous = rows.back()[0];
+      if (row[0] < previous) {
+        throw LogError(name + ": line " + std::to_string(line_no) +
+                       ": time goes backwards, from " + std::to_string(previous) + " s to " +
+                       std::to_string(row[0]) + " s (logs must have increasing time)");
+      }
+      if (row[0] == previous) {
+        ++dropped_repeat;
+        continue;
+      }
+    }
+    rows.push_back(row);
+  }
+
+  FlightRecord rec;
+  rec.source = name;
+  if (dropped_nan > 0) {
+    rec.warnings.push_back(std::to_string(dropped_nan) +
+                           " rows dropped for a missing or non-numeric value (first at t = " +
+                           std::to_string(first_nan_time) + " s)");
+  }
+  if (dropped_repeat > 0) {
+    rec.warnings.push_back(std::to_string(dropped_repeat) + " rows dropped for a repeated time stamp");
+  }
+  if (rows.size() < 10) {
+    throw LogError(name + ": only " + std::to_string(rows.size()) +
+                   " valid rows; at least 10 are needed to read a flight");
+  }
+  const auto n = static_cast<Eigen::Index>(rows.size());
+  rec.resize(n);
+  const double ang = mapping.angles_in_degrees ? M_PI / 180.0 : 1.0;
+  const double hs = mapping.heading_clockwise ? -1.0 : 1.0;
+  const double zs = mapping.z_down ? -1.0 : 1.0;
+  const Eigen::Vector4d scale(mapping.length_scale, mapping.length_scale,
+                              zs * mapping.length_scale, hs * ang);
+  ChannelMatrix* dst[5] = {&rec.position, &rec.velocity, &rec.setpoint, &rec.setpoint_velocity,
+                           &rec.setpoint_acceleration};
+  for (Eigen::Index k = 0; k < n; ++k) {
+    rec.t(k) = rows[k][0];
+    for (int q = 0; q < 5; ++q) {
+      for (int c = 0; c < 4; ++c) (*dst[q])(k, c) = rows[k][1 + q * 4 + c] * scale(c);
+    }
+  }
+  rec.has_setpoint_velocity = spv.column[0] >= 0;
+  rec.has_setpoint_acceleration = spa.column[0] >= 0;
+  // The heading: continuous, and the setpoint brought to within π of it so that ψ − ψ̄ is the
+  // wrapped tracking error.
+  unwrap_angle(rec.position.col(3));
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double e = rec.setpoint(k, 3) - rec.position(k, 3);
+    rec.setpoint(k, 3) = rec.position(k, 3) + std::remainder(e, 2.0 * M_PI);
+  }
+  if (pos.column[3] < 0) rec.warnings.push_back("no heading column: heading taken as 0");
+  for (int c = 0; c < 4; ++c) {
+    if (vel.column[c] < 0) {
+      rec.velocity.col(c) = differentiate(rec.t, rec.position.col(c));
+      rec.warnings.push_back(std::string("channel ") + (c < 3 ? kAxis[c] : "heading") +
+                             ": rate not logged, derived by central differences");
+    }
+  }
+  // Gaps: steps far above the median.
+  std::vector<double> steps(static_cast<std::size_t>(n - 1));
+  for (Eigen::Index k = 1; k < n; ++k) steps[k - 1] = rec.t(k) - rec.t(k - 1);
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  std::size_t gaps = 0;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    if (steps[k] > 5.0 * median) {
+      if (gaps == 0) {
+        rec.warnings.push_back("gap of " + std::to_string(steps[k]) + " s at t = " +
+                               std::to_string(rec.t(static_cast<Eigen::Index>(k))) +
+                               " s (median step " + std::to_string(median) +
+                               " s); resampling interpolates across gaps");
+      }
+      ++gaps;
+    }
+  }
+  if (gaps > 1) rec.warnings.push_back(std::to_string(gaps) + " gaps in all");
+  return rec;
+}
+
+FlightRecord read_delimited_log(const std::string& file, const ColumnMapping& mapping) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw LogError(file + ": cannot open the log");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_delimited_log(ss.str(), file, mapping);
+}
+
+FlightRecord read_flight_log(const std::string& file, const std::string& format,
+                             const std::optional<ColumnMapping>& mapping) {
+  if (format == "ulog") return flight_record_from_ulog(read_ulog(file), file);
+  if (format == "csv") {
+    if (!mapping) {
+      throw std::invalid_argument("--format csv needs a column mapping (--mapping FILE or --map)");
+    }
+    return read_delimited_log(file, *mapping);
+  }
+  if (format == "wayguide" || format == "acsl" || format == "nanobench") {
+    return read_delimited_log(file, mapping ? *mapping : mapping_preset(format));
+  }
+  throw std::invalid_argument("unknown log format '" + format +
+                              "' (known: wayguide, csv, acsl, nanobench, ulog)");
+}
+
+}  // namespace wayguide::estimators

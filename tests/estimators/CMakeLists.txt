@@ -1,0 +1,10 @@
+# Tests of wayguide_estimators (issue 4). Fixtures are in tests/data/ (small excerpts of real logs
+# with their licences); nothing here reads ../shared.
+find_package(GTest REQUIRED)
+file(GLOB WAYGUIDE_ESTIMATORS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(wayguide_estimators_tests ${WAYGUIDE_ESTIMATORS_TEST_SOURCES})
+target_link_libraries(wayguide_estimators_tests PRIVATE wayguide_estimators GTest::gtest_main)
+target_compile_definitions(wayguide_estimators_tests PRIVATE
+  WAYGUIDE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+include(GoogleTest)
+gtest_discover_tests(wayguide_estimators_tests DISCOVERY_TIMEOUT 60)
