@@ -36,7 +36,9 @@ TEST(Identification, RecoversPaperGainsFromNoisyReducedModelLogWithin1Percent) {
       EXPECT_GT(se, 0.0);
       EXPECT_LE(std::abs(value - truth), 1.96 * se) << "truth outside the 95 % interval";
     }
-    EXPECT_LT(ch.validation.nrmse_position, 0.05);
+    // The output error is the measurement noise and nothing more.
+    EXPECT_NEAR(ch.rms_residual, s.position_noise, 0.1 * s.position_noise);
+    EXPECT_LT(ch.validation.nrmse_tracking_error, 0.05);
   }
 }
 
