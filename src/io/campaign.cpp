@@ -226,7 +226,7 @@ std::vector<Setting> read_settings(YamlMap& top) {
           if (by_scale)
             s.scale.emplace_back(p, parse_number(values[k], m.where(values[k]) + ": " + m.path() + ".sweep.scale"));
           else
-            s.set.emplace_back(p, values[k]);
+            s.set.emplace_back(p, YAML::Clone(values[k]));
         }
         out.push_back(s);
       }
@@ -420,7 +420,8 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
     for (const Setting& s : settings)
       if (selected(only, s)) kept.push_back(s);
     if (kept.empty()) q.fail("settings", "selects none of the campaign's settings");
-    settings = kept;
+    // Moved, never copy-assigned: YAML::Node's copy assignment writes into the node it refers to.
+    settings = std::move(kept);
     const std::vector<std::string> only_methods = read_names(q, "methods");
     if (!only_methods.empty()) methods = only_methods;
     if (!trajectory_seed || std::find(seeds.begin(), seeds.end(), *trajectory_seed) == seeds.end())
