@@ -1,0 +1,54 @@
+# libFuzzer harnesses, one per reader (issue 7). Built only with -DWAYGUIDE_FUZZ=ON and clang;
+# scripts/fuzz.sh configures build-fuzz with the instrumentation flags for the whole tree
+# (-fsanitize=fuzzer-no-link,address,undefined) and runs each target over its corpus/<reader>/.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "WAYGUIDE_FUZZ needs clang (libFuzzer); configure with CXX=clang++-14")
+endif()
+if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
+  message(WARNING "the libraries are not built with -fsanitize=fuzzer-no-link: the fuzzers will "
+                  "not see their coverage. Use scripts/fuzz.sh.")
+endif()
+
+set(WAYGUIDE_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+
+function(wayguide_fuzz_target name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${WAYGUIDE_FUZZ_FLAGS})
+  target_link_options(${name} PRIVATE ${WAYGUIDE_FUZZ_FLAGS})
+  set_property(GLOBAL APPEND PROPERTY WAYGUIDE_FUZZ_TARGETS ${name})
+endfunction()
+
+# io readers.
+wayguide_fuzz_target(fuzz_scenario fuzz_scenario.cpp)
+target_link_libraries(fuzz_scenario PRIVATE wayguide_io)
+wayguide_fuzz_target(fuzz_model_file fuzz_model_file.cpp)
+target_link_libraries(fuzz_model_file PRIVATE wayguide_io)
+if(EXISTS ${PROJECT_SOURCE_DIR}/src/io/campaign.cpp)
+  wayguide_fuzz_target(fuzz_campaign fuzz_campaign.cpp)
+  target_link_libraries(fuzz_campaign PRIVATE wayguide_app)
+endif()
+
+# The log and mission readers are compiled in from their sources, so that fuzzing them needs
+# neither Ceres nor OMPL (these files use neither) and works whatever WAYGUIDE_WITH_* say.
+set(est ${PROJECT_SOURCE_DIR}/estimators)
+if(EXISTS ${est}/src/ulog.cpp AND EXISTS ${est}/src/log_readers.cpp)
+  set(est_readers ${est}/src/ulog.cpp ${est}/src/log_readers.cpp ${est}/src/flight_record.cpp)
+  foreach(t IN ITEMS ulog delimited_log column_mapping)
+    wayguide_fuzz_target(fuzz_${t} fuzz_${t}.cpp ${est_readers})
+    target_include_directories(fuzz_${t} PRIVATE ${est}/include)
+    target_link_libraries(fuzz_${t} PRIVATE wayguide_core yaml-cpp)
+  endforeach()
+endif()
+set(plan ${PROJECT_SOURCE_DIR}/planners)
+if(EXISTS ${plan}/src/ground_station.cpp)
+  wayguide_fuzz_target(fuzz_mission fuzz_mission.cpp ${plan}/src/ground_station.cpp)
+  target_include_directories(fuzz_mission PRIVATE ${plan}/include)
+  target_link_libraries(fuzz_mission PRIVATE wayguide_core nlohmann_json::nlohmann_json)
+endif()
+
+# The list scripts/fuzz.sh runs: one target name a line.
+get_property(targets GLOBAL PROPERTY WAYGUIDE_FUZZ_TARGETS)
+string(REPLACE ";" "\n" targets_text "${targets}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/targets.txt "${targets_text}\n")
+add_custom_target(fuzz_all DEPENDS ${targets})

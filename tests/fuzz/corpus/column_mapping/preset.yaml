@@ -1,0 +1,2 @@
+preset: nanobench
+length_scale: 0.001

@@ -1,0 +1,3 @@
+name: minimal
+waypoints:
+  - [1, 0, 1, 0]
