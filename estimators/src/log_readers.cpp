@@ -133,22 +133,18 @@ void ColumnMapping::validate() const {
 ColumnMapping mapping_preset(const std::string& name) {
   ColumnMapping m;
   if (name == "wayguide") {
-    // timeseries.csv of `wayguide run` (io/results.cpp); units in brackets are ignored. The
-    // alternatives cover the spellings of the column names across versions of the writer.
+    // timeseries.csv of `wayguide run` (src/io/results.cpp): units in brackets are ignored; the
+    // heading is the third 1-2-3 angle and its rate is derived (ψ̇ ≠ ω_z at a tilt).
     m.ignore_units_in_names = true;
     m.time = "t";
-    const char* r[3] = {"r_x", "r_y", "r_z"};
-    const char* v[3] = {"v_x", "v_y", "v_z"};
-    const char* c[3] = {"rbar_x|r_bar_x|command_x", "rbar_y|r_bar_y|command_y",
-                        "rbar_z|r_bar_z|command_z"};
     for (int i = 0; i < 3; ++i) {
-      m.position[i] = r[i];
-      m.velocity[i] = v[i];
-      m.setpoint[i] = c[i];
+      const std::string a = kAxis[i];
+      m.position[i] = "r_" + a;
+      m.velocity[i] = "v_" + a;
+      m.setpoint[i] = "cmd_" + a;
     }
-    m.heading = "psi|heading|alpha_3|alpha3|euler_3";
-    m.heading_rate = "psi_dot|heading_rate";
-    m.setpoint_heading = "psibar|psi_bar|command_psi|command_heading";
+    m.heading = "alpha3";
+    m.setpoint_heading = "cmd_psi";
     return m;
   }
   if (name == "acsl") {

@@ -3,10 +3,35 @@
 #include <cmath>
 
 #include "wayguide/guidance/agsmc.hpp"
+#include "wayguide/guidance/excitation.hpp"
 #include "wayguide/guidance/super_twisting.hpp"
 
 namespace wayguide::io {
 namespace {
+
+// The identification flight (issue 4, include/wayguide/guidance/excitation.hpp).
+ExcitationParams read_excitation(YamlMap& p) {
+  ExcitationParams e;
+  e.type = p.choice("type", "prbs", {"prbs", "chirp"}) == "chirp" ? ExcitationType::Chirp
+                                                                 : ExcitationType::Prbs;
+  e.amplitude = p.vector("amplitude", e.amplitude, 4);
+  if (p.has("centre")) {
+    e.centre = p.vector("centre", e.centre, 4);
+    e.centre_at_first_waypoint = false;
+  }
+  e.start_time = p.nonnegative("start_time", e.start_time);
+  e.prbs_hold = p.positive("prbs_hold", e.prbs_hold);
+  e.chirp_f0 = p.positive("chirp_f0", e.chirp_f0);
+  e.chirp_f1 = p.positive("chirp_f1", e.chirp_f1);
+  e.chirp_duration = p.positive("chirp_duration", e.chirp_duration);
+  e.seed = p.unsigned_integer("seed", e.seed);
+  try {
+    e.validate();
+  } catch (const std::invalid_argument& err) {
+    p.fail_here(err.what());
+  }
+  return e;
+}
 
 AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
   a.C1 = p.positive_vector("C1", a.C1, 2);
@@ -142,6 +167,8 @@ GuidanceRegistry GuidanceRegistry::with_core_laws() {
         [](YamlMap& p, const GuidanceContext& ctx) {
           return std::make_unique<SuperTwistingGuidance>(read_super_twisting(p), ctx.model);
         });
+  r.add("excitation", "PRBS or chirp setpoint around the hover point, for identification flights",
+        [](YamlMap& p, const GuidanceContext&) { return std::make_unique<ExcitationGuidance>(read_excitation(p)); });
   r.add("unsupervised", "r̄ = η_{1:3}, ψ̄ = η4 (the paper's Fig. 4 baseline)",
         [](YamlMap& /*p*/, const GuidanceContext& /*ctx*/) {
           return std::make_unique<UnsupervisedGuidance>();

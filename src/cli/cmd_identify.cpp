@@ -1,0 +1,176 @@
+// `wayguide identify LOG [--format ...] [--model ...] [--validate OTHER_LOG] --out DIR`:
+// identify the reduced closed-loop model (eqs 6–7) and the disturbance bound ρ̂ from a flight log
+// and write DIR/model.yaml, which a scenario can take as `guidance_model: {from_file: ...}`.
+#ifdef WAYGUIDE_HAS_ESTIMATORS
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "wayguide/estimators/identify.hpp"
+#include "wayguide/estimators/log_readers.hpp"
+#include "wayguide/estimators/preprocess.hpp"
+#include "wayguide/estimators/report.hpp"
+
+namespace wayguide::cli {
+namespace {
+
+namespace est = wayguide::estimators;
+
+struct IdentifyArgs {
+  std::string log;
+  std::string format;
+  std::string mapping_file;
+  std::vector<std::string> map;
+  std::string model = "paper";
+  bool delay = false;
+  bool lag = false;
+  std::string validate;
+  std::string out;
+  std::vector<double> window;
+  bool no_motion_detect = false;
+  double validation_fraction = 0.3;
+  double step = 0.0;
+  double segment = 4.0;
+  double robust_scale = 0.05;
+  double cutoff = 4.0;
+  double quantile = 0.99;
+  bool sinusoid = false;
+  bool quiet = false;
+};
+
+std::string guess_format(const std::string& file) {
+  const auto dot = file.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : file.substr(dot + 1);
+  return ext == "ulg" ? "ulog" : "wayguide";
+}
+
+est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std::string& format) {
+  std::optional<est::ColumnMapping> mapping;
+  if (!a.mapping_file.empty() || !a.map.empty()) {
+    est::ColumnMapping m = (format == "csv" || format == "ulog") ? est::ColumnMapping{}
+                                                                 : est::mapping_preset(format);
+    if (!a.mapping_file.empty()) {
+      std::ifstream in(a.mapping_file);
+      if (!in) throw std::runtime_error(a.mapping_file + ": cannot open the column mapping");
+      std::stringstream ss;
+      ss << in.rdbuf();
+      m = est::parse_column_mapping(ss.str(), a.mapping_file, m);
+    }
+    for (const auto& kv : a.map) est::apply_mapping_override(m, kv);
+    mapping = m;
+  }
+  return est::read_flight_log(file, format, mapping);
+}
+
+int identify(const IdentifyArgs& a) {
+  const std::string format = a.format.empty() ? guess_format(a.log) : a.format;
+  est::PreprocessOptions pre;
+  pre.step = a.step;
+  pre.detect_motion = !a.no_motion_detect;
+  pre.validation_fraction = a.validation_fraction;
+  if (!a.window.empty()) {
+    if (a.window.size() != 2) throw std::invalid_argument("--window takes T0,T1");
+    pre.t_begin = a.window[0];
+    pre.t_end = a.window[1];
+  }
+  est::IdentifyOptions opt;
+  opt.model.structure = est::parse_model_structure(a.model);
+  opt.model.delay = a.delay;
+  opt.model.lag = a.lag;
+  opt.shooting_segment_s = a.segment;
+  opt.robust_loss_scale = a.robust_scale;
+  opt.smoothing_cutoff_hz = a.cutoff;
+  opt.rho_quantile_level = a.quantile;
+  opt.fit_disturbance_sinusoid = a.sinusoid;
+
+  const est::FlightRecord raw = read(a.log, a, format);
+  const auto [id_part, val_part] = est::preprocess(raw, pre);
+  est::Identification fit = est::identify(id_part, val_part, opt);
+  if (!a.validate.empty()) {
+    const est::FlightRecord other = read(a.validate, a, format);
+    est::PreprocessOptions whole = pre;
+    whole.t_begin = -std::numeric_limits<double>::infinity();
+    whole.t_end = std::numeric_limits<double>::infinity();
+    whole.step = fit.step;
+    est::evaluate_other_flight(fit, est::preprocess_whole(other, whole));
+  }
+  est::ReportContext ctx{a.log, format, a.validate};
+  const auto outputs = est::render_outputs(fit, ctx);
+  est::write_outputs(a.out, outputs);
+  if (!a.quiet) {
+    for (const auto& w : fit.warnings) std::cerr << "warning: " << w << "\n";
+    std::cerr << "identified " << to_string(opt.model.structure) << " model from " << a.log
+              << " (" << fit.identification_duration_s << " s, validation "
+              << fit.validation_duration_s << " s)\n";
+    for (const auto& ch : fit.channels) {
+      std::cerr << "  " << ch.name << ": stiffness " << ch.value[est::kStiffness] << " ± "
+                << ch.standard_error[est::kStiffness] << ", damping " << ch.value[est::kDamping]
+                << " ± " << ch.standard_error[est::kDamping] << ", NRMSE position "
+                << ch.validation.nrmse_position << ", tracking error "
+                << ch.validation.nrmse_tracking_error << "\n";
+    }
+    std::cerr << "  rho " << fit.disturbance.rho << " (quantile " << fit.disturbance.quantile_level
+              << ": " << fit.disturbance.rho_quantile << ")\nwrote " << a.out << "/model.yaml\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_identify_command(CLI::App& app) {
+  auto a = std::make_shared<IdentifyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "identify", "Identify the reduced closed-loop model (eqs 6-7) and the disturbance bound "
+                  "from a flight log; writes DIR/model.yaml for guidance_model.from_file");
+  cmd->add_option("log", a->log, "Flight log")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-f,--format", a->format,
+                  "wayguide | csv | acsl | nanobench | ulog (default: ulog for .ulg, else wayguide)")
+      ->check(CLI::IsMember({"wayguide", "csv", "acsl", "nanobench", "ulog"}));
+  cmd->add_option("--mapping", a->mapping_file,
+                  "Column mapping (YAML: time, position, velocity, heading, setpoint, ..., "
+                  "angles_in_degrees, z_down; 'preset: acsl' starts from a preset)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--map", a->map,
+                  "Mapping override key=value (vectors as a:b:c), e.g. --map time=t "
+                  "--map position=px:py:pz --map z_down=true");
+  cmd->add_option("-m,--model", a->model, "paper | feedforward | feedforward-integral")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "feedforward", "feedforward-integral"}));
+  cmd->add_flag("--delay", a->delay, "Also fit an input delay");
+  cmd->add_flag("--lag", a->lag, "Also fit a first-order lag on the acceleration");
+  cmd->add_option("--validate", a->validate,
+                  "Another flight of the same vehicle to score the model on (*_other_flight)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--out", a->out, "Output folder")->required();
+  cmd->add_option("--window", a->window, "Time window T0,T1 of the log to use, s")->delimiter(',');
+  cmd->add_flag("--no-motion-detect", a->no_motion_detect,
+                "Keep the whole log, not only the part where the setpoint moves");
+  cmd->add_option("--validation-fraction", a->validation_fraction,
+                  "Last fraction of the log held out for validation")->capture_default_str();
+  cmd->add_option("--step", a->step, "Resampling step, s (default: the log's median step)");
+  cmd->add_option("--segment", a->segment, "Shooting segment length, s")->capture_default_str();
+  cmd->add_option("--robust-scale", a->robust_scale,
+                  "Huber threshold on a segment's RMS output error, m or rad")->capture_default_str();
+  cmd->add_option("--cutoff", a->cutoff, "Smoothing cutoff before differentiation, Hz")
+      ->capture_default_str();
+  cmd->add_option("--quantile", a->quantile, "Quantile of |d^| reported beside its maximum")
+      ->capture_default_str();
+  cmd->add_flag("--sinusoid", a->sinusoid, "Fit a sinusoid to each channel of d^(t)");
+  cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  cmd->callback([a] {
+    try {
+      identify(*a);
+    } catch (const std::exception& e) {
+      // A failed fit writes no model: everything is rendered before anything is written.
+      std::cerr << "identify: failed, no model written: " << e.what() << "\n";
+      throw CLI::RuntimeError(1);
+    }
+  });
+}
+
+}  // namespace wayguide::cli
+
+#endif  // WAYGUIDE_HAS_ESTIMATORS
