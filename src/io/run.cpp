@@ -27,7 +27,9 @@ namespace {
 
 std::unique_ptr<Guidance> build_guidance(const Scenario& scenario, const std::string& name,
                                          const GuidanceRegistry& registry) {
-  YAML::Node params = scenario.guidance_params ? scenario.guidance_params[name] : YAML::Node();
+  // A non-const handle: on a const Node a missing key is an invalid node that throws when read.
+  YAML::Node all = scenario.guidance_params;
+  YAML::Node params = all ? all[name] : YAML::Node();
   YamlMap map(params, scenario.file, "guidance." + name);
   return registry.build(name, map, guidance_context(scenario));
 }
