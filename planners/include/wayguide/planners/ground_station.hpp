@@ -1,0 +1,61 @@
+#pragma once
+/// @file
+/// Missions from ground stations: QGroundControl `.plan` files (JSON) and `QGC WPL 110` text
+/// missions, converted to places in local east-north-up metres about the home position.
+///
+/// Geodetic (WGS-84 latitude, longitude, ellipsoidal height) → ECEF → ENU at home: exact, no
+/// flat-earth approximation. Altitudes relative to home (MAV_FRAME 3) add the home altitude;
+/// absolute ones (MAV_FRAME 0) are taken as given; terrain-relative ones (10) are treated as
+/// relative to home with a warning. Headings: MAVLink yaw is degrees clockwise from north, the
+/// ground frame's ψ is counter-clockwise from east, so ψ = π/2 − yaw; an empty yaw (NaN, null)
+/// keeps the previous place's heading.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "wayguide/guidance/waypoint_supervisor.hpp"
+
+namespace wayguide::planners {
+
+/// Latitude and longitude in degrees, altitude in metres.
+struct GeodeticPoint {
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+  double altitude_m = 0.0;
+};
+
+/// East-north-up coordinates (m) of `point` about `home` (x east, y north, z up).
+Vector3 geodetic_to_enu(const GeodeticPoint& home, const GeodeticPoint& point);
+
+/// A place to visit: a name for messages and tables, and the pose to reach there.
+struct Place {
+  std::string name;
+  Waypoint pose;
+};
+
+struct GroundStationMission {
+  GeodeticPoint home;
+  std::vector<Place> places;          ///< the navigation waypoints, in the file's order
+  std::vector<std::string> warnings;  ///< items left out and why
+};
+
+/// A mission file is malformed: the message names the file and the item or line.
+class MissionFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses a QGroundControl .plan (JSON: mission.items[], mission.plannedHomePosition). Keeps
+/// SimpleItems with MAV_CMD_NAV_WAYPOINT (16) or MAV_CMD_NAV_SPLINE_WAYPOINT (82); other commands
+/// and complex items (surveys, ...) are left out with a warning.
+GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file);
+
+/// Parses a "QGC WPL 110" mission: tab-separated INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 LAT LON
+/// ALT AUTOCONTINUE; item 0 is the home position.
+GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file);
+
+/// Reads either format, told apart by content (a "QGC WPL" first line or a JSON object).
+GroundStationMission read_mission_file(const std::string& file);
+
+}  // namespace wayguide::planners

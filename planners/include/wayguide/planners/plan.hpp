@@ -1,0 +1,110 @@
+#pragma once
+/// @file
+/// From an unordered set of places among obstacles to the paper's trackable waypoint sequence
+/// (Fig. 1): connect every pair (connector.hpp), order the visits (ordering.hpp), and turn the
+/// ordered legs into waypoints (x, y, z, ψ): the places with their headings, plus one waypoint
+/// where a leg bends.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wayguide/planners/connector.hpp"
+#include "wayguide/planners/ground_station.hpp"
+#include "wayguide/planners/ordering.hpp"
+
+namespace wayguide::planners {
+
+/// Heading of the waypoints where a leg bends.
+enum class IntermediateHeading {
+  NextPlace,        ///< hold the heading of the place the leg leads to
+  TravelDirection,  ///< face along the segment that arrives at the waypoint
+};
+const char* to_string(IntermediateHeading mode);
+
+struct PlanOptions {
+  ConnectorParams connector;
+  OrderingParams ordering;
+  IntermediateHeading intermediate_heading = IntermediateHeading::NextPlace;
+  /// Longest step between consecutive waypoints, m, and largest heading change, rad: longer
+  /// segments are split evenly (position and heading interpolated, the shorter way round). The
+  /// guidance stops at every waypoint and its reference filter takes a step per waypoint, so
+  /// this keeps each step near the paper's 1 m and π/6 (SPEC §4), where the AGSMC's adaptive
+  /// gains stay tame; 0 disables the split.
+  double max_step_length = 1.0;
+  double max_heading_step = 0.5;
+  std::uint32_t seed = 1;  ///< OMPL's generator is seeded with it at the start of plan_mission()
+  void validate() const;
+};
+
+struct PlanProblem {
+  Environment environment;
+  Waypoint start;                    ///< the vehicle's initial pose
+  std::vector<Place> places;         ///< to visit, in no particular order
+  std::optional<std::size_t> final_place;  ///< index into `places` of a fixed last place
+  double acceptance_radius = 0.10;   ///< m, the supervisor's; places closer than twice it overlap
+};
+
+/// One waypoint of the trackable sequence.
+struct SequenceWaypoint {
+  Waypoint waypoint;
+  std::optional<std::size_t> place;  ///< index into PlanProblem::places; empty where a leg bends
+};
+
+struct PlanResult {
+  std::vector<std::size_t> order;   ///< indices into PlanProblem::places, in visiting order
+  std::vector<Leg> legs;            ///< legs[k] ends at places[order[k]]
+  std::vector<SequenceWaypoint> sequence;
+  double total_length = 0.0;            ///< m
+  double straight_length_in_order = 0.0;  ///< straight lines along the same order, m
+  double straight_lower_bound = 0.0;      ///< best order over straight lines (no path is shorter), m
+  double min_segment_clearance = 0.0;     ///< certified, over consecutive waypoints, m
+  double required_clearance = 0.0;        ///< safety_clearance + path_margin, m
+  bool exact = false;
+  std::string planner;
+  std::uint32_t seed = 1;
+  std::size_t roadmap_milestones = 0;
+  bool cut_by_time_budget = false;
+  double connect_seconds = 0.0;
+  double order_seconds = 0.0;
+  double total_seconds = 0.0;
+
+  std::vector<Waypoint> waypoints() const;
+};
+
+/// Bad input, before anything is planned: a place outside the bounds or too near an obstacle (or
+/// inside one), overlapping places, duplicate names, a bad fixed final place. Throws
+/// std::invalid_argument naming the place, where it is and why.
+void validate_problem(const PlanProblem& problem, const PlanOptions& options);
+
+/// Plans. Throws std::invalid_argument for bad input and UnreachableError (message naming both
+/// places) when a pair stays unconnected within the budget.
+PlanResult plan_mission(const PlanProblem& problem, const PlanOptions& options);
+
+/// The ordered legs as waypoints (exposed for tests): after each leg's interior vertices comes the
+/// place it leads to.
+std::vector<SequenceWaypoint> trackable_sequence(const PlanProblem& problem,
+                                                 const std::vector<std::size_t>& order,
+                                                 const std::vector<Leg>& legs,
+                                                 IntermediateHeading mode);
+
+/// Splits every step longer than `max_step_length` (m) or turning more than `max_heading_step`
+/// (rad) into equal parts; the inserted waypoints lie on the segment, so its clearance holds.
+/// A limit of 0 is no limit.
+std::vector<SequenceWaypoint> split_long_steps(const Waypoint& start,
+                                               const std::vector<SequenceWaypoint>& sequence,
+                                               double max_step_length, double max_heading_step);
+
+/// The table of `wayguide plan`: order, leg lengths, totals against the straight-line bound,
+/// planning time, exact or heuristic (Markdown).
+std::string plan_table_markdown(const PlanProblem& problem, const PlanResult& result,
+                                bool reproducible = false);
+
+/// Everything tools/plot_plan.py draws: bounds, obstacles, start, places, legs, waypoints.
+nlohmann::json plan_json(const PlanProblem& problem, const PlanResult& result,
+                         bool reproducible = false);
+
+}  // namespace wayguide::planners

@@ -1,0 +1,195 @@
+#include "wayguide/planners/scenario_planning.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "wayguide/io/results.hpp"
+#include "wayguide/io/yaml_util.hpp"
+
+namespace wayguide::planners {
+namespace {
+
+Place read_place(const YAML::Node& item, const std::string& file, std::size_t index) {
+  const std::string path = "places.list[" + std::to_string(index) + "]";
+  Place place;
+  if (item.IsSequence()) {
+    io::YamlMap context(YAML::Node(YAML::NodeType::Map), file, path);
+    const std::string where = context.where(item) + ": " + path;
+    if (item.size() != 4)
+      throw io::ConfigError(where + ": a place is [x, y, z, psi] or {name, position, heading}");
+    for (std::size_t j = 0; j < 3; ++j)
+      place.pose.position_g[static_cast<Eigen::Index>(j)] =
+          io::parse_number(item[j], where + "[" + std::to_string(j) + "]");
+    place.pose.heading = io::parse_number(item[3], where + "[3]");
+    return place;
+  }
+  io::YamlMap map(item, file, path);
+  if (!item.IsMap()) map.fail_here("a place is [x, y, z, psi] or {name, position, heading}");
+  place.name = map.string("name", "");
+  if (!map.has("position")) map.fail_here("a place needs a position [x, y, z]");
+  const Eigen::VectorXd p = map.vector("position", Eigen::VectorXd::Zero(3), 3);
+  place.pose.position_g = p;
+  place.pose.heading = map.number("heading", 0.0);
+  map.finish();
+  return place;
+}
+
+}  // namespace
+
+void register_scenario_keys() {
+  io::allow_extra_scenario_key("places");
+  io::allow_extra_scenario_key("planning");
+}
+
+bool has_places(const io::Scenario& scenario) {
+  return scenario.extra && scenario.extra.IsMap() && scenario.extra["places"].IsDefined();
+}
+
+PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& options) {
+  const std::string& file = scenario.file;
+  YAML::Node places_node = scenario.extra["places"];
+  io::YamlMap places(places_node, file, "places");
+  if (!places_node.IsMap()) places.fail_here("expected a mapping with `list` or `mission_file`");
+  if (!scenario.sim.waypoints.empty())
+    places.fail_here("the scenario gives both waypoints.list and places: give one (places are "
+                     "planned into the waypoint list)");
+
+  PlanProblem problem;
+  problem.environment = scenario.sim.environment;
+  problem.start.position_g = scenario.sim.initial_position;
+  problem.start.heading = scenario.sim.initial_heading;
+  problem.acceptance_radius = scenario.sim.supervisor.acceptance_radius;
+
+  const bool has_list = places.has("list");
+  const bool has_file = places.has("mission_file");
+  if (has_list == has_file)
+    places.fail_here(has_list ? "give either places.list or places.mission_file, not both"
+                              : "give places.list or places.mission_file");
+  if (has_list) {
+    const std::vector<YAML::Node> items = places.sequence("list");
+    for (std::size_t i = 0; i < items.size(); ++i)
+      problem.places.push_back(read_place(items[i], file, i));
+    if (problem.places.empty()) places.fail("list", "the list of places is empty");
+  } else {
+    std::filesystem::path mission = places.string("mission_file", "");
+    if (mission.is_relative()) mission = std::filesystem::path(scenario.directory) / mission;
+    try {
+      GroundStationMission m = read_mission_file(mission.string());
+      problem.places = std::move(m.places);
+      for (const std::string& warning : m.warnings)
+        std::fprintf(stderr, "wayguide: warning: %s\n", warning.c_str());
+    } catch (const MissionFileError& e) {
+      places.fail("mission_file", e.what());
+    }
+  }
+  if (places.has("final")) {
+    const std::string final_name = places.string("final", "");
+    for (std::size_t i = 0; i < problem.places.size(); ++i)
+      if (problem.places[i].name == final_name) problem.final_place = i;
+    if (!problem.final_place) {
+      char* end = nullptr;
+      const unsigned long index = std::strtoul(final_name.c_str(), &end, 10);
+      if (end != final_name.c_str() && *end == '\0' && index >= 1 && index <= problem.places.size())
+        problem.final_place = index - 1;
+      else
+        places.fail("final", "'" + final_name + "' is neither the name nor the number (1.." +
+                                 std::to_string(problem.places.size()) + ") of a place");
+    }
+  }
+  places.finish();
+
+  // `extra` is const here: a missing key must not be looked up into an invalid node.
+  const YAML::Node planning_node =
+      scenario.extra["planning"].IsDefined() ? scenario.extra["planning"] : YAML::Node(YAML::NodeType::Map);
+  io::YamlMap planning(planning_node, file, "planning");
+  ConnectorParams& c = options.connector;
+  try {
+    c.planner = planner_kind_from_string(planning.choice(
+        "planner", to_string(c.planner), {"prm_star", "rrt_star", "informed_rrt_star", "bit_star"}));
+  } catch (const std::invalid_argument& e) {
+    planning.fail("planner", e.what());
+  }
+  options.seed = static_cast<std::uint32_t>(planning.unsigned_integer("seed", options.seed));
+  c.path_margin = planning.nonnegative("path_margin", c.path_margin);
+  c.resolution = planning.positive("resolution", c.resolution);
+  c.roadmap_samples = planning.unsigned_integer("roadmap_samples", c.roadmap_samples);
+  c.max_roadmap_samples = planning.unsigned_integer("max_roadmap_samples",
+                                                    std::max(c.max_roadmap_samples, c.roadmap_samples));
+  c.iterations_per_pair = planning.unsigned_integer("iterations_per_pair", c.iterations_per_pair);
+  c.time_budget = planning.positive("time_budget", c.time_budget);
+  c.simplify = planning.boolean("simplify", c.simplify);
+  options.ordering.exact_limit = planning.unsigned_integer("exact_limit", options.ordering.exact_limit);
+  options.intermediate_heading =
+      planning.choice("intermediate_heading", to_string(options.intermediate_heading),
+                      {"next_place", "travel_direction"}) == std::string("next_place")
+          ? IntermediateHeading::NextPlace
+          : IntermediateHeading::TravelDirection;
+  options.max_step_length = planning.nonnegative("max_step_length", options.max_step_length);
+  options.max_heading_step = planning.nonnegative("max_heading_step", options.max_heading_step);
+  planning.finish();
+  try {
+    options.validate();
+  } catch (const std::invalid_argument& e) {
+    planning.fail_here(e.what());
+  }
+  return problem;
+}
+
+PlanResult plan_scenario(io::Scenario& scenario) {
+  PlanOptions options;
+  const PlanProblem problem = problem_from_scenario(scenario, options);
+  PlanResult result;
+  try {
+    result = plan_mission(problem, options);
+  } catch (const std::invalid_argument& e) {
+    throw io::ConfigError(scenario.file + ": " + e.what());
+  } catch (const UnreachableError& e) {
+    throw io::ConfigError(scenario.file + ": " + e.what());
+  }
+  scenario.sim.waypoints = result.waypoints();
+  try {
+    scenario.sim.validate();
+  } catch (const std::invalid_argument& e) {
+    throw io::ConfigError(scenario.file + ": " + e.what());
+  }
+  return result;
+}
+
+std::string mission_scenario_yaml(const io::Scenario& scenario, const PlanResult& result) {
+  if (scenario.file == "<built-in>")
+    throw std::invalid_argument("a mission file is written from a scenario file");
+  YAML::Node root = io::load_yaml_file(scenario.file);
+  root.remove("places");
+  root.remove("planning");
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const SequenceWaypoint& w : result.sequence) {
+    YAML::Node item(YAML::NodeType::Sequence);
+    item.SetStyle(YAML::EmitterStyle::Flow);
+    for (int k = 0; k < 3; ++k) item.push_back(io::format_number(w.waypoint.position_g[k]));
+    item.push_back(io::format_number(w.waypoint.heading));
+    list.push_back(item);
+  }
+  if (!root["waypoints"] || !root["waypoints"].IsMap()) root["waypoints"] = YAML::Node(YAML::NodeType::Map);
+  root["waypoints"]["list"] = list;
+  // The mission lands in another folder: keep relative file references pointing where they did.
+  if (root["guidance_model"] && root["guidance_model"]["from_file"]) {
+    std::filesystem::path model = root["guidance_model"]["from_file"].as<std::string>();
+    if (model.is_relative())
+      root["guidance_model"]["from_file"] =
+          std::filesystem::absolute(std::filesystem::path(scenario.directory) / model).string();
+  }
+  YAML::Emitter out;
+  out << root;
+  std::ostringstream text;
+  text << "# Planned by `wayguide plan` from " << scenario.file << " (planner " << result.planner
+       << ", seed " << result.seed << ", " << (result.exact ? "exact" : "heuristic")
+       << " order, " << result.sequence.size() << " waypoints, " << io::format_number(result.total_length)
+       << " m).\n# Fly it with `wayguide run <this file>`.\n"
+       << out.c_str() << "\n";
+  return text.str();
+}
+
+}  // namespace wayguide::planners

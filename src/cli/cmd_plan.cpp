@@ -1,0 +1,77 @@
+// `wayguide plan SCENARIO --out DIR`: order and connect the scenario's places among its obstacles
+// and write the mission that `wayguide run` flies, a table and figures (docs/planning.md).
+#include "commands.hpp"
+
+#ifdef WAYGUIDE_HAS_PLANNERS
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "wayguide/io/atomic_file.hpp"
+#include "wayguide/planners/scenario_planning.hpp"
+
+namespace wayguide::cli {
+namespace {
+
+struct PlanArgs {
+  std::string scenario;
+  std::string out = "results/plan";
+  bool no_plots = false;
+  bool reproducible = false;
+};
+
+void plot(const std::filesystem::path& out) {
+  const std::filesystem::path script =
+      std::filesystem::path(WAYGUIDE_SOURCE_DIR) / "tools" / "plot_plan.py";
+  const std::string command = "/usr/bin/python3 '" + script.string() + "' '" +
+                              (out / "plan.json").string() + "' --out '" +
+                              (out / "figures").string() + "'";
+  if (std::system(command.c_str()) != 0)
+    std::cerr << "wayguide: warning: the figures were not drawn (" << command << " failed)\n";
+}
+
+void plan(const PlanArgs& args) {
+  planners::register_scenario_keys();
+  io::Scenario scenario = io::load_scenario(args.scenario);
+  if (!planners::has_places(scenario))
+    throw io::ConfigError(scenario.file + ": the scenario has no `places:` to plan");
+  const std::filesystem::path out = args.out;
+  io::ensure_writable_directory(out);
+
+  planners::PlanOptions options;
+  const planners::PlanProblem problem = planners::problem_from_scenario(scenario, options);
+  const planners::PlanResult result = planners::plan_scenario(scenario);
+
+  io::write_file_atomically(out / "mission.yaml", planners::mission_scenario_yaml(scenario, result));
+  io::write_file_atomically(out / "plan.md",
+                            planners::plan_table_markdown(problem, result, args.reproducible));
+  io::write_file_atomically(out / "plan.json",
+                            planners::plan_json(problem, result, args.reproducible).dump(2) + "\n");
+  std::cout << planners::plan_table_markdown(problem, result, args.reproducible);
+  if (!args.no_plots) plot(out);
+  std::cerr << "wrote " << (out / "mission.yaml").string() << "; fly it with `wayguide run "
+            << (out / "mission.yaml").string() << "`\n";
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan", "Order and connect a scenario's places among its obstacles (OMPL) and write the "
+              "mission (mission.yaml, which `wayguide run` flies), a table and figures");
+  cmd->add_option("scenario", args->scenario, "Scenario YAML file with `places:`")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
+  cmd->add_flag("--no-plots", args->no_plots, "Do not run tools/plot_plan.py");
+  cmd->add_flag("--reproducible", args->reproducible,
+                "Leave planning times out of the files, so two runs compare byte for byte");
+  cmd->callback([args] { plan(*args); });
+}
+
+}  // namespace wayguide::cli
+
+#endif  // WAYGUIDE_HAS_PLANNERS
