@@ -1,0 +1,3 @@
+add_executable(bench_campaign campaign_bench.cpp)
+target_link_libraries(bench_campaign PRIVATE wayguide_app benchmark::benchmark)
+target_compile_definitions(bench_campaign PRIVATE WAYGUIDE_REPO_DIR="${PROJECT_SOURCE_DIR}")
