@@ -6,9 +6,13 @@
 namespace wayguide {
 
 Vector3 SinusoidAxes::evaluate(double t) const {
-  return {amplitude.x() * std::sin(angular_frequency.x() * t + phase.x()),
-          amplitude.y() * std::sin(angular_frequency.y() * t + phase.y()),
-          amplitude.z() * std::sin(angular_frequency.z() * t + phase.z())};
+  // The paper's axes share frequency and phase: one sine serves all three then.
+  const double sx = std::sin(angular_frequency.x() * t + phase.x());
+  const bool same_y = angular_frequency.y() == angular_frequency.x() && phase.y() == phase.x();
+  const bool same_z = angular_frequency.z() == angular_frequency.x() && phase.z() == phase.x();
+  const double sy = same_y ? sx : std::sin(angular_frequency.y() * t + phase.y());
+  const double sz = same_z ? sx : std::sin(angular_frequency.z() * t + phase.z());
+  return {amplitude.x() * sx, amplitude.y() * sy, amplitude.z() * sz};
 }
 
 SinusoidalDisturbance::SinusoidalDisturbance(const SinusoidAxes& force_g,
@@ -31,8 +35,16 @@ SinusoidalDisturbance SinusoidalDisturbance::paper() {
   return SinusoidalDisturbance(force, torque);
 }
 
+Wrench SinusoidalDisturbance::evaluate(double t) const { return {force_.evaluate(t), torque_.evaluate(t)}; }
+
 Wrench SinusoidalDisturbance::wrench(double t, const PlantState& /*state*/) const {
-  return {force_.evaluate(t), torque_.evaluate(t)};
+  for (int i = 0; i < 2; ++i)
+    if (cached_t_[i] == t) return cached_[i];
+  cached_t_[next_slot_] = t;
+  cached_[next_slot_] = evaluate(t);
+  const Wrench& w = cached_[next_slot_];
+  next_slot_ ^= 1;
+  return w;
 }
 
 Wrench ConstantDisturbance::wrench(double /*t*/, const PlantState& /*state*/) const {

@@ -15,7 +15,7 @@ MetricsAccumulator::MetricsAccumulator(const std::vector<Waypoint>& waypoints)
   m_.max_tracking_error_first_5s_m = 0.0;
 }
 
-void MetricsAccumulator::add_step(double t, const Vector3& r_g, double heading, double tilt,
+void MetricsAccumulator::add_step(double t, const Vector3& r_g, double heading, double cos_tilt,
                                   const ReferenceSample& reference, const GuidanceCommand& command,
                                   bool rotor_saturated, bool after_first_waypoint) {
   const double e = (r_g - reference.eta.head<3>()).norm();
@@ -41,7 +41,7 @@ void MetricsAccumulator::add_step(double t, const Vector3& r_g, double heading, 
   for (std::size_t i = 0; i < waypoints_.size(); ++i)
     m_.min_distance_to_waypoint_m[i] =
         std::min(m_.min_distance_to_waypoint_m[i], (r_g - waypoints_[i].position_g).norm());
-  m_.max_tilt_rad = std::max(m_.max_tilt_rad, tilt);
+  min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt);
   if (rotor_saturated) ++m_.rotor_saturation_steps;
   ++m_.steps;
 }
@@ -71,6 +71,7 @@ RunMetrics MetricsAccumulator::finish(const std::vector<double>& reach_times,
     m.kappa_final.assign(d.switching_gain.data(), d.switching_gain.data() + 3);
   m.guidance_statistics = guidance.statistics();
   m.flight_time_s = flight_time;
+  m.max_tilt_rad = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0));
   return m;
 }
 

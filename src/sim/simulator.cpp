@@ -65,9 +65,8 @@ std::string describe_waypoint(const std::vector<Waypoint>& w, std::size_t i, dou
   return msg.str();
 }
 
-double tilt_of(const PlantState& s) {
-  return std::acos(std::clamp(s.D_bg(2, 2), -1.0, 1.0));  // angle between z_b and z_g
-}
+// Angle between z_b and z_g; D33 = cos(tilt).
+double tilt_of(const PlantState& s) { return std::acos(std::clamp(s.D_bg(2, 2), -1.0, 1.0)); }
 
 }  // namespace
 
@@ -99,6 +98,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
 
   MetricsAccumulator metrics(config.waypoints);
   const bool check_clearance = !config.environment.obstacles.empty();
+  const double cos_max_tilt = std::cos(config.divergence.max_tilt);
 
   RunResult result;
   result.status = MissionStatus::TimedOut;
@@ -144,7 +144,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     const InnerLoopOutput inner = inner_loop.compute(state, command);
     bool saturated = false;
     for (bool s : inner.rotors.saturated) saturated = saturated || s;
-    metrics.add_step(t, state.r_g, measure_heading(state).heading, tilt_of(state), input.reference,
+    metrics.add_step(t, state.r_g, std::atan2(-state.D_bg(1, 0), state.D_bg(0, 0)), state.D_bg(2, 2), input.reference,
                      command, saturated, supervisor.reached_count() > 0);
     if (check_clearance) metrics.add_clearance(config.environment.clearance(state.r_g));
 
@@ -183,9 +183,9 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
       msg << "tracking error " << e << " m exceeds divergence.max_tracking_error = "
           << config.divergence.max_tracking_error << " m at t = " << t_next << " s";
       end_with(MissionStatus::Diverged, msg.str());
-    } else if (const double tilt = tilt_of(state); tilt > config.divergence.max_tilt) {
+    } else if (state.D_bg(2, 2) < cos_max_tilt) {
       std::ostringstream msg;
-      msg << "tilt " << tilt << " rad exceeds divergence.max_tilt = " << config.divergence.max_tilt
+      msg << "tilt " << tilt_of(state) << " rad exceeds divergence.max_tilt = " << config.divergence.max_tilt
           << " rad at t = " << t_next << " s";
       end_with(MissionStatus::Diverged, msg.str());
     } else if (check_clearance && config.environment.clearance(state.r_g) <= 0.0) {

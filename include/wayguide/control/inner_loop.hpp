@@ -41,7 +41,6 @@ struct InnerLoopGains {
 struct InnerLoopOutput {
   RotorCommand rotors;
   Vector3 force_command_g = Vector3::Zero();  ///< f̄, N
-  Vector3 desired_angles = Vector3::Zero();   ///< ᾱ (1-2-3), rad
   Vector3 torque_command_b = Vector3::Zero(); ///< τ̄, N m
   double thrust = 0.0;                        ///< T, N
 };

@@ -3,6 +3,7 @@
 /// The disturbance library (SPEC §6): sinusoids (the paper's default), constants, steps and sums.
 /// Forces are in ground coordinates (N), torques in body coordinates (N m).
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -30,8 +31,17 @@ class SinusoidalDisturbance final : public Disturbance {
   const SinusoidAxes& torque() const { return torque_; }
 
  private:
+  Wrench evaluate(double t) const;
+
   SinusoidAxes force_;
   SinusoidAxes torque_;
+  // RK4 asks for t, t + T/2 (twice) and t + T, and the next step starts at t + T: remembering
+  // the last two times cuts the sines from 24 to 12 a step. A pure cache: the wrench is the same
+  // with or without it. Not shared between threads (every run builds its own disturbance).
+  mutable double cached_t_[2] = {std::numeric_limits<double>::quiet_NaN(),
+                                 std::numeric_limits<double>::quiet_NaN()};
+  mutable Wrench cached_[2];
+  mutable int next_slot_ = 0;
 };
 
 /// A constant wrench.

@@ -41,7 +41,8 @@ class MetricsAccumulator {
  public:
   explicit MetricsAccumulator(const std::vector<Waypoint>& waypoints);
 
-  void add_step(double t, const Vector3& r_g, double heading, double tilt,
+  /// `cos_tilt` is D33, the cosine of the angle between z_b and z_g.
+  void add_step(double t, const Vector3& r_g, double heading, double cos_tilt,
                 const ReferenceSample& reference, const GuidanceCommand& command,
                 bool rotor_saturated, bool after_first_waypoint);
   void add_clearance(double clearance);
@@ -57,6 +58,7 @@ class MetricsAccumulator {
   double sum_sq_after_ = 0.0;
   std::size_t count_after_ = 0;
   double sum_sq_heading_ = 0.0;
+  double min_cos_tilt_ = 1.0;
   bool have_previous_ = false;
   Eigen::Vector4d previous_command_ = Eigen::Vector4d::Zero();
 };
