@@ -627,6 +627,51 @@ void evaluate_other_flight(Identification& fit, const FlightRecord& other) {
   for (int c = 0; c < 4; ++c) fit.channels[c].other_flight = q[c];
 }
 
+namespace {
+
+/// ρ̂, its quantile and the per-channel bounds from `fit.disturbance.d_hat`, trimmed at the ends
+/// where differences are one-sided.
+void summarise_disturbance(Identification& out, const Eigen::VectorXd& t, double level,
+                           bool sinusoid) {
+  const auto n = t.size();
+  const double step = (t(n - 1) - t(0)) / static_cast<double>(n - 1);
+  const Eigen::Index trim = std::min<Eigen::Index>(n / 10, static_cast<Eigen::Index>(0.5 / step));
+  std::vector<double> norms;
+  for (Eigen::Index k = trim; k < n - trim; ++k) norms.push_back(out.disturbance.d_hat.row(k).norm());
+  out.disturbance.rho = norms.empty() ? 0.0 : *std::max_element(norms.begin(), norms.end());
+  out.disturbance.rho_quantile = quantile(norms, level);
+  out.disturbance.quantile_level = level;
+  for (int c = 0; c < 4; ++c) {
+    std::vector<double> a;
+    for (Eigen::Index k = trim; k < n - trim; ++k) a.push_back(std::abs(out.disturbance.d_hat(k, c)));
+    out.channels[c].disturbance_max = a.empty() ? 0.0 : *std::max_element(a.begin(), a.end());
+    out.channels[c].disturbance_quantile = quantile(a, level);
+    if (sinusoid && n - 2 * trim > 10) {
+      out.channels[c].disturbance_sinusoid =
+          fit_sinusoid(t.segment(trim, n - 2 * trim).array() - t(0),
+                       out.disturbance.d_hat.col(c).segment(trim, n - 2 * trim));
+    }
+  }
+}
+
+}  // namespace
+
+void estimate_disturbance(Identification& fit, const FlightRecord& record, double quantile_level,
+                          bool sinusoid) {
+  check_uniform(record);
+  fit.disturbance.t = record.t;
+  fit.disturbance.d_hat = ChannelMatrix::Zero(record.size(), 4);
+  for (int c = 0; c < 4; ++c) {
+    const ChannelData d = channel_data(record, c, fit.smoothing_cutoff_hz);
+    // The integral state is not known on another record: start it from the one that explains
+    // the first second of the record best, i.e. the free run's.
+    const auto x0 = estimate_initial_state(d, fit.channels[c].value, fit.model, 0.0);
+    fit.disturbance.d_hat.col(c) = disturbance_channel(d, fit.channels[c].value, fit.model,
+                                                       x0[kZ], fit.smoothing_cutoff_hz);
+  }
+  summarise_disturbance(fit, record.t, quantile_level, sinusoid);
+}
+
 Identification identify(const FlightRecord& identification, const FlightRecord& validation,
                         const IdentifyOptions& options) {
   options.validate();
@@ -662,24 +707,8 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
     out.disturbance.d_hat.col(c) =
         disturbance_channel(d, out.channels[c].value, options.model, z0, options.smoothing_cutoff_hz);
   }
-  // ‖d̂‖ over the four channels, trimmed at the ends where differences are one-sided.
-  const auto n = identification.size();
-  const Eigen::Index trim = std::min<Eigen::Index>(n / 10, static_cast<Eigen::Index>(0.5 / out.step));
-  std::vector<double> norms;
-  for (Eigen::Index k = trim; k < n - trim; ++k) norms.push_back(out.disturbance.d_hat.row(k).norm());
-  out.disturbance.rho = norms.empty() ? 0.0 : *std::max_element(norms.begin(), norms.end());
-  out.disturbance.rho_quantile = quantile(norms, options.rho_quantile_level);
-  for (int c = 0; c < 4; ++c) {
-    std::vector<double> a;
-    for (Eigen::Index k = trim; k < n - trim; ++k) a.push_back(std::abs(out.disturbance.d_hat(k, c)));
-    out.channels[c].disturbance_max = a.empty() ? 0.0 : *std::max_element(a.begin(), a.end());
-    out.channels[c].disturbance_quantile = quantile(a, options.rho_quantile_level);
-    if (options.fit_disturbance_sinusoid && n - 2 * trim > 10) {
-      out.channels[c].disturbance_sinusoid =
-          fit_sinusoid(identification.t.segment(trim, n - 2 * trim).array() - identification.t(0),
-                       out.disturbance.d_hat.col(c).segment(trim, n - 2 * trim));
-    }
-  }
+  summarise_disturbance(out, identification.t, options.rho_quantile_level,
+                        options.fit_disturbance_sinusoid);
   out.validation_prediction = predict(out, validation);
   const auto q = fit_quality(out.validation_prediction);
   for (int c = 0; c < 4; ++c) out.channels[c].validation = q[c];

@@ -8,3 +8,7 @@ target_compile_definitions(wayguide_estimators_tests PRIVATE
   WAYGUIDE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 include(GoogleTest)
 gtest_discover_tests(wayguide_estimators_tests DISCOVERY_TIMEOUT 60)
+# The closed-loop tests fly the 6-DOF simulator and log through io's timeseries writer.
+if(TARGET wayguide_io)
+  target_link_libraries(wayguide_estimators_tests PRIVATE wayguide_io)
+endif()

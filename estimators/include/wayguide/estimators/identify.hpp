@@ -128,6 +128,12 @@ std::array<FitQuality, 4> fit_quality(const Prediction& prediction);
 /// Scores the fit on another flight of the same vehicle and stores it as `other_flight`.
 void evaluate_other_flight(Identification& fit, const FlightRecord& other);
 
+/// Replaces `fit.disturbance` (and the per-channel bounds) by d̂ on another record of the same
+/// vehicle, with the fitted gains: for a bound measured on a disturbed flight with gains
+/// identified on a calm one.
+void estimate_disturbance(Identification& fit, const FlightRecord& record,
+                          double quantile_level = 0.99, bool sinusoid = false);
+
 /// Simulates one channel from the initial state `x0` over the record's setpoints (RK4 at the
 /// record step, the delay interpolated): the model's position at each sample. For tests and for
 /// making logs from a known model.
