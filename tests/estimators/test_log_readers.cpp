@@ -86,17 +86,14 @@ TEST(UlogReader, WarnsAboutATruncatedLastMessage) {
   EXPECT_NE(u.warnings.front().find("truncated"), std::string::npos);
 }
 
-TEST(UlogReader, FlightRecordNamesTheMissingSetpointOrReadsZUp) {
+TEST(UlogReader, FlightRecordTakesLocalPositionAndTheSetpointTriplet) {
   const UlogFile u = read_ulog(kData + "/px4-ulog/sample_log_small.ulg");
-  // The sample's only setpoint sample has NaN local coordinates: either a clear error that says
-  // so, or a record; never garbage.
-  try {
-    const FlightRecord r = flight_record_from_ulog(u, "sample.ulg");
-    EXPECT_TRUE(r.position.allFinite());
-    EXPECT_GE(r.size(), 10);
-  } catch (const LogError& e) {
-    EXPECT_NE(std::string(e.what()).find("sample.ulg"), std::string::npos);
-  }
+  const FlightRecord r = flight_record_from_ulog(u, "sample.ulg");
+  EXPECT_NE(r.source.find("position_setpoint_triplet"), std::string::npos);
+  EXPECT_GT(r.size(), 100);
+  EXPECT_TRUE(r.position.allFinite());
+  EXPECT_TRUE(r.setpoint.allFinite());
+  for (Eigen::Index k = 1; k < r.size(); ++k) ASSERT_GT(r.t(k), r.t(k - 1));
 }
 
 TEST(AcslPreset, ReadsTheExcerptZUpWithSetpointDerivatives) {

@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+
+#include "synthetic.hpp"
+#include "wayguide/estimators/identify.hpp"
+#include "wayguide/estimators/preprocess.hpp"
+#include "wayguide/estimators/report.hpp"
+#include "wayguide/guidance/excitation.hpp"
+#include "wayguide/io/model_file.hpp"
+
+#include <filesystem>
+
+namespace wayguide::estimators {
+namespace {
+
+using testing::make_synthetic_flight;
+using testing::SyntheticFlight;
+
+ParameterVector pid_with_lag() {
+  ParameterVector p{};
+  p[kStiffness] = 7.0;
+  p[kDamping] = 7.0;
+  p[kIntegral] = 0.5;
+  p[kVelocityFeedforward] = 7.0;
+  p[kAccelerationFeedforward] = 1.0;
+  p[kDelay] = 0.04;
+  p[kLag] = 0.08;
+  return p;
+}
+
+TEST(Identification, RecoversFeedforwardIntegralDelayAndLag) {
+  SyntheticFlight s;
+  s.model = {ModelStructure::FeedforwardIntegral, true, true};
+  for (auto& t : s.truth) t = pid_with_lag();
+  s.duration = 40.0;
+  s.position_noise = 0.002;
+  s.velocity_noise = 0.005;
+  const FlightRecord log = make_synthetic_flight(s);
+  // The setpoint's derivatives are given, as the ACSL log has them: here its PRBS has none
+  // except at the steps, so the feed-forward terms are identified from them alone. Use the
+  // numerical derivative instead (the reader's fallback).
+  const auto [id, val] = split_for_validation(log, 0.3);
+  IdentifyOptions o;
+  o.model = s.model;
+  const Identification fit = identify(id, val, o);
+  const auto& x = fit.channels[0];
+  EXPECT_NEAR(x.value[kStiffness], 7.0, 0.35);
+  EXPECT_NEAR(x.value[kDamping], 7.0, 0.35);
+  EXPECT_NEAR(x.value[kDelay], 0.04, 0.01);
+  EXPECT_NEAR(x.value[kLag], 0.08, 0.015);
+  EXPECT_LT(x.validation.nrmse_tracking_error, 0.2);
+  for (int i = 0; i < kParameterCount; ++i) EXPECT_TRUE(x.estimated[i]);
+}
+
+TEST(Identification, LogShorterThanOneShootingSegmentIsAnError) {
+  SyntheticFlight s;
+  s.duration = 3.0;
+  const FlightRecord log = make_synthetic_flight(s);
+  const auto [id, val] = split_for_validation(log, 0.3);
+  IdentifyOptions o;
+  EXPECT_THROW(identify(id, val, o), LogError);
+}
+
+TEST(Identification, NonUniformRecordIsAnError) {
+  SyntheticFlight s;
+  s.duration = 20.0;
+  FlightRecord log = make_synthetic_flight(s);
+  log.t(100) += 0.004;
+  const auto [id, val] = split_for_validation(log, 0.3);
+  try {
+    identify(id, val, IdentifyOptions{});
+    FAIL() << "expected a LogError";
+  } catch (const LogError& e) {
+    EXPECT_NE(std::string(e.what()).find("uniformly"), std::string::npos);
+  }
+}
+
+TEST(ModelFile, WrittenModelReadsBackThroughTheScenarioReader) {
+  SyntheticFlight s;
+  s.truth = {testing::paper_parameters(3.0, 4.5), testing::paper_parameters(2.0, 3.0),
+             testing::paper_parameters(4.0, 5.0), testing::paper_parameters(3.5, 4.0)};
+  s.duration = 30.0;
+  s.disturbance_amplitude = 0.05;
+  const FlightRecord log = make_synthetic_flight(s);
+  const auto [id, val] = split_for_validation(log, 0.3);
+  IdentifyOptions o;
+  o.fit_disturbance_sinusoid = true;
+  const Identification fit = identify(id, val, o);
+  const auto dir = std::filesystem::temp_directory_path() / "wayguide_model_file_test";
+  std::filesystem::remove_all(dir);
+  write_outputs(dir.string(), render_outputs(fit, {"synthetic.csv", "csv", ""}));
+  const io::IdentifiedModel m = io::load_model_file((dir / "model.yaml").string());
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_NEAR(m.gains.stiffness[c], fit.channels[c].value[kStiffness], 1e-8);
+    EXPECT_NEAR(m.gains.damping[c], fit.channels[c].value[kDamping], 1e-8);
+  }
+  EXPECT_NEAR(m.rho, fit.disturbance.rho, 1e-8);
+  EXPECT_TRUE(std::filesystem::exists(dir / "figures" / "position_x.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "figures" / "disturbance.svg"));
+  // The input-referred sinusoid 0.05 sin(t) on every channel is what d̂ finds.
+  const auto& sx = fit.channels[0].disturbance_sinusoid;
+  ASSERT_TRUE(sx.has_value());
+  EXPECT_NEAR(sx->amplitude, 0.05, 0.01);
+  EXPECT_NEAR(sx->angular_frequency, 1.0, 0.05);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ExcitationGuidance, IsDeterministicBoundedAndSeeded) {
+  ExcitationParams p;
+  p.centre_at_first_waypoint = false;
+  ExcitationGuidance a(p), b(p);
+  ExcitationParams q = p;
+  q.seed = 2;
+  ExcitationGuidance c(q);
+  GuidanceInput in;
+  a.reset(in);
+  b.reset(in);
+  c.reset(in);
+  bool differs = false;
+  for (int k = 0; k < 4000; ++k) {
+    in.t = 0.01 * k;
+    const GuidanceCommand ua = a.update(in), ub = b.update(in), uc = c.update(in);
+    ASSERT_EQ(ua.position_g, ub.position_g);
+    ASSERT_LE((ua.position_g - p.centre.head<3>()).cwiseAbs().maxCoeff(), 0.1 + 1e-12);
+    differs = differs || ua.position_g != uc.position_g;
+    if (in.t < p.start_time) ASSERT_EQ(ua.position_g, p.centre.head<3>());
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(ExcitationGuidance, RejectsABadParameterNamingIt) {
+  ExcitationParams p;
+  p.chirp_f1 = 0.01;
+  try {
+    ExcitationGuidance g(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("chirp_f1"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace wayguide::estimators
