@@ -470,8 +470,9 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
   fit.standard_error.fill(kNaN);
   if (o.compute_covariance) {
     ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
+    // Sparse QR: the Jacobian is block-sparse (one initial state per segment), so its cost
+    // grows linearly with the log, where a dense SVD grows with its cube.
+    co.algorithm_type = ceres::SPARSE_QR;
     co.num_threads = 1;
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks = {{theta.data(), theta.data()}};
