@@ -1,0 +1,14 @@
+# wayguide_mpc: the MPC guidance, the only target that links Ipopt (docs/mpc.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+file(GLOB WAYGUIDE_MPC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(wayguide_mpc ${WAYGUIDE_MPC_SOURCES})
+add_library(wayguide::mpc ALIAS wayguide_mpc)
+target_include_directories(wayguide_mpc
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Ipopt stays PRIVATE: no public header includes it, so users of the target never see its
+# include paths or its -DHAVE_CSTDDEF.
+target_link_libraries(wayguide_mpc PUBLIC wayguide_io wayguide_core PRIVATE PkgConfig::IPOPT)
+target_compile_options(wayguide_mpc PRIVATE ${WAYGUIDE_WARNINGS})

@@ -1,0 +1,23 @@
+#pragma once
+/// @file
+/// Registers the MPC guidance laws with the scenario-driven registry:
+///  - "mpc":    MpcGuidance on the nominal or identified reduced model (docs/mpc.md);
+///  - "mpc-do": the offset-free variant with the input-disturbance observer.
+/// Their builders read `guidance.mpc` / `guidance.mpc-do`: horizon, step, and the nested
+/// mappings weights, constraints, solver (and observer for mpc-do); unknown keys are errors that
+/// name the file, line and key.
+
+#include "wayguide/io/guidance_registry.hpp"
+#include "wayguide/mpc/mpc_params.hpp"
+
+namespace wayguide::mpc {
+
+/// Adds "mpc" and "mpc-do" to `registry`.
+void register_mpc_guidance(io::GuidanceRegistry& registry);
+
+/// Reads MpcParams from a guidance.<name> mapping, with thrust defaults from the context
+/// (min 0.2 m g, max 0.8 of the rotors' total); throws io::ConfigError naming file, line, key.
+MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
+                          bool disturbance_observer);
+
+}  // namespace wayguide::mpc

@@ -1,0 +1,108 @@
+#include "wayguide/mpc/register.hpp"
+
+#include <stdexcept>
+
+#include "wayguide/mpc/mpc_guidance.hpp"
+
+namespace wayguide::mpc {
+namespace {
+
+int read_int(io::YamlMap& m, const std::string& key, int fallback, int max) {
+  const std::uint64_t v = m.unsigned_integer(key, static_cast<std::uint64_t>(fallback));
+  if (v > static_cast<std::uint64_t>(max)) m.fail(key, "must be <= " + std::to_string(max));
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
+                          bool disturbance_observer) {
+  MpcParams p = disturbance_observer ? MpcParams::offset_free() : MpcParams{};
+  // Thrust defaults scale with the vehicle: keep a fifth of hover as the least vertical thrust
+  // and a fifth of the rotors' total in reserve for the attitude loop.
+  const double hover = context.vehicle_mass * context.gravity;
+  p.constraints.min_thrust = 0.2 * hover;
+  p.constraints.max_thrust =
+      context.max_total_thrust > 0.0 ? 0.8 * context.max_total_thrust : 2.5 * hover;
+
+  p.horizon = read_int(map, "horizon", p.horizon, 500);
+  p.step = map.positive("step", p.step);
+
+  io::YamlMap w = map.map("weights");
+  p.weights.tracking = w.vector("tracking", p.weights.tracking, 4);
+  p.weights.rate_tracking = w.vector("rate_tracking", p.weights.rate_tracking, 4);
+  p.weights.command_rate = w.vector("command_rate", p.weights.command_rate, 4);
+  p.weights.terminal = w.positive("terminal", p.weights.terminal);
+  p.weights.speed_slack = w.positive("speed_slack", p.weights.speed_slack);
+  p.weights.obstacle_slack = w.positive("obstacle_slack", p.weights.obstacle_slack);
+  w.finish();
+
+  io::YamlMap c = map.map("constraints");
+  p.constraints.max_tilt = c.positive("max_tilt", p.constraints.max_tilt);
+  p.constraints.min_thrust = c.nonnegative("min_thrust", p.constraints.min_thrust);
+  p.constraints.max_thrust = c.positive("max_thrust", p.constraints.max_thrust);
+  if (context.max_total_thrust > 0.0 && p.constraints.max_thrust > context.max_total_thrust)
+    c.fail("max_thrust", "exceeds the rotors' total thrust " +
+                             std::to_string(context.max_total_thrust) + " N");
+  p.constraints.max_speed = c.positive("max_speed", p.constraints.max_speed);
+  p.constraints.max_command_offset =
+      c.positive("max_command_offset", p.constraints.max_command_offset);
+  p.constraints.obstacle_margin = c.nonnegative("obstacle_margin", p.constraints.obstacle_margin);
+  p.constraints.ignore_boxes = c.boolean("ignore_boxes", p.constraints.ignore_boxes);
+  c.finish();
+
+  io::YamlMap s = map.map("solver");
+  MpcSolverOptions& o = p.solver;
+  o.max_iterations = read_int(s, "max_iterations", o.max_iterations, 100000);
+  o.max_cpu_time = s.positive("max_cpu_time", o.max_cpu_time);
+  o.tolerance = s.positive("tolerance", o.tolerance);
+  o.acceptable_tolerance = s.positive("acceptable_tolerance", o.acceptable_tolerance);
+  o.acceptable_iterations = read_int(s, "acceptable_iterations", o.acceptable_iterations, 1000);
+  o.warm_start = s.boolean("warm_start", o.warm_start);
+  o.mu_init = s.positive("mu_init", o.mu_init);
+  o.warm_start_push = s.positive("warm_start_push", o.warm_start_push);
+  o.mu_strategy = s.choice("mu_strategy", o.mu_strategy, {"monotone", "adaptive"});
+  o.print_level = read_int(s, "print_level", o.print_level, 12);
+  s.finish();
+
+  if (disturbance_observer) {
+    io::YamlMap b = map.map("observer");
+    p.observer.disturbance_noise = b.vector("disturbance_noise", p.observer.disturbance_noise, 4);
+    p.observer.position_noise = b.positive("position_noise", p.observer.position_noise);
+    p.observer.velocity_noise = b.positive("velocity_noise", p.observer.velocity_noise);
+    p.observer.model_noise = b.nonnegative("model_noise", p.observer.model_noise);
+    b.finish();
+  }
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    map.fail_here(e.what());
+  }
+  return p;
+}
+
+void register_mpc_guidance(io::GuidanceRegistry& registry) {
+  const auto builder = [](bool observer, const char* name) {
+    return [observer, name](io::YamlMap& map, const io::GuidanceContext& ctx)
+               -> std::unique_ptr<Guidance> {
+      const MpcParams params = read_mpc_params(map, ctx, observer);
+      MpcVehicle vehicle;
+      vehicle.mass = ctx.vehicle_mass;
+      vehicle.gravity = ctx.gravity;
+      vehicle.guidance_step = ctx.step;
+      try {
+        return std::make_unique<MpcGuidance>(params, ctx.model, vehicle, ctx.environment, name);
+      } catch (const std::invalid_argument& e) {
+        map.fail_here(e.what());
+      }
+    };
+  };
+  registry.add("mpc",
+               "model predictive guidance on the reduced model, solved with Ipopt (docs/mpc.md)",
+               builder(false, "mpc"));
+  registry.add("mpc-do",
+               "offset-free MPC: the mpc with an input-disturbance Kalman filter (docs/mpc.md)",
+               builder(true, "mpc-do"));
+}
+
+}  // namespace wayguide::mpc

@@ -1,0 +1,87 @@
+#include <gtest/gtest.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include "wayguide/mpc/mpc_guidance.hpp"
+#include "wayguide/mpc/register.hpp"
+
+namespace wayguide::mpc {
+namespace {
+
+io::GuidanceContext context() {
+  io::GuidanceContext ctx;
+  ctx.max_total_thrust = 32.4;
+  return ctx;
+}
+
+std::unique_ptr<Guidance> build(const std::string& name, const std::string& yaml) {
+  io::GuidanceRegistry registry;
+  register_mpc_guidance(registry);
+  io::YamlMap map(YAML::Load(yaml), "scenario.yaml", "guidance." + name);
+  return registry.build(name, map, context());
+}
+
+TEST(MpcRegistry, AddsBothVariants) {
+  io::GuidanceRegistry registry;
+  register_mpc_guidance(registry);
+  EXPECT_TRUE(registry.contains("mpc"));
+  EXPECT_TRUE(registry.contains("mpc-do"));
+}
+
+TEST(MpcRegistry, BuildsWithDefaultsFromAnEmptyMapping) {
+  const auto g = build("mpc", "{}");
+  const auto* m = dynamic_cast<const MpcGuidance*>(g.get());
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->name(), "mpc");
+  EXPECT_EQ(m->params().horizon, 20);
+  EXPECT_DOUBLE_EQ(m->params().step, 0.05);
+  EXPECT_FALSE(m->params().disturbance_observer);
+  EXPECT_NEAR(m->params().constraints.max_thrust, 0.8 * 32.4, 1e-12);
+  const auto d = build("mpc-do", "");
+  EXPECT_TRUE(dynamic_cast<const MpcGuidance*>(d.get())->params().disturbance_observer);
+}
+
+TEST(MpcRegistry, ReadsNestedKeys) {
+  const auto g = build("mpc-do",
+                       "horizon: 10\nstep: 0.1\nweights: {terminal: 5, tracking: [1, 2, 3, 4]}\n"
+                       "constraints: {max_tilt: 0.2, max_speed: 1.5}\n"
+                       "solver: {max_iterations: 30, mu_strategy: adaptive}\n"
+                       "observer: {disturbance_noise: 0.5}\n");
+  const MpcParams& p = dynamic_cast<const MpcGuidance*>(g.get())->params();
+  EXPECT_EQ(p.horizon, 10);
+  EXPECT_DOUBLE_EQ(p.step, 0.1);
+  EXPECT_DOUBLE_EQ(p.weights.terminal, 5.0);
+  EXPECT_DOUBLE_EQ(p.weights.tracking[3], 4.0);
+  EXPECT_DOUBLE_EQ(p.constraints.max_tilt, 0.2);
+  EXPECT_DOUBLE_EQ(p.constraints.max_speed, 1.5);
+  EXPECT_EQ(p.solver.max_iterations, 30);
+  EXPECT_EQ(p.solver.mu_strategy, "adaptive");
+  EXPECT_DOUBLE_EQ(p.observer.disturbance_noise[2], 0.5);
+}
+
+TEST(MpcRegistry, RejectsAnUnknownKeyByName) {
+  try {
+    build("mpc", "weights: {tracking: 1, trackign: 2}\n");
+    FAIL() << "no error for an unknown key";
+  } catch (const io::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("trackign"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scenario.yaml"), std::string::npos) << e.what();
+  }
+  // The observer belongs to mpc-do only.
+  EXPECT_THROW(build("mpc", "observer: {position_noise: 0.1}\n"), io::ConfigError);
+}
+
+TEST(MpcRegistry, RejectsBadValuesNamingTheField) {
+  try {
+    build("mpc", "step: 0.033\n");
+    FAIL() << "no error for a step that is not a multiple of the guidance step";
+  } catch (const io::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mpc.step"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(build("mpc", "constraints: {max_thrust: 40}\n"), io::ConfigError);
+  EXPECT_THROW(build("mpc", "constraints: {max_tilt: 2.0}\n"), io::ConfigError);
+  EXPECT_THROW(build("mpc", "horizon: 0\n"), io::ConfigError);
+}
+
+}  // namespace
+}  // namespace wayguide::mpc
