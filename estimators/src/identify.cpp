@@ -448,6 +448,23 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
                               ": the output-error fit failed: " + summary.BriefReport());
   }
   fit.value = theta;
+  // A stiffness on its lower bound means the data did not determine the channel's input gain:
+  // d̂ = (...)/k would be meaningless, so this is a failed fit, not a model.
+  if (theta[kStiffness] <= 1.01 * parameter_bounds(kStiffness, o).lower) {
+    throw IdentificationError(std::string("channel ") + fit.name +
+                              ": the stiffness ran to its lower bound (" +
+                              std::to_string(theta[kStiffness]) +
+                              "): the log does not determine this channel; choose a time window "
+                              "where its setpoint moves, or another model structure");
+  }
+  for (int i = 0; i < kParameterCount; ++i) {
+    const Bounds b = parameter_bounds(i, o);
+    if (free[static_cast<std::size_t>(i)] && i != kStiffness && i != kDelay &&
+        theta[i] <= 1.01 * b.lower + 1e-9) {
+      warnings.push_back(std::string("channel ") + fit.name + ": " + parameter_name(i) +
+                         " is at its lower bound (" + std::to_string(theta[i]) + ")");
+    }
+  }
 
   // The raw residual variance scales the covariance (Ceres assumes unit-variance residuals).
   double ssr = 0.0;

@@ -1,0 +1,53 @@
+// Speed of the identification (issue 4): a log of N seconds at 100 Hz, four channels, the
+// paper's structure (and, for comparison, feedforward-integral with delay and lag). The target
+// is "well under a second" for 60 s; the log-length sweep shows how it grows.
+#include <benchmark/benchmark.h>
+
+#include "../../tests/estimators/synthetic.hpp"
+#include "wayguide/estimators/preprocess.hpp"
+
+namespace est = wayguide::estimators;
+
+static est::FlightRecord make_log(double seconds) {
+  est::testing::SyntheticFlight s;
+  s.truth = {est::testing::paper_parameters(3.0, 4.5), est::testing::paper_parameters(2.5, 4.0),
+             est::testing::paper_parameters(4.0, 5.0), est::testing::paper_parameters(3.0, 4.5)};
+  s.duration = seconds;
+  return est::testing::make_synthetic_flight(s);
+}
+
+static void BM_IdentifyPaper(benchmark::State& state) {
+  const est::FlightRecord log = make_log(static_cast<double>(state.range(0)));
+  const auto parts = est::split_for_validation(log, 0.3);
+  est::IdentifyOptions o;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(est::identify(parts.first, parts.second, o));
+  }
+  state.counters["log_s"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_IdentifyPaper)->Arg(15)->Arg(30)->Arg(60)->Arg(120)->Arg(240)
+    ->Unit(benchmark::kMillisecond);
+
+static void BM_IdentifyPaperNoCovariance(benchmark::State& state) {
+  const est::FlightRecord log = make_log(static_cast<double>(state.range(0)));
+  const auto parts = est::split_for_validation(log, 0.3);
+  est::IdentifyOptions o;
+  o.compute_covariance = false;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(est::identify(parts.first, parts.second, o));
+  }
+}
+BENCHMARK(BM_IdentifyPaperNoCovariance)->Arg(60)->Unit(benchmark::kMillisecond);
+
+static void BM_IdentifyFeedforwardIntegralDelayLag(benchmark::State& state) {
+  const est::FlightRecord log = make_log(static_cast<double>(state.range(0)));
+  const auto parts = est::split_for_validation(log, 0.3);
+  est::IdentifyOptions o;
+  o.model = {est::ModelStructure::FeedforwardIntegral, true, true};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(est::identify(parts.first, parts.second, o));
+  }
+}
+BENCHMARK(BM_IdentifyFeedforwardIntegralDelayLag)->Arg(60)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
