@@ -70,11 +70,12 @@ std::string svg_plot(const std::string& title, const std::string& y_label,
   for (int i = 0; i <= 4; ++i) {
     const double xv = x0 + (x1 - x0) * i / 4.0, yv = y0 + (y1 - y0) * i / 4.0;
     o << "<text x=\"" << px(xv) << "\" y=\"" << H - B + 15 << "\" text-anchor=\"middle\">"
-      << num(std::round(xv * 10) / 10) << "</text>\n";
+      << num(std::round((xv - x0) * 10) / 10) << "</text>\n";
     o << "<text x=\"" << L - 5 << "\" y=\"" << py(yv) + 4 << "\" text-anchor=\"end\">"
       << num(std::round(yv * 1000) / 1000) << "</text>\n";
   }
-  o << "<text x=\"" << W / 2 << "\" y=\"" << H - 5 << "\" text-anchor=\"middle\">t [s]</text>\n"
+  o << "<text x=\"" << W / 2 << "\" y=\"" << H - 5 << "\" text-anchor=\"middle\">t - " << num(x0)
+    << " [s]</text>\n"
     << "<text x=\"14\" y=\"" << H / 2 << "\" transform=\"rotate(-90 14 " << H / 2
     << ")\" text-anchor=\"middle\">" << y_label << "</text>\n";
   int legend = 0;
