@@ -293,6 +293,7 @@ void MpcGuidance::solve(const GuidanceInput& input) {
   record.t = input.t;
   record.iterations = out.iterations;
   record.solve_time_ms = out.solve_time_ms;
+  record.cpu_time_ms = 1e3 * out.cpu_time_s;
   const double budget_left = params_.solver.max_cpu_time - out.cpu_time_s;
   if (!out.success && !out.cpu_cap_hit && start.has_multipliers && budget_left > 0.0) {
     // A warm start whose multipliers no longer fit (the reference switched, a constraint became
@@ -304,6 +305,7 @@ void MpcGuidance::solve(const GuidanceInput& input) {
     out = solver_->solve(*problem_, start, solution, budget_left);
     record.iterations += out.iterations;
     record.solve_time_ms += out.solve_time_ms;
+    record.cpu_time_ms += 1e3 * out.cpu_time_s;
   }
   record.status = out.status_name;
 

@@ -44,7 +44,8 @@ struct SolveRecord {
   double t = 0.0;            ///< s
   std::string status;        ///< Ipopt's return status, e.g. "Solve_Succeeded"
   int iterations = 0;
-  double solve_time_ms = 0.0;
+  double solve_time_ms = 0.0;  ///< wall time
+  double cpu_time_ms = 0.0;    ///< process CPU time (what Ipopt's max_cpu_time counts)
   bool fallback = false;     ///< the command did not come from this solve
   bool retried = false;      ///< a failed warm start was retried cold (times and iterations summed)
   std::string first_status;  ///< the warm attempt's status when retried
