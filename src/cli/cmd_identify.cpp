@@ -4,6 +4,7 @@
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 
 #include <fstream>
+#include <limits>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -28,6 +29,7 @@ struct IdentifyArgs {
   bool delay = false;
   bool lag = false;
   std::string validate;
+  std::string rho_from;
   std::string out;
   std::vector<double> window;
   bool no_motion_detect = false;
@@ -97,6 +99,19 @@ int identify(const IdentifyArgs& a) {
     whole.step = fit.step;
     est::evaluate_other_flight(fit, est::preprocess_whole(other, whole));
   }
+  if (!a.rho_from.empty()) {
+    est::PreprocessOptions whole = pre;
+    whole.t_begin = -std::numeric_limits<double>::infinity();
+    whole.t_end = std::numeric_limits<double>::infinity();
+    if (!a.window.empty()) {
+      whole.t_begin = a.window[0];
+      whole.t_end = a.window[1];
+    }
+    whole.step = fit.step;
+    est::estimate_disturbance(fit, est::preprocess_whole(read(a.rho_from, a, format), whole),
+                              opt.rho_quantile_level, opt.fit_disturbance_sinusoid);
+    fit.warnings.push_back("rho and d^ measured on " + a.rho_from + " with these gains");
+  }
   est::ReportContext ctx{a.log, format, a.validate};
   const auto outputs = est::render_outputs(fit, ctx);
   est::write_outputs(a.out, outputs);
@@ -143,6 +158,9 @@ void add_identify_command(CLI::App& app) {
   cmd->add_flag("--lag", a->lag, "Also fit a first-order lag on the acceleration");
   cmd->add_option("--validate", a->validate,
                   "Another flight of the same vehicle to score the model on (*_other_flight)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--rho-from", a->rho_from,
+                  "Measure d^ and rho on this (disturbed) flight with the gains fitted on LOG")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--out", a->out, "Output folder")->required();
   cmd->add_option("--window", a->window, "Time window T0,T1 of the log to use, s")->delimiter(',');
