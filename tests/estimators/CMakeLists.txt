@@ -8,7 +8,6 @@ target_compile_definitions(wayguide_estimators_tests PRIVATE
   WAYGUIDE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 include(GoogleTest)
 gtest_discover_tests(wayguide_estimators_tests DISCOVERY_TIMEOUT 60)
-# The closed-loop tests fly the 6-DOF simulator and log through io's timeseries writer.
-if(TARGET wayguide_io)
-  target_link_libraries(wayguide_estimators_tests PRIVATE wayguide_io)
-endif()
+# The closed-loop tests fly the 6-DOF simulator and log through io's timeseries writer;
+# The command test drives `wayguide identify` through wayguide_app (src/cli).
+target_link_libraries(wayguide_estimators_tests PRIVATE wayguide_io wayguide_app)

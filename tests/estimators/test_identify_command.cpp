@@ -1,0 +1,57 @@
+// `wayguide identify` as a user runs it: a model on success, nothing on failure.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "commands.hpp"
+#include "six_dof_flight.hpp"
+
+namespace wayguide::estimators {
+namespace {
+
+namespace fs = std::filesystem;
+
+int run_cli(const std::vector<std::string>& args) {
+  CLI::App app("wayguide");
+  cli::add_identify_command(app);
+  std::vector<std::string> argv = args;
+  std::reverse(argv.begin(), argv.end());  // CLI11 takes a reversed vector
+  try {
+    app.parse(argv);
+  } catch (const CLI::ParseError& e) {
+    return e.get_exit_code();
+  }
+  return 0;
+}
+
+TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
+  const fs::path dir = fs::temp_directory_path() / "wayguide_identify_cmd_ok";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  testing::ExcitationFlight f;
+  f.duration = 30.0;
+  f.paper_disturbance = false;
+  std::ofstream(dir / "timeseries.csv") << testing::excitation_flight_csv(f);
+  const int rc = run_cli({"identify", (dir / "timeseries.csv").string(), "--window", "3,30",
+                          "--no-motion-detect", "-q", "--out", (dir / "out").string()});
+  EXPECT_EQ(rc, 0);
+  EXPECT_TRUE(fs::exists(dir / "out" / "model.yaml"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "validation.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "tracking_error_z.svg"));
+  fs::remove_all(dir);
+}
+
+TEST(IdentifyCommand, FailedFitWritesNoModel) {
+  const fs::path out = fs::temp_directory_path() / "wayguide_identify_cmd_fail";
+  fs::remove_all(out);
+  // Two seconds of NanoBench: too short to identify from.
+  const int rc = run_cli({"identify", std::string(WAYGUIDE_TEST_DATA_DIR) +
+                                          "/nanobench/pid_aligned_excerpt.csv",
+                          "--format", "nanobench", "--out", out.string()});
+  EXPECT_NE(rc, 0);
+  EXPECT_FALSE(fs::exists(out / "model.yaml"));
+}
+
+}  // namespace
+}  // namespace wayguide::estimators
