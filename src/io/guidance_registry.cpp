@@ -50,7 +50,7 @@ AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
     // κ(0) at the bound the log implies (the proof of Prop. 1: κ1 > ‖B1‖ρ, κ2 > B2ρ, κ3 > B3ρ),
     // so that the sliding mode holds from t = 0.
     YamlMap k = p.map("kappa0_from_rho");
-    const double margin = k.positive("margin", 1.2);
+    const double margin = k.positive("margin", 1.0);
     const double rho = k.has("rho") ? k.nonnegative("rho", 0.0) : ctx.rho_hat;
     k.finish();
     if (rho < 0.0)

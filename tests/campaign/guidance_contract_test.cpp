@@ -1,3 +1,4 @@
+#include <cctype>
 // Contract tests that every registered guidance law passes, and the paper scenario end to end for
 // each law this issue adds.
 #include <gtest/gtest.h>
@@ -66,7 +67,12 @@ TEST_P(EveryGuidanceLaw, HasItsRegisteredName) { EXPECT_EQ(build()->name(), GetP
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryGuidanceLaw,
                          ::testing::ValuesIn(cli::make_registry().names()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& info) {
+                           std::string name = info.param;  // "mpc-do" is no valid test name
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
 
 // ---- the paper scenario end to end, for each law this issue adds ---------------------------
 
