@@ -46,7 +46,9 @@ struct MpcSolverOptions {
   double acceptable_tolerance = 1.0e-4;  ///< Ipopt acceptable_tol
   int acceptable_iterations = 5;     ///< Ipopt acceptable_iter
   bool warm_start = true;            ///< shifted previous primal-dual solution as the start
-  double mu_init = 1.0e-3;           ///< barrier parameter of warm starts (cold starts: 0.1)
+  /// Barrier parameter of warm starts (cold starts: 0.1). Measured on the paper flight at
+  /// N = 20: 1e-3 → 3 iterations median, 1e-5 → 2, 1e-6 → 3, 1e-7 → 1 (same trajectory).
+  double mu_init = 1.0e-7;
   double warm_start_push = 1.0e-6;   ///< warm_start_bound_push, _mult_bound_push, _slack_bound_push
   std::string mu_strategy = "monotone";  ///< "monotone" or "adaptive"
   int print_level = 0;               ///< Ipopt print_level, 0..12
