@@ -184,7 +184,12 @@ std::vector<std::pair<std::string, YAML::Node>> read_overrides(YamlMap& map, con
   const YAML::Node node = map.node(key);
   if (!node) return out;
   if (!node.IsMap()) map.fail(key, "expected a mapping of dotted paths to values");
-  for (const auto& item : node) out.emplace_back(item.first.as<std::string>(), item.second);
+  for (const auto& item : node) {
+    // A complex key (`? {a: b}`) is valid YAML but not a path; as<string>() would throw a
+    // yaml-cpp error without the file's name (found by fuzz_campaign).
+    if (!item.first.IsScalar()) map.fail(key, "keys must be dotted paths (text)");
+    out.emplace_back(item.first.Scalar(), item.second);
+  }
   return out;
 }
 
@@ -207,7 +212,10 @@ std::vector<Setting> read_settings(YamlMap& top) {
       const std::string name = sw.string("name", "");
       if (name.empty()) sw.fail("name", "a sweep needs a name (it labels its settings)");
       std::vector<std::string> paths;
-      for (const YAML::Node& p : sw.sequence("paths")) paths.push_back(p.as<std::string>());
+      for (const YAML::Node& p : sw.sequence("paths")) {
+        if (!p.IsScalar()) sw.fail("paths", "expected a list of dotted paths (text)");
+        paths.push_back(p.Scalar());
+      }
       if (sw.has("path")) paths.push_back(sw.string("path", ""));
       if (paths.empty()) sw.fail_here("a sweep needs path (or paths)");
       const bool by_scale = sw.has("scale");

@@ -1,0 +1,52 @@
+// Inputs the fuzzers (tests/fuzz/) found that broke a reader's contract, kept so they stay fixed.
+// Each reader must return or throw its documented error naming the file; the original inputs are
+// also in tests/fuzz/corpus/<reader>/regression-*, which every fuzzing run replays first.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "wayguide/io/campaign.hpp"
+#include "wayguide/io/guidance_registry.hpp"
+#include "wayguide/io/yaml_util.hpp"
+
+namespace wayguide::io {
+namespace {
+
+// Placed beside the paper's scenario, as fuzz_campaign places its inputs.
+const std::string kCampaignFile = std::string(WAYGUIDE_SOURCE_DIR) + "/experiments/paper/fuzz.yaml";
+
+void expect_config_error_naming_the_file(const std::string& yaml, const std::string& key) {
+  const GuidanceRegistry registry = GuidanceRegistry::with_core_laws();
+  try {
+    (void)parse_campaign(YAML::Load(yaml), kCampaignFile, true, registry);
+    FAIL() << "no error for:\n" << yaml;
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("fuzz.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find(key), std::string::npos) << what;
+  }
+  // Anything else (yaml-cpp's BadConversion before the fix) escapes and fails the test.
+}
+
+// fuzz_campaign: a complex YAML key (`? ...`) in a setting's `set:` map threw yaml-cpp's
+// "bad conversion" without the file's name.
+TEST(CampaignFuzzRegression, ComplexKeyInSetIsAConfigError) {
+  expect_config_error_naming_the_file(
+      "name: c\nscenarios: [scenario.yaml]\nmethods: [agsmc]\nseeds: [1]\n"
+      "settings:\n  - name: s\n    set:\n      ? path: guidance.agsmc.epsilon.0\n      : 1\n",
+      "set");
+}
+
+// Same defect, found by reading the code the finding pointed at: a sweep's `paths` holding a map.
+TEST(CampaignFuzzRegression, NonTextSweepPathIsAConfigError) {
+  expect_config_error_naming_the_file(
+      "name: c\nscenarios: [scenario.yaml]\nmethods: [agsmc]\nseeds: [1]\n"
+      "settings:\n  - name: s\n    sweep:\n      name: e\n      paths: [{a: b}]\n"
+      "      values: [1, 2]\n",
+      "paths");
+}
+
+}  // namespace
+}  // namespace wayguide::io
