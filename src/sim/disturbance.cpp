@@ -63,6 +63,7 @@ Wrench StepDisturbance::wrench(double t, const PlantState& /*state*/) const {
 }
 
 Wrench SumDisturbance::wrench(double t, const PlantState& state) const {
+  if (terms_.size() == 1) return terms_.front()->wrench(t, state);  // the common case, on the hot path
   Wrench total;
   for (const auto& term : terms_) {
     const Wrench w = term->wrench(t, state);
