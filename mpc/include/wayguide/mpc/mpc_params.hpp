@@ -37,7 +37,9 @@ struct MpcConstraints {
 /// How Ipopt is run (docs/mpc.md, "Solver"). The iteration cap is the main limit, so that the
 /// same configuration gives the same numbers on any machine; the CPU cap is a safety net.
 struct MpcSolverOptions {
-  int max_iterations = 60;           ///< Ipopt max_iter (≥ 0): the limit that binds
+  /// Ipopt max_iter (≥ 0): the limit that binds. Warm solves need 1–9 iterations; the cold
+  /// first solve of a constrained manoeuvre took 54 in the tilt test, hence the margin.
+  int max_iterations = 100;
   /// Ipopt max_cpu_time per MPC step, s (> 0): a safety net, hits are counted. Generous by
   /// default because CPU time depends on machine load, and a cap that binds makes results
   /// depend on it; a real-time deployment sets it below the MPC step (docs/mpc.md).
