@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "wayguide/guidance/tracking_errors.hpp"
 #include "wayguide/math/rotation.hpp"
 
 namespace wayguide {
@@ -47,16 +48,15 @@ AgsmcGuidance::AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains&
                              std::string name)
     : params_((params.validate(), params)), model_((model.validate(), model)), name_(std::move(name)) {}
 
-AgsmcGuidance::Errors AgsmcGuidance::errors(const GuidanceInput& in) const {
-  const ReferenceSample& ref = in.reference;
+AgsmcGuidance::Errors AgsmcGuidance::errors(const GuidanceInput& in) {
+  const TrackingErrors t = tracking_errors(in);
   Errors e;
-  e.x1 = in.r_g.head<2>() - ref.eta.head<2>();
-  e.x2 = in.v_g.head<2>() - ref.eta_dot.head<2>();
-  e.x3 = in.r_g.z() - ref.eta[kChannelZ];
-  e.x4 = in.v_g.z() - ref.eta_dot[kChannelZ];
-  // η4 is continuous (unwrapped); ψ is measured in (−π, π]: compare on the circle.
-  e.x5 = wrap_angle(in.heading - ref.eta[kChannelHeading]);
-  e.x6 = in.heading_rate - ref.eta_dot[kChannelHeading];
+  e.x1 = t.position.head<2>();
+  e.x2 = t.rate.head<2>();
+  e.x3 = t.position[kChannelZ];
+  e.x4 = t.rate[kChannelZ];
+  e.x5 = t.position[kChannelHeading];
+  e.x6 = t.rate[kChannelHeading];
   return e;
 }
 

@@ -1,4 +1,5 @@
 #include "wayguide/guidance/super_twisting.hpp"
+#include "wayguide/guidance/tracking_errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -55,21 +56,6 @@ SuperTwistingGuidance::SuperTwistingGuidance(const SuperTwistingParams& params,
 
 namespace {
 
-struct ChannelErrors {
-  Eigen::Vector4d position;  ///< x1x, x1y, x3, x5
-  Eigen::Vector4d rate;      ///< x2x, x2y, x4, x6
-};
-
-ChannelErrors channel_errors(const GuidanceInput& in) {
-  const ReferenceSample& ref = in.reference;
-  ChannelErrors e;
-  e.position << in.r_g.x() - ref.eta[0], in.r_g.y() - ref.eta[1], in.r_g.z() - ref.eta[2],
-      wrap_angle(in.heading - ref.eta[kChannelHeading]);
-  e.rate << in.v_g.x() - ref.eta_dot[0], in.v_g.y() - ref.eta_dot[1], in.v_g.z() - ref.eta_dot[2],
-      in.heading_rate - ref.eta_dot[kChannelHeading];
-  return e;
-}
-
 Eigen::Vector4d slopes(const SuperTwistingParams& p) {
   return {p.C1.x(), p.C1.y(), p.C2, p.C3};
 }
@@ -82,7 +68,7 @@ Eigen::Vector3d SuperTwistingGuidance::beta() const {
 }
 
 void SuperTwistingGuidance::reset(const GuidanceInput& initial) {
-  const ChannelErrors e = channel_errors(initial);
+  const TrackingErrors e = tracking_errors(initial);
   sigma0_ = slopes(params_).cwiseProduct(e.position) + e.rate;
   v_.setZero();
   alpha_ = params_.alpha0;
@@ -92,7 +78,7 @@ void SuperTwistingGuidance::reset(const GuidanceInput& initial) {
 }
 
 GuidanceCommand SuperTwistingGuidance::update(const GuidanceInput& in) {
-  const ChannelErrors e = channel_errors(in);
+  const TrackingErrors e = tracking_errors(in);
   const ReferenceSample& ref = in.reference;
   const double t = in.t;
   const double dt = t - last_t_;

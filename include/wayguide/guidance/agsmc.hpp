@@ -53,7 +53,7 @@ class AgsmcGuidance final : public Guidance {
     Eigen::Vector2d x1, x2;
     double x3, x4, x5, x6;
   };
-  Errors errors(const GuidanceInput& in) const;
+  static Errors errors(const GuidanceInput& in);
 
   AgsmcParams params_;
   ReducedModelGains model_;
