@@ -259,6 +259,9 @@ ColumnMapping parse_column_mapping(const std::string& yaml_text, const std::stri
   }
   if (!root.IsMap()) throw std::invalid_argument(file + ": a column mapping must be a YAML mapping");
   ColumnMapping m = base;
+  // yaml-cpp's BadConversion (a list or map where a name goes) names no file: rethrown with it
+  // (found by fuzz_column_mapping).
+  try {
   if (root["preset"]) m = mapping_preset(root["preset"].as<std::string>());
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
@@ -273,6 +276,9 @@ ColumnMapping parse_column_mapping(const std::string& yaml_text, const std::stri
       throw std::invalid_argument(where + ": '" + key + "' must be a value or a list");
     }
     set_field(m, key, values, where);
+  }
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   return m;
 }

@@ -10,6 +10,11 @@
 #include "wayguide/io/campaign.hpp"
 #include "wayguide/io/guidance_registry.hpp"
 #include "wayguide/io/yaml_util.hpp"
+#ifdef WAYGUIDE_HAS_ESTIMATORS
+#include <stdexcept>
+
+#include "wayguide/estimators/log_readers.hpp"
+#endif
 
 namespace wayguide::io {
 namespace {
@@ -47,6 +52,19 @@ TEST(CampaignFuzzRegression, NonTextSweepPathIsAConfigError) {
       "      values: [1, 2]\n",
       "paths");
 }
+
+#ifdef WAYGUIDE_HAS_ESTIMATORS
+// fuzz_column_mapping: a list item that is a map (`position: [x, y, :]`) threw yaml-cpp's
+// "bad conversion" instead of the documented std::invalid_argument naming the file.
+TEST(ColumnMappingFuzzRegression, MapInsideAColumnListIsAnInvalidArgumentNamingTheFile) {
+  try {
+    (void)estimators::parse_column_mapping("time: t\nposition: [x, y, :]\n", "fuzz/mapping.yaml");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("fuzz/mapping.yaml:2"), std::string::npos) << e.what();
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace wayguide::io
