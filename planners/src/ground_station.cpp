@@ -237,6 +237,11 @@ GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& f
       have_home = true;
       continue;
     }
+    // Frame and command are small integer codes; anything else would overflow the cast.
+    for (const int field : {2, 3})
+      if (!(std::abs(v[field]) <= 1e6) || v[field] != std::floor(v[field]))
+        throw MissionFileError(where + ": field " + std::to_string(field + 1) +
+                               " (frame or command) must be an integer code");
     RawItem raw;
     raw.where = where;
     raw.frame = static_cast<int>(v[2]);

@@ -238,7 +238,8 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     YAML::Node params(YAML::NodeType::Map);
     if (root["guidance"] && root["guidance"].IsMap()) {
       for (const auto& item : root["guidance"]) {
-        const std::string key = item.first.as<std::string>();
+        if (!item.first.IsScalar()) g.fail_here("guidance law names must be plain text");
+        const std::string& key = item.first.Scalar();
         if (key == "laws") continue;
         if (!item.second.IsMap() && !item.second.IsNull())
           g.fail(key, "the parameters of a guidance law are a mapping");

@@ -76,7 +76,7 @@ YAML::Node load_yaml_file(const std::string& file) {
 
 double parse_number(const YAML::Node& value, const std::string& where) {
   if (!value.IsScalar()) throw ConfigError(where + ": expected a number");
-  const std::string text = value.Scalar();
+  const std::string& text = value.Scalar();
   double v = 0.0;
   bool ok = false;
   try {
@@ -170,7 +170,7 @@ std::string YamlMap::string(const std::string& key, const std::string& fallback)
 
 std::string YamlMap::choice(const std::string& key, const std::string& fallback,
                             std::initializer_list<const char*> allowed) {
-  const std::string s = string(key, fallback);
+  std::string s = string(key, fallback);
   for (const char* a : allowed)
     if (s == a) return s;
   std::string list;
@@ -214,7 +214,7 @@ Eigen::VectorXd YamlMap::vector(const std::string& key, const Eigen::VectorXd& f
 
 Eigen::VectorXd YamlMap::positive_vector(const std::string& key, const Eigen::VectorXd& fallback,
                                          int n) {
-  const Eigen::VectorXd v = vector(key, fallback, n);
+  Eigen::VectorXd v = vector(key, fallback, n);
   for (int i = 0; i < n; ++i) {
     if (!(v[i] > 0.0)) {
       std::ostringstream msg;
@@ -248,7 +248,10 @@ std::vector<YAML::Node> YamlMap::sequence(const std::string& key) {
 void YamlMap::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& item : node_) {
-    const std::string key = item.first.as<std::string>();
+    if (!item.first.IsScalar())
+      throw ConfigError(where(item.first) + ": " + (path_.empty() ? std::string("<top>") : path_) +
+                        ": keys must be plain text");
+    const std::string& key = item.first.Scalar();
     if (std::find(used_.begin(), used_.end(), key) == used_.end()) {
       std::string known;
       for (const auto& k : used_) known += (known.empty() ? "" : ", ") + k;

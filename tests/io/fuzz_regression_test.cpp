@@ -9,6 +9,7 @@
 
 #include "wayguide/io/campaign.hpp"
 #include "wayguide/io/guidance_registry.hpp"
+#include "wayguide/io/scenario.hpp"
 #include "wayguide/io/yaml_util.hpp"
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 #include <stdexcept>
@@ -51,6 +52,25 @@ TEST(CampaignFuzzRegression, NonTextSweepPathIsAConfigError) {
       "settings:\n  - name: s\n    sweep:\n      name: e\n      paths: [{a: b}]\n"
       "      values: [1, 2]\n",
       "paths");
+}
+
+// fuzz_campaign: a complex key directly inside a setting's mapping reached YamlMap::finish(),
+// which converted every key to text with yaml-cpp's as<std::string>() and threw BadConversion.
+TEST(CampaignFuzzRegression, ComplexKeyInASettingIsAConfigError) {
+  expect_config_error_naming_the_file(
+      "name: c\nscenarios: [scenario.yaml]\nmethods: [agsmc]\nseeds: [1]\n"
+      "settings:\n  - name: s\n    ? path: guidance.agsmc.epsilon.0\n    : 1\n",
+      "keys must be plain text");
+}
+
+// The same conversion in the scenario reader's guidance section.
+TEST(ScenarioFuzzRegression, ComplexKeyInTheGuidanceSectionIsAConfigError) {
+  try {
+    (void)parse_scenario("waypoints: {list: [[0, 0, 1, 0]]}\nguidance:\n  ? {a: b}\n  : {}\n", "fuzz.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("fuzz.yaml:3"), std::string::npos) << e.what();
+  }
 }
 
 #ifdef WAYGUIDE_HAS_ESTIMATORS

@@ -134,6 +134,15 @@ TEST(QgcWpl, MalformedLinesNameTheLine) {
   std::string not_a_number = kWpl;
   not_a_number.replace(not_a_number.find("8.546594\t5.0"), 8, "8.5x6594");
   EXPECT_THROW(parse_qgc_wpl(not_a_number, "m.waypoints"), MissionFileError);
+  // fuzz_mission: a command code past int's range was cast to int (undefined behaviour).
+  std::string huge_command = kWpl;
+  huge_command.replace(huge_command.find("2\t0\t3\t16"), 8, "2\t0\t3\t11111111111182");
+  try {
+    parse_qgc_wpl(huge_command, "m.waypoints");
+    FAIL() << "expected a MissionFileError";
+  } catch (const MissionFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.waypoints:4"), std::string::npos) << e.what();
+  }
   std::string local_frame = kWpl;
   local_frame.replace(local_frame.find("2\t0\t3\t16"), 8, "2\t0\t1\t16");
   EXPECT_THROW(parse_qgc_wpl(local_frame, "m.waypoints"), MissionFileError);
