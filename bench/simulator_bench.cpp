@@ -23,8 +23,9 @@ void BM_PaperFlight(benchmark::State& state) {
     benchmark::DoNotOptimize(r.metrics.rms_tracking_error_m);
   }
   state.SetItemsProcessed(state.iterations() * steps);
-  state.counters["ns_per_step"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_step"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * steps),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PaperFlight)->Arg(40)->Unit(benchmark::kMillisecond);
 

@@ -16,16 +16,19 @@ namespace fs = std::filesystem;
 void BM_CampaignPaperAgsmc(benchmark::State& state) {
   const auto threads = static_cast<unsigned>(state.range(0));
   const auto flights = static_cast<std::uint64_t>(state.range(1));
-  const fs::path dir = fs::temp_directory_path() / ("wayguide_bench_campaign_" + std::to_string(threads));
+  const fs::path dir =
+      fs::temp_directory_path() / ("wayguide_bench_campaign_" + std::to_string(threads));
   fs::create_directories(dir);
   std::ofstream(dir / "campaign.yaml")
-      << "name: throughput\nscenarios: [" << WAYGUIDE_REPO_DIR << "/experiments/paper/scenario.yaml]\n"
+      << "name: throughput\nscenarios: [" << WAYGUIDE_REPO_DIR
+      << "/experiments/paper/scenario.yaml]\n"
       << "methods: [agsmc]\nseeds: {first: 1, count: " << flights << "}\n"
       << "settings:\n  - name: random_phase\n    set:\n      disturbances: [{type: sum_of_sines, "
          "random_phases: true, force: [{amplitude: 0.2, angular_frequency: 1}], torque: "
          "[{amplitude: 0.01, angular_frequency: 2}]}]\n";
   const auto registry = wayguide::cli::make_registry();
-  const auto campaign = wayguide::io::load_campaign((dir / "campaign.yaml").string(), false, registry);
+  const auto campaign =
+      wayguide::io::load_campaign((dir / "campaign.yaml").string(), false, registry);
   wayguide::io::CampaignOptions options;
   options.out_dir = dir / "out";
   options.threads = threads;
@@ -35,8 +38,9 @@ void BM_CampaignPaperAgsmc(benchmark::State& state) {
     const auto summary = wayguide::io::run_campaign(campaign, registry, options);
     benchmark::DoNotOptimize(summary.failed);
   }
-  state.counters["flights_per_s"] = benchmark::Counter(
-      static_cast<double>(flights) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["flights_per_s"] =
+      benchmark::Counter(static_cast<double>(flights) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
   fs::remove_all(dir);
 }
 

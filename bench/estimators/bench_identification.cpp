@@ -25,7 +25,12 @@ static void BM_IdentifyPaper(benchmark::State& state) {
   }
   state.counters["log_s"] = static_cast<double>(state.range(0));
 }
-BENCHMARK(BM_IdentifyPaper)->Arg(15)->Arg(30)->Arg(60)->Arg(120)->Arg(240)
+BENCHMARK(BM_IdentifyPaper)
+    ->Arg(15)
+    ->Arg(30)
+    ->Arg(60)
+    ->Arg(120)
+    ->Arg(240)
     ->Unit(benchmark::kMillisecond);
 
 static void BM_IdentifyPaperNoCovariance(benchmark::State& state) {

@@ -67,7 +67,8 @@ int main() {
   IdentifyOptions o;
   const auto t0 = std::chrono::steady_clock::now();
   Identification paper = identify(id, val, o);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   evaluate_other_flight(paper, held_out);
   o.model.delay = o.model.lag = true;
   Identification lagged = identify(id, val, o);
@@ -87,22 +88,25 @@ int main() {
   const RunResult nominal = fly(ReducedModelGains{}, Eigen::Vector3d::Zero());
   const ReducedModelGains g = gains(paper);
   const RunResult ident = fly(g, Eigen::Vector3d::Zero());
-  std::printf("AGSMC paper scenario: nominal gains RMS %.4f m (first 5 s max %.4f), identified "
-              "gains RMS %.4f m (first 5 s max %.4f), ratio %.3f\n",
-              nominal.metrics.rms_tracking_error_m, nominal.metrics.max_tracking_error_first_5s_m,
-              ident.metrics.rms_tracking_error_m, ident.metrics.max_tracking_error_first_5s_m,
-              ident.metrics.rms_tracking_error_m / nominal.metrics.rms_tracking_error_m);
+  std::printf(
+      "AGSMC paper scenario: nominal gains RMS %.4f m (first 5 s max %.4f), identified "
+      "gains RMS %.4f m (first 5 s max %.4f), ratio %.3f\n",
+      nominal.metrics.rms_tracking_error_m, nominal.metrics.max_tracking_error_first_5s_m,
+      ident.metrics.rms_tracking_error_m, ident.metrics.max_tracking_error_first_5s_m,
+      ident.metrics.rms_tracking_error_m / nominal.metrics.rms_tracking_error_m);
   for (double margin : {1.0, 1.2}) {
     for (const Identification* f : {&lagged_w, &paper_w}) {
       const double rho = f->disturbance.rho;
       const Eigen::Vector3d k0(margin * g.stiffness.head<2>().norm() * rho,
                                margin * g.stiffness[2] * rho, margin * g.stiffness[3] * rho);
       const RunResult r = fly(g, k0);
-      std::printf("  kappa0 from rho %.4f (%s), margin %.1f: kappa0 (%.3f %.3f %.3f) %s, first 5 s "
-                  "max %.4f m, RMS %.4f m %s\n",
-                  rho, f == &lagged_w ? "lagged" : "paper", margin, k0[0], k0[1], k0[2],
-                  to_string(r.status), r.metrics.max_tracking_error_first_5s_m,
-                  r.metrics.rms_tracking_error_m, r.status == MissionStatus::Completed ? "" : r.reason.c_str());
+      std::printf(
+          "  kappa0 from rho %.4f (%s), margin %.1f: kappa0 (%.3f %.3f %.3f) %s, first 5 s "
+          "max %.4f m, RMS %.4f m %s\n",
+          rho, f == &lagged_w ? "lagged" : "paper", margin, k0[0], k0[1], k0[2],
+          to_string(r.status), r.metrics.max_tracking_error_first_5s_m,
+          r.metrics.rms_tracking_error_m,
+          r.status == MissionStatus::Completed ? "" : r.reason.c_str());
     }
   }
   return 0;

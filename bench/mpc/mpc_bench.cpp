@@ -22,8 +22,11 @@ using namespace wayguide;
 SimulationConfig paper_flight() {
   SimulationConfig c;
   const double h = M_PI / 6.0;
-  c.waypoints = {{Vector3(0, 0, 1), h}, {Vector3(0, 1, 1), h}, {Vector3(1, 1, 1), h},
-                 {Vector3(1, 0, 1), h}, {Vector3(1, 0, 0), h}};
+  c.waypoints = {{Vector3(0, 0, 1), h},
+                 {Vector3(0, 1, 1), h},
+                 {Vector3(1, 1, 1), h},
+                 {Vector3(1, 0, 1), h},
+                 {Vector3(1, 0, 0), h}};
   return c;
 }
 

@@ -103,7 +103,10 @@ void BM_Ordering(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Ordering)
-    ->Args({8, 1})->Args({12, 1})->Args({12, 0})->Args({20, 0})
+    ->Args({8, 1})
+    ->Args({12, 1})
+    ->Args({12, 0})
+    ->Args({20, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

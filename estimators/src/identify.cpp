@@ -27,7 +27,7 @@ struct ChannelData {
   double dt = 0.0;
   Eigen::Index n = 0;
   double hold_shift = 0.5;  ///< samples; 0.5 for a zero-order-hold setpoint, 0 for a sampled one
-  Eigen::VectorXd t, q, u, u_dot, u_ddot;  // measured position and setpoint (+ derivatives)
+  Eigen::VectorXd t, q, u, u_dot, u_ddot;    // measured position and setpoint (+ derivatives)
   Eigen::VectorXd q_f, qd_f, qdd_f, qddd_f;  // smoothed position and derivatives
 };
 
@@ -50,8 +50,8 @@ ChannelInput<T> input_at(const ChannelData& d, const T& s_sample) {
 
 /// RK4 over samples [b, e) from `x0`; writes q at each sample into `q_out` (e − b values).
 template <typename T>
-void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Index b,
-                      Eigen::Index e, bool lag, T* q_out) {
+void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Index b, Eigen::Index e,
+                      bool lag, T* q_out) {
   T x[kStateCount], k1[kStateCount], k2[kStateCount], k3[kStateCount], k4[kStateCount],
       xs[kStateCount];
   for (int i = 0; i < kStateCount; ++i) x[i] = x0[i];
@@ -236,14 +236,22 @@ struct Bounds {
 };
 Bounds parameter_bounds(int i, const IdentifyOptions& o) {
   switch (i) {
-    case kStiffness: return {1e-3, 1e4};
-    case kDamping: return {1e-3, 1e4};
-    case kIntegral: return {0.0, 1e4};
-    case kVelocityFeedforward: return {0.0, 1e4};
-    case kAccelerationFeedforward: return {0.0, 10.0};
-    case kDelay: return {0.0, o.max_delay_s};
-    case kLag: return {0.005, 1.0};
-    default: return {-1e9, 1e9};
+    case kStiffness:
+      return {1e-3, 1e4};
+    case kDamping:
+      return {1e-3, 1e4};
+    case kIntegral:
+      return {0.0, 1e4};
+    case kVelocityFeedforward:
+      return {0.0, 1e4};
+    case kAccelerationFeedforward:
+      return {0.0, 10.0};
+    case kDelay:
+      return {0.0, o.max_delay_s};
+    case kLag:
+      return {0.005, 1.0};
+    default:
+      return {-1e9, 1e9};
   }
 }
 
@@ -388,8 +396,8 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
 
   const auto segments = shooting_segments(d.n, d.dt, o.shooting_segment_s);
   const Eigen::VectorXd z_path = cumulative_integral(d.u - d.q_f, d.dt);
-  const double z0 = (free[kIntegral] && theta[kIntegral] > 1e-6)
-                        ? ee.integral_bias / theta[kIntegral] : 0.0;
+  const double z0 =
+      (free[kIntegral] && theta[kIntegral] > 1e-6) ? ee.integral_bias / theta[kIntegral] : 0.0;
   std::vector<std::array<double, kStateCount>> x0(segments.size());
   ceres::Problem problem;
   problem.AddParameterBlock(theta.data(), kParameterCount);
@@ -416,8 +424,8 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     x0[j] = {d.q(b), d.qd_f(b), z0 + z_path(b), d.qdd_f(b)};
     if (!used[kZ]) x0[j][kZ] = 0.0;
     if (!used[kA]) x0[j][kA] = 0.0;
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<SegmentCost, 4>(
-        new SegmentCost{&d, b, e, m.lag});
+    auto* cost =
+        new ceres::DynamicAutoDiffCostFunction<SegmentCost, 4>(new SegmentCost{&d, b, e, m.lag});
     cost->AddParameterBlock(kParameterCount);
     cost->AddParameterBlock(kStateCount);
     cost->SetNumResiduals(static_cast<int>(e - b));
@@ -480,9 +488,9 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     count += e - b;
   }
   fit.rms_residual = std::sqrt(ssr / static_cast<double>(count));
-  const auto n_free = static_cast<Eigen::Index>(
-      std::count(free.begin(), free.end(), true) +
-      static_cast<long>(segments.size()) * std::count(used.begin(), used.end(), true));
+  const auto n_free = static_cast<Eigen::Index>(std::count(free.begin(), free.end(), true) +
+                                                static_cast<long>(segments.size()) *
+                                                    std::count(used.begin(), used.end(), true));
   const double sigma2 = ssr / static_cast<double>(std::max<Eigen::Index>(count - n_free, 1));
   fit.standard_error.fill(kNaN);
   if (o.compute_covariance) {
@@ -655,13 +663,15 @@ void summarise_disturbance(Identification& out, const Eigen::VectorXd& t, double
   const double step = (t(n - 1) - t(0)) / static_cast<double>(n - 1);
   const Eigen::Index trim = std::min<Eigen::Index>(n / 10, static_cast<Eigen::Index>(0.5 / step));
   std::vector<double> norms;
-  for (Eigen::Index k = trim; k < n - trim; ++k) norms.push_back(out.disturbance.d_hat.row(k).norm());
+  for (Eigen::Index k = trim; k < n - trim; ++k)
+    norms.push_back(out.disturbance.d_hat.row(k).norm());
   out.disturbance.rho = norms.empty() ? 0.0 : *std::max_element(norms.begin(), norms.end());
   out.disturbance.rho_quantile = quantile(norms, level);
   out.disturbance.quantile_level = level;
   for (int c = 0; c < 4; ++c) {
     std::vector<double> a;
-    for (Eigen::Index k = trim; k < n - trim; ++k) a.push_back(std::abs(out.disturbance.d_hat(k, c)));
+    for (Eigen::Index k = trim; k < n - trim; ++k)
+      a.push_back(std::abs(out.disturbance.d_hat(k, c)));
     out.channels[c].disturbance_max = a.empty() ? 0.0 : *std::max_element(a.begin(), a.end());
     out.channels[c].disturbance_quantile = quantile(a, level);
     if (sinusoid && n - 2 * trim > 10) {
@@ -684,8 +694,8 @@ void estimate_disturbance(Identification& fit, const FlightRecord& record, doubl
     // The integral state is not known on another record: start it from the one that explains
     // the first second of the record best, i.e. the free run's.
     const auto x0 = estimate_initial_state(d, fit.channels[c].value, fit.model, 0.0);
-    fit.disturbance.d_hat.col(c) = disturbance_channel(d, fit.channels[c].value, fit.model,
-                                                       x0[kZ], fit.smoothing_cutoff_hz);
+    fit.disturbance.d_hat.col(c) =
+        disturbance_channel(d, fit.channels[c].value, fit.model, x0[kZ], fit.smoothing_cutoff_hz);
   }
   summarise_disturbance(fit, record.t, quantile_level, sinusoid);
 }
@@ -722,8 +732,8 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
     }
     double z0 = 0.0;
     out.channels[c] = fit_channel(d, c, options, out.warnings, z0);
-    out.disturbance.d_hat.col(c) =
-        disturbance_channel(d, out.channels[c].value, options.model, z0, options.smoothing_cutoff_hz);
+    out.disturbance.d_hat.col(c) = disturbance_channel(d, out.channels[c].value, options.model, z0,
+                                                       options.smoothing_cutoff_hz);
   }
   summarise_disturbance(out, identification.t, options.rho_quantile_level,
                         options.fit_disturbance_sinusoid);

@@ -90,8 +90,8 @@ class Header {
       listing += (i ? ", " : "") + names_[i];
     }
     if (names_.size() > 12) listing += ", ...";
-    throw LogError(file_ + ": missing column '" + mapped + "' (" + what + "); the header has: " +
-                   listing);
+    throw LogError(file_ + ": missing column '" + mapped + "' (" + what +
+                   "); the header has: " + listing);
   }
 
  private:
@@ -202,9 +202,10 @@ void set_field(ColumnMapping& m, const std::string& key, const std::vector<std::
     }
     return values[0];
   };
-  auto three = [&](std::string (&dst)[3]) {
+  auto three = [&](std::string(&dst)[3]) {
     if (values.size() != 3) {
-      throw std::invalid_argument(where + ": '" + key + "' takes three column names (x, y, z), got " +
+      throw std::invalid_argument(where + ": '" + key +
+                                  "' takes three column names (x, y, z), got " +
                                   std::to_string(values.size()));
     }
     for (int i = 0; i < 3; ++i) dst[i] = values[i];
@@ -257,26 +258,27 @@ ColumnMapping parse_column_mapping(const std::string& yaml_text, const std::stri
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  if (!root.IsMap()) throw std::invalid_argument(file + ": a column mapping must be a YAML mapping");
+  if (!root.IsMap())
+    throw std::invalid_argument(file + ": a column mapping must be a YAML mapping");
   ColumnMapping m = base;
   // yaml-cpp's BadConversion (a list or map where a name goes) names no file: rethrown with it
   // (found by fuzz_column_mapping).
   try {
-  if (root["preset"]) m = mapping_preset(root["preset"].as<std::string>());
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    if (key == "preset") continue;
-    const std::string where = file + ":" + std::to_string(kv.first.Mark().line + 1);
-    std::vector<std::string> values;
-    if (kv.second.IsSequence()) {
-      for (const auto& v : kv.second) values.push_back(v.as<std::string>());
-    } else if (kv.second.IsScalar()) {
-      values.push_back(kv.second.as<std::string>());
-    } else {
-      throw std::invalid_argument(where + ": '" + key + "' must be a value or a list");
+    if (root["preset"]) m = mapping_preset(root["preset"].as<std::string>());
+    for (const auto& kv : root) {
+      const std::string key = kv.first.as<std::string>();
+      if (key == "preset") continue;
+      const std::string where = file + ":" + std::to_string(kv.first.Mark().line + 1);
+      std::vector<std::string> values;
+      if (kv.second.IsSequence()) {
+        for (const auto& v : kv.second) values.push_back(v.as<std::string>());
+      } else if (kv.second.IsScalar()) {
+        values.push_back(kv.second.as<std::string>());
+      } else {
+        throw std::invalid_argument(where + ": '" + key + "' must be a value or a list");
+      }
+      set_field(m, key, values, where);
     }
-    set_field(m, key, values, where);
-  }
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
@@ -333,13 +335,13 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
   }
   pos.column[3] = header.find(mapping.heading, "heading", !mapping.heading.empty());
   vel.column[3] = header.find(mapping.heading_rate, "heading rate", !mapping.heading_rate.empty());
-  sp.column[3] = header.find(mapping.setpoint_heading, "setpoint heading",
-                             !mapping.setpoint_heading.empty());
+  sp.column[3] =
+      header.find(mapping.setpoint_heading, "setpoint heading", !mapping.setpoint_heading.empty());
   spv.column[3] = header.find(mapping.setpoint_heading_rate, "setpoint heading rate",
                               !mapping.setpoint_heading_rate.empty());
-  spa.column[3] = header.find(mapping.setpoint_heading_acceleration,
-                              "setpoint heading acceleration",
-                              !mapping.setpoint_heading_acceleration.empty());
+  spa.column[3] =
+      header.find(mapping.setpoint_heading_acceleration, "setpoint heading acceleration",
+                  !mapping.setpoint_heading_acceleration.empty());
 
   std::vector<std::array<double, 21>> rows;
   std::size_t dropped_nan = 0, dropped_repeat = 0;
@@ -347,8 +349,8 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
   while (std::getline(in, line)) {
     ++line_no;
     if (trim(line).empty() || trim(line)[0] == '#') continue;
-    const auto fields =
-        split(strip_brackets(line, mapping.bracket_prefix_fields, line_no, name), mapping.delimiter);
+    const auto fields = split(strip_brackets(line, mapping.bracket_prefix_fields, line_no, name),
+                              mapping.delimiter);
     auto get = [&](int col) {
       if (col < 0) return 0.0;
       if (static_cast<std::size_t>(col) >= fields.size()) return kNaN;
@@ -372,9 +374,9 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
     if (!rows.empty()) {
       const double previous = rows.back()[0];
       if (row[0] < previous) {
-        throw LogError(name + ": line " + std::to_string(line_no) +
-                       ": time goes backwards, from " + std::to_string(previous) + " s to " +
-                       std::to_string(row[0]) + " s (logs must have increasing time)");
+        throw LogError(name + ": line " + std::to_string(line_no) + ": time goes backwards, from " +
+                       std::to_string(previous) + " s to " + std::to_string(row[0]) +
+                       " s (logs must have increasing time)");
       }
       if (row[0] == previous) {
         ++dropped_repeat;
@@ -392,7 +394,8 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
                            std::to_string(first_nan_time) + " s)");
   }
   if (dropped_repeat > 0) {
-    rec.warnings.push_back(std::to_string(dropped_repeat) + " rows dropped for a repeated time stamp");
+    rec.warnings.push_back(std::to_string(dropped_repeat) +
+                           " rows dropped for a repeated time stamp");
   }
   if (rows.size() < 10) {
     throw LogError(name + ": only " + std::to_string(rows.size()) +
@@ -403,8 +406,8 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
   const double ang = mapping.angles_in_degrees ? M_PI / 180.0 : 1.0;
   const double hs = mapping.heading_clockwise ? -1.0 : 1.0;
   const double zs = mapping.z_down ? -1.0 : 1.0;
-  const Eigen::Vector4d scale(mapping.length_scale, mapping.length_scale,
-                              zs * mapping.length_scale, hs * ang);
+  const Eigen::Vector4d scale(mapping.length_scale, mapping.length_scale, zs * mapping.length_scale,
+                              hs * ang);
   ChannelMatrix* dst[5] = {&rec.position, &rec.velocity, &rec.setpoint, &rec.setpoint_velocity,
                            &rec.setpoint_acceleration};
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -440,8 +443,8 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
   for (std::size_t k = 0; k < steps.size(); ++k) {
     if (steps[k] > 5.0 * median) {
       if (gaps == 0) {
-        rec.warnings.push_back("gap of " + std::to_string(steps[k]) + " s at t = " +
-                               std::to_string(rec.t(static_cast<Eigen::Index>(k))) +
+        rec.warnings.push_back("gap of " + std::to_string(steps[k]) +
+                               " s at t = " + std::to_string(rec.t(static_cast<Eigen::Index>(k))) +
                                " s (median step " + std::to_string(median) +
                                " s); resampling interpolates across gaps");
       }

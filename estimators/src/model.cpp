@@ -6,9 +6,12 @@ namespace wayguide::estimators {
 
 const char* to_string(ModelStructure structure) {
   switch (structure) {
-    case ModelStructure::Paper: return "paper";
-    case ModelStructure::Feedforward: return "feedforward";
-    case ModelStructure::FeedforwardIntegral: return "feedforward-integral";
+    case ModelStructure::Paper:
+      return "paper";
+    case ModelStructure::Feedforward:
+      return "feedforward";
+    case ModelStructure::FeedforwardIntegral:
+      return "feedforward-integral";
   }
   return "?";
 }
@@ -22,9 +25,9 @@ ModelStructure parse_model_structure(const std::string& name) {
 }
 
 const char* parameter_name(int index) {
-  static const char* names[kParameterCount] = {"stiffness", "damping", "integral",
-                                               "velocity_feedforward", "acceleration_feedforward",
-                                               "delay_s", "lag_s"};
+  static const char* names[kParameterCount] = {
+      "stiffness", "damping", "integral", "velocity_feedforward", "acceleration_feedforward",
+      "delay_s",   "lag_s"};
   return (index >= 0 && index < kParameterCount) ? names[index] : "?";
 }
 

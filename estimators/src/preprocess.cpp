@@ -46,7 +46,8 @@ FlightRecord resample(const FlightRecord& record, double step) {
   if (!(step > 0.0)) throw LogError(record.source + ": resampling step must be > 0");
   if (record.size() < 2) throw LogError(record.source + ": fewer than two samples to resample");
   const double t0 = record.t(0);
-  const auto n = static_cast<Eigen::Index>(std::floor((record.duration() + 1e-9 * step) / step)) + 1;
+  const auto n =
+      static_cast<Eigen::Index>(std::floor((record.duration() + 1e-9 * step) / step)) + 1;
   FlightRecord out;
   out.source = record.source;
   out.warnings = record.warnings;
@@ -83,8 +84,7 @@ FlightRecord select_window(const FlightRecord& record, double t_begin, double t_
   return record.slice(b, e);
 }
 
-FlightRecord select_moving_segment(const FlightRecord& record, double threshold,
-                                   double padding_s) {
+FlightRecord select_moving_segment(const FlightRecord& record, double threshold, double padding_s) {
   const Eigen::Index n = record.size();
   Eigen::Index first = -1, last = -1;
   for (Eigen::Index k = 0; k < n && first < 0; ++k) {
@@ -105,8 +105,8 @@ FlightRecord select_moving_segment(const FlightRecord& record, double threshold,
   const double t_begin = record.t(first) - padding_s;
   const double t_end = record.t(std::max(first, last)) + padding_s;
   FlightRecord out = select_window(record, t_begin, t_end);
-  out.warnings.push_back("setpoint moves from t = " + std::to_string(record.t(first)) + " s to t = " +
-                         std::to_string(record.t(last)) + " s; kept [" +
+  out.warnings.push_back("setpoint moves from t = " + std::to_string(record.t(first)) +
+                         " s to t = " + std::to_string(record.t(last)) + " s; kept [" +
                          std::to_string(out.t(0)) + ", " + std::to_string(out.t(out.size() - 1)) +
                          "] s");
   return out;
@@ -115,7 +115,8 @@ FlightRecord select_moving_segment(const FlightRecord& record, double threshold,
 std::pair<FlightRecord, FlightRecord> split_for_validation(const FlightRecord& record,
                                                            double validation_fraction) {
   const auto n = record.size();
-  const auto n_val = static_cast<Eigen::Index>(std::round(validation_fraction * static_cast<double>(n)));
+  const auto n_val =
+      static_cast<Eigen::Index>(std::round(validation_fraction * static_cast<double>(n)));
   if (n_val < 10 || n - n_val < 10) {
     throw LogError(record.source + ": " + std::to_string(n) +
                    " samples are too few to split into identification and validation parts");

@@ -145,8 +145,8 @@ std::string model_yaml(const Identification& fit, const ReportContext& ctx) {
       << "    nrmse_tracking_error: " << num(ch.validation.nrmse_tracking_error) << "\n";
     if (ch.other_flight) {
       o << "    nrmse_position_other_flight: " << num(ch.other_flight->nrmse_position) << "\n"
-        << "    nrmse_tracking_error_other_flight: "
-        << num(ch.other_flight->nrmse_tracking_error) << "\n";
+        << "    nrmse_tracking_error_other_flight: " << num(ch.other_flight->nrmse_tracking_error)
+        << "\n";
     }
     o << "    rms_output_error: " << num(ch.rms_residual) << "\n"
       << "    disturbance_max: " << num(ch.disturbance_max) << "\n"
@@ -174,7 +174,8 @@ std::map<std::string, std::string> render_outputs(const Identification& fit,
   std::map<std::string, std::string> out;
   out["model.yaml"] = model_yaml(fit, ctx);
   out["validation.csv"] = prediction_csv(fit.validation_prediction);
-  if (fit.other_flight_prediction) out["other_flight.csv"] = prediction_csv(*fit.other_flight_prediction);
+  if (fit.other_flight_prediction)
+    out["other_flight.csv"] = prediction_csv(*fit.other_flight_prediction);
   {
     std::ostringstream o;
     o << "t[s],gamma_x[m],gamma_y[m],gamma_z[m],beta[rad],norm[-]\n";
@@ -189,13 +190,13 @@ std::map<std::string, std::string> render_outputs(const Identification& fit,
   const Prediction& p = fit.validation_prediction;
   for (int c = 0; c < 4; ++c) {
     const std::string n = kChannelNames[c], u = kUnits[c];
-    out["figures/position_" + n + ".svg"] = svg_plot(
-        n + ": measured and predicted (validation, NRMSE " +
-            num(std::round(fit.channels[c].validation.nrmse_position * 1000) / 1000) + ")",
-        n + " [" + u + "]",
-        {{"setpoint", &p.t, p.setpoint.col(c), "#999999"},
-         {"measured", &p.t, p.measured.col(c), "#1f77b4"},
-         {"predicted", &p.t, p.predicted.col(c), "#d62728"}});
+    out["figures/position_" + n + ".svg"] =
+        svg_plot(n + ": measured and predicted (validation, NRMSE " +
+                     num(std::round(fit.channels[c].validation.nrmse_position * 1000) / 1000) + ")",
+                 n + " [" + u + "]",
+                 {{"setpoint", &p.t, p.setpoint.col(c), "#999999"},
+                  {"measured", &p.t, p.measured.col(c), "#1f77b4"},
+                  {"predicted", &p.t, p.predicted.col(c), "#d62728"}});
     out["figures/tracking_error_" + n + ".svg"] = svg_plot(
         n + ": tracking error e = q - u, measured and predicted (NRMSE " +
             num(std::round(fit.channels[c].validation.nrmse_tracking_error * 1000) / 1000) + ")",
@@ -204,13 +205,13 @@ std::map<std::string, std::string> render_outputs(const Identification& fit,
          {"predicted", &p.t, p.predicted.col(c) - p.setpoint.col(c), "#d62728"}});
   }
   const auto& d = fit.disturbance;
-  out["figures/disturbance.svg"] = svg_plot(
-      "input-referred disturbance d^(t), rho^ = " + num(std::round(d.rho * 1000) / 1000),
-      "d^ [m, rad]",
-      {{"gamma_x", &d.t, d.d_hat.col(0), "#1f77b4"},
-       {"gamma_y", &d.t, d.d_hat.col(1), "#2ca02c"},
-       {"gamma_z", &d.t, d.d_hat.col(2), "#ff7f0e"},
-       {"beta", &d.t, d.d_hat.col(3), "#9467bd"}});
+  out["figures/disturbance.svg"] =
+      svg_plot("input-referred disturbance d^(t), rho^ = " + num(std::round(d.rho * 1000) / 1000),
+               "d^ [m, rad]",
+               {{"gamma_x", &d.t, d.d_hat.col(0), "#1f77b4"},
+                {"gamma_y", &d.t, d.d_hat.col(1), "#2ca02c"},
+                {"gamma_z", &d.t, d.d_hat.col(2), "#ff7f0e"},
+                {"beta", &d.t, d.d_hat.col(3), "#9467bd"}});
   return out;
 }
 

@@ -12,24 +12,49 @@
 namespace wayguide::estimators {
 namespace {
 
-enum class Basic { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float, Double, Bool, Char };
+enum class Basic {
+  Int8,
+  UInt8,
+  Int16,
+  UInt16,
+  Int32,
+  UInt32,
+  Int64,
+  UInt64,
+  Float,
+  Double,
+  Bool,
+  Char
+};
 
 int basic_size(Basic b) {
   switch (b) {
-    case Basic::Int8: case Basic::UInt8: case Basic::Bool: case Basic::Char: return 1;
-    case Basic::Int16: case Basic::UInt16: return 2;
-    case Basic::Int32: case Basic::UInt32: case Basic::Float: return 4;
-    case Basic::Int64: case Basic::UInt64: case Basic::Double: return 8;
+    case Basic::Int8:
+    case Basic::UInt8:
+    case Basic::Bool:
+    case Basic::Char:
+      return 1;
+    case Basic::Int16:
+    case Basic::UInt16:
+      return 2;
+    case Basic::Int32:
+    case Basic::UInt32:
+    case Basic::Float:
+      return 4;
+    case Basic::Int64:
+    case Basic::UInt64:
+    case Basic::Double:
+      return 8;
   }
   return 0;
 }
 
 bool parse_basic(const std::string& s, Basic& out) {
   static const std::pair<const char*, Basic> table[] = {
-      {"int8_t", Basic::Int8},   {"uint8_t", Basic::UInt8},   {"int16_t", Basic::Int16},
-      {"uint16_t", Basic::UInt16}, {"int32_t", Basic::Int32}, {"uint32_t", Basic::UInt32},
-      {"int64_t", Basic::Int64}, {"uint64_t", Basic::UInt64}, {"float", Basic::Float},
-      {"double", Basic::Double}, {"bool", Basic::Bool},       {"char", Basic::Char}};
+      {"int8_t", Basic::Int8},     {"uint8_t", Basic::UInt8},   {"int16_t", Basic::Int16},
+      {"uint16_t", Basic::UInt16}, {"int32_t", Basic::Int32},   {"uint32_t", Basic::UInt32},
+      {"int64_t", Basic::Int64},   {"uint64_t", Basic::UInt64}, {"float", Basic::Float},
+      {"double", Basic::Double},   {"bool", Basic::Bool},       {"char", Basic::Char}};
   for (const auto& [name, b] : table) {
     if (s == name) {
       out = b;
@@ -48,18 +73,30 @@ T load(const char* p) {
 
 double read_basic(Basic b, const char* p) {
   switch (b) {
-    case Basic::Int8: return load<std::int8_t>(p);
-    case Basic::UInt8: return load<std::uint8_t>(p);
-    case Basic::Bool: return load<std::uint8_t>(p) != 0 ? 1.0 : 0.0;
-    case Basic::Char: return load<char>(p);
-    case Basic::Int16: return load<std::int16_t>(p);
-    case Basic::UInt16: return load<std::uint16_t>(p);
-    case Basic::Int32: return load<std::int32_t>(p);
-    case Basic::UInt32: return load<std::uint32_t>(p);
-    case Basic::Int64: return static_cast<double>(load<std::int64_t>(p));
-    case Basic::UInt64: return static_cast<double>(load<std::uint64_t>(p));
-    case Basic::Float: return load<float>(p);
-    case Basic::Double: return load<double>(p);
+    case Basic::Int8:
+      return load<std::int8_t>(p);
+    case Basic::UInt8:
+      return load<std::uint8_t>(p);
+    case Basic::Bool:
+      return load<std::uint8_t>(p) != 0 ? 1.0 : 0.0;
+    case Basic::Char:
+      return load<char>(p);
+    case Basic::Int16:
+      return load<std::int16_t>(p);
+    case Basic::UInt16:
+      return load<std::uint16_t>(p);
+    case Basic::Int32:
+      return load<std::int32_t>(p);
+    case Basic::UInt32:
+      return load<std::uint32_t>(p);
+    case Basic::Int64:
+      return static_cast<double>(load<std::int64_t>(p));
+    case Basic::UInt64:
+      return static_cast<double>(load<std::uint64_t>(p));
+    case Basic::Float:
+      return load<float>(p);
+    case Basic::Double:
+      return load<double>(p);
   }
   return 0.0;
 }
@@ -67,7 +104,7 @@ double read_basic(Basic b, const char* p) {
 struct FieldDef {
   std::string type;  ///< basic or nested format name
   std::string name;
-  int array = 0;     ///< 0: scalar
+  int array = 0;  ///< 0: scalar
 };
 
 struct FlatField {
@@ -115,15 +152,31 @@ class Parser {
 
   void message(char type, const char* p, std::size_t n, std::size_t at) {
     switch (type) {
-      case 'B': break;  // flag bits: appended data is read sequentially like the rest
-      case 'F': format(std::string(p, n), at); break;
-      case 'I': info(p, n, at, false); break;
-      case 'M': if (n > 1) info(p + 1, n - 1, at, false); break;
-      case 'P': info(p, n, at, true); break;
-      case 'Q': if (n > 1) info(p + 1, n - 1, at, true); break;
-      case 'A': add(p, n, at); break;
-      case 'R': break;
-      case 'D': data(p, n, at); break;
+      case 'B':
+        break;  // flag bits: appended data is read sequentially like the rest
+      case 'F':
+        format(std::string(p, n), at);
+        break;
+      case 'I':
+        info(p, n, at, false);
+        break;
+      case 'M':
+        if (n > 1) info(p + 1, n - 1, at, false);
+        break;
+      case 'P':
+        info(p, n, at, true);
+        break;
+      case 'Q':
+        if (n > 1) info(p + 1, n - 1, at, true);
+        break;
+      case 'A':
+        add(p, n, at);
+        break;
+      case 'R':
+        break;
+      case 'D':
+        data(p, n, at);
+        break;
       case 'L': {
         if (n < 9) fail(at, "logging message shorter than its header");
         UlogLoggedMessage m;
@@ -142,9 +195,13 @@ class Parser {
         out_.messages.push_back(m);
         break;
       }
-      case 'S': break;
-      case 'O': ++out_.dropouts; break;
-      default: fail(at, std::string("unknown message type 0x") + hex(type));
+      case 'S':
+        break;
+      case 'O':
+        ++out_.dropouts;
+        break;
+      default:
+        fail(at, std::string("unknown message type 0x") + hex(type));
     }
   }
 
@@ -214,7 +271,8 @@ class Parser {
     const auto it = formats_.find(type);
     if (it == formats_.end()) fail(at, "unknown type '" + type + "'");
     int size = 0;
-    for (const auto& f : it->second) size += type_size(f.type, at, depth + 1) * std::max(f.array, 1);
+    for (const auto& f : it->second)
+      size += type_size(f.type, at, depth + 1) * std::max(f.array, 1);
     return size;
   }
 
@@ -262,8 +320,9 @@ class Parser {
     if (n < 2) fail(at, "data message shorter than its id");
     const auto msg_id = load<std::uint16_t>(p);
     const auto it = subscriptions_.find(msg_id);
-    if (it == subscriptions_.end()) fail(at, "data for msg_id " + std::to_string(msg_id) +
-                                                 ", which no subscription ('A') announced");
+    if (it == subscriptions_.end())
+      fail(at,
+           "data for msg_id " + std::to_string(msg_id) + ", which no subscription ('A') announced");
     const Subscription& s = it->second;
     const char* payload = p + 2;
     const int payload_size = static_cast<int>(n - 2);
@@ -371,15 +430,16 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
     }
   }
   if (sp == nullptr) {
-    throw LogError(name + ": no position setpoint topic (vehicle_local_position_setpoint, "
-                          "trajectory_setpoint or position_setpoint_triplet) with samples");
+    throw LogError(name +
+                   ": no position setpoint topic (vehicle_local_position_setpoint, "
+                   "trajectory_setpoint or position_setpoint_triplet) with samples");
   }
   const auto t_lp = lp->column("timestamp");
   const auto t_sp = sp->column("timestamp");
   const std::string yaw_field = lp->field_index("heading") >= 0 ? "heading" : "yaw";
-  std::vector<std::vector<double>> meas = {lp->column("x"), lp->column("y"), lp->column("z"),
-                                           lp->column(yaw_field), lp->column("vx"),
-                                           lp->column("vy"), lp->column("vz")};
+  std::vector<std::vector<double>> meas = {
+      lp->column("x"),  lp->column("y"),  lp->column("z"), lp->column(yaw_field),
+      lp->column("vx"), lp->column("vy"), lp->column("vz")};
   std::vector<std::vector<double>> set = {sp->column(src->x), sp->column(src->y),
                                           sp->column(src->z)};
   const bool sp_has_yaw = sp->field_index(src->yaw) >= 0;

@@ -13,8 +13,8 @@ namespace wayguide::mpc::detail {
 
 /// A primal-dual point in the layout of MpcProblem.
 struct PrimalDual {
-  Eigen::VectorXd z;       ///< primal
-  Eigen::VectorXd z_lower; ///< bound multipliers
+  Eigen::VectorXd z;        ///< primal
+  Eigen::VectorXd z_lower;  ///< bound multipliers
   Eigen::VectorXd z_upper;
   Eigen::VectorXd lambda;  ///< constraint multipliers
   bool has_multipliers = false;
@@ -22,8 +22,8 @@ struct PrimalDual {
 
 struct SolveOutcome {
   bool success = false;
-  int status = 0;            ///< Ipopt::ApplicationReturnStatus
-  std::string status_name;   ///< e.g. "Maximum_CpuTime_Exceeded"
+  int status = 0;           ///< Ipopt::ApplicationReturnStatus
+  std::string status_name;  ///< e.g. "Maximum_CpuTime_Exceeded"
   int iterations = 0;
   double solve_time_ms = 0.0;  ///< wall time of the Ipopt call
   double cpu_time_s = 0.0;     ///< process CPU time of the Ipopt call

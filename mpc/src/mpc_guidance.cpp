@@ -32,8 +32,8 @@ std::vector<KeepOut> keep_outs_from(const Environment& environment,
     if (const auto* s = std::get_if<SphereObstacle>(&o)) {
       out.push_back({KeepOut::Kind::Sphere, s->center, s->radius + inflate});
     } else if (const auto* c = std::get_if<CylinderObstacle>(&o)) {
-      out.push_back(
-          {KeepOut::Kind::Cylinder, Vector3(c->center_xy.x(), c->center_xy.y(), 0.0), c->radius + inflate});
+      out.push_back({KeepOut::Kind::Cylinder, Vector3(c->center_xy.x(), c->center_xy.y(), 0.0),
+                     c->radius + inflate});
     } else if (!constraints.ignore_boxes) {
       std::ostringstream msg;
       msg << "obstacle " << i
@@ -52,7 +52,8 @@ MpcGuidance::MpcGuidance(const MpcParams& params, const ReducedModelGains& model
   params_.validate();
   gains_.validate();
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!positive(vehicle_.mass) || !positive(vehicle_.gravity) || !positive(vehicle_.guidance_step)) {
+  if (!positive(vehicle_.mass) || !positive(vehicle_.gravity) ||
+      !positive(vehicle_.guidance_step)) {
     std::ostringstream msg;
     msg << "mpc: vehicle mass, gravity and guidance step must be > 0, got " << vehicle_.mass << ", "
         << vehicle_.gravity << ", " << vehicle_.guidance_step;
@@ -205,7 +206,8 @@ void MpcGuidance::shift_into(int shift, detail::PrimalDual& start) const {
   const int S = problem_->stage_size();
   const int R = problem_->rows_per_stage();
   std::vector<Eigen::Vector4d> commands(N);
-  for (int j = 0; j < N; ++j) commands[j] = problem_->command(plan_->z.data(), std::min(j + shift, N - 1));
+  for (int j = 0; j < N; ++j)
+    commands[j] = problem_->command(plan_->z.data(), std::min(j + shift, N - 1));
   // States from the new x0 and d̂ through the model: the start is dynamically feasible.
   start.z = problem_->primal_from_commands(commands);
   start.has_multipliers = false;
@@ -280,7 +282,8 @@ void MpcGuidance::solve(const GuidanceInput& input) {
     // u = η + (c/k) η̇ + η̈/k (eqs 6–7 solved for the input), minus the disturbance.
     std::vector<Eigen::Vector4d> commands(N);
     for (int j = 0; j < N; ++j) {
-      commands[j] = data.eta[j] + data.eta_dot[j].cwiseProduct(gains_.damping).cwiseQuotient(gains_.stiffness) +
+      commands[j] = data.eta[j] +
+                    data.eta_dot[j].cwiseProduct(gains_.damping).cwiseQuotient(gains_.stiffness) +
                     eta_ddot[j].cwiseQuotient(gains_.stiffness) - data.disturbance;
     }
     start.z = problem_->primal_from_commands(commands);
@@ -347,7 +350,8 @@ std::vector<std::pair<std::string, double>> MpcGuidance::statistics() const {
       {"solve_time_ms.median", quantile(times, 0.5)},
       {"solve_time_ms.p95", quantile(times, 0.95)},
       {"solve_time_ms.p99", quantile(times, 0.99)},
-      {"solve_time_ms.max", times.empty() ? std::numeric_limits<double>::quiet_NaN() : times.back()},
+      {"solve_time_ms.max",
+       times.empty() ? std::numeric_limits<double>::quiet_NaN() : times.back()},
       {"iterations_median", quantile(iterations, 0.5)},
       {"fallbacks", static_cast<double>(fallbacks_)},
       {"solves", static_cast<double>(log_.size())},

@@ -65,8 +65,8 @@ void MpcParams::validate() const {
   for (int c = 0; c < 4; ++c) {
     // A zero command-rate and zero tracking weight leaves that channel's commands undetermined.
     if (weights.command_rate[c] <= 0.0 && weights.tracking[c] <= 0.0)
-      fail("mpc.weights.command_rate[" + std::to_string(c) + "]",
-           "> 0 where tracking is 0", weights.command_rate[c]);
+      fail("mpc.weights.command_rate[" + std::to_string(c) + "]", "> 0 where tracking is 0",
+           weights.command_rate[c]);
   }
   if (!(std::isfinite(weights.terminal) && weights.terminal >= 1.0))
     fail("mpc.weights.terminal", ">= 1", weights.terminal);

@@ -8,7 +8,7 @@
 namespace wayguide::mpc {
 namespace {
 
-constexpr double kInf = 1.0e20;        // Ipopt's "no bound" (nlp_*_bound_inf is 1e19)
+constexpr double kInf = 1.0e20;  // Ipopt's "no bound" (nlp_*_bound_inf is 1e19)
 constexpr double kTiltSmoothing = 1.0e-2;  // ε of √(‖a_xy‖² + ε²), m/s²: keeps the cone smooth at 0
 constexpr double kMinDistance = 1.0e-9;
 
@@ -96,10 +96,10 @@ MpcProblem::MpcProblem(int horizon, const DiscreteReducedModel& model,
     add_row(RowType::Tilt, 0, -1, acc_locals, {{0, 1, 3, 4, 6, 7}});
     add_row(RowType::Thrust, 1, -1, acc_locals, {{0, 3, 6}, {1, 4, 7}, {2, 5, 8}});
     add_row(RowType::VerticalThrust, 2, -1, {acc_locals[2], acc_locals[5], acc_locals[8]}, {});
-    add_row(RowType::Offset, 3, -1,
-            {acc_locals[0], acc_locals[1], acc_locals[2], acc_locals[3], acc_locals[4],
-             acc_locals[5]},
-            {{0, 3}, {1, 4}, {2, 5}});
+    add_row(
+        RowType::Offset, 3, -1,
+        {acc_locals[0], acc_locals[1], acc_locals[2], acc_locals[3], acc_locals[4], acc_locals[5]},
+        {{0, 3}, {1, 4}, {2, 5}});
     const int next = state_index(k + 1);
     add_row(RowType::Speed, 4, -1, {next + 4, next + 5, next + 6, speed_slack_index(k)},
             {{0}, {1}, {2}});
@@ -108,8 +108,7 @@ MpcProblem::MpcProblem(int horizon, const DiscreteReducedModel& model,
         add_row(RowType::KeepOut, 5 + j, j, {next, next + 1, next + 2, obstacle_slack_index(k, j)},
                 {{0, 1, 2}});
       else
-        add_row(RowType::KeepOut, 5 + j, j, {next, next + 1, obstacle_slack_index(k, j)},
-                {{0, 1}});
+        add_row(RowType::KeepOut, 5 + j, j, {next, next + 1, obstacle_slack_index(k, j)}, {{0, 1}});
     }
   }
   for (Row& r : rows_) {
@@ -142,7 +141,8 @@ MpcProblem::MpcProblem(int horizon, const DiscreteReducedModel& model,
     }
   }
   for (Row& r : rows_) {
-    for (const auto& [a, b] : r.hess_pairs) r.hess_pos.push_back(add_hessian_entry(r.locals[a], r.locals[b]));
+    for (const auto& [a, b] : r.hess_pairs)
+      r.hess_pos.push_back(add_hessian_entry(r.locals[a], r.locals[b]));
   }
   hess_index_.clear();
 }
@@ -162,8 +162,8 @@ int MpcProblem::add_hessian_entry(int i, int j) {
 void MpcProblem::set_data(const ProblemData& data) {
   if (static_cast<int>(data.eta.size()) != N_ || static_cast<int>(data.eta_dot.size()) != N_) {
     std::ostringstream msg;
-    msg << "MpcProblem::set_data: the reference needs " << N_ << " stages, got "
-        << data.eta.size() << " and " << data.eta_dot.size();
+    msg << "MpcProblem::set_data: the reference needs " << N_ << " stages, got " << data.eta.size()
+        << " and " << data.eta_dot.size();
     throw std::invalid_argument(msg.str());
   }
   data_ = data;
@@ -176,7 +176,8 @@ void MpcProblem::variable_bounds(double* lower, double* upper) const {
   }
   for (int k = 0; k < N_; ++k) {
     lower[speed_slack_index(k)] = 0.0;
-    for (int j = 0; j < static_cast<int>(keep_outs_.size()); ++j) lower[obstacle_slack_index(k, j)] = 0.0;
+    for (int j = 0; j < static_cast<int>(keep_outs_.size()); ++j)
+      lower[obstacle_slack_index(k, j)] = 0.0;
   }
 }
 
@@ -197,12 +198,24 @@ void MpcProblem::constraint_bounds(double* lower, double* upper) const {
     double lo = -kInf;
     double hi = kInf;
     switch (r.type) {
-      case RowType::Tilt: hi = 0.0; break;
-      case RowType::Thrust: hi = a_max_sq; break;
-      case RowType::VerticalThrust: lo = constraints_.min_thrust / mass_ - gravity_; break;
-      case RowType::Offset: hi = constraints_.max_command_offset * constraints_.max_command_offset; break;
-      case RowType::Speed: hi = constraints_.max_speed * constraints_.max_speed; break;
-      case RowType::KeepOut: lo = keep_outs_[r.keep_out].radius; break;
+      case RowType::Tilt:
+        hi = 0.0;
+        break;
+      case RowType::Thrust:
+        hi = a_max_sq;
+        break;
+      case RowType::VerticalThrust:
+        lo = constraints_.min_thrust / mass_ - gravity_;
+        break;
+      case RowType::Offset:
+        hi = constraints_.max_command_offset * constraints_.max_command_offset;
+        break;
+      case RowType::Speed:
+        hi = constraints_.max_speed * constraints_.max_speed;
+        break;
+      case RowType::KeepOut:
+        lo = keep_outs_[r.keep_out].radius;
+        break;
     }
     lower[r.index] = lo;
     upper[r.index] = hi;
@@ -248,9 +261,7 @@ double MpcProblem::evaluate(const Row& r, const double* w, double* grad, double*
       // a_i = K3_i (u_i − r_i) − K4_i ṙ_i; locals (u0..2, r0..2, v0..2); ∂a_i/∂· = (K3, −K3, −K4).
       double a[3];
       for (int i = 0; i < 3; ++i) a[i] = K3_[i] * (w[i] - w[3 + i]) - K4_[i] * w[6 + i];
-      const auto da = [&](int i) {
-        return Eigen::Vector3d(K3_[i], -K3_[i], -K4_[i]);
-      };
+      const auto da = [&](int i) { return Eigen::Vector3d(K3_[i], -K3_[i], -K4_[i]); };
       if (r.type == RowType::Tilt) {
         const double s = std::sqrt(a[0] * a[0] + a[1] * a[1] + kTiltSmoothing * kTiltSmoothing);
         const double value = s - tan_tilt_ * (gravity_ + a[2]);
@@ -449,7 +460,8 @@ void MpcProblem::hessian(const double* z, double obj_factor, const double* lambd
   }
 }
 
-Eigen::VectorXd MpcProblem::primal_from_commands(const std::vector<Eigen::Vector4d>& commands) const {
+Eigen::VectorXd MpcProblem::primal_from_commands(
+    const std::vector<Eigen::Vector4d>& commands) const {
   if (static_cast<int>(commands.size()) != N_)
     throw std::invalid_argument("MpcProblem::primal_from_commands needs one command per stage");
   Eigen::VectorXd z = Eigen::VectorXd::Zero(n_);

@@ -42,8 +42,8 @@ MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
   p.constraints.min_thrust = c.nonnegative("min_thrust", p.constraints.min_thrust);
   p.constraints.max_thrust = c.positive("max_thrust", p.constraints.max_thrust);
   if (context.max_total_thrust > 0.0 && p.constraints.max_thrust > context.max_total_thrust)
-    c.fail("max_thrust", "exceeds the rotors' total thrust " +
-                             std::to_string(context.max_total_thrust) + " N");
+    c.fail("max_thrust",
+           "exceeds the rotors' total thrust " + std::to_string(context.max_total_thrust) + " N");
   p.constraints.max_speed = c.positive("max_speed", p.constraints.max_speed);
   p.constraints.max_command_offset =
       c.positive("max_command_offset", p.constraints.max_command_offset);
@@ -83,8 +83,8 @@ MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
 
 void register_mpc_guidance(io::GuidanceRegistry& registry) {
   const auto builder = [](bool observer, const char* name) {
-    return [observer, name](io::YamlMap& map, const io::GuidanceContext& ctx)
-               -> std::unique_ptr<Guidance> {
+    return [observer, name](io::YamlMap& map,
+                            const io::GuidanceContext& ctx) -> std::unique_ptr<Guidance> {
       const MpcParams params = read_mpc_params(map, ctx, observer);
       MpcVehicle vehicle;
       vehicle.mass = ctx.vehicle_mass;

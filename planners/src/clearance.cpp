@@ -35,7 +35,8 @@ double convex_segment_minimum(const F& f, const Vector3& a, const Vector3& d, do
       f2 = f(a + x2 * d);
     }
     // A minimiser stays in [lo, hi] (convexity), within (hi − lo)·length of any point there.
-    if (std::min(f1, f2) - (hi - lo) * length >= enough) return std::min(f1, f2) - (hi - lo) * length;
+    if (std::min(f1, f2) - (hi - lo) * length >= enough)
+      return std::min(f1, f2) - (hi - lo) * length;
   }
   return f(a + 0.5 * (lo + hi) * d) - 0.5 * (hi - lo) * length;
 }
@@ -48,8 +49,8 @@ double segment_clearance_impl(const Environment& environment, const Vector3& a, 
   double lowest = std::numeric_limits<double>::infinity();
   for (const Obstacle& obstacle : environment.obstacles) {
     const auto f = [&obstacle](const Vector3& p) { return signed_distance(obstacle, p); };
-    lowest = std::min(lowest, convex_segment_minimum(f, a, d, length, resolution,
-                                                     std::min(target, lowest)));
+    lowest = std::min(
+        lowest, convex_segment_minimum(f, a, d, length, resolution, std::min(target, lowest)));
     if (std::isfinite(target) && lowest < target)
       return lowest - environment.vehicle_radius;  // already fails the test asked for
   }

@@ -408,8 +408,7 @@ class PairwiseConnector final : public Connector {
           std::ostringstream msg;
           msg << "no path joins point " << i << " to point " << j << " within "
               << (out_of_time ? "the time budget" : "the iteration budget") << " ("
-              << params_.iterations_per_pair << " " << to_string(params_.planner)
-              << " iterations)";
+              << params_.iterations_per_pair << " " << to_string(params_.planner) << " iterations)";
           throw UnreachableError(i, j, msg.str());
         }
         const auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -430,10 +429,14 @@ class PairwiseConnector final : public Connector {
  private:
   ob::PlannerPtr make_planner(const ob::SpaceInformationPtr& si) const {
     switch (params_.planner) {
-      case PlannerKind::RrtStar: return std::make_shared<og::RRTstar>(si);
-      case PlannerKind::InformedRrtStar: return std::make_shared<og::InformedRRTstar>(si);
-      case PlannerKind::BitStar: return std::make_shared<og::BITstar>(si);
-      case PlannerKind::PrmStar: break;
+      case PlannerKind::RrtStar:
+        return std::make_shared<og::RRTstar>(si);
+      case PlannerKind::InformedRrtStar:
+        return std::make_shared<og::InformedRRTstar>(si);
+      case PlannerKind::BitStar:
+        return std::make_shared<og::BITstar>(si);
+      case PlannerKind::PrmStar:
+        break;
     }
     throw std::logic_error("PairwiseConnector: not a single-query planner");
   }
@@ -452,20 +455,26 @@ class PairwiseConnector final : public Connector {
 
 const char* to_string(PlannerKind kind) {
   switch (kind) {
-    case PlannerKind::PrmStar: return "prm_star";
-    case PlannerKind::RrtStar: return "rrt_star";
-    case PlannerKind::InformedRrtStar: return "informed_rrt_star";
-    case PlannerKind::BitStar: return "bit_star";
+    case PlannerKind::PrmStar:
+      return "prm_star";
+    case PlannerKind::RrtStar:
+      return "rrt_star";
+    case PlannerKind::InformedRrtStar:
+      return "informed_rrt_star";
+    case PlannerKind::BitStar:
+      return "bit_star";
   }
   return "unknown";
 }
 
 PlannerKind planner_kind_from_string(const std::string& name) {
-  for (PlannerKind kind : {PlannerKind::PrmStar, PlannerKind::RrtStar,
-                           PlannerKind::InformedRrtStar, PlannerKind::BitStar})
+  for (PlannerKind kind : {PlannerKind::PrmStar, PlannerKind::RrtStar, PlannerKind::InformedRrtStar,
+                           PlannerKind::BitStar})
     if (name == to_string(kind)) return kind;
-  throw std::invalid_argument("planning.planner must be one of prm_star, rrt_star, "
-                              "informed_rrt_star, bit_star; got '" + name + "'");
+  throw std::invalid_argument(
+      "planning.planner must be one of prm_star, rrt_star, "
+      "informed_rrt_star, bit_star; got '" +
+      name + "'");
 }
 
 void ConnectorParams::validate() const {

@@ -11,8 +11,8 @@ namespace wayguide::planners {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kWgs84A = 6378137.0;                 // semi-major axis, m
-constexpr double kWgs84F = 1.0 / 298.257223563;       // flattening
+constexpr double kWgs84A = 6378137.0;                   // semi-major axis, m
+constexpr double kWgs84F = 1.0 / 298.257223563;         // flattening
 constexpr double kWgs84E2 = kWgs84F * (2.0 - kWgs84F);  // first eccentricity squared
 
 constexpr int kNavWaypoint = 16;
@@ -29,17 +29,28 @@ Vector3 to_ecef(const GeodeticPoint& g) {
 
 const char* command_name(int command) {
   switch (command) {
-    case 16: return "NAV_WAYPOINT";
-    case 17: return "NAV_LOITER_UNLIM";
-    case 18: return "NAV_LOITER_TURNS";
-    case 19: return "NAV_LOITER_TIME";
-    case 20: return "NAV_RETURN_TO_LAUNCH";
-    case 21: return "NAV_LAND";
-    case 22: return "NAV_TAKEOFF";
-    case 82: return "NAV_SPLINE_WAYPOINT";
-    case 178: return "DO_CHANGE_SPEED";
-    case 206: return "DO_SET_CAM_TRIGG_DIST";
-    default: return "command";
+    case 16:
+      return "NAV_WAYPOINT";
+    case 17:
+      return "NAV_LOITER_UNLIM";
+    case 18:
+      return "NAV_LOITER_TURNS";
+    case 19:
+      return "NAV_LOITER_TIME";
+    case 20:
+      return "NAV_RETURN_TO_LAUNCH";
+    case 21:
+      return "NAV_LAND";
+    case 22:
+      return "NAV_TAKEOFF";
+    case 82:
+      return "NAV_SPLINE_WAYPOINT";
+    case 178:
+      return "DO_CHANGE_SPEED";
+    case 206:
+      return "DO_SET_CAM_TRIGG_DIST";
+    default:
+      return "command";
   }
 }
 
@@ -49,12 +60,16 @@ enum class AltitudeReference { Absolute, RelativeToHome, Terrain };
 AltitudeReference altitude_reference(int frame, const std::string& where) {
   switch (frame) {
     case 0:
-    case 5: return AltitudeReference::Absolute;
+    case 5:
+      return AltitudeReference::Absolute;
     case 3:
-    case 6: return AltitudeReference::RelativeToHome;
+    case 6:
+      return AltitudeReference::RelativeToHome;
     case 10:
-    case 11: return AltitudeReference::Terrain;
-    default: break;
+    case 11:
+      return AltitudeReference::Terrain;
+    default:
+      break;
   }
   std::ostringstream msg;
   msg << where << ": coordinate frame " << frame
@@ -98,7 +113,8 @@ void add_item(GroundStationMission& mission, const RawItem& item, double& headin
     mission.warnings.push_back(item.where +
                                ": terrain-relative altitude taken as relative to home "
                                "(no terrain model)");
-  if (std::isfinite(item.yaw_deg)) heading = std::remainder(kPi / 2.0 - item.yaw_deg * kPi / 180.0, 2.0 * kPi);
+  if (std::isfinite(item.yaw_deg))
+    heading = std::remainder(kPi / 2.0 - item.yaw_deg * kPi / 180.0, 2.0 * kPi);
   Place place;
   place.name = item.name;
   place.pose.position_g = geodetic_to_enu(mission.home, point);
@@ -108,7 +124,8 @@ void add_item(GroundStationMission& mission, const RawItem& item, double& headin
 
 double json_number(const nlohmann::json& value, const std::string& where) {
   if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();
-  if (!value.is_number()) throw MissionFileError(where + ": expected a number, got " + value.dump());
+  if (!value.is_number())
+    throw MissionFileError(where + ": expected a number, got " + value.dump());
   return value.get<double>();
 }
 
@@ -136,8 +153,7 @@ Vector3 geodetic_to_enu(const GeodeticPoint& home, const GeodeticPoint& point) {
   const double lat = home.latitude_deg * kPi / 180.0;
   const double lon = home.longitude_deg * kPi / 180.0;
   const double sl = std::sin(lat), cl = std::cos(lat), so = std::sin(lon), co = std::cos(lon);
-  return {-so * d.x() + co * d.y(),
-          -sl * co * d.x() - sl * so * d.y() + cl * d.z(),
+  return {-so * d.x() + co * d.y(), -sl * co * d.x() - sl * so * d.y() + cl * d.z(),
           cl * co * d.x() + cl * so * d.y() + sl * d.z()};
 }
 

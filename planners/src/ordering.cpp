@@ -93,8 +93,8 @@ bool improve_or_opt(const Eigen::MatrixXd& cost, std::vector<std::size_t>& order
 void OrderingParams::validate() const {
   if (exact_limit > kMaxExact) {
     std::ostringstream msg;
-    msg << "planning.exact_limit must be <= " << kMaxExact << " (Held-Karp needs 2^n n memory), got "
-        << exact_limit;
+    msg << "planning.exact_limit must be <= " << kMaxExact
+        << " (Held-Karp needs 2^n n memory), got " << exact_limit;
     throw std::invalid_argument(msg.str());
   }
 }

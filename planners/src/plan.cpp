@@ -100,8 +100,10 @@ std::vector<SequenceWaypoint> split_long_steps(const Waypoint& start,
     const Vector3 step = w.waypoint.position_g - previous.position_g;
     const double turn = wrap(w.waypoint.heading - previous.heading);
     double parts = 1.0;
-    if (max_step_length > 0.0) parts = std::max(parts, std::ceil(step.norm() / max_step_length - 1e-9));
-    if (max_heading_step > 0.0) parts = std::max(parts, std::ceil(std::abs(turn) / max_heading_step - 1e-9));
+    if (max_step_length > 0.0)
+      parts = std::max(parts, std::ceil(step.norm() / max_step_length - 1e-9));
+    if (max_heading_step > 0.0)
+      parts = std::max(parts, std::ceil(std::abs(turn) / max_heading_step - 1e-9));
     const auto count = static_cast<std::size_t>(parts);
     for (std::size_t k = 1; k < count; ++k) {
       const double f = static_cast<double>(k) / static_cast<double>(count);
@@ -232,7 +234,8 @@ PlanResult plan_mission(const PlanProblem& problem, const PlanOptions& options) 
   Eigen::MatrixXd straight(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j)
-      straight(i, j) = (points[static_cast<std::size_t>(i)] - points[static_cast<std::size_t>(j)]).norm();
+      straight(i, j) =
+          (points[static_cast<std::size_t>(i)] - points[static_cast<std::size_t>(j)]).norm();
   const Ordering straight_best = points.size() - 1 <= options.ordering.exact_limit
                                      ? order_exact(straight, final_node)
                                      : order_heuristic(straight, final_node);
@@ -279,9 +282,10 @@ std::string plan_table_markdown(const PlanProblem& problem, const PlanResult& re
   for (std::size_t k = 0; k < result.order.size(); ++k) {
     const Place& place = problem.places[result.order[k]];
     const Vector3& p = place.pose.position_g;
-    out << "| " << k + 1 << " | " << (place.name.empty() ? std::to_string(result.order[k] + 1) : place.name)
-        << " | (" << p.x() << ", " << p.y() << ", " << p.z() << ") | " << place.pose.heading
-        << " | " << result.legs[k].length << " | " << (p - from).norm() << " | "
+    out << "| " << k + 1 << " | "
+        << (place.name.empty() ? std::to_string(result.order[k] + 1) : place.name) << " | ("
+        << p.x() << ", " << p.y() << ", " << p.z() << ") | " << place.pose.heading << " | "
+        << result.legs[k].length << " | " << (p - from).norm() << " | "
         << result.legs[k].path.size() - 1 << " |\n";
     from = p;
   }
@@ -299,8 +303,8 @@ std::string plan_table_markdown(const PlanProblem& problem, const PlanResult& re
   if (result.roadmap_milestones > 0) out << ", " << result.roadmap_milestones << " milestones";
   out << ", seed " << result.seed << " |\n";
   if (!reproducible) {
-    out << "| planning time | " << result.total_seconds << " s (connecting " << result.connect_seconds
-        << " s, ordering " << result.order_seconds << " s) |\n";
+    out << "| planning time | " << result.total_seconds << " s (connecting "
+        << result.connect_seconds << " s, ordering " << result.order_seconds << " s) |\n";
   }
   if (result.cut_by_time_budget)
     out << "\nThe time budget cut the search short: this plan may not be reproducible.\n";
@@ -318,7 +322,8 @@ nlohmann::json plan_json(const PlanProblem& problem, const PlanResult& result, b
   json obstacles = json::array();
   for (const Obstacle& o : env.obstacles) {
     if (const auto* b = std::get_if<BoxObstacle>(&o)) {
-      obstacles.push_back({{"type", "box"}, {"min", vec(b->min_corner)}, {"max", vec(b->max_corner)}});
+      obstacles.push_back(
+          {{"type", "box"}, {"min", vec(b->min_corner)}, {"max", vec(b->max_corner)}});
     } else if (const auto* c = std::get_if<CylinderObstacle>(&o)) {
       obstacles.push_back({{"type", "cylinder"},
                            {"center", {c->center_xy.x(), c->center_xy.y()}},

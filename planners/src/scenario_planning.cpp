@@ -54,8 +54,9 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
   io::YamlMap places(places_node, file, "places");
   if (!places_node.IsMap()) places.fail_here("expected a mapping with `list` or `mission_file`");
   if (!scenario.sim.waypoints.empty())
-    places.fail_here("the scenario gives both waypoints.list and places: give one (places are "
-                     "planned into the waypoint list)");
+    places.fail_here(
+        "the scenario gives both waypoints.list and places: give one (places are "
+        "planned into the waypoint list)");
 
   PlanProblem problem;
   problem.environment = scenario.sim.environment;
@@ -102,13 +103,15 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
   places.finish();
 
   // `extra` is const here: a missing key must not be looked up into an invalid node.
-  const YAML::Node planning_node =
-      scenario.extra["planning"].IsDefined() ? scenario.extra["planning"] : YAML::Node(YAML::NodeType::Map);
+  const YAML::Node planning_node = scenario.extra["planning"].IsDefined()
+                                       ? scenario.extra["planning"]
+                                       : YAML::Node(YAML::NodeType::Map);
   io::YamlMap planning(planning_node, file, "planning");
   ConnectorParams& c = options.connector;
   try {
-    c.planner = planner_kind_from_string(planning.choice(
-        "planner", to_string(c.planner), {"prm_star", "rrt_star", "informed_rrt_star", "bit_star"}));
+    c.planner = planner_kind_from_string(
+        planning.choice("planner", to_string(c.planner),
+                        {"prm_star", "rrt_star", "informed_rrt_star", "bit_star"}));
   } catch (const std::invalid_argument& e) {
     planning.fail("planner", e.what());
   }
@@ -116,12 +119,13 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
   c.path_margin = planning.nonnegative("path_margin", c.path_margin);
   c.resolution = planning.positive("resolution", c.resolution);
   c.roadmap_samples = planning.unsigned_integer("roadmap_samples", c.roadmap_samples);
-  c.max_roadmap_samples = planning.unsigned_integer("max_roadmap_samples",
-                                                    std::max(c.max_roadmap_samples, c.roadmap_samples));
+  c.max_roadmap_samples = planning.unsigned_integer(
+      "max_roadmap_samples", std::max(c.max_roadmap_samples, c.roadmap_samples));
   c.iterations_per_pair = planning.unsigned_integer("iterations_per_pair", c.iterations_per_pair);
   c.time_budget = planning.positive("time_budget", c.time_budget);
   c.simplify = planning.boolean("simplify", c.simplify);
-  options.ordering.exact_limit = planning.unsigned_integer("exact_limit", options.ordering.exact_limit);
+  options.ordering.exact_limit =
+      planning.unsigned_integer("exact_limit", options.ordering.exact_limit);
   options.intermediate_heading =
       planning.choice("intermediate_heading", to_string(options.intermediate_heading),
                       {"next_place", "travel_direction"}) == std::string("next_place")
@@ -172,7 +176,8 @@ std::string mission_scenario_yaml(const io::Scenario& scenario, const PlanResult
     item.push_back(io::format_number(w.waypoint.heading));
     list.push_back(item);
   }
-  if (!root["waypoints"] || !root["waypoints"].IsMap()) root["waypoints"] = YAML::Node(YAML::NodeType::Map);
+  if (!root["waypoints"] || !root["waypoints"].IsMap())
+    root["waypoints"] = YAML::Node(YAML::NodeType::Map);
   root["waypoints"]["list"] = list;
   // The mission lands in another folder: keep relative file references pointing where they did.
   if (root["guidance_model"] && root["guidance_model"]["from_file"]) {
@@ -185,8 +190,8 @@ std::string mission_scenario_yaml(const io::Scenario& scenario, const PlanResult
   out << root;
   std::ostringstream text;
   text << "# Planned by `wayguide plan` from " << scenario.file << " (planner " << result.planner
-       << ", seed " << result.seed << ", " << (result.exact ? "exact" : "heuristic")
-       << " order, " << result.sequence.size() << " waypoints, " << io::format_number(result.total_length)
+       << ", seed " << result.seed << ", " << (result.exact ? "exact" : "heuristic") << " order, "
+       << result.sequence.size() << " waypoints, " << io::format_number(result.total_length)
        << " m).\n# Fly it with `wayguide run <this file>`.\n"
        << out.c_str() << "\n";
   return text.str();

@@ -4,8 +4,8 @@
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 
 #include <fstream>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -52,8 +52,8 @@ std::string guess_format(const std::string& file) {
 est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std::string& format) {
   std::optional<est::ColumnMapping> mapping;
   if (!a.mapping_file.empty() || !a.map.empty()) {
-    est::ColumnMapping m = (format == "csv" || format == "ulog") ? est::ColumnMapping{}
-                                                                 : est::mapping_preset(format);
+    est::ColumnMapping m =
+        (format == "csv" || format == "ulog") ? est::ColumnMapping{} : est::mapping_preset(format);
     if (!a.mapping_file.empty()) {
       std::ifstream in(a.mapping_file);
       if (!in) throw std::runtime_error(a.mapping_file + ": cannot open the column mapping");
@@ -117,9 +117,9 @@ int identify(const IdentifyArgs& a) {
   est::write_outputs(a.out, outputs);
   if (!a.quiet) {
     for (const auto& w : fit.warnings) std::cerr << "warning: " << w << "\n";
-    std::cerr << "identified " << to_string(opt.model.structure) << " model from " << a.log
-              << " (" << fit.identification_duration_s << " s, validation "
-              << fit.validation_duration_s << " s)\n";
+    std::cerr << "identified " << to_string(opt.model.structure) << " model from " << a.log << " ("
+              << fit.identification_duration_s << " s, validation " << fit.validation_duration_s
+              << " s)\n";
     for (const auto& ch : fit.channels) {
       std::cerr << "  " << ch.name << ": stiffness " << ch.value[est::kStiffness] << " ± "
                 << ch.standard_error[est::kStiffness] << ", damping " << ch.value[est::kDamping]
@@ -138,11 +138,13 @@ int identify(const IdentifyArgs& a) {
 void add_identify_command(CLI::App& app) {
   auto a = std::make_shared<IdentifyArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "identify", "Identify the reduced closed-loop model (eqs 6-7) and the disturbance bound "
-                  "from a flight log; writes DIR/model.yaml for guidance_model.from_file");
+      "identify",
+      "Identify the reduced closed-loop model (eqs 6-7) and the disturbance bound "
+      "from a flight log; writes DIR/model.yaml for guidance_model.from_file");
   cmd->add_option("log", a->log, "Flight log")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-f,--format", a->format,
-                  "wayguide | csv | acsl | nanobench | ulog (default: ulog for .ulg, else wayguide)")
+  cmd->add_option(
+         "-f,--format", a->format,
+         "wayguide | csv | acsl | nanobench | ulog (default: ulog for .ulg, else wayguide)")
       ->check(CLI::IsMember({"wayguide", "csv", "acsl", "nanobench", "ulog"}));
   cmd->add_option("--mapping", a->mapping_file,
                   "Column mapping (YAML: time, position, velocity, heading, setpoint, ..., "
@@ -167,11 +169,13 @@ void add_identify_command(CLI::App& app) {
   cmd->add_flag("--no-motion-detect", a->no_motion_detect,
                 "Keep the whole log, not only the part where the setpoint moves");
   cmd->add_option("--validation-fraction", a->validation_fraction,
-                  "Last fraction of the log held out for validation")->capture_default_str();
+                  "Last fraction of the log held out for validation")
+      ->capture_default_str();
   cmd->add_option("--step", a->step, "Resampling step, s (default: the log's median step)");
   cmd->add_option("--segment", a->segment, "Shooting segment length, s")->capture_default_str();
   cmd->add_option("--robust-scale", a->robust_scale,
-                  "Huber threshold on a segment's RMS output error, m or rad")->capture_default_str();
+                  "Huber threshold on a segment's RMS output error, m or rad")
+      ->capture_default_str();
   cmd->add_option("--cutoff", a->cutoff, "Smoothing cutoff before differentiation, Hz")
       ->capture_default_str();
   cmd->add_option("--quantile", a->quantile, "Quantile of |d^| reported beside its maximum")

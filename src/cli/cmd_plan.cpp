@@ -44,7 +44,8 @@ void plan(const PlanArgs& args) {
   const planners::PlanProblem problem = planners::problem_from_scenario(scenario, options);
   const planners::PlanResult result = planners::plan_scenario(scenario);
 
-  io::write_file_atomically(out / "mission.yaml", planners::mission_scenario_yaml(scenario, result));
+  io::write_file_atomically(out / "mission.yaml",
+                            planners::mission_scenario_yaml(scenario, result));
   io::write_file_atomically(out / "plan.md",
                             planners::plan_table_markdown(problem, result, args.reproducible));
   io::write_file_atomically(out / "plan.json",
@@ -60,8 +61,9 @@ void plan(const PlanArgs& args) {
 void add_plan_command(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "plan", "Order and connect a scenario's places among its obstacles (OMPL) and write the "
-              "mission (mission.yaml, which `wayguide run` flies), a table and figures");
+      "plan",
+      "Order and connect a scenario's places among its obstacles (OMPL) and write the "
+      "mission (mission.yaml, which `wayguide run` flies), a table and figures");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file with `places:`")
       ->required()
       ->check(CLI::ExistingFile);

@@ -26,9 +26,11 @@ void run(const RunArgs& args) {
       std::cout << name << "\t" << registry.description(name) << "\n";
     return;
   }
-  io::Scenario scenario = args.scenario.empty() ? io::paper_scenario() : io::load_scenario(args.scenario);
+  io::Scenario scenario =
+      args.scenario.empty() ? io::paper_scenario() : io::load_scenario(args.scenario);
   prepare_scenario(scenario);
-  const std::vector<std::string> names = args.guidance.empty() ? scenario.guidance_names : args.guidance;
+  const std::vector<std::string> names =
+      args.guidance.empty() ? scenario.guidance_names : args.guidance;
   io::RunOptions options;
   options.out_dir = args.out;
   options.plots = !args.no_plots;
@@ -45,11 +47,14 @@ void run(const RunArgs& args) {
 void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "run", "Fly a scenario with each named guidance law and write time series, metrics, "
-             "summary tables and figures (default: the paper's scenario, agsmc and unsupervised)");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML file (default: the built-in paper scenario)")
+      "run",
+      "Fly a scenario with each named guidance law and write time series, metrics, "
+      "summary tables and figures (default: the paper's scenario, agsmc and unsupervised)");
+  cmd->add_option("scenario", args->scenario,
+                  "Scenario YAML file (default: the built-in paper scenario)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("-g,--guidance", args->guidance, "Guidance laws to fly, comma-separated (default: the scenario's guidance.laws)")
+  cmd->add_option("-g,--guidance", args->guidance,
+                  "Guidance laws to fly, comma-separated (default: the scenario's guidance.laws)")
       ->delimiter(',');
   cmd->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
   cmd->add_flag("--no-plots", args->no_plots, "Do not run tools/plot_run.py on the results");

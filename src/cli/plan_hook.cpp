@@ -32,8 +32,9 @@ void prepare_scenario(io::Scenario& scenario) {
 #ifdef WAYGUIDE_HAS_PLANNERS
   const planners::PlanResult result = planners::plan_scenario(scenario);
   std::cerr << "planned " << result.order.size() << " places into " << result.sequence.size()
-            << " waypoints (" << result.total_length << " m, " << (result.exact ? "exact" : "heuristic")
-            << " order, " << result.total_seconds << " s)\n";
+            << " waypoints (" << result.total_length << " m, "
+            << (result.exact ? "exact" : "heuristic") << " order, " << result.total_seconds
+            << " s)\n";
 #else
   throw io::ConfigError(scenario.file +
                         ": the scenario gives places to plan, but this build has no planners "

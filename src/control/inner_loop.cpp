@@ -28,7 +28,9 @@ void InnerLoopGains::validate() const {
 }
 
 CascadedInnerLoop::CascadedInnerLoop(const VehicleParams& vehicle, const InnerLoopGains& gains)
-    : vehicle_((vehicle.validate(), vehicle)), gains_((gains.validate(), gains)), mixer_(vehicle_) {}
+    : vehicle_((vehicle.validate(), vehicle)),
+      gains_((gains.validate(), gains)),
+      mixer_(vehicle_) {}
 
 InnerLoopOutput CascadedInnerLoop::compute(const PlantState& s, const GuidanceCommand& cmd) const {
   InnerLoopOutput out;
@@ -60,9 +62,9 @@ InnerLoopOutput CascadedInnerLoop::compute(const PlantState& s, const GuidanceCo
   const Vector3 angle_error = angles123_from_dcm(s.D_bg * D_desired.transpose());
   const Vector3& J = vehicle_.inertia_diagonal;
   const Vector3 Jw = J.cwiseProduct(s.w_b);
-  out.torque_command_b = -(J.cwiseProduct(gains_.K1.cwiseProduct(angle_error) +
-                                          gains_.K2.cwiseProduct(s.w_b)) +
-                           Jw.cross(s.w_b));
+  out.torque_command_b =
+      -(J.cwiseProduct(gains_.K1.cwiseProduct(angle_error) + gains_.K2.cwiseProduct(s.w_b)) +
+        Jw.cross(s.w_b));
   out.rotors = mixer_.mix(out.thrust, out.torque_command_b);
   return out;
 }

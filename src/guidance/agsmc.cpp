@@ -46,7 +46,9 @@ void AgsmcParams::validate() const {
 
 AgsmcGuidance::AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains& model,
                              std::string name)
-    : params_((params.validate(), params)), model_((model.validate(), model)), name_(std::move(name)) {}
+    : params_((params.validate(), params)),
+      model_((model.validate(), model)),
+      name_(std::move(name)) {}
 
 AgsmcGuidance::Errors AgsmcGuidance::errors(const GuidanceInput& in) {
   const TrackingErrors t = tracking_errors(in);
@@ -95,11 +97,12 @@ GuidanceCommand AgsmcGuidance::update(const GuidanceInput& in) {
   // f2, f4, f6 of eqs (9), (11), (13)
   const Eigen::Vector2d f2 = -k.head<2>().cwiseProduct(e.x1) - c.head<2>().cwiseProduct(e.x2) -
                              k.head<2>().cwiseProduct(ref.eta.head<2>()) -
-                             c.head<2>().cwiseProduct(ref.eta_dot.head<2>()) - ref.eta_ddot.head<2>();
-  const double f4 = -k[2] * e.x3 - c[2] * e.x4 - k[2] * ref.eta[2] - c[2] * ref.eta_dot[2] -
-                    ref.eta_ddot[2];
-  const double f6 = -k[3] * e.x5 - c[3] * e.x6 - k[3] * ref.eta[3] - c[3] * ref.eta_dot[3] -
-                    ref.eta_ddot[3];
+                             c.head<2>().cwiseProduct(ref.eta_dot.head<2>()) -
+                             ref.eta_ddot.head<2>();
+  const double f4 =
+      -k[2] * e.x3 - c[2] * e.x4 - k[2] * ref.eta[2] - c[2] * ref.eta_dot[2] - ref.eta_ddot[2];
+  const double f6 =
+      -k[3] * e.x5 - c[3] * e.x6 - k[3] * ref.eta[3] - c[3] * ref.eta_dot[3] - ref.eta_ddot[3];
 
   Eigen::Vector2d sat1;
   double adapt1_threshold;

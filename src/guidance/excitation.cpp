@@ -35,10 +35,9 @@ void ExcitationParams::validate() const {
   require(std::isfinite(start_time) && start_time >= 0.0, "start_time", start_time, ">= 0");
   require(std::isfinite(prbs_hold) && prbs_hold > 0.0, "prbs_hold", prbs_hold, "> 0");
   require(std::isfinite(chirp_f0) && chirp_f0 > 0.0, "chirp_f0", chirp_f0, "> 0");
-  require(std::isfinite(chirp_f1) && chirp_f1 > chirp_f0, "chirp_f1", chirp_f1,
-          "> chirp_f0");
-  require(std::isfinite(chirp_duration) && chirp_duration > 0.0, "chirp_duration",
-          chirp_duration, "> 0");
+  require(std::isfinite(chirp_f1) && chirp_f1 > chirp_f0, "chirp_f1", chirp_f1, "> chirp_f0");
+  require(std::isfinite(chirp_duration) && chirp_duration > 0.0, "chirp_duration", chirp_duration,
+          "> 0");
 }
 
 double excitation_signal(const ExcitationParams& p, int channel, double tau) {

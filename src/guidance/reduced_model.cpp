@@ -9,7 +9,8 @@ namespace wayguide {
 void ReducedModelGains::validate() const {
   static const char* kNames[4] = {"x", "y", "z", "heading"};
   for (int i = 0; i < 4; ++i) {
-    for (const auto& [what, value] : {std::pair{"stiffness", stiffness[i]}, std::pair{"damping", damping[i]}}) {
+    for (const auto& [what, value] :
+         {std::pair{"stiffness", stiffness[i]}, std::pair{"damping", damping[i]}}) {
       if (!(std::isfinite(value) && value > 0.0)) {
         std::ostringstream msg;
         msg << "guidance model " << what << " of channel " << kNames[i] << " must be > 0, got "

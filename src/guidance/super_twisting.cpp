@@ -56,9 +56,7 @@ SuperTwistingGuidance::SuperTwistingGuidance(const SuperTwistingParams& params,
 
 namespace {
 
-Eigen::Vector4d slopes(const SuperTwistingParams& p) {
-  return {p.C1.x(), p.C1.y(), p.C2, p.C3};
-}
+Eigen::Vector4d slopes(const SuperTwistingParams& p) { return {p.C1.x(), p.C1.y(), p.C2, p.C3}; }
 
 }  // namespace
 

@@ -60,7 +60,9 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 void ensure_writable_directory(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create the output folder '" + dir.string() + "': " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create the output folder '" + dir.string() +
+                             "': " + ec.message());
   if (!std::filesystem::is_directory(dir))
     throw std::runtime_error("the output path '" + dir.string() + "' is not a folder");
   const std::filesystem::path probe = dir / (".wayguide-write-test." + std::to_string(::getpid()));

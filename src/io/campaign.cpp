@@ -99,8 +99,8 @@ void set_at(YAML::Node node, const std::vector<std::string>& parts, std::size_t 
   const bool last = i + 1 == parts.size();
   if (node.IsSequence()) {
     if (!is_index(key) || std::stoul(key) >= node.size())
-      throw ConfigError(where + ": override '" + path + "': '" + key + "' is not an index of a list of " +
-                        std::to_string(node.size()));
+      throw ConfigError(where + ": override '" + path + "': '" + key +
+                        "' is not an index of a list of " + std::to_string(node.size()));
     YAML::Node child = node[std::stoul(key)];
     if (last) node[std::stoul(key)] = YAML::Clone(value);
     else set_at(child, parts, i + 1, value, where, path);
@@ -130,12 +130,13 @@ void scale_all(YAML::Node node, double factor, const std::string& where) {
   }
 }
 
-YAML::Node find_path(YAML::Node node, const std::vector<std::string>& parts, const std::string& where,
-                     const std::string& path) {
+YAML::Node find_path(YAML::Node node, const std::vector<std::string>& parts,
+                     const std::string& where, const std::string& path) {
   YAML::Node cur = node;
   for (const std::string& key : parts) {
     YAML::Node next;
-    if (cur.IsSequence() && is_index(key) && std::stoul(key) < cur.size()) next = cur[std::stoul(key)];
+    if (cur.IsSequence() && is_index(key) && std::stoul(key) < cur.size())
+      next = cur[std::stoul(key)];
     else if (cur.IsMap() && cur[key]) next = cur[key];
     else throw ConfigError(where + ": path '" + path + "' does not exist in the scenario");
     cur.reset(next);
@@ -152,7 +153,8 @@ std::string scalar_text(const YAML::Node& n) {
 
 std::string sanitize(const std::string& text) {
   std::string out;
-  for (char c : text) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
+  for (char c : text)
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
   return out;
 }
 
@@ -179,7 +181,8 @@ MeasurementParams read_measurement(YamlMap m) {
   return p;
 }
 
-std::vector<std::pair<std::string, YAML::Node>> read_overrides(YamlMap& map, const std::string& key) {
+std::vector<std::pair<std::string, YAML::Node>> read_overrides(YamlMap& map,
+                                                               const std::string& key) {
   std::vector<std::pair<std::string, YAML::Node>> out;
   const YAML::Node node = map.node(key);
   if (!node) return out;
@@ -222,7 +225,8 @@ std::vector<Setting> read_settings(YamlMap& top) {
       const std::vector<YAML::Node> values = sw.sequence(by_scale ? "scale" : "values");
       if (values.empty()) sw.fail_here("a sweep needs values (or scale), a non-empty list");
       if (by_scale && sw.has("values")) sw.fail("values", "give values or scale, not both");
-      const std::string parameter = sw.string("parameter", by_scale ? name + "_scale" : paths.front());
+      const std::string parameter =
+          sw.string("parameter", by_scale ? name + "_scale" : paths.front());
       sw.finish();
       for (std::size_t k = 0; k < values.size(); ++k) {
         Setting s = base;
@@ -232,9 +236,9 @@ std::vector<Setting> read_settings(YamlMap& top) {
         s.name = name + "=" + s.value;
         for (const std::string& p : paths) {
           if (by_scale)
-            s.scale.emplace_back(p, parse_number(values[k], m.where(values[k]) + ": " + m.path() + ".sweep.scale"));
-          else
-            s.set.emplace_back(p, YAML::Clone(values[k]));
+            s.scale.emplace_back(
+                p, parse_number(values[k], m.where(values[k]) + ": " + m.path() + ".sweep.scale"));
+          else s.set.emplace_back(p, YAML::Clone(values[k]));
         }
         out.push_back(s);
       }
@@ -324,7 +328,8 @@ class TrajectoryRecorder final : public StepObserver {
   }
   std::string csv() const {
     return "t[s],r_x[m],r_y[m],r_z[m],psi[rad],eta_x[m],eta_y[m],eta_z[m],eta_psi[rad],cmd_x[m],"
-           "cmd_y[m],cmd_z[m],cmd_psi[rad],gain1,gain2,gain3\n" + out_;
+           "cmd_y[m],cmd_z[m],cmd_psi[rad],gain1,gain2,gain3\n" +
+           out_;
   }
 
  private:
@@ -348,7 +353,8 @@ std::mutex& prepare_mutex() {
 void set_yaml_path(YAML::Node tree, const std::string& path, const YAML::Node& value,
                    const std::string& where) {
   const std::vector<std::string> parts = split_path(path);
-  if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); }))
+  if (parts.empty() ||
+      std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); }))
     throw ConfigError(where + ": '" + path + "' is not a dotted path");
   set_at(tree, parts, 0, value, where, path);
 }
@@ -360,14 +366,35 @@ void scale_yaml_path(YAML::Node tree, const std::string& path, double factor,
 }
 
 const std::vector<std::string>& campaign_columns() {
-  static const std::vector<std::string> columns = {
-      "run", "scenario", "setting", "parameter", "value", "method", "seed", "status",
-      "waypoints_reached", "waypoints_total", "completion_time_s", "rms_tracking_error_m",
-      "rms_tracking_error_after_first_waypoint_m", "max_tracking_error_m",
-      "max_tracking_error_first_5s_m", "rms_heading_error_rad", "command_tv_x_m", "command_tv_y_m",
-      "command_tv_z_m", "command_tv_heading_rad", "max_tilt_rad", "rotor_saturation_steps",
-      "min_clearance_m", "flight_time_s", "gain_final_1", "gain_final_2", "gain_final_3",
-      "reason", "config_hash"};
+  static const std::vector<std::string> columns = {"run",
+                                                   "scenario",
+                                                   "setting",
+                                                   "parameter",
+                                                   "value",
+                                                   "method",
+                                                   "seed",
+                                                   "status",
+                                                   "waypoints_reached",
+                                                   "waypoints_total",
+                                                   "completion_time_s",
+                                                   "rms_tracking_error_m",
+                                                   "rms_tracking_error_after_first_waypoint_m",
+                                                   "max_tracking_error_m",
+                                                   "max_tracking_error_first_5s_m",
+                                                   "rms_heading_error_rad",
+                                                   "command_tv_x_m",
+                                                   "command_tv_y_m",
+                                                   "command_tv_z_m",
+                                                   "command_tv_heading_rad",
+                                                   "max_tilt_rad",
+                                                   "rotor_saturation_steps",
+                                                   "min_clearance_m",
+                                                   "flight_time_s",
+                                                   "gain_final_1",
+                                                   "gain_final_2",
+                                                   "gain_final_3",
+                                                   "reason",
+                                                   "config_hash"};
   return columns;
 }
 
@@ -519,8 +546,9 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
     std::unique_ptr<Guidance> guidance = registry.build(run.method, map, guidance_context(sc));
     std::unique_ptr<Disturbance> disturbance = build_disturbance(sc);
     NoisyDelayedMeasurement measurement(combo.measurement);
-    result = simulate(sc.sim, *guidance, *disturbance, run.record_trajectory ? &trajectory : nullptr,
-                      combo.measurement.ideal() ? nullptr : &measurement);
+    result =
+        simulate(sc.sim, *guidance, *disturbance, run.record_trajectory ? &trajectory : nullptr,
+                 combo.measurement.ideal() ? nullptr : &measurement);
     status = to_string(result.status);
   } catch (const std::exception& e) {
     result = RunResult{};
@@ -531,7 +559,8 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
 
   CampaignRowResult out;
   out.success = status == "completed";
-  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  out.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::string& row = out.row;
   row = std::to_string(run.index);
   const auto text = [&row](const std::string& s) { row += ',' + text_cell(s); };
@@ -557,7 +586,8 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
   row += ',' + std::to_string(m.rotor_saturation_steps);
   num(m.min_clearance_m);
   num(m.flight_time_s);
-  for (std::size_t i = 0; i < 3; ++i) num(i < m.kappa_final.size() ? m.kappa_final[i] : std::nan(""));
+  for (std::size_t i = 0; i < 3; ++i)
+    num(i < m.kappa_final.size() ? m.kappa_final[i] : std::nan(""));
   row += ',' + csv_quoted(result.reason);
   row += ',' + run.hash;
   if (run.record_trajectory && status != "error") out.trajectory_csv = trajectory.csv();
@@ -570,9 +600,9 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   const auto start = std::chrono::steady_clock::now();
   const fs::path dir = options.out_dir;
   ensure_writable_directory(dir);
-  const bool any_trajectory =
-      options.write_trajectories &&
-      std::any_of(campaign.runs.begin(), campaign.runs.end(), [](const CampaignRun& r) { return r.record_trajectory; });
+  const bool any_trajectory = options.write_trajectories &&
+                              std::any_of(campaign.runs.begin(), campaign.runs.end(),
+                                          [](const CampaignRun& r) { return r.record_trajectory; });
   if (any_trajectory) ensure_writable_directory(dir / "trajectories");
 
   const std::size_t n = campaign.runs.size();
@@ -590,7 +620,8 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       std::getline(t, line);
       while (std::getline(t, line)) {
         const auto f = split_csv(line);
-        if (f.size() == 2 && is_index(f[0])) timing[std::stoul(f[0])] = std::strtod(f[1].c_str(), nullptr);
+        if (f.size() == 2 && is_index(f[0]))
+          timing[std::stoul(f[0])] = std::strtod(f[1].c_str(), nullptr);
       }
     }
     const auto take = [&](const std::vector<std::string>& f, const std::string& row, double w) {
@@ -634,7 +665,8 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     write_file_atomically(dir / "journal.csv", journal);
   }
   std::FILE* journal = std::fopen((dir / "journal.csv").c_str(), "a");
-  if (!journal) throw std::runtime_error("cannot append to '" + (dir / "journal.csv").string() + "'");
+  if (!journal)
+    throw std::runtime_error("cannot append to '" + (dir / "journal.csv").string() + "'");
 
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < n; ++i)
@@ -653,11 +685,15 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(1);
 
   const auto print_progress = [&](bool final_line) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double left = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(pending.size() - done) : 0.0;
-    std::cerr << fmt::format("{}campaign '{}': {}/{} runs, {} failed, {:.1f} s elapsed, ~{:.0f} s left{}",
-                             tty ? "\r\033[K" : "", campaign.name, reused + done, n, failed_now, elapsed,
-                             left, final_line || !tty ? "\n" : "");
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double left =
+        done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(pending.size() - done)
+                 : 0.0;
+    std::cerr << fmt::format(
+        "{}campaign '{}': {}/{} runs, {} failed, {:.1f} s elapsed, ~{:.0f} s left{}",
+        tty ? "\r\033[K" : "", campaign.name, reused + done, n, failed_now, elapsed, left,
+        final_line || !tty ? "\n" : "");
     std::cerr.flush();
   };
 
@@ -671,8 +707,9 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       std::string trajectory_error;
       if (!r.trajectory_csv.empty() && options.write_trajectories) {
         try {
-          write_file_atomically(dir / "trajectories" / trajectory_name(campaign.combinations[run.combination], run),
-                                r.trajectory_csv);
+          write_file_atomically(
+              dir / "trajectories" / trajectory_name(campaign.combinations[run.combination], run),
+              r.trajectory_csv);
         } catch (const std::exception& e) {
           trajectory_error = e.what();
         }
@@ -695,8 +732,10 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     }
   };
 
-  unsigned threads = options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : options.threads;
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(pending.size(), 1)));
+  unsigned threads =
+      options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : options.threads;
+  threads = static_cast<unsigned>(
+      std::min<std::size_t>(threads, std::max<std::size_t>(pending.size(), 1)));
   if (threads <= 1) {
     worker();
   } else {
@@ -727,7 +766,8 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     write_file_atomically(dir / "campaign.yaml", text.str());
   }
   fs::remove(dir / "journal.csv");
-  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (show) print_progress(true);
   return summary;
 }

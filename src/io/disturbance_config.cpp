@@ -45,10 +45,9 @@ std::unique_ptr<Disturbance> read_dryden(YamlMap& map) {
   DrydenParams p;
   if (map.has("level") && map.has("w20")) map.fail("w20", "give either level or w20, not both");
   if (map.has("level"))
-    p.w20 = wind_speed_at_20ft(parse_turbulence_level(
-        map.choice("level", "light", {"light", "moderate", "severe"})));
-  else
-    map.node("level");
+    p.w20 = wind_speed_at_20ft(
+        parse_turbulence_level(map.choice("level", "light", {"light", "moderate", "severe"})));
+  else map.node("level");
   p.w20 = map.nonnegative("w20", p.w20);
   p.altitude = map.positive("altitude", p.altitude);
   p.mean_wind_g = map.vector("mean_wind", p.mean_wind_g, 3);
@@ -71,7 +70,8 @@ std::unique_ptr<Disturbance> read_dryden(YamlMap& map) {
 }  // namespace
 
 std::unique_ptr<Disturbance> build_disturbance_term(YamlMap& map) {
-  const std::string type = map.choice("type", "", {"none", "sinusoid", "constant", "step", "sum_of_sines", "dryden"});
+  const std::string type =
+      map.choice("type", "", {"none", "sinusoid", "constant", "step", "sum_of_sines", "dryden"});
   std::unique_ptr<Disturbance> d;
   if (type == "none") {
     d = std::make_unique<NoDisturbance>();
@@ -88,7 +88,8 @@ std::unique_ptr<Disturbance> build_disturbance_term(YamlMap& map) {
     d = std::make_unique<StepDisturbance>(start, end, read_wrench(map));
   } else if (type == "sum_of_sines") {
     const bool random_phases = map.boolean("random_phases", false);
-    d = std::make_unique<SumOfSines>(read_sines(map, "force"), read_sines(map, "torque"), random_phases);
+    d = std::make_unique<SumOfSines>(read_sines(map, "force"), read_sines(map, "torque"),
+                                     random_phases);
   } else if (type == "dryden") {
     d = read_dryden(map);
   }

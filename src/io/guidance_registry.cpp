@@ -13,7 +13,7 @@ namespace {
 ExcitationParams read_excitation(YamlMap& p) {
   ExcitationParams e;
   e.type = p.choice("type", "prbs", {"prbs", "chirp"}) == "chirp" ? ExcitationType::Chirp
-                                                                 : ExcitationType::Prbs;
+                                                                  : ExcitationType::Prbs;
   e.amplitude = p.vector("amplitude", e.amplitude, 4);
   if (p.has("centre")) {
     e.centre = p.vector("centre", e.centre, 4);
@@ -41,10 +41,11 @@ AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
   a.gamma = p.vector("gamma", a.gamma, 3);
   a.kappa0 = p.vector("kappa0", a.kappa0, 3);
   a.epsilon = p.positive_vector("epsilon", a.epsilon, 3);
-  const std::string sat = p.choice("saturation",
-                                   a.saturation == SaturationMode::Componentwise ? "componentwise" : "unit_vector",
-                                   {"componentwise", "unit_vector"});
-  a.saturation = sat == "componentwise" ? SaturationMode::Componentwise : SaturationMode::UnitVector;
+  const std::string sat = p.choice(
+      "saturation", a.saturation == SaturationMode::Componentwise ? "componentwise" : "unit_vector",
+      {"componentwise", "unit_vector"});
+  a.saturation =
+      sat == "componentwise" ? SaturationMode::Componentwise : SaturationMode::UnitVector;
   a.global = p.boolean("global", a.global);
   if (p.has("kappa0_from_rho")) {
     // κ(0) at the bound the log implies (the proof of Prop. 1: κ1 > ‖B1‖ρ, κ2 > B2ρ, κ3 > B3ρ),
@@ -143,10 +144,12 @@ GuidanceRegistry GuidanceRegistry::with_core_laws() {
   GuidanceRegistry r;
   r.add("agsmc", "adaptive global sliding-mode guidance (the paper, SPEC §5)",
         [](YamlMap& p, const GuidanceContext& ctx) {
-          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, AgsmcParams{}), ctx.model, "agsmc");
+          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, AgsmcParams{}), ctx.model,
+                                                 "agsmc");
         });
   // The AGSMC's design choices one at a time (docs/campaigns.md).
-  r.add("asmc", "conventional adaptive SMC, s = sigma (Huang et al. 2008): AGSMC without the global term",
+  r.add("asmc",
+        "conventional adaptive SMC, s = sigma (Huang et al. 2008): AGSMC without the global term",
         [](YamlMap& p, const GuidanceContext& ctx) {
           AgsmcParams a;
           a.global = false;
@@ -168,7 +171,9 @@ GuidanceRegistry GuidanceRegistry::with_core_laws() {
           return std::make_unique<SuperTwistingGuidance>(read_super_twisting(p), ctx.model);
         });
   r.add("excitation", "PRBS or chirp setpoint around the hover point, for identification flights",
-        [](YamlMap& p, const GuidanceContext&) { return std::make_unique<ExcitationGuidance>(read_excitation(p)); });
+        [](YamlMap& p, const GuidanceContext&) {
+          return std::make_unique<ExcitationGuidance>(read_excitation(p));
+        });
   r.add("unsupervised", "r̄ = η_{1:3}, ψ̄ = η4 (the paper's Fig. 4 baseline)",
         [](YamlMap& /*p*/, const GuidanceContext& /*ctx*/) {
           return std::make_unique<UnsupervisedGuidance>();

@@ -13,7 +13,9 @@ void put(std::string& line, double v) {
   if (std::isfinite(v)) line += fmt::format("{}", v);
 }
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 nlohmann::json list(const std::vector<double>& values) {
   nlohmann::json out = nlohmann::json::array();
@@ -30,19 +32,51 @@ std::string cell(double v, int digits = 4) {
 std::string format_number(double value) { return fmt::format("{}", value); }
 
 const std::vector<std::string>& timeseries_columns() {
-  static const std::vector<std::string> columns = {
-      "t[s]",           "r_x[m]",          "r_y[m]",          "r_z[m]",
-      "v_x[m/s]",       "v_y[m/s]",        "v_z[m/s]",        "alpha1[rad]",
-      "alpha2[rad]",    "alpha3[rad]",     "w_x[rad/s]",      "w_y[rad/s]",
-      "w_z[rad/s]",     "cmd_x[m]",        "cmd_y[m]",        "cmd_z[m]",
-      "cmd_psi[rad]",   "eta_x[m]",        "eta_y[m]",        "eta_z[m]",
-      "eta_psi[rad]",   "eta_dot_x[m/s]",  "eta_dot_y[m/s]",  "eta_dot_z[m/s]",
-      "eta_dot_psi[rad/s]", "eta_ddot_x[m/s^2]", "eta_ddot_y[m/s^2]", "eta_ddot_z[m/s^2]",
-      "eta_ddot_psi[rad/s^2]", "s1_x[m/s]",  "s1_y[m/s]",       "s2[m/s]",
-      "s3[rad/s]",      "kappa1[m/s^2]",   "kappa2[m/s^2]",   "kappa3[rad/s^2]",
-      "waypoint[-]",    "rotor1[rad/s]",   "rotor2[rad/s]",   "rotor3[rad/s]",
-      "rotor4[rad/s]",  "sat1[-]",         "sat2[-]",         "sat3[-]",
-      "sat4[-]"};
+  static const std::vector<std::string> columns = {"t[s]",
+                                                   "r_x[m]",
+                                                   "r_y[m]",
+                                                   "r_z[m]",
+                                                   "v_x[m/s]",
+                                                   "v_y[m/s]",
+                                                   "v_z[m/s]",
+                                                   "alpha1[rad]",
+                                                   "alpha2[rad]",
+                                                   "alpha3[rad]",
+                                                   "w_x[rad/s]",
+                                                   "w_y[rad/s]",
+                                                   "w_z[rad/s]",
+                                                   "cmd_x[m]",
+                                                   "cmd_y[m]",
+                                                   "cmd_z[m]",
+                                                   "cmd_psi[rad]",
+                                                   "eta_x[m]",
+                                                   "eta_y[m]",
+                                                   "eta_z[m]",
+                                                   "eta_psi[rad]",
+                                                   "eta_dot_x[m/s]",
+                                                   "eta_dot_y[m/s]",
+                                                   "eta_dot_z[m/s]",
+                                                   "eta_dot_psi[rad/s]",
+                                                   "eta_ddot_x[m/s^2]",
+                                                   "eta_ddot_y[m/s^2]",
+                                                   "eta_ddot_z[m/s^2]",
+                                                   "eta_ddot_psi[rad/s^2]",
+                                                   "s1_x[m/s]",
+                                                   "s1_y[m/s]",
+                                                   "s2[m/s]",
+                                                   "s3[rad/s]",
+                                                   "kappa1[m/s^2]",
+                                                   "kappa2[m/s^2]",
+                                                   "kappa3[rad/s^2]",
+                                                   "waypoint[-]",
+                                                   "rotor1[rad/s]",
+                                                   "rotor2[rad/s]",
+                                                   "rotor3[rad/s]",
+                                                   "rotor4[rad/s]",
+                                                   "sat1[-]",
+                                                   "sat2[-]",
+                                                   "sat3[-]",
+                                                   "sat4[-]"};
   return columns;
 }
 
@@ -98,7 +132,8 @@ nlohmann::json metrics_json(const std::string& scenario, const std::string& guid
   j["max_tracking_error_m"] = number_or_null(m.max_tracking_error_m);
   j["max_tracking_error_first_5s_m"] = number_or_null(m.max_tracking_error_first_5s_m);
   j["rms_heading_error_rad"] = number_or_null(m.rms_heading_error_rad);
-  j["command_total_variation"] = list({m.command_total_variation.begin(), m.command_total_variation.end()});
+  j["command_total_variation"] =
+      list({m.command_total_variation.begin(), m.command_total_variation.end()});
   j["min_distance_to_waypoint_m"] = list(m.min_distance_to_waypoint_m);
   j["min_clearance_m"] = number_or_null(m.min_clearance_m);
   j["max_tilt_rad"] = number_or_null(m.max_tilt_rad);
@@ -129,8 +164,10 @@ std::string summary_markdown(const std::string& scenario, const std::vector<Summ
   for (const SummaryRow& row : rows) {
     const RunMetrics& m = row.result.metrics;
     std::string tv, kappa;
-    for (std::size_t i = 0; i < 4; ++i) tv += (i ? ", " : "") + cell(m.command_total_variation[i], 3);
-    for (std::size_t i = 0; i < m.kappa_final.size(); ++i) kappa += (i ? ", " : "") + cell(m.kappa_final[i], 3);
+    for (std::size_t i = 0; i < 4; ++i)
+      tv += (i ? ", " : "") + cell(m.command_total_variation[i], 3);
+    for (std::size_t i = 0; i < m.kappa_final.size(); ++i)
+      kappa += (i ? ", " : "") + cell(m.kappa_final[i], 3);
     out << "| " << row.guidance << " | " << to_string(row.result.status) << " | "
         << m.waypoints_reached << "/" << m.waypoints_total << " | " << cell(m.rms_tracking_error_m)
         << " | " << cell(m.rms_tracking_error_after_first_waypoint_m) << " | "
@@ -138,7 +175,8 @@ std::string summary_markdown(const std::string& scenario, const std::vector<Summ
         << " | " << (kappa.empty() ? "–" : kappa) << " |\n";
   }
   out << "\n";
-  for (const SummaryRow& row : rows) out << "- **" << row.guidance << "**: " << row.result.reason << "\n";
+  for (const SummaryRow& row : rows)
+    out << "- **" << row.guidance << "**: " << row.result.reason << "\n";
   return out.str();
 }
 
@@ -151,13 +189,15 @@ std::string summary_csv(const std::vector<SummaryRow>& rows) {
   for (const SummaryRow& row : rows) {
     const RunMetrics& m = row.result.metrics;
     std::string line = row.guidance + "," + to_string(row.result.status) + "," +
-                       std::to_string(m.waypoints_reached) + "," + std::to_string(m.waypoints_total);
+                       std::to_string(m.waypoints_reached) + "," +
+                       std::to_string(m.waypoints_total);
     put(line, m.rms_tracking_error_m);
     put(line, m.rms_tracking_error_after_first_waypoint_m);
     put(line, m.max_tracking_error_m);
     put(line, m.rms_heading_error_rad);
     for (double tv : m.command_total_variation) put(line, tv);
-    for (std::size_t i = 0; i < 3; ++i) put(line, i < m.kappa_final.size() ? m.kappa_final[i] : std::nan(""));
+    for (std::size_t i = 0; i < 3; ++i)
+      put(line, i < m.kappa_final.size() ? m.kappa_final[i] : std::nan(""));
     put(line, m.min_clearance_m);
     line += "," + std::to_string(m.steps);
     out += line + "\n";

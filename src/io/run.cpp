@@ -63,18 +63,21 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
     if (options.write_timeseries) write_file_atomically(dir / "timeseries.csv", recorder.csv());
     write_file_atomically(
         dir / "metrics.json",
-        metrics_json(scenario.name, name, scenario.sim.seed, result, options.reproducible).dump(2) + "\n");
+        metrics_json(scenario.name, name, scenario.sim.seed, result, options.reproducible).dump(2) +
+            "\n");
     if (options.progress) {
-      std::cerr << fmt::format("[{}/{}] {:<14} {:<10} {}/{} waypoints, RMS error {:.4f} m, {:.2f} s\n",
-                               index, guidance.size(), name, to_string(result.status),
-                               result.metrics.waypoints_reached, result.metrics.waypoints_total,
-                               result.metrics.rms_tracking_error_m, result.metrics.wall_time_s);
+      std::cerr << fmt::format(
+          "[{}/{}] {:<14} {:<10} {}/{} waypoints, RMS error {:.4f} m, {:.2f} s\n", index,
+          guidance.size(), name, to_string(result.status), result.metrics.waypoints_reached,
+          result.metrics.waypoints_total, result.metrics.rms_tracking_error_m,
+          result.metrics.wall_time_s);
     }
     rows.push_back({name, result});
   }
   std::string waypoints = "x[m],y[m],z[m],psi[rad]\n";
   for (const Waypoint& w : scenario.sim.waypoints)
-    waypoints += fmt::format("{},{},{},{}\n", w.position_g.x(), w.position_g.y(), w.position_g.z(), w.heading);
+    waypoints += fmt::format("{},{},{},{}\n", w.position_g.x(), w.position_g.y(), w.position_g.z(),
+                             w.heading);
   write_file_atomically(options.out_dir / "waypoints.csv", waypoints);
   write_file_atomically(options.out_dir / "summary.md", summary_markdown(scenario.name, rows));
   write_file_atomically(options.out_dir / "summary.csv", summary_csv(rows));
@@ -83,19 +86,22 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
 }
 
 bool make_figures(const std::filesystem::path& results_dir) {
-  const std::filesystem::path script = std::filesystem::path(WAYGUIDE_SOURCE_DIR) / "tools" / "plot_run.py";
+  const std::filesystem::path script =
+      std::filesystem::path(WAYGUIDE_SOURCE_DIR) / "tools" / "plot_run.py";
   if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script)) {
     std::cerr << "warning: no figures: /usr/bin/python3 or " << script << " is missing\n";
     return false;
   }
   // Quote the folder for the shell; a single quote inside it is closed, escaped and reopened.
   std::string quoted = "'";
-  for (char c : results_dir.string()) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  for (char c : results_dir.string())
+    quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
   quoted += "'";
   const std::string command = "/usr/bin/python3 '" + script.string() + "' " + quoted;
   const int rc = std::system(command.c_str());
   if (rc != 0) {
-    std::cerr << "warning: the plotting script failed (" << command << "); the CSV and JSON results are complete\n";
+    std::cerr << "warning: the plotting script failed (" << command
+              << "); the CSV and JSON results are complete\n";
     return false;
   }
   return true;

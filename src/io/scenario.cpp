@@ -68,13 +68,14 @@ std::vector<Waypoint> read_waypoint_list(YamlMap& map, const std::string& key) {
   const std::vector<YAML::Node> items = map.sequence(key);
   for (std::size_t i = 0; i < items.size(); ++i) {
     const YAML::Node& item = items[i];
-    const std::string where = map.where(item) + ": " + map.path() + "." + key + "[" +
-                              std::to_string(i) + "]";
+    const std::string where =
+        map.where(item) + ": " + map.path() + "." + key + "[" + std::to_string(i) + "]";
     if (!item.IsSequence() || item.size() != 4)
       throw ConfigError(where + ": a waypoint is a list [x, y, z, psi]");
     Waypoint w;
     for (std::size_t j = 0; j < 3; ++j)
-      w.position_g[static_cast<Eigen::Index>(j)] = parse_number(item[j], where + "[" + std::to_string(j) + "]");
+      w.position_g[static_cast<Eigen::Index>(j)] =
+          parse_number(item[j], where + "[" + std::to_string(j) + "]");
     w.heading = parse_number(item[3], where + "[3]");
     list.push_back(w);
   }
@@ -128,7 +129,8 @@ Environment read_environment(YamlMap map) {
   const std::vector<YAML::Node> obstacles = map.sequence("obstacles");
   for (std::size_t i = 0; i < obstacles.size(); ++i)
     env.obstacles.push_back(read_obstacle(
-        YamlMap(obstacles[i], map.file(), map.path() + ".obstacles[" + std::to_string(i) + "]"), i));
+        YamlMap(obstacles[i], map.file(), map.path() + ".obstacles[" + std::to_string(i) + "]"),
+        i));
   map.finish();
   return env;
 }
@@ -174,7 +176,8 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     d.finish();
   }
   sc.sim.vehicle = read_vehicle(top.map("vehicle"));
-  if (top.has("controller_vehicle")) sc.sim.controller_vehicle = read_vehicle(top.map("controller_vehicle"));
+  if (top.has("controller_vehicle"))
+    sc.sim.controller_vehicle = read_vehicle(top.map("controller_vehicle"));
   else top.node("controller_vehicle");
   sc.sim.inner_loop = read_inner_loop(top.map("inner_loop"));
   {
@@ -267,7 +270,8 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   try {
     sc.sim.validate();
   } catch (const std::invalid_argument& e) {
-    if (!(sc.sim.waypoints.empty() && sc.extra["places"])) throw ConfigError(file + ": " + e.what());
+    if (!(sc.sim.waypoints.empty() && sc.extra["places"]))
+      throw ConfigError(file + ": " + e.what());
   }
   return sc;
 }

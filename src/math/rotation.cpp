@@ -27,7 +27,7 @@ Matrix3 frame_rotation2(double angle) {
   const double c = std::cos(angle);
   const double s = std::sin(angle);
   Matrix3 m;
-  m << c, 0.0, -s,  //
+  m << c, 0.0, -s,    //
       0.0, 1.0, 0.0,  //
       s, 0.0, c;
   return m;

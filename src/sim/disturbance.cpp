@@ -21,7 +21,8 @@ SinusoidalDisturbance::SinusoidalDisturbance(const SinusoidAxes& force_g,
   for (const SinusoidAxes* axes : {&force_, &torque_}) {
     if (!axes->amplitude.allFinite() || !axes->angular_frequency.allFinite() ||
         !axes->phase.allFinite())
-      throw std::invalid_argument("sinusoidal disturbance: amplitude, frequency and phase must be finite");
+      throw std::invalid_argument(
+          "sinusoidal disturbance: amplitude, frequency and phase must be finite");
   }
 }
 
@@ -35,7 +36,9 @@ SinusoidalDisturbance SinusoidalDisturbance::paper() {
   return SinusoidalDisturbance(force, torque);
 }
 
-Wrench SinusoidalDisturbance::evaluate(double t) const { return {force_.evaluate(t), torque_.evaluate(t)}; }
+Wrench SinusoidalDisturbance::evaluate(double t) const {
+  return {force_.evaluate(t), torque_.evaluate(t)};
+}
 
 Wrench SinusoidalDisturbance::wrench(double t, const PlantState& /*state*/) const {
   for (int i = 0; i < 2; ++i)
@@ -63,7 +66,8 @@ Wrench StepDisturbance::wrench(double t, const PlantState& /*state*/) const {
 }
 
 Wrench SumDisturbance::wrench(double t, const PlantState& state) const {
-  if (terms_.size() == 1) return terms_.front()->wrench(t, state);  // the common case, on the hot path
+  if (terms_.size() == 1)
+    return terms_.front()->wrench(t, state);  // the common case, on the hot path
   Wrench total;
   for (const auto& term : terms_) {
     const Wrench w = term->wrench(t, state);

@@ -33,7 +33,8 @@ void MetricsAccumulator::add_step(double t, const Vector3& r_g, double heading, 
                           command.heading);
   if (have_previous_) {
     for (int i = 0; i < 4; ++i)
-      m_.command_total_variation[static_cast<std::size_t>(i)] += std::abs(u[i] - previous_command_[i]);
+      m_.command_total_variation[static_cast<std::size_t>(i)] +=
+          std::abs(u[i] - previous_command_[i]);
   }
   previous_command_ = u;
   have_previous_ = true;
@@ -47,7 +48,8 @@ void MetricsAccumulator::add_step(double t, const Vector3& r_g, double heading, 
 }
 
 void MetricsAccumulator::add_clearance(double clearance) {
-  m_.min_clearance_m = std::isnan(m_.min_clearance_m) ? clearance : std::min(m_.min_clearance_m, clearance);
+  m_.min_clearance_m =
+      std::isnan(m_.min_clearance_m) ? clearance : std::min(m_.min_clearance_m, clearance);
 }
 
 RunMetrics MetricsAccumulator::finish(const std::vector<double>& reach_times,

@@ -12,11 +12,16 @@ namespace wayguide {
 
 const char* to_string(MissionStatus status) {
   switch (status) {
-    case MissionStatus::Completed: return "completed";
-    case MissionStatus::TimedOut: return "timed_out";
-    case MissionStatus::Diverged: return "diverged";
-    case MissionStatus::Collided: return "collided";
-    case MissionStatus::SolverFailed: return "solver_failed";
+    case MissionStatus::Completed:
+      return "completed";
+    case MissionStatus::TimedOut:
+      return "timed_out";
+    case MissionStatus::Diverged:
+      return "diverged";
+    case MissionStatus::Collided:
+      return "collided";
+    case MissionStatus::SolverFailed:
+      return "solver_failed";
   }
   return "unknown";
 }
@@ -136,7 +141,8 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     }
     if (!command.position_g.allFinite() || !std::isfinite(command.heading)) {
       std::ostringstream msg;
-      msg << "guidance '" << guidance.name() << "' produced a non-finite command at t = " << t << " s";
+      msg << "guidance '" << guidance.name() << "' produced a non-finite command at t = " << t
+          << " s";
       end_with(MissionStatus::Diverged, msg.str());
       break;
     }
@@ -144,8 +150,9 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     const InnerLoopOutput inner = inner_loop.compute(state, command);
     bool saturated = false;
     for (bool s : inner.rotors.saturated) saturated = saturated || s;
-    metrics.add_step(t, state.r_g, std::atan2(-state.D_bg(1, 0), state.D_bg(0, 0)), state.D_bg(2, 2), input.reference,
-                     command, saturated, supervisor.reached_count() > 0);
+    metrics.add_step(t, state.r_g, std::atan2(-state.D_bg(1, 0), state.D_bg(0, 0)),
+                     state.D_bg(2, 2), input.reference, command, saturated,
+                     supervisor.reached_count() > 0);
     if (check_clearance) metrics.add_clearance(config.environment.clearance(state.r_g));
 
     if (observer) {
@@ -180,12 +187,14 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     } else if (const double e = (state.r_g - reference.sample().eta.head<3>()).norm();
                e > config.divergence.max_tracking_error) {
       std::ostringstream msg;
-      msg << "tracking error " << e << " m exceeds divergence.max_tracking_error = "
-          << config.divergence.max_tracking_error << " m at t = " << t_next << " s";
+      msg << "tracking error " << e
+          << " m exceeds divergence.max_tracking_error = " << config.divergence.max_tracking_error
+          << " m at t = " << t_next << " s";
       end_with(MissionStatus::Diverged, msg.str());
     } else if (state.D_bg(2, 2) < cos_max_tilt) {
       std::ostringstream msg;
-      msg << "tilt " << tilt_of(state) << " rad exceeds divergence.max_tilt = " << config.divergence.max_tilt
+      msg << "tilt " << tilt_of(state)
+          << " rad exceeds divergence.max_tilt = " << config.divergence.max_tilt
           << " rad at t = " << t_next << " s";
       end_with(MissionStatus::Diverged, msg.str());
     } else if (check_clearance && config.environment.clearance(state.r_g) <= 0.0) {
@@ -205,7 +214,8 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     } else {
       const std::size_t i = supervisor.reached_count();
       result.status = MissionStatus::TimedOut;
-      result.reason = describe_waypoint(config.waypoints, i, result.metrics.min_distance_to_waypoint_m[i]);
+      result.reason =
+          describe_waypoint(config.waypoints, i, result.metrics.min_distance_to_waypoint_m[i]);
     }
   }
   result.metrics.wall_time_s =

@@ -10,8 +10,8 @@
 namespace wayguide {
 namespace {
 
-constexpr double kFeet = 0.3048;   // m per ft
-constexpr double kKnot = 0.514444; // m/s per kt
+constexpr double kFeet = 0.3048;    // m per ft
+constexpr double kKnot = 0.514444;  // m/s per kt
 constexpr double kPi = 3.14159265358979323846;
 
 void require(bool ok, const char* field, double value, const char* what) {
@@ -28,7 +28,7 @@ bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 // and y = K (a² x + √3 a ẋ); with unit-intensity n the stationary covariance is
 // P = diag(1/(4a³), 1/(4a)) and var(y) = K² a, hence K = σ/√a.
 struct TransverseFilter {
-  Eigen::Matrix2d Phi;    // e^{A Δt}
+  Eigen::Matrix2d Phi;      // e^{A Δt}
   Eigen::Matrix2d L_noise;  // Cholesky factor of Q_d = P − Φ P Φᵀ
   Eigen::Matrix2d L_stat;   // Cholesky factor of P
   Eigen::RowVector2d C;
@@ -61,9 +61,12 @@ struct TransverseFilter {
 
 double wind_speed_at_20ft(TurbulenceLevel level) {
   switch (level) {
-    case TurbulenceLevel::Light: return 15.0 * kKnot;
-    case TurbulenceLevel::Moderate: return 30.0 * kKnot;
-    case TurbulenceLevel::Severe: return 45.0 * kKnot;
+    case TurbulenceLevel::Light:
+      return 15.0 * kKnot;
+    case TurbulenceLevel::Moderate:
+      return 30.0 * kKnot;
+    case TurbulenceLevel::Severe:
+      return 45.0 * kKnot;
   }
   return 0.0;
 }
@@ -72,7 +75,8 @@ TurbulenceLevel parse_turbulence_level(const std::string& text) {
   if (text == "light") return TurbulenceLevel::Light;
   if (text == "moderate") return TurbulenceLevel::Moderate;
   if (text == "severe") return TurbulenceLevel::Severe;
-  throw std::invalid_argument("turbulence level must be light, moderate or severe, got '" + text + "'");
+  throw std::invalid_argument("turbulence level must be light, moderate or severe, got '" + text +
+                              "'");
 }
 
 void DrydenParams::validate() const {
@@ -122,10 +126,12 @@ double dryden_longitudinal_psd(double omega, double sigma, double length, double
 
 double dryden_transverse_psd(double omega, double sigma, double length, double airspeed) {
   const double x = length * omega / airspeed;
-  return sigma * sigma * length / (kPi * airspeed) * (1.0 + 3.0 * x * x) / ((1.0 + x * x) * (1.0 + x * x));
+  return sigma * sigma * length / (kPi * airspeed) * (1.0 + 3.0 * x * x) /
+         ((1.0 + x * x) * (1.0 + x * x));
 }
 
-double dryden_longitudinal_autocorrelation(double tau, double sigma, double length, double airspeed) {
+double dryden_longitudinal_autocorrelation(double tau, double sigma, double length,
+                                           double airspeed) {
   return sigma * sigma * std::exp(-airspeed * std::abs(tau) / length);
 }
 
@@ -195,7 +201,8 @@ SumOfSines::SumOfSines(std::vector<SineComponent> force_g, std::vector<SineCompo
       const SineComponent& c = (*list)[i];
       if (!c.amplitude.allFinite() || !c.phase.allFinite() || !std::isfinite(c.angular_frequency)) {
         std::ostringstream msg;
-        msg << "sum_of_sines: component " << i << " of the " << (list == &force_ ? "force" : "torque")
+        msg << "sum_of_sines: component " << i << " of the "
+            << (list == &force_ ? "force" : "torque")
             << " has a non-finite amplitude, frequency or phase";
         throw std::invalid_argument(msg.str());
       }
@@ -214,9 +221,11 @@ void SumOfSines::reset(std::uint64_t seed, double /*duration*/) {
 Wrench SumOfSines::wrench(double t, const PlantState& /*state*/) const {
   Wrench w;
   for (const SineComponent& c : force_)
-    for (int a = 0; a < 3; ++a) w.force_g[a] += c.amplitude[a] * std::sin(c.angular_frequency * t + c.phase[a]);
+    for (int a = 0; a < 3; ++a)
+      w.force_g[a] += c.amplitude[a] * std::sin(c.angular_frequency * t + c.phase[a]);
   for (const SineComponent& c : torque_)
-    for (int a = 0; a < 3; ++a) w.torque_b[a] += c.amplitude[a] * std::sin(c.angular_frequency * t + c.phase[a]);
+    for (int a = 0; a < 3; ++a)
+      w.torque_b[a] += c.amplitude[a] * std::sin(c.angular_frequency * t + c.phase[a]);
   return w;
 }
 

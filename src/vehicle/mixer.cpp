@@ -8,7 +8,8 @@ namespace wayguide {
 
 Mixer::Mixer(const VehicleParams& params)
     : thrust_coefficient_(params.rotor.thrust_coefficient),
-      min_thrust_(params.rotor.thrust_coefficient * params.rotor.min_speed * params.rotor.min_speed),
+      min_thrust_(params.rotor.thrust_coefficient * params.rotor.min_speed *
+                  params.rotor.min_speed),
       max_thrust_(params.rotor.thrust_coefficient * params.rotor.max_speed *
                   params.rotor.max_speed) {
   constexpr double kPi = 3.14159265358979323846;

@@ -12,7 +12,8 @@ PlantState advance(const PlantState& s, const PlantDerivative& d, double h) {
   out.v_g = s.v_g + h * d.v_g;
   out.D_bg = s.D_bg + h * d.D_bg;
   out.w_b = s.w_b + h * d.w_b;
-  for (std::size_t i = 0; i < kRotorCount; ++i) out.rotor_speed[i] = s.rotor_speed[i] + h * d.rotor_speed[i];
+  for (std::size_t i = 0; i < kRotorCount; ++i)
+    out.rotor_speed[i] = s.rotor_speed[i] + h * d.rotor_speed[i];
   return out;
 }
 
@@ -64,10 +65,10 @@ void MultirotorPlant::step(double t, double dt, const RotorCommand& command,
   state.D_bg = reorthonormalize(state.D_bg);
   state.w_b += w * (k1.w_b + 2.0 * k2.w_b + 2.0 * k3.w_b + k4.w_b);
   for (std::size_t i = 0; i < kRotorCount; ++i) {
-    const double ds = k1.rotor_speed[i] + 2.0 * k2.rotor_speed[i] + 2.0 * k3.rotor_speed[i] +
-                      k4.rotor_speed[i];
-    state.rotor_speed[i] = std::clamp(state.rotor_speed[i] + w * ds, params_.rotor.min_speed,
-                                      params_.rotor.max_speed);
+    const double ds =
+        k1.rotor_speed[i] + 2.0 * k2.rotor_speed[i] + 2.0 * k3.rotor_speed[i] + k4.rotor_speed[i];
+    state.rotor_speed[i] =
+        std::clamp(state.rotor_speed[i] + w * ds, params_.rotor.min_speed, params_.rotor.max_speed);
   }
 }
 

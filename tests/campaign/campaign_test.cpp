@@ -26,8 +26,8 @@ std::string read(const fs::path& p) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("wayguide_campaign_test_" + name + "_" +
-                                                  std::to_string(::getpid()));
+  const fs::path d = fs::temp_directory_path() /
+                     ("wayguide_campaign_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -38,7 +38,8 @@ fs::path temp_dir(const std::string& name) {
 fs::path small_campaign(const fs::path& dir) {
   const fs::path file = dir / "campaign.yaml";
   std::ofstream(file) << "name: small\n"
-                      << "scenarios: [" << (kRepo / "experiments/paper/scenario.yaml").string() << "]\n"
+                      << "scenarios: [" << (kRepo / "experiments/paper/scenario.yaml").string()
+                      << "]\n"
                       << "methods: [agsmc, super_twisting]\n"
                       << "seeds: [3, 4]\n"
                       << "settings:\n"
@@ -63,8 +64,10 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
     bool q = false;
     for (char c : line) {
       if (c == '"') q = !q;
-      else if (c == ',' && !q) { f.push_back(cell); cell.clear(); }
-      else cell += c;
+      else if (c == ',' && !q) {
+        f.push_back(cell);
+        cell.clear();
+      } else cell += c;
     }
     f.push_back(cell);
     rows.push_back(f);
@@ -154,7 +157,8 @@ TEST(Campaign, ResumeKeepsFinishedRunsAndRedoesTheRest) {
 
 TEST(Campaign, ABadOverrideNamesTheSettingAndThePath) {
   const fs::path dir = temp_dir("bad");
-  std::ofstream(dir / "c.yaml") << "scenarios: [" << (kRepo / "experiments/paper/scenario.yaml").string() << "]\n"
+  std::ofstream(dir / "c.yaml") << "scenarios: ["
+                                << (kRepo / "experiments/paper/scenario.yaml").string() << "]\n"
                                 << "methods: [agsmc]\n"
                                 << "settings:\n  - name: oops\n    set: {reference.pole.x: 2}\n";
   try {
@@ -165,12 +169,16 @@ TEST(Campaign, ABadOverrideNamesTheSettingAndThePath) {
     EXPECT_NE(msg.find("oops"), std::string::npos) << msg;
     EXPECT_NE(msg.find("reference.pole.x"), std::string::npos) << msg;
   }
-  std::ofstream(dir / "c.yaml") << "scenarios: [" << (kRepo / "experiments/paper/scenario.yaml").string() << "]\n"
+  std::ofstream(dir / "c.yaml") << "scenarios: ["
+                                << (kRepo / "experiments/paper/scenario.yaml").string() << "]\n"
                                 << "methods: [agsmc, nonesuch]\n";
-  EXPECT_THROW(io::load_campaign((dir / "c.yaml").string(), false, cli::make_registry()), io::ConfigError);
-  std::ofstream(dir / "c.yaml") << "scenarios: [" << (kRepo / "experiments/paper/scenario.yaml").string() << "]\n"
-                                << "methods: [agsmc]\nsettings:\n  - name: neg\n    set: {reference.pole: -1}\n";
-  EXPECT_THROW(io::load_campaign((dir / "c.yaml").string(), false, cli::make_registry()), io::ConfigError);
+  EXPECT_THROW(io::load_campaign((dir / "c.yaml").string(), false, cli::make_registry()),
+               io::ConfigError);
+  std::ofstream(dir / "c.yaml")
+      << "scenarios: [" << (kRepo / "experiments/paper/scenario.yaml").string() << "]\n"
+      << "methods: [agsmc]\nsettings:\n  - name: neg\n    set: {reference.pole: -1}\n";
+  EXPECT_THROW(io::load_campaign((dir / "c.yaml").string(), false, cli::make_registry()),
+               io::ConfigError);
   fs::remove_all(dir);
 }
 
@@ -180,8 +188,8 @@ TEST(CampaignReport, TablesRecomputedFromTheCsvMatchIt) {
   const auto registry = cli::make_registry();
   const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
   io::run_campaign(c, registry, quiet(dir / "o", 2));
-  const std::string cmd = "/usr/bin/python3 '" + (kRepo / "tools/campaign_report.py").string() + "' '" +
-                          (dir / "o").string() + "' --no-figures 2>/dev/null";
+  const std::string cmd = "/usr/bin/python3 '" + (kRepo / "tools/campaign_report.py").string() +
+                          "' '" + (dir / "o").string() + "' --no-figures 2>/dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
 
   // Recompute here, from runs.csv, what the script reports.
@@ -202,11 +210,15 @@ TEST(CampaignReport, TablesRecomputedFromTheCsvMatchIt) {
     const auto key = std::make_pair(summary[i][col["setting"]], summary[i][col["method"]]);
     const std::vector<double>& v = rms.at(key);
     double mean = 0, worst = 0;
-    for (double x : v) { mean += x / v.size(); worst = std::max(worst, x); }
+    for (double x : v) {
+      mean += x / v.size();
+      worst = std::max(worst, x);
+    }
     double var = 0;
     for (double x : v) var += (x - mean) * (x - mean) / (v.size() - 1);
     EXPECT_NEAR(std::stod(summary[i][col["rms_tracking_error_m_mean"]]), mean, 1e-12 * mean);
-    EXPECT_NEAR(std::stod(summary[i][col["rms_tracking_error_m_std"]]), std::sqrt(var), 1e-9 * mean);
+    EXPECT_NEAR(std::stod(summary[i][col["rms_tracking_error_m_std"]]), std::sqrt(var),
+                1e-9 * mean);
     EXPECT_EQ(std::stod(summary[i][col["rms_tracking_error_m_worst"]]), worst);
     EXPECT_DOUBLE_EQ(std::stod(summary[i][col["success_rate"]]),
                      static_cast<double>(completed[key]) / count[key]);

@@ -57,7 +57,8 @@ TEST(DrydenWind, SampleStatisticsMatchTheSpectrum) {
       for (const Vector3& g : wind.gust_samples()) x.push_back(g[a]);
       var[a] += autocovariance(x, 0) / seeds;
       for (int j = 0; j < 3; ++j) {
-        const auto lag = static_cast<std::size_t>(std::lround(lag_time[j] * L[a] / p.airspeed / p.sample_time));
+        const auto lag =
+            static_cast<std::size_t>(std::lround(lag_time[j] * L[a] / p.airspeed / p.sample_time));
         acov(a, j) += autocovariance(x, lag) / seeds;
       }
     }
@@ -65,10 +66,12 @@ TEST(DrydenWind, SampleStatisticsMatchTheSpectrum) {
   for (int a = 0; a < 3; ++a) {
     EXPECT_NEAR(var[a] / (sigma[a] * sigma[a]), 1.0, 0.08) << "axis " << a;
     for (int j = 0; j < 3; ++j) {
-      const auto lag = static_cast<std::size_t>(std::lround(lag_time[j] * L[a] / p.airspeed / p.sample_time));
+      const auto lag =
+          static_cast<std::size_t>(std::lround(lag_time[j] * L[a] / p.airspeed / p.sample_time));
       const double tau = static_cast<double>(lag) * p.sample_time;
-      const double expected = a == 0 ? dryden_longitudinal_autocorrelation(tau, sigma[a], L[a], p.airspeed)
-                                     : dryden_transverse_autocorrelation(tau, sigma[a], L[a], p.airspeed);
+      const double expected =
+          a == 0 ? dryden_longitudinal_autocorrelation(tau, sigma[a], L[a], p.airspeed)
+                 : dryden_transverse_autocorrelation(tau, sigma[a], L[a], p.airspeed);
       EXPECT_NEAR(acov(a, j) / (sigma[a] * sigma[a]), expected / (sigma[a] * sigma[a]), 0.06)
           << "axis " << a << ", lag " << tau << " s";
     }
@@ -78,10 +81,12 @@ TEST(DrydenWind, SampleStatisticsMatchTheSpectrum) {
 TEST(DrydenSpectra, IntegrateToTheVariance) {
   // ∫₀^∞ Φ dω = σ², by the trapezoid rule on a fine logarithmic grid.
   for (int transverse = 0; transverse < 2; ++transverse) {
-    double total = 0.0, prev_w = 0.0, prev_f = transverse ? dryden_transverse_psd(0, 2.0, 20.0, 5.0)
-                                                          : dryden_longitudinal_psd(0, 2.0, 20.0, 5.0);
+    double total = 0.0, prev_w = 0.0,
+           prev_f = transverse ? dryden_transverse_psd(0, 2.0, 20.0, 5.0)
+                               : dryden_longitudinal_psd(0, 2.0, 20.0, 5.0);
     for (double w = 1e-5; w < 1e5; w *= 1.001) {
-      const double f = transverse ? dryden_transverse_psd(w, 2.0, 20.0, 5.0) : dryden_longitudinal_psd(w, 2.0, 20.0, 5.0);
+      const double f = transverse ? dryden_transverse_psd(w, 2.0, 20.0, 5.0)
+                                  : dryden_longitudinal_psd(w, 2.0, 20.0, 5.0);
       total += 0.5 * (f + prev_f) * (w - prev_w);
       prev_w = w;
       prev_f = f;
@@ -134,10 +139,12 @@ TEST(SumOfSines, DrawsPhasesFromTheSeedOnly) {
 }
 
 TEST(DisturbanceConfig, BuildsDrydenAndSumOfSinesAndNamesABadKey) {
-  YAML::Node ok = YAML::Load("{type: dryden, level: moderate, mean_wind: [3, 0, 0], drag: {drag_area: 0.02}}");
+  YAML::Node ok =
+      YAML::Load("{type: dryden, level: moderate, mean_wind: [3, 0, 0], drag: {drag_area: 0.02}}");
   io::YamlMap m(ok, "test.yaml", "disturbances[0]");
   EXPECT_NE(io::build_disturbance_term(m), nullptr);
-  YAML::Node sines = YAML::Load("{type: sum_of_sines, random_phases: true, force: [{amplitude: 0.1, angular_frequency: 2}]}");
+  YAML::Node sines = YAML::Load(
+      "{type: sum_of_sines, random_phases: true, force: [{amplitude: 0.1, angular_frequency: 2}]}");
   io::YamlMap s(sines, "test.yaml", "disturbances[0]");
   EXPECT_NE(io::build_disturbance_term(s), nullptr);
   YAML::Node bad = YAML::Load("{type: dryden, level: hurricane}");

@@ -22,8 +22,10 @@ GuidanceInput input_at(int k) {
   in.reference.eta << 0.3 * std::sin(0.5 * t), 0.2 * t, 1.0 - std::exp(-t), 0.5 * std::sin(t);
   in.reference.eta_dot << 0.15 * std::cos(0.5 * t), 0.2, std::exp(-t), 0.5 * std::cos(t);
   in.reference.eta_ddot << -0.075 * std::sin(0.5 * t), 0.0, -std::exp(-t), -0.5 * std::sin(t);
-  in.r_g = in.reference.eta.head<3>() + Vector3(0.05 * std::sin(3 * t), -0.04, 0.02 * std::cos(2 * t));
-  in.v_g = in.reference.eta_dot.head<3>() + Vector3(0.15 * std::cos(3 * t), 0.01, -0.04 * std::sin(2 * t));
+  in.r_g =
+      in.reference.eta.head<3>() + Vector3(0.05 * std::sin(3 * t), -0.04, 0.02 * std::cos(2 * t));
+  in.v_g = in.reference.eta_dot.head<3>() +
+           Vector3(0.15 * std::cos(3 * t), 0.01, -0.04 * std::sin(2 * t));
   in.heading = wrap_angle(in.reference.eta[3] + 0.02 * std::sin(5 * t));
   in.heading_rate = in.reference.eta_dot[3] + 0.1 * std::cos(5 * t);
   return in;
@@ -66,8 +68,7 @@ TEST_P(EveryGuidanceLaw, IsDeterministicAfterReset) {
 TEST_P(EveryGuidanceLaw, HasItsRegisteredName) { EXPECT_EQ(build()->name(), GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryGuidanceLaw,
-                         ::testing::ValuesIn(cli::make_registry().names()),
-                         [](const auto& info) {
+                         ::testing::ValuesIn(cli::make_registry().names()), [](const auto& info) {
                            std::string name = info.param;  // "mpc-do" is no valid test name
                            for (char& c : name)
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';

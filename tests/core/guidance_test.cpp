@@ -58,7 +58,8 @@ struct ReducedFlight {
       GuidanceInput in = testing::reduced_input(t, s, ref.sample());
       if (k == 0) guidance.reset(in);
       const GuidanceCommand cmd = guidance.update(in);
-      const Eigen::Vector4d u(cmd.position_g.x(), cmd.position_g.y(), cmd.position_g.z(), cmd.heading);
+      const Eigen::Vector4d u(cmd.position_g.x(), cmd.position_g.y(), cmd.position_g.z(),
+                              cmd.heading);
       check(t, guidance, u, d(t));
       s = testing::reduced_step(model, s, u, d, t, h);
       ref.step(target, h);
@@ -94,13 +95,14 @@ TEST(AgsmcGuidance, StaysInItsBoundaryLayerWithoutDisturbance) {
   p.kappa0 = Eigen::Vector3d(0.5, 0.5, 0.5);
   ReducedFlight flight(p, 0.001);
   double worst1 = 0.0, worst2 = 0.0, worst3 = 0.0;
-  flight.run(10.0, Eigen::Vector4d(1.0, -1.0, 1.0, 0.5), [](double) { return Eigen::Vector4d::Zero(); },
-             [&](double, const AgsmcGuidance& g, const Eigen::Vector4d&, const Eigen::Vector4d&) {
-               const Eigen::Vector4d s = g.diagnostics().sliding_variable;
-               worst1 = std::max({worst1, std::abs(s[0]), std::abs(s[1])});
-               worst2 = std::max(worst2, std::abs(s[2]));
-               worst3 = std::max(worst3, std::abs(s[3]));
-             });
+  flight.run(
+      10.0, Eigen::Vector4d(1.0, -1.0, 1.0, 0.5), [](double) { return Eigen::Vector4d::Zero(); },
+      [&](double, const AgsmcGuidance& g, const Eigen::Vector4d&, const Eigen::Vector4d&) {
+        const Eigen::Vector4d s = g.diagnostics().sliding_variable;
+        worst1 = std::max({worst1, std::abs(s[0]), std::abs(s[1])});
+        worst2 = std::max(worst2, std::abs(s[2]));
+        worst3 = std::max(worst3, std::abs(s[3]));
+      });
   EXPECT_LE(worst1, p.epsilon[0]);
   // The switching channels chatter within a band of the order of κ h around s = 0.
   EXPECT_LE(worst2, p.epsilon[1]);
@@ -139,16 +141,21 @@ TEST(AgsmcGuidance, SlidingDynamicsMatchTheDesign) {
              [&](double, const AgsmcGuidance& g, const Eigen::Vector4d&, const Eigen::Vector4d& d) {
                const Eigen::Vector4d s = g.diagnostics().sliding_variable;
                const Eigen::Vector3d k = g.switching_gain();
-               const auto sat = [&](double x) { return std::abs(x) <= p.epsilon[0] ? x / p.epsilon[0] : (x > 0 ? 1.0 : -1.0); };
+               const auto sat = [&](double x) {
+                 return std::abs(x) <= p.epsilon[0] ? x / p.epsilon[0] : (x > 0 ? 1.0 : -1.0);
+               };
                const auto sgn = [](double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); };
                const ReducedModelGains m;
                Eigen::Vector4d predicted;
-               predicted << -k[0] * sat(s[0]) + m.stiffness[0] * d[0], -k[0] * sat(s[1]) + m.stiffness[1] * d[1],
-                   -k[1] * sgn(s[2]) + m.stiffness[2] * d[2], -k[2] * sgn(s[3]) + m.stiffness[3] * d[3];
+               predicted << -k[0] * sat(s[0]) + m.stiffness[0] * d[0],
+                   -k[0] * sat(s[1]) + m.stiffness[1] * d[1],
+                   -k[1] * sgn(s[2]) + m.stiffness[2] * d[2],
+                   -k[2] * sgn(s[3]) + m.stiffness[3] * d[3];
                if (have_prev) {
                  const Eigen::Vector4d numeric = (s - s_prev) / h;
                  // The x–y channel is continuous; compare it at every step.
-                 worst = std::max(worst, (numeric.head<2>() - predicted_prev.head<2>()).cwiseAbs().maxCoeff());
+                 worst = std::max(
+                     worst, (numeric.head<2>() - predicted_prev.head<2>()).cwiseAbs().maxCoeff());
                  ++checked;
                }
                s_prev = s;

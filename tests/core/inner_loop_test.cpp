@@ -43,7 +43,8 @@ TEST(CascadedInnerLoop, FullPlantFollowsTheReducedModelForSmallSteps) {
   for (int k = 0; k < 1200; ++k) {
     const double t = k * h;
     plant.step(t, h, loop.compute(s, cmd).rotors, none, s);
-    r = testing::reduced_step(reduced, r, u, [](double) { return Eigen::Vector4d::Zero(); }, t, h);
+    r = testing::reduced_step(
+        reduced, r, u, [](double) { return Eigen::Vector4d::Zero(); }, t, h);
     worst_position = std::max(worst_position, (s.r_g - r.q.head<3>()).cwiseAbs().maxCoeff());
     worst_heading = std::max(worst_heading, std::abs(measure_heading(s).heading - r.q[3]));
   }

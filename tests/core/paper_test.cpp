@@ -44,8 +44,9 @@ TEST(PaperScenario, SwitchingGainsSettle) {
   const auto& rows = runs().agsmc_log.rows;
   const StepRecord& at30 = rows[3000];
   const StepRecord& last = rows.back();
-  EXPECT_EQ(at30.diagnostics.switching_gain, last.diagnostics.switching_gain);  // no change in the last 10 s
-  EXPECT_GT(last.diagnostics.switching_gain.minCoeff(), 0.0);                  // but they did adapt
+  EXPECT_EQ(at30.diagnostics.switching_gain,
+            last.diagnostics.switching_gain);                  // no change in the last 10 s
+  EXPECT_GT(last.diagnostics.switching_gain.minCoeff(), 0.0);  // but they did adapt
 }
 
 TEST(PaperScenario, AgsmcTracksAtLeastThreeTimesBetterAfterTheFirstWaypoint) {
@@ -60,7 +61,8 @@ TEST(PaperScenario, HorizontalCommandsAreContinuousWhileAltitudeAndHeadingSwitch
   for (std::size_t k = 1001; k < rows.size(); ++k) {  // after the adaptation phase
     const GuidanceCommand& a = rows[k - 1].command;
     const GuidanceCommand& b = rows[k].command;
-    max_jump_xy = std::max(max_jump_xy, (b.position_g.head<2>() - a.position_g.head<2>()).cwiseAbs().maxCoeff());
+    max_jump_xy = std::max(max_jump_xy,
+                           (b.position_g.head<2>() - a.position_g.head<2>()).cwiseAbs().maxCoeff());
     max_jump_z = std::max(max_jump_z, std::abs(b.position_g.z() - a.position_g.z()));
     max_jump_psi = std::max(max_jump_psi, std::abs(b.heading - a.heading));
   }
@@ -91,7 +93,8 @@ TEST(PaperScenario, FasterReferenceMakesTheAgsmcDivergeAndTheFilesHoldNoNaN) {
 
 TEST(PaperScenario, DisturbanceBeyondTheVehicleEndsDiverged) {
   io::Scenario sc = io::paper_scenario();
-  sc.disturbances = YAML::Load("[{type: constant, force: [0, 0, -30]}]");  // 3 g down, max thrust 32 N
+  sc.disturbances =
+      YAML::Load("[{type: constant, force: [0, 0, -30]}]");  // 3 g down, max thrust 32 N
   const io::GuidanceRegistry registry = io::GuidanceRegistry::with_core_laws();
   const RunResult r = io::run_guidance(sc, "agsmc", registry);
   EXPECT_EQ(r.status, MissionStatus::Diverged) << r.reason;

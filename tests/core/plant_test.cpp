@@ -106,7 +106,8 @@ TEST(VehicleParams, RejectsNonPositiveMassNamingTheField) {
     v.validate();
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("vehicle.mass must be > 0, got -2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("vehicle.mass must be > 0, got -2"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -12,7 +12,7 @@
 namespace wayguide::testing {
 
 struct ReducedState {
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();      // x, y, z, ψ
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();  // x, y, z, ψ
   Eigen::Vector4d q_dot = Eigen::Vector4d::Zero();
 };
 
@@ -24,7 +24,8 @@ inline ReducedState reduced_step(const ReducedModelGains& g, const ReducedState&
     const Eigen::Vector4d in = u + d(tt);
     dx.q = x.q_dot;
     for (int i = 0; i < 4; ++i)
-      dx.q_dot[i] = reduced_channel_acceleration(g.stiffness[i], g.damping[i], x.q[i], x.q_dot[i], in[i]);
+      dx.q_dot[i] =
+          reduced_channel_acceleration(g.stiffness[i], g.damping[i], x.q[i], x.q_dot[i], in[i]);
   };
   ReducedState k1, k2, k3, k4, tmp;
   f(s, t, k1);

@@ -17,7 +17,7 @@ struct ExcitationFlight {
   ExcitationType type = ExcitationType::Prbs;
   bool paper_disturbance = true;
   Eigen::Vector4d amplitude{0.1, 0.1, 0.1, 0.1};  ///< of the excitation, m or rad
-  double prbs_hold = 1.2;  ///< s
+  double prbs_hold = 1.2;                         ///< s
 };
 
 /// timeseries.csv text of one excitation flight around (0, 0, 1, 0).
@@ -44,8 +44,8 @@ inline std::string excitation_flight_csv(const ExcitationFlight& f) {
 }
 
 inline FlightRecord excitation_flight(const ExcitationFlight& f) {
-  return parse_delimited_log(excitation_flight_csv(f), "excitation flight (seed " +
-                                                           std::to_string(f.seed) + ")",
+  return parse_delimited_log(excitation_flight_csv(f),
+                             "excitation flight (seed " + std::to_string(f.seed) + ")",
                              mapping_preset("wayguide"));
 }
 

@@ -21,7 +21,7 @@ struct SyntheticFlight {
   ExcitationType excitation = ExcitationType::Prbs;
   /// Adds `amplitude sin(ω t)` to the input of each channel (the input-referred d of eqs 6–7).
   double disturbance_amplitude = 0.0;
-  double disturbance_frequency = 1.0;  ///< rad/s
+  double disturbance_frequency = 1.0;             ///< rad/s
   Eigen::Vector4d amplitude{0.5, 0.5, 0.5, 0.5};  ///< of the excitation, m or rad
 };
 
@@ -71,7 +71,8 @@ inline FlightRecord make_synthetic_flight(const SyntheticFlight& s) {
       r.t(k) = static_cast<double>(k) * s.step;
       r.position(k, c) = qf(j) + s.position_noise * gauss(rng);
       r.velocity(k, c) = vf(j) + s.velocity_noise * gauss(rng);
-      r.setpoint(k, c) = centre[c] + ex.amplitude[c] * excitation_signal(ex, c, r.t(k) - ex.start_time);
+      r.setpoint(k, c) =
+          centre[c] + ex.amplitude[c] * excitation_signal(ex, c, r.t(k) - ex.start_time);
     }
   }
   return r;

@@ -46,9 +46,9 @@ TEST(IdentifyCommand, FailedFitWritesNoModel) {
   const fs::path out = fs::temp_directory_path() / "wayguide_identify_cmd_fail";
   fs::remove_all(out);
   // Two seconds of NanoBench: too short to identify from.
-  const int rc = run_cli({"identify", std::string(WAYGUIDE_TEST_DATA_DIR) +
-                                          "/nanobench/pid_aligned_excerpt.csv",
-                          "--format", "nanobench", "--out", out.string()});
+  const int rc = run_cli(
+      {"identify", std::string(WAYGUIDE_TEST_DATA_DIR) + "/nanobench/pid_aligned_excerpt.csv",
+       "--format", "nanobench", "--out", out.string()});
   EXPECT_NE(rc, 0);
   EXPECT_FALSE(fs::exists(out / "model.yaml"));
 }

@@ -21,7 +21,8 @@ std::string slurp(const std::string& file) {
 
 ColumnMapping simple_mapping() {
   return parse_column_mapping(
-      "time: t\nposition: [x, y, z]\nsetpoint: [sx, sy, sz]\nheading: psi\nsetpoint_heading: spsi\n",
+      "time: t\nposition: [x, y, z]\nsetpoint: [sx, sy, sz]\nheading: psi\nsetpoint_heading: "
+      "spsi\n",
       "mapping.yaml");
 }
 
@@ -127,7 +128,8 @@ TEST(CsvMapping, ConvertsDegreesMillimetresAndZDown) {
 }
 
 TEST(CsvMapping, UnknownKeyIsAnErrorNamingIt) {
-  const std::string e = error_of([] { parse_column_mapping("time: t\nposition_x: a\n", "m.yaml"); });
+  const std::string e =
+      error_of([] { parse_column_mapping("time: t\nposition_x: a\n", "m.yaml"); });
   EXPECT_NE(e.find("m.yaml:2"), std::string::npos);
   EXPECT_NE(e.find("position_x"), std::string::npos);
 }
@@ -175,7 +177,8 @@ TEST(BadLogs, GapIsAWarningAndResamplingBridgesIt) {
 }
 
 TEST(BadLogs, TooShortLogIsAnError) {
-  const std::string e = error_of([] { parse_delimited_log(simple_log(5), "log.csv", simple_mapping()); });
+  const std::string e =
+      error_of([] { parse_delimited_log(simple_log(5), "log.csv", simple_mapping()); });
   EXPECT_NE(e.find("only 5 valid rows"), std::string::npos);
 }
 

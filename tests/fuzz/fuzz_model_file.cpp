@@ -15,10 +15,9 @@
 namespace {
 
 const std::string& temp_path() {
-  static const std::string path =
-      (std::filesystem::temp_directory_path() /
-       ("wayguide-fuzz-model-" + std::to_string(::getpid()) + ".yaml"))
-          .string();
+  static const std::string path = (std::filesystem::temp_directory_path() /
+                                   ("wayguide-fuzz-model-" + std::to_string(::getpid()) + ".yaml"))
+                                      .string();
   return path;
 }
 

@@ -66,7 +66,8 @@ TEST(CampaignFuzzRegression, ComplexKeyInASettingIsAConfigError) {
 // The same conversion in the scenario reader's guidance section.
 TEST(ScenarioFuzzRegression, ComplexKeyInTheGuidanceSectionIsAConfigError) {
   try {
-    (void)parse_scenario("waypoints: {list: [[0, 0, 1, 0]]}\nguidance:\n  ? {a: b}\n  : {}\n", "fuzz.yaml");
+    (void)parse_scenario("waypoints: {list: [[0, 0, 1, 0]]}\nguidance:\n  ? {a: b}\n  : {}\n",
+                         "fuzz.yaml");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("fuzz.yaml:3"), std::string::npos) << e.what();

@@ -35,8 +35,7 @@ std::string read_file(const fs::path& path) {
 class TempDir {
  public:
   explicit TempDir(const std::string& tag)
-      : path_(fs::temp_directory_path() /
-              ("wayguide-" + tag + "-" + std::to_string(::getpid()))) {
+      : path_(fs::temp_directory_path() / ("wayguide-" + tag + "-" + std::to_string(::getpid()))) {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -73,8 +72,7 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
 // Waits for the child; returns its exit code, or 128 + signal when a signal ended it.
 int wait_for(pid_t pid) {
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-  }
+  while (::waitpid(pid, &status, 0) < 0) {}
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + WTERMSIG(status);
 }

@@ -32,12 +32,14 @@ void expect_error(const std::string& text, const std::string& pattern) {
     parse_scenario(text, "bad.yaml");
     ADD_FAILURE() << "no error; expected " << pattern;
   } catch (const ConfigError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what() << "\n  expected: " << pattern;
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
+        << e.what() << "\n  expected: " << pattern;
   }
 }
 
 TEST(Scenario, PaperFileEqualsTheBuiltInDefault) {
-  const Scenario file = load_scenario(std::string(WAYGUIDE_SOURCE_DIR) + "/experiments/paper/scenario.yaml");
+  const Scenario file =
+      load_scenario(std::string(WAYGUIDE_SOURCE_DIR) + "/experiments/paper/scenario.yaml");
   const Scenario built = paper_scenario();
   EXPECT_EQ(file.sim.waypoints.size(), 5u);
   for (std::size_t i = 0; i < 5; ++i) {
@@ -57,7 +59,8 @@ TEST(Scenario, RejectsAnUnknownKeyWithFileLineAndKey) {
 }
 
 TEST(Scenario, RejectsAWrongType) {
-  expect_error(edited("mass: 1.0", "mass: heavy"), R"(bad\.yaml:\d+: vehicle\.mass: expected a number, got 'heavy')");
+  expect_error(edited("mass: 1.0", "mass: heavy"),
+               R"(bad\.yaml:\d+: vehicle\.mass: expected a number, got 'heavy')");
 }
 
 TEST(Scenario, RejectsNaN) {
@@ -65,11 +68,13 @@ TEST(Scenario, RejectsNaN) {
 }
 
 TEST(Scenario, RejectsANonPositiveMass) {
-  expect_error(edited("mass: 1.0", "mass: -1"), R"(bad\.yaml:18: vehicle\.mass: must be > 0, got -1)");
+  expect_error(edited("mass: 1.0", "mass: -1"),
+               R"(bad\.yaml:18: vehicle\.mass: must be > 0, got -1)");
 }
 
 TEST(Scenario, RejectsANonPositiveGain) {
-  expect_error(edited("K3: [3, 3, 3]", "K3: [3, 0, 3]"), R"(inner_loop\.K3: entry 1 must be > 0, got 0)");
+  expect_error(edited("K3: [3, 3, 3]", "K3: [3, 0, 3]"),
+               R"(inner_loop\.K3: entry 1 must be > 0, got 0)");
 }
 
 TEST(Scenario, RejectsAnEmptyWaypointList) {
@@ -81,11 +86,13 @@ TEST(Scenario, RejectsAnEmptyWaypointList) {
 }
 
 TEST(Scenario, RejectsAMalformedWaypoint) {
-  expect_error(edited("- [0, 1, 1, pi/6]", "- [0, 1, 1]"), R"(waypoints\.list\[1\]: a waypoint is a list \[x, y, z, psi\])");
+  expect_error(edited("- [0, 1, 1, pi/6]", "- [0, 1, 1]"),
+               R"(waypoints\.list\[1\]: a waypoint is a list \[x, y, z, psi\])");
 }
 
 TEST(Scenario, RejectsAnUnknownDisturbanceType) {
-  expect_error(edited("type: sinusoid", "type: gust"), R"(disturbances\[0\]\.type: must be one of)");
+  expect_error(edited("type: sinusoid", "type: gust"),
+               R"(disturbances\[0\]\.type: must be one of)");
 }
 
 TEST(Scenario, RejectsBadYamlSyntaxWithTheLine) {
@@ -93,17 +100,19 @@ TEST(Scenario, RejectsBadYamlSyntaxWithTheLine) {
 }
 
 TEST(Scenario, ReadsPiExpressions) {
-  const Scenario sc = parse_scenario(edited("initial_heading: 0.0", "initial_heading: -2*pi/3"), "x.yaml");
+  const Scenario sc =
+      parse_scenario(edited("initial_heading: 0.0", "initial_heading: -2*pi/3"), "x.yaml");
   EXPECT_DOUBLE_EQ(sc.sim.initial_heading, -2.0 * 3.14159265358979323846 / 3.0);
 }
 
 TEST(Scenario, ReadsObstacles) {
-  const Scenario sc = parse_scenario(
-      paper_text() + "environment:\n  vehicle_radius: 0.2\n  obstacles:\n"
-                     "    - {type: sphere, center: [5, 5, 1], radius: 0.5}\n"
-                     "    - {type: cylinder, center: [2, 0], radius: 0.3, z_min: 0, z_max: 3}\n"
-                     "    - {type: box, min: [0, 3, 0], max: [1, 4, 2]}\n",
-      "x.yaml");
+  const Scenario sc =
+      parse_scenario(paper_text() +
+                         "environment:\n  vehicle_radius: 0.2\n  obstacles:\n"
+                         "    - {type: sphere, center: [5, 5, 1], radius: 0.5}\n"
+                         "    - {type: cylinder, center: [2, 0], radius: 0.3, z_min: 0, z_max: 3}\n"
+                         "    - {type: box, min: [0, 3, 0], max: [1, 4, 2]}\n",
+                     "x.yaml");
   ASSERT_EQ(sc.sim.environment.obstacles.size(), 3u);
   EXPECT_NEAR(sc.sim.environment.distance(Vector3(5, 5, 2)), 0.5, 1e-12);
   EXPECT_NEAR(sc.sim.environment.distance(Vector3(2.5, 0, 1)), 0.2, 1e-12);
@@ -113,14 +122,14 @@ TEST(Scenario, ReadsObstacles) {
 
 // The command itself: a bad scenario is an error on stderr and a non-zero exit, and nothing runs.
 TEST(WayguideCommand, ExitsNonZeroOnABadScenario) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "wayguide_bad_scenario";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "wayguide_bad_scenario";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  {
-    std::ofstream(dir / "bad.yaml") << edited("mass: 1.0", "mass: 0");
-  }
+  { std::ofstream(dir / "bad.yaml") << edited("mass: 1.0", "mass: 0"); }
   const std::string cmd = std::string(WAYGUIDE_BINARY) + " run " + (dir / "bad.yaml").string() +
-                          " --no-plots --out " + (dir / "out").string() + " 2> " + (dir / "err.txt").string();
+                          " --no-plots --out " + (dir / "out").string() + " 2> " +
+                          (dir / "err.txt").string();
   const int rc = std::system(cmd.c_str());
   EXPECT_NE(rc, 0);
   std::ifstream err(dir / "err.txt");

@@ -16,8 +16,11 @@ namespace {
 SimulationConfig paper_config(double duration) {
   SimulationConfig c;
   const double h = M_PI / 6.0;
-  c.waypoints = {{Vector3(0, 0, 1), h}, {Vector3(0, 1, 1), h}, {Vector3(1, 1, 1), h},
-                 {Vector3(1, 0, 1), h}, {Vector3(1, 0, 0), h}};
+  c.waypoints = {{Vector3(0, 0, 1), h},
+                 {Vector3(0, 1, 1), h},
+                 {Vector3(1, 1, 1), h},
+                 {Vector3(1, 0, 1), h},
+                 {Vector3(1, 0, 0), h}};
   c.end.duration = duration;
   return c;
 }
@@ -30,15 +33,19 @@ std::map<std::string, double> stats(const RunResult& r) {
   return {r.metrics.guidance_statistics.begin(), r.metrics.guidance_statistics.end()};
 }
 
-bool flew_through(MissionStatus s) { return s == MissionStatus::Completed || s == MissionStatus::TimedOut; }
+bool flew_through(MissionStatus s) {
+  return s == MissionStatus::Completed || s == MissionStatus::TimedOut;
+}
 
 /// The commanded tilt of the inner position loop, atan(‖a_xy‖ / (g + a_z)) with
 /// a = K3 (r̄ − r) − K4 ṙ, at every simulation step.
 class CommandedTilt final : public StepObserver {
  public:
-  explicit CommandedTilt(const SimulationConfig& c) : K3_(c.inner_loop.K3), K4_(c.inner_loop.K4), g_(c.vehicle.gravity) {}
+  explicit CommandedTilt(const SimulationConfig& c)
+      : K3_(c.inner_loop.K3), K4_(c.inner_loop.K4), g_(c.vehicle.gravity) {}
   void on_step(const StepRecord& r) override {
-    const Vector3 a = K3_.cwiseProduct(r.command.position_g - r.state.r_g) - K4_.cwiseProduct(r.state.v_g);
+    const Vector3 a =
+        K3_.cwiseProduct(r.command.position_g - r.state.r_g) - K4_.cwiseProduct(r.state.v_g);
     max_ = std::max(max_, std::atan2(a.head<2>().norm(), g_ + a.z()));
   }
   double max() const { return max_; }
@@ -68,7 +75,8 @@ TEST(MpcGuidance, OffsetFreeVariantBeatsMpcUnderThePaperDisturbance) {
   const SimulationConfig c = paper_config(40.0);
   SinusoidalDisturbance disturbance = SinusoidalDisturbance::paper();
   MpcGuidance mpc(MpcParams{}, ReducedModelGains{}, vehicle_of(c), c.environment, "mpc");
-  MpcGuidance mpc_do(MpcParams::offset_free(), ReducedModelGains{}, vehicle_of(c), c.environment, "mpc-do");
+  MpcGuidance mpc_do(MpcParams::offset_free(), ReducedModelGains{}, vehicle_of(c), c.environment,
+                     "mpc-do");
   const RunResult m = simulate(c, mpc, disturbance);
   const RunResult d = simulate(c, mpc_do, disturbance);
   ASSERT_EQ(m.status, MissionStatus::Completed) << m.reason;
@@ -189,16 +197,19 @@ TEST(MpcGuidance, RejectsWhatItCannotRepresent) {
   SimulationConfig c = paper_config(1.0);
   MpcVehicle v = vehicle_of(c);
   v.guidance_step = 0.03;  // 0.05 s is not a multiple
-  EXPECT_THROW(MpcGuidance(MpcParams{}, ReducedModelGains{}, v, c.environment), std::invalid_argument);
+  EXPECT_THROW(MpcGuidance(MpcParams{}, ReducedModelGains{}, v, c.environment),
+               std::invalid_argument);
   Environment boxes;
   boxes.obstacles.push_back(BoxObstacle{Vector3(0, 0, 0), Vector3(1, 1, 1)});
-  EXPECT_THROW(MpcGuidance(MpcParams{}, ReducedModelGains{}, vehicle_of(c), boxes), std::invalid_argument);
+  EXPECT_THROW(MpcGuidance(MpcParams{}, ReducedModelGains{}, vehicle_of(c), boxes),
+               std::invalid_argument);
   MpcParams ignore;
   ignore.constraints.ignore_boxes = true;
   EXPECT_NO_THROW(MpcGuidance(ignore, ReducedModelGains{}, vehicle_of(c), boxes));
   MpcParams no_hover;
   no_hover.constraints.max_thrust = 9.0;  // below m g
-  EXPECT_THROW(MpcGuidance(no_hover, ReducedModelGains{}, vehicle_of(c), c.environment), std::invalid_argument);
+  EXPECT_THROW(MpcGuidance(no_hover, ReducedModelGains{}, vehicle_of(c), c.environment),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -49,7 +49,8 @@ TEST(PredictionModel, HoldsTheSteadyStateOfItsInput) {
 }
 
 TEST(PredictionModel, RejectsNonPositiveStep) {
-  EXPECT_THROW(DiscreteReducedModel::zero_order_hold(ReducedModelGains{}, 0.0), std::invalid_argument);
+  EXPECT_THROW(DiscreteReducedModel::zero_order_hold(ReducedModelGains{}, 0.0),
+               std::invalid_argument);
 }
 
 TEST(InputDisturbanceObserver, ConvergesToConstantInputDisturbance) {

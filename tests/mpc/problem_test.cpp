@@ -32,15 +32,14 @@ struct Fixture {
     params.weights.rate_tracking << 0.2, 0.1, 0.3, 0.05;
     params.weights.command_rate << 1.0, 0.5, 2.0, 0.3;
     params.weights.terminal = 2.0;
-    std::vector<KeepOut> keep_outs = {
-        {KeepOut::Kind::Sphere, Vector3(2.0, 0.5, 1.0), 0.4},
-        {KeepOut::Kind::Cylinder, Vector3(-1.0, 1.5, 0.0), 0.3}};
+    std::vector<KeepOut> keep_outs = {{KeepOut::Kind::Sphere, Vector3(2.0, 0.5, 1.0), 0.4},
+                                      {KeepOut::Kind::Cylinder, Vector3(-1.0, 1.5, 0.0), 0.3}};
     ReducedModelGains g;
     g.stiffness << 3.0, 2.0, 4.0, 3.0;
     g.damping << 4.5, 3.5, 5.0, 4.5;
-    problem = std::make_unique<MpcProblem>(params.horizon,
-                                           DiscreteReducedModel::zero_order_hold(g, params.step), g,
-                                           params.weights, params.constraints, 1.2, 9.81, keep_outs);
+    problem = std::make_unique<MpcProblem>(
+        params.horizon, DiscreteReducedModel::zero_order_hold(g, params.step), g, params.weights,
+        params.constraints, 1.2, 9.81, keep_outs);
     std::uniform_real_distribution<double> uni(-1.0, 1.0);
     ProblemData data;
     for (int i = 0; i < 8; ++i) data.x0[i] = 0.5 * uni(rng);
@@ -129,7 +128,8 @@ TEST(MpcProblem, HessianOfLagrangianMatchesFiniteDifferences) {
     zp[i] += h;
     zm[i] -= h;
     const Eigen::VectorXd fd =
-        (f.lagrangian_gradient(zp, sigma, lambda) - f.lagrangian_gradient(zm, sigma, lambda)) / (2 * h);
+        (f.lagrangian_gradient(zp, sigma, lambda) - f.lagrangian_gradient(zm, sigma, lambda)) /
+        (2 * h);
     EXPECT_LT((H.col(i) - fd).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + fd.cwiseAbs().maxCoeff()))
         << "variable " << i;
   }
@@ -183,8 +183,9 @@ TEST(MpcProblem, TiltRowIsNegativeExactlyInsideTheCone) {
 TEST(IpoptDerivativeChecker, FindsNoErrorsInTheExactDerivatives) {
   Fixture f;
   const std::filesystem::path file =
-      std::filesystem::temp_directory_path() / ("wayguide_mpc_derivative_check_" +
-                                                std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + ".txt");
+      std::filesystem::temp_directory_path() /
+      ("wayguide_mpc_derivative_check_" +
+       std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + ".txt");
   MpcSolverOptions options;
   options.derivative_test = "second-order";
   options.output_file = file.string();

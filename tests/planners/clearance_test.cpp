@@ -18,7 +18,8 @@ Environment mixed_environment() {
 
 double sampled_minimum(const Environment& env, const Vector3& a, const Vector3& b) {
   double best = std::numeric_limits<double>::infinity();
-  for (int k = 0; k <= 20000; ++k) best = std::min(best, env.clearance(a + (k / 20000.0) * (b - a)));
+  for (int k = 0; k <= 20000; ++k)
+    best = std::min(best, env.clearance(a + (k / 20000.0) * (b - a)));
   return best;
 }
 

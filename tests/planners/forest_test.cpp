@@ -113,14 +113,19 @@ TEST(ScenarioPlaces, BadInputIsAConfigErrorNamingTheKey) {
       "environment:\n  bounds: {min: [-1, -1, 0], max: [5, 5, 3]}\n"
       "  obstacles:\n    - {type: box, min: [1, 1, 0], max: [2, 2, 3]}\n";
   EXPECT_NE(config_error(head + "places: {list: [[3, 3, 1, 0]], mission_file: x.plan}\n")
-                .find("not both"), std::string::npos);
-  EXPECT_NE(config_error(head + "waypoints: {list: [[3, 3, 1, 0]]}\nplaces: {list: [[3, 4, 1, 0]]}\n")
-                .find("both waypoints.list and places"), std::string::npos);
-  const std::string inside = config_error(head + "places: {list: [{name: P, position: [1.5, 1.5, 1]}]}\n");
+                .find("not both"),
+            std::string::npos);
+  EXPECT_NE(
+      config_error(head + "waypoints: {list: [[3, 3, 1, 0]]}\nplaces: {list: [[3, 4, 1, 0]]}\n")
+          .find("both waypoints.list and places"),
+      std::string::npos);
+  const std::string inside =
+      config_error(head + "places: {list: [{name: P, position: [1.5, 1.5, 1]}]}\n");
   EXPECT_NE(inside.find("bad.yaml"), std::string::npos) << inside;
   EXPECT_NE(inside.find("place 1 'P'"), std::string::npos) << inside;
   EXPECT_NE(inside.find("inside obstacle 0"), std::string::npos) << inside;
-  const std::string unknown = config_error(head + "places: {list: [[3, 3, 1, 0]]}\nplanning: {planer: rrt_star}\n");
+  const std::string unknown =
+      config_error(head + "places: {list: [[3, 3, 1, 0]]}\nplanning: {planer: rrt_star}\n");
   EXPECT_NE(unknown.find("bad.yaml:7"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("planning.planer"), std::string::npos) << unknown;
   EXPECT_NE(config_error(head + "places: {list: [[3, 3, 1, 0]], final: Z}\n").find("places.final"),

@@ -118,7 +118,7 @@ TEST(QgcWpl, LoadsWaypointsToLocalEastNorthUp) {
   EXPECT_NEAR(m.places[1].pose.position_g.y(), -0.001 * metres_per_degree_north(), 0.01);
   EXPECT_NEAR(m.places[1].pose.position_g.z(), 8.0, 0.01);
   EXPECT_NEAR(m.places[1].pose.heading, kPi / 2.0, 1e-12);  // yaw 0° (north)
-  EXPECT_EQ(m.warnings.size(), 2u);  // takeoff and land
+  EXPECT_EQ(m.warnings.size(), 2u);                         // takeoff and land
 }
 
 TEST(QgcWpl, MalformedLinesNameTheLine) {

@@ -86,7 +86,8 @@ TEST(OrderingHeuristic, WithinTwoPercentOfExactOnRandomInstances) {
     for (int k = 0; k < 25; ++k) {
       const Eigen::MatrixXd c = random_euclidean(n, rng);
       const std::optional<std::size_t> final_node =
-          k % 3 == 0 ? std::optional<std::size_t>(1 + static_cast<std::size_t>(k) % n) : std::nullopt;
+          k % 3 == 0 ? std::optional<std::size_t>(1 + static_cast<std::size_t>(k) % n)
+                     : std::nullopt;
       const Ordering exact = order_exact(c, final_node);
       const Ordering heuristic = order_heuristic(c, final_node);
       ASSERT_TRUE(is_permutation_of_places(heuristic.order, n));
@@ -101,7 +102,8 @@ TEST(OrderingHeuristic, WithinTwoPercentOfExactOnRandomInstances) {
   }
   RecordProperty("worst_excess_percent", std::to_string(100.0 * worst));
   RecordProperty("equal_to_exact", std::to_string(equal) + "/" + std::to_string(total));
-  std::printf("heuristic vs exact: worst %.3f %%, equal on %d of %d\n", 100.0 * worst, equal, total);
+  std::printf("heuristic vs exact: worst %.3f %%, equal on %d of %d\n", 100.0 * worst, equal,
+              total);
 }
 
 TEST(OrderVisits, SwitchesToTheHeuristicAboveTheExactLimit) {

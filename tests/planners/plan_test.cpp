@@ -56,7 +56,8 @@ TEST(PlanMission, ConnectsRoundAWallAndVisitsEveryPlaceOnce) {
   EXPECT_GT(r.total_length, r.straight_length_in_order + 0.1);
   EXPECT_GE(r.straight_length_in_order, r.straight_lower_bound - 1e-12);
   EXPECT_GE(r.min_segment_clearance, r.required_clearance - options.connector.resolution);
-  expect_collision_free(problem, r, problem.environment.safety_clearance + options.connector.path_margin);
+  expect_collision_free(problem, r,
+                        problem.environment.safety_clearance + options.connector.path_margin);
   // Places end their legs with their own headings.
   for (const SequenceWaypoint& w : r.sequence)
     if (w.place) EXPECT_EQ(w.waypoint.heading, problem.places[*w.place].pose.heading);
@@ -79,7 +80,8 @@ TEST(PlanMission, TheSameSeedGivesTheSamePlan) {
 }
 
 TEST(PlanMission, EverySingleQueryPlannerConnectsTheWall) {
-  for (PlannerKind kind : {PlannerKind::RrtStar, PlannerKind::InformedRrtStar, PlannerKind::BitStar}) {
+  for (PlannerKind kind :
+       {PlannerKind::RrtStar, PlannerKind::InformedRrtStar, PlannerKind::BitStar}) {
     const PlanProblem problem = wall_problem();
     PlanOptions options = fast_options();
     options.connector.planner = kind;

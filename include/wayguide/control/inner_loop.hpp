@@ -40,16 +40,17 @@ struct InnerLoopGains {
 /// Everything the inner loops computed in one step, for logging.
 struct InnerLoopOutput {
   RotorCommand rotors;
-  Vector3 force_command_g = Vector3::Zero();  ///< f̄, N
-  Vector3 torque_command_b = Vector3::Zero(); ///< τ̄, N m
-  double thrust = 0.0;                        ///< T, N
+  Vector3 force_command_g = Vector3::Zero();   ///< f̄, N
+  Vector3 torque_command_b = Vector3::Zero();  ///< τ̄, N m
+  double thrust = 0.0;                         ///< T, N
 };
 
 /// The role of the inner loops: from the plant state and the guidance command to rotor commands.
 class InnerLoop {
  public:
   virtual ~InnerLoop() = default;
-  virtual InnerLoopOutput compute(const PlantState& state, const GuidanceCommand& command) const = 0;
+  virtual InnerLoopOutput compute(const PlantState& state,
+                                  const GuidanceCommand& command) const = 0;
 };
 
 /// Position law (5), desired attitude in the 1-2-3 convention, attitude law (4), mixer.

@@ -17,16 +17,16 @@ namespace wayguide {
 /// How the x–y channel saturates its sliding variable.
 enum class SaturationMode {
   Componentwise,  ///< sat_i = s_i/ε inside |s_i| ≤ ε, sign(s_i) outside; adapts while ‖s1‖ > ε√2
-  UnitVector,     ///< s / max(‖s‖, ε); adapts while ‖s1‖ > ε
+  UnitVector,  ///< s / max(‖s‖, ε); adapts while ‖s1‖ > ε
 };
 
 struct AgsmcParams {
-  Eigen::Vector2d C1{1.0, 1.0};              ///< diag(C1), 1/s
-  double C2 = 1.0;                           ///< 1/s
-  double C3 = 1.0;                           ///< 1/s
-  Eigen::Vector3d lambda{1.0, 1.0, 1.0};     ///< λ1..3 of the global term, 1/s
-  Eigen::Vector3d gamma{1.0, 1.0, 1.0};      ///< adaptation rates γ1..3 (0 freezes κ)
-  Eigen::Vector3d kappa0{0.0, 0.0, 0.0};     ///< κ(0) (m/s², m/s², rad/s²)
+  Eigen::Vector2d C1{1.0, 1.0};                 ///< diag(C1), 1/s
+  double C2 = 1.0;                              ///< 1/s
+  double C3 = 1.0;                              ///< 1/s
+  Eigen::Vector3d lambda{1.0, 1.0, 1.0};        ///< λ1..3 of the global term, 1/s
+  Eigen::Vector3d gamma{1.0, 1.0, 1.0};         ///< adaptation rates γ1..3 (0 freezes κ)
+  Eigen::Vector3d kappa0{0.0, 0.0, 0.0};        ///< κ(0) (m/s², m/s², rad/s²)
   Eigen::Vector3d epsilon{0.081, 0.006, 0.01};  ///< boundary layers ε1..3
   SaturationMode saturation = SaturationMode::Componentwise;
   bool global = true;  ///< false: s = σ (conventional adaptive SMC, Huang et al. 2008)

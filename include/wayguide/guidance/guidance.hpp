@@ -26,12 +26,12 @@ struct MissionView {
 
 /// What a guidance law receives every guidance step.
 struct GuidanceInput {
-  double t = 0.0;                    ///< s since the start of the flight
-  Vector3 r_g = Vector3::Zero();     ///< measured position, m
-  Vector3 v_g = Vector3::Zero();     ///< measured velocity, m/s
-  double heading = 0.0;              ///< measured ψ, rad, in (−π, π]
-  double heading_rate = 0.0;         ///< measured ψ̇, rad/s
-  ReferenceSample reference;         ///< η, η̇, η̈ at t
+  double t = 0.0;                 ///< s since the start of the flight
+  Vector3 r_g = Vector3::Zero();  ///< measured position, m
+  Vector3 v_g = Vector3::Zero();  ///< measured velocity, m/s
+  double heading = 0.0;           ///< measured ψ, rad, in (−π, π]
+  double heading_rate = 0.0;      ///< measured ψ̇, rad/s
+  ReferenceSample reference;      ///< η, η̇, η̈ at t
   MissionView mission;
 };
 
@@ -40,7 +40,7 @@ struct GuidanceDiagnostics {
   bool has_sliding_variables = false;
   Eigen::Vector4d sliding_variable = Eigen::Vector4d::Zero();  ///< (s1x, s1y, s2, s3)
   bool has_switching_gains = false;
-  Eigen::Vector3d switching_gain = Eigen::Vector3d::Zero();    ///< (κ1, κ2, κ3)
+  Eigen::Vector3d switching_gain = Eigen::Vector3d::Zero();  ///< (κ1, κ2, κ3)
 };
 
 /// Thrown by a guidance law whose solver failed beyond what its own fallback can absorb; the

@@ -27,21 +27,21 @@ namespace wayguide {
 
 /// Three-vectors are per channel group (x–y, z, ψ), as in AgsmcParams.
 struct SuperTwistingParams {
-  Eigen::Vector2d C1{1.0, 1.0};            ///< diag(C1), 1/s
-  double C2 = 1.0;                         ///< 1/s
-  double C3 = 1.0;                         ///< 1/s
-  Eigen::Vector3d lambda{1.0, 1.0, 1.0};   ///< λ of the global term, 1/s
-  bool global = true;                      ///< false: s = σ
+  Eigen::Vector2d C1{1.0, 1.0};           ///< diag(C1), 1/s
+  double C2 = 1.0;                        ///< 1/s
+  double C3 = 1.0;                        ///< 1/s
+  Eigen::Vector3d lambda{1.0, 1.0, 1.0};  ///< λ of the global term, 1/s
+  bool global = true;                     ///< false: s = σ
   /// α(0), in units of ṡ/|s|^{1/2}: m^{1/2} s^{-3/2} (x, y, z), rad^{1/2} s^{-3/2} (ψ)
   Eigen::Vector3d alpha0{1.0, 1.0, 1.0};
-  Eigen::Vector3d alpha_min{0.2, 0.2, 0.2};     ///< floor of α (> 0)
+  Eigen::Vector3d alpha_min{0.2, 0.2, 0.2};  ///< floor of α (> 0)
   /// Ceiling of α. Shtessel et al. assume a bounded gain; without a ceiling the chattering that
   /// the attitude loop and the sampling add keeps |s| > μ and α runs away (docs/campaigns.md).
   Eigen::Vector3d alpha_max{2.0, 2.0, 2.0};
-  Eigen::Vector3d alpha_rate{0.5, 0.5, 0.5};    ///< ω_α, units of α per s (0 freezes α)
-  Eigen::Vector3d mu{0.01, 0.01, 0.01};    ///< boundary of the adaptation, units of s
+  Eigen::Vector3d alpha_rate{0.5, 0.5, 0.5};       ///< ω_α, units of α per s (0 freezes α)
+  Eigen::Vector3d mu{0.01, 0.01, 0.01};            ///< boundary of the adaptation, units of s
   Eigen::Vector3d beta_epsilon{0.05, 0.05, 0.05};  ///< ε_β of β = 2 ε_β α + λ_β + 4 ε_β²
-  Eigen::Vector3d beta_offset{0.0, 0.0, 0.0};   ///< λ_β, units of ṡ per s
+  Eigen::Vector3d beta_offset{0.0, 0.0, 0.0};      ///< λ_β, units of ṡ per s
 
   /// Throws std::invalid_argument naming the parameter and the bad value.
   void validate() const;
@@ -68,7 +68,7 @@ class SuperTwistingGuidance final : public Guidance {
   ReducedModelGains model_;
   std::string name_;
   Eigen::Vector4d sigma0_ = Eigen::Vector4d::Zero();
-  Eigen::Vector4d v_ = Eigen::Vector4d::Zero();   ///< integral terms v_j
+  Eigen::Vector4d v_ = Eigen::Vector4d::Zero();  ///< integral terms v_j
   Eigen::Vector3d alpha_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d alpha_peak_ = Eigen::Vector3d::Zero();
   Eigen::Vector4d s_ = Eigen::Vector4d::Zero();

@@ -27,23 +27,23 @@ namespace wayguide::io {
 
 /// One flight of a campaign.
 struct CampaignRun {
-  std::size_t index = 0;         ///< position in the campaign's fixed order (rows sort by it)
-  std::size_t combination = 0;   ///< index into Campaign::combinations
-  std::string method;            ///< guidance law name
+  std::size_t index = 0;        ///< position in the campaign's fixed order (rows sort by it)
+  std::size_t combination = 0;  ///< index into Campaign::combinations
+  std::string method;           ///< guidance law name
   std::uint64_t seed = 1;
   bool record_trajectory = false;
-  std::string hash;              ///< 16 hex digits of the run's configuration (for --resume)
+  std::string hash;  ///< 16 hex digits of the run's configuration (for --resume)
 };
 
 /// A scenario with one setting applied: what every run of it shares except law and seed.
 struct CampaignCombination {
-  std::string scenario;          ///< the scenario's name
-  std::string scenario_file;     ///< path as resolved from the campaign file
-  std::string setting;           ///< the setting's name ("paper", "amplitude=2", ...)
-  std::string parameter;         ///< the swept parameter's name, empty when not a sweep
-  std::string value;             ///< the swept value as written, empty when not a sweep
-  std::string yaml;              ///< the scenario after the overrides, as YAML text
-  MeasurementParams measurement; ///< what the guidance sees
+  std::string scenario;           ///< the scenario's name
+  std::string scenario_file;      ///< path as resolved from the campaign file
+  std::string setting;            ///< the setting's name ("paper", "amplitude=2", ...)
+  std::string parameter;          ///< the swept parameter's name, empty when not a sweep
+  std::string value;              ///< the swept value as written, empty when not a sweep
+  std::string yaml;               ///< the scenario after the overrides, as YAML text
+  MeasurementParams measurement;  ///< what the guidance sees
 };
 
 struct Campaign {
@@ -90,7 +90,7 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
 struct CampaignOptions {
   std::filesystem::path out_dir = "results/campaign";
   unsigned threads = 1;
-  bool resume = false;      ///< keep finished runs of DIR whose configuration hash matches
+  bool resume = false;  ///< keep finished runs of DIR whose configuration hash matches
   enum class Progress { Auto, Always, Never } progress = Progress::Auto;  ///< Auto: a TTY
   bool write_trajectories = true;
   std::function<void(Scenario&)> prepare;  ///< run on every scenario before it flies
@@ -98,9 +98,9 @@ struct CampaignOptions {
 
 struct CampaignSummary {
   std::size_t total = 0;
-  std::size_t reused = 0;   ///< finished runs kept by --resume
+  std::size_t reused = 0;  ///< finished runs kept by --resume
   std::size_t ran = 0;
-  std::size_t failed = 0;   ///< status other than completed, among all rows
+  std::size_t failed = 0;  ///< status other than completed, among all rows
   double wall_time_s = 0.0;
 };
 

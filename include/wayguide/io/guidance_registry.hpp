@@ -19,13 +19,13 @@ namespace wayguide::io {
 
 /// What a builder may need besides its own parameters.
 struct GuidanceContext {
-  ReducedModelGains model;     ///< the guidance's reduced-model gains (nominal or identified)
-  double step = 0.01;          ///< the simulation/guidance step T, s
-  Environment environment;     ///< obstacles, for laws with keep-out constraints
-  double vehicle_mass = 1.0;   ///< kg, for thrust limits
-  double gravity = 9.81;       ///< m/s²
-  double max_total_thrust = 0; ///< N, 4 k_f ω_max²
-  double rho_hat = -1.0;       ///< identified disturbance bound (input-referred), < 0 if unknown
+  ReducedModelGains model;      ///< the guidance's reduced-model gains (nominal or identified)
+  double step = 0.01;           ///< the simulation/guidance step T, s
+  Environment environment;      ///< obstacles, for laws with keep-out constraints
+  double vehicle_mass = 1.0;    ///< kg, for thrust limits
+  double gravity = 9.81;        ///< m/s²
+  double max_total_thrust = 0;  ///< N, 4 k_f ω_max²
+  double rho_hat = -1.0;        ///< identified disturbance bound (input-referred), < 0 if unknown
 };
 
 using GuidanceBuilder =

@@ -13,8 +13,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "wayguide/guidance/reduced_model.hpp"
-#include "wayguide/sim/simulator.hpp"
 #include "wayguide/io/yaml_util.hpp"
+#include "wayguide/sim/simulator.hpp"
 #include "wayguide/vehicle/disturbance.hpp"
 
 namespace wayguide::io {
@@ -23,15 +23,15 @@ namespace wayguide::io {
 /// (guidance laws and disturbances are built fresh for every run from these nodes).
 struct Scenario {
   std::string name = "paper";
-  std::string file = "<built-in>";    ///< where it was read from, for messages
-  std::string directory = ".";        ///< relative paths in the file resolve against this
+  std::string file = "<built-in>";  ///< where it was read from, for messages
+  std::string directory = ".";      ///< relative paths in the file resolve against this
   SimulationConfig sim;
-  ReducedModelGains guidance_model;   ///< the gains the guidance designs on
+  ReducedModelGains guidance_model;         ///< the gains the guidance designs on
   std::vector<std::string> guidance_names;  ///< laws to run by default
-  YAML::Node guidance_params;         ///< mapping name → parameters (may be null)
-  YAML::Node disturbances;            ///< the `disturbances` list (may be null: none)
-  YAML::Node extra;                   ///< top-level keys owned by other targets (planning, ...)
-  double rho_hat = -1.0;              ///< identified disturbance bound, when a model file gave one
+  YAML::Node guidance_params;               ///< mapping name → parameters (may be null)
+  YAML::Node disturbances;                  ///< the `disturbances` list (may be null: none)
+  YAML::Node extra;       ///< top-level keys owned by other targets (planning, ...)
+  double rho_hat = -1.0;  ///< identified disturbance bound, when a model file gave one
 };
 
 /// Reads and validates a scenario file. Unknown keys, wrong types, NaN, non-positive masses or

@@ -26,8 +26,8 @@ class YamlMap {
 
   bool has(const std::string& key) const;
   double number(const std::string& key, double fallback);
-  double positive(const std::string& key, double fallback);      ///< > 0
-  double nonnegative(const std::string& key, double fallback);   ///< >= 0
+  double positive(const std::string& key, double fallback);     ///< > 0
+  double nonnegative(const std::string& key, double fallback);  ///< >= 0
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key, const std::string& fallback);
   std::string choice(const std::string& key, const std::string& fallback,
@@ -36,8 +36,8 @@ class YamlMap {
   /// A list of exactly `n` numbers (or one number, repeated).
   Eigen::VectorXd vector(const std::string& key, const Eigen::VectorXd& fallback, int n);
   Eigen::VectorXd positive_vector(const std::string& key, const Eigen::VectorXd& fallback, int n);
-  YamlMap map(const std::string& key);              ///< a nested mapping (empty if absent)
-  YAML::Node node(const std::string& key);          ///< raw access; marks the key as used
+  YamlMap map(const std::string& key);                       ///< a nested mapping (empty if absent)
+  YAML::Node node(const std::string& key);                   ///< raw access; marks the key as used
   std::vector<YAML::Node> sequence(const std::string& key);  ///< a list (empty if absent)
 
   /// Throws ConfigError for the first key that was never read.

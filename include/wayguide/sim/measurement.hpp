@@ -19,7 +19,7 @@ struct MeasurementParams {
   double velocity_noise = 0.0;      ///< σ of each velocity component, m/s
   double heading_noise = 0.0;       ///< σ of ψ, rad
   double heading_rate_noise = 0.0;  ///< σ of ψ̇, rad/s
-  double delay = 0.0;               ///< s; rounded to whole guidance steps by when measure() is called
+  double delay = 0.0;  ///< s; rounded to whole guidance steps by when measure() is called
 
   /// Throws std::invalid_argument naming the field and the bad value.
   void validate() const;

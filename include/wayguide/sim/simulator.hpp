@@ -36,9 +36,9 @@ struct EndCondition {
     AfterLastWaypoint,  ///< stop `hold_time` s after the last waypoint, fail at `time_limit`
   };
   Mode mode = Mode::FixedDuration;
-  double duration = 40.0;    ///< s
-  double hold_time = 2.0;    ///< s
-  double time_limit = 120.0; ///< s
+  double duration = 40.0;     ///< s
+  double hold_time = 2.0;     ///< s
+  double time_limit = 120.0;  ///< s
 };
 
 /// Bounds past which a run is declared diverged.
@@ -63,9 +63,10 @@ class PerfectMeasurement final : public MeasurementModel {
 };
 
 struct SimulationConfig {
-  double step = 0.01;  ///< T, s: plant RK4, inner loops and guidance all run at this step
-  VehicleParams vehicle;                          ///< the plant
-  std::optional<VehicleParams> controller_vehicle;  ///< what the inner loops believe (default: the plant)
+  double step = 0.01;     ///< T, s: plant RK4, inner loops and guidance all run at this step
+  VehicleParams vehicle;  ///< the plant
+  std::optional<VehicleParams>
+      controller_vehicle;  ///< what the inner loops believe (default: the plant)
   InnerLoopGains inner_loop;
   ReferenceFilterParams reference;
   SupervisorParams supervisor;

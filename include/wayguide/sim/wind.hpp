@@ -16,19 +16,19 @@ namespace wayguide {
 /// MIL-F-8785C turbulence severity, by the wind speed at 20 ft (W20): light 15 kt, moderate
 /// 30 kt, severe 45 kt.
 enum class TurbulenceLevel { Light, Moderate, Severe };
-double wind_speed_at_20ft(TurbulenceLevel level);  ///< m/s
+double wind_speed_at_20ft(TurbulenceLevel level);                 ///< m/s
 TurbulenceLevel parse_turbulence_level(const std::string& text);  ///< throws invalid_argument
 
 /// Low-altitude Dryden parameters (MIL-F-8785C §3.7.2.3), in SI.
 struct DrydenParams {
-  double w20 = 7.716;             ///< wind speed at 6.1 m (20 ft), m/s; sets σ_w = 0.1 W20
-  double altitude = 3.048;        ///< h, m; clamped to [3.048, 304.8] (10–1000 ft, the model's range)
+  double w20 = 7.716;       ///< wind speed at 6.1 m (20 ft), m/s; sets σ_w = 0.1 W20
+  double altitude = 3.048;  ///< h, m; clamped to [3.048, 304.8] (10–1000 ft, the model's range)
   Vector3 mean_wind_g = Vector3::Zero();  ///< mean wind, ground, m/s (sets the u axis)
   /// Speed at which the frozen turbulence is carried past the vehicle (Taylor's hypothesis), m/s.
   /// ≤ 0: ‖mean_wind‖, floored at `min_airspeed`.
   double airspeed = -1.0;
-  double min_airspeed = 1.0;      ///< m/s
-  double sample_time = 0.01;      ///< step of the generated gust series, s (linear in between)
+  double min_airspeed = 1.0;  ///< m/s
+  double sample_time = 0.01;  ///< step of the generated gust series, s (linear in between)
 
   /// Throws std::invalid_argument naming the field and the bad value.
   void validate() const;
@@ -42,8 +42,9 @@ struct DrydenParams {
 /// Drag on the vehicle from its velocity relative to the air:
 /// f = ½ ρ C_D A ‖v_rel‖ v_rel + c_lin v_rel, v_rel = v_wind − v_vehicle.
 struct DragParams {
-  double air_density = 1.225;     ///< ρ, kg/m³ (ISA sea level)
-  double drag_area = 0.01;        ///< C_D A, m²: about 0.01 m² of a 1 kg quadrotor's body seen side-on, C_D ≈ 1
+  double air_density = 1.225;  ///< ρ, kg/m³ (ISA sea level)
+  double drag_area =
+      0.01;  ///< C_D A, m²: about 0.01 m² of a 1 kg quadrotor's body seen side-on, C_D ≈ 1
   double linear_coefficient = 0.0;  ///< c_lin, N s/m (rotor-induced drag; 0 by default)
   void validate() const;
   Vector3 force(const Vector3& relative_air_velocity_g) const;  ///< N
@@ -55,7 +56,8 @@ struct DragParams {
 double dryden_longitudinal_psd(double omega, double sigma, double length, double airspeed);
 double dryden_transverse_psd(double omega, double sigma, double length, double airspeed);
 /// The matching autocorrelations, R(τ) = σ² e^{−Vτ/L} and σ² (1 − Vτ/2L) e^{−Vτ/L}.
-double dryden_longitudinal_autocorrelation(double tau, double sigma, double length, double airspeed);
+double dryden_longitudinal_autocorrelation(double tau, double sigma, double length,
+                                           double airspeed);
 double dryden_transverse_autocorrelation(double tau, double sigma, double length, double airspeed);
 
 /// Mean wind plus Dryden gusts, through DragParams. The gust series (u along the mean wind, v

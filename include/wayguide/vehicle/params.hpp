@@ -22,11 +22,11 @@ struct RotorParams {
 
 /// Rigid-body and geometry parameters.
 struct VehicleParams {
-  double mass = 1.0;                                   ///< m, kg
-  Vector3 inertia_diagonal{0.015, 0.015, 0.03};        ///< diag(J_b), kg m²
-  double gravity = 9.81;                               ///< g, m/s²
-  double arm_length = 0.25;                            ///< l, m
-  double half_frontal_angle = 0.78539816339744831;     ///< rad; rotors at ±a and π ± a
+  double mass = 1.0;                                ///< m, kg
+  Vector3 inertia_diagonal{0.015, 0.015, 0.03};     ///< diag(J_b), kg m²
+  double gravity = 9.81;                            ///< g, m/s²
+  double arm_length = 0.25;                         ///< l, m
+  double half_frontal_angle = 0.78539816339744831;  ///< rad; rotors at ±a and π ± a
   RotorParams rotor;
 
   /// Throws std::invalid_argument naming the field and the bad value.

@@ -23,13 +23,13 @@ class LogError : public std::runtime_error {
 using ChannelMatrix = Eigen::Matrix<double, Eigen::Dynamic, 4>;
 
 struct FlightRecord {
-  std::string source;           ///< file (and preset) it was read from, for messages
-  Eigen::VectorXd t;            ///< s, strictly increasing
-  ChannelMatrix position;       ///< (x, y, z, ψ): m, m, m, rad
-  ChannelMatrix velocity;       ///< (ẋ, ẏ, ż, ψ̇): m/s, rad/s
-  ChannelMatrix setpoint;       ///< (r̄, ψ̄): the command of the closed loop, m and rad
+  std::string source;      ///< file (and preset) it was read from, for messages
+  Eigen::VectorXd t;       ///< s, strictly increasing
+  ChannelMatrix position;  ///< (x, y, z, ψ): m, m, m, rad
+  ChannelMatrix velocity;  ///< (ẋ, ẏ, ż, ψ̇): m/s, rad/s
+  ChannelMatrix setpoint;  ///< (r̄, ψ̄): the command of the closed loop, m and rad
   bool has_setpoint_velocity = false;
-  ChannelMatrix setpoint_velocity;      ///< d/dt of the setpoint, when logged (else zero)
+  ChannelMatrix setpoint_velocity;  ///< d/dt of the setpoint, when logged (else zero)
   bool has_setpoint_acceleration = false;
   ChannelMatrix setpoint_acceleration;  ///< d²/dt² of the setpoint, when logged (else zero)
   std::vector<std::string> warnings;    ///< what readers and preprocessing dropped or derived

@@ -40,13 +40,13 @@ class IdentificationError : public std::runtime_error {
 
 struct IdentifyOptions {
   ModelOptions model;
-  double shooting_segment_s = 4.0;    ///< length of one shooting segment, s
-  double robust_loss_scale = 0.05;    ///< Huber threshold on a segment's RMS error, m or rad
-  int max_iterations = 100;           ///< Levenberg–Marquardt iterations per channel
-  double smoothing_cutoff_hz = 4.0;   ///< zero-phase low-pass before differentiation, Hz
-  double rho_quantile_level = 0.99;   ///< the quantile of ‖d̂‖ reported beside its maximum
+  double shooting_segment_s = 4.0;        ///< length of one shooting segment, s
+  double robust_loss_scale = 0.05;        ///< Huber threshold on a segment's RMS error, m or rad
+  int max_iterations = 100;               ///< Levenberg–Marquardt iterations per channel
+  double smoothing_cutoff_hz = 4.0;       ///< zero-phase low-pass before differentiation, Hz
+  double rho_quantile_level = 0.99;       ///< the quantile of ‖d̂‖ reported beside its maximum
   bool fit_disturbance_sinusoid = false;  ///< fit a + A sin(ω t + φ) to each d̂_i
-  double max_delay_s = 0.3;           ///< upper bound of τ_d, s
+  double max_delay_s = 0.3;               ///< upper bound of τ_d, s
   bool compute_covariance = true;
 
   /// Throws std::invalid_argument naming the field and the value.
@@ -68,17 +68,17 @@ struct FitQuality {
 };
 
 struct ChannelFit {
-  std::string name;                ///< x, y, z, heading
-  ParameterVector value{};         ///< see ParameterIndex
+  std::string name;                  ///< x, y, z, heading
+  ParameterVector value{};           ///< see ParameterIndex
   ParameterVector standard_error{};  ///< NaN where not estimated
   ParameterVector initial_guess{};   ///< from the equation-error fit
   std::array<bool, kParameterCount> estimated{};
-  FitQuality validation;           ///< on the validation part
+  FitQuality validation;                   ///< on the validation part
   std::optional<FitQuality> other_flight;  ///< on another flight, when given
-  double rms_residual = 0.0;       ///< RMS output error on the identification part, m or rad
+  double rms_residual = 0.0;  ///< RMS output error on the identification part, m or rad
   int iterations = 0;
-  std::string solver_report;       ///< Ceres' brief report
-  double disturbance_max = 0.0;    ///< max |d̂_i|, m or rad
+  std::string solver_report;     ///< Ceres' brief report
+  double disturbance_max = 0.0;  ///< max |d̂_i|, m or rad
   double disturbance_quantile = 0.0;
   std::optional<Sinusoid> disturbance_sinusoid;
 };
@@ -107,7 +107,7 @@ struct Identification {
   Prediction validation_prediction;
   std::optional<Prediction> other_flight_prediction;
   std::vector<std::string> warnings;
-  double step = 0.0;  ///< s, of the identification record
+  double step = 0.0;                 ///< s, of the identification record
   double smoothing_cutoff_hz = 4.0;  ///< as in the options, reused by predict()
   double identification_duration_s = 0.0;
   double validation_duration_s = 0.0;

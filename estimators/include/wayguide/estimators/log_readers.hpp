@@ -22,22 +22,22 @@ namespace wayguide::estimators {
 /// (the heading channel is then not identifiable and is reported so), setpoint velocity and
 /// acceleration are optional.
 struct ColumnMapping {
-  std::string time;                    ///< column of the time stamp
-  double time_scale = 1.0;             ///< s per unit of the time column (1e-6 for µs)
-  std::string position[3];             ///< measured x, y, z
-  std::string velocity[3];             ///< measured ẋ, ẏ, ż (optional)
-  std::string heading;                 ///< measured ψ (optional)
-  std::string heading_rate;            ///< measured ψ̇ (optional)
-  std::string setpoint[3];             ///< commanded x, y, z
-  std::string setpoint_heading;        ///< commanded ψ (optional)
-  std::string setpoint_velocity[3];    ///< optional
-  std::string setpoint_heading_rate;   ///< optional
-  std::string setpoint_acceleration[3];      ///< optional
-  std::string setpoint_heading_acceleration; ///< optional
-  double length_scale = 1.0;           ///< m per unit of length columns (0.001 for mm)
-  bool angles_in_degrees = false;      ///< heading (and its rates) in deg, deg/s, deg/s²
-  bool z_down = false;                 ///< the log's z points down (NED): z is negated
-  bool heading_clockwise = false;      ///< the heading grows clockwise seen from above: negated
+  std::string time;                           ///< column of the time stamp
+  double time_scale = 1.0;                    ///< s per unit of the time column (1e-6 for µs)
+  std::string position[3];                    ///< measured x, y, z
+  std::string velocity[3];                    ///< measured ẋ, ẏ, ż (optional)
+  std::string heading;                        ///< measured ψ (optional)
+  std::string heading_rate;                   ///< measured ψ̇ (optional)
+  std::string setpoint[3];                    ///< commanded x, y, z
+  std::string setpoint_heading;               ///< commanded ψ (optional)
+  std::string setpoint_velocity[3];           ///< optional
+  std::string setpoint_heading_rate;          ///< optional
+  std::string setpoint_acceleration[3];       ///< optional
+  std::string setpoint_heading_acceleration;  ///< optional
+  double length_scale = 1.0;                  ///< m per unit of length columns (0.001 for mm)
+  bool angles_in_degrees = false;             ///< heading (and its rates) in deg, deg/s, deg/s²
+  bool z_down = false;                        ///< the log's z points down (NED): z is negated
+  bool heading_clockwise = false;  ///< the heading grows clockwise seen from above: negated
   char delimiter = ',';
   /// Each line starts with this many bracketed fields "[...]" before the values (ACSL logger).
   int bracket_prefix_fields = 0;

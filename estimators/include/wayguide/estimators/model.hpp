@@ -36,13 +36,13 @@ struct ModelOptions {
 
 /// Index of each parameter in the fixed-size parameter vector of a channel.
 enum ParameterIndex : int {
-  kStiffness = 0,               ///< k (K3,ii or K1,33), 1/s²
-  kDamping = 1,                 ///< c (K4,ii or K2,33), 1/s
-  kIntegral = 2,                ///< k_i, 1/s³
-  kVelocityFeedforward = 3,     ///< f_v, 1/s
-  kAccelerationFeedforward = 4, ///< f_a, dimensionless
-  kDelay = 5,                   ///< τ_d, s
-  kLag = 6,                     ///< τ_l, s
+  kStiffness = 0,                ///< k (K3,ii or K1,33), 1/s²
+  kDamping = 1,                  ///< c (K4,ii or K2,33), 1/s
+  kIntegral = 2,                 ///< k_i, 1/s³
+  kVelocityFeedforward = 3,      ///< f_v, 1/s
+  kAccelerationFeedforward = 4,  ///< f_a, dimensionless
+  kDelay = 5,                    ///< τ_d, s
+  kLag = 6,                      ///< τ_l, s
   kParameterCount = 7,
 };
 /// Names as written in model.yaml: stiffness, damping, integral, velocity_feedforward,
@@ -74,8 +74,8 @@ struct ChannelInput {
 template <typename T, typename P>
 void channel_derivative(const P* p, const T* x, const ChannelInput<T>& in, bool lag, T* dx) {
   const T commanded = p[kStiffness] * (in.u - x[kQ]) - p[kDamping] * x[kQDot] +
-                      p[kVelocityFeedforward] * in.u_dot +
-                      p[kAccelerationFeedforward] * in.u_ddot + p[kIntegral] * x[kZ];
+                      p[kVelocityFeedforward] * in.u_dot + p[kAccelerationFeedforward] * in.u_ddot +
+                      p[kIntegral] * x[kZ];
   dx[kQ] = x[kQDot];
   dx[kZ] = in.u - x[kQ];
   if (lag) {

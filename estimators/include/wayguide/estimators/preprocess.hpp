@@ -15,11 +15,11 @@ struct PreprocessOptions {
   double step = 0.0;  ///< resampling step, s; 0 takes the median step of the log
   double t_begin = -std::numeric_limits<double>::infinity();  ///< window start, s (log time)
   double t_end = std::numeric_limits<double>::infinity();     ///< window end, s
-  bool detect_motion = true;        ///< keep only the part where the setpoint moves
-  double motion_threshold = 0.02;   ///< m or rad away from the setpoint's first/last value
-  double motion_padding_s = 1.0;    ///< s kept before and after the moving part
-  double validation_fraction = 0.3; ///< the last part held out for validation, in (0, 1)
-  double min_duration_s = 4.0;      ///< shortest identification part accepted, s
+  bool detect_motion = true;         ///< keep only the part where the setpoint moves
+  double motion_threshold = 0.02;    ///< m or rad away from the setpoint's first/last value
+  double motion_padding_s = 1.0;     ///< s kept before and after the moving part
+  double validation_fraction = 0.3;  ///< the last part held out for validation, in (0, 1)
+  double min_duration_s = 4.0;       ///< shortest identification part accepted, s
 
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;

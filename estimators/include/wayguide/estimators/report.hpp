@@ -15,9 +15,9 @@ namespace wayguide::estimators {
 
 /// Where the identification came from, for the header of model.yaml.
 struct ReportContext {
-  std::string log;           ///< the log file
-  std::string format;        ///< wayguide, csv, acsl, nanobench, ulog
-  std::string other_log;     ///< the --validate flight, if any
+  std::string log;        ///< the log file
+  std::string format;     ///< wayguide, csv, acsl, nanobench, ulog
+  std::string other_log;  ///< the --validate flight, if any
 };
 
 /// model.yaml: `structure`, per channel `stiffness`, `damping` (+ the structure's other

@@ -18,7 +18,7 @@ namespace wayguide::estimators {
 /// One text message the vehicle logged ('L' or 'C' message).
 struct UlogLoggedMessage {
   std::uint64_t timestamp_us = 0;
-  int level = 6;             ///< syslog level 0 (emergency) .. 7 (debug)
+  int level = 6;  ///< syslog level 0 (emergency) .. 7 (debug)
   std::string message;
   /// "EMERGENCY", "ALERT", "CRITICAL", "ERROR", "WARNING", "NOTICE", "INFO", "DEBUG".
   std::string level_name() const;
@@ -28,8 +28,8 @@ struct UlogLoggedMessage {
 struct UlogTopic {
   std::string name;
   int multi_id = 0;
-  std::vector<std::string> fields;               ///< flattened names, "timestamp" first
-  std::vector<std::vector<double>> samples;      ///< [sample][field]
+  std::vector<std::string> fields;           ///< flattened names, "timestamp" first
+  std::vector<std::vector<double>> samples;  ///< [sample][field]
   /// Index of `field` or -1.
   int field_index(const std::string& field) const;
   /// The column of `field`; throws LogError naming the topic when absent.
@@ -39,12 +39,12 @@ struct UlogTopic {
 struct UlogFile {
   std::uint8_t version = 0;
   std::uint64_t start_timestamp_us = 0;
-  std::map<std::string, std::string> info;       ///< 'I' messages, values as text
-  std::map<std::string, double> parameters;      ///< 'P' messages
-  std::vector<UlogTopic> topics;                 ///< in subscription order
+  std::map<std::string, std::string> info;   ///< 'I' messages, values as text
+  std::map<std::string, double> parameters;  ///< 'P' messages
+  std::vector<UlogTopic> topics;             ///< in subscription order
   std::vector<UlogLoggedMessage> messages;
-  std::size_t dropouts = 0;                      ///< 'O' messages
-  std::vector<std::string> warnings;             ///< e.g. a truncated last message
+  std::size_t dropouts = 0;           ///< 'O' messages
+  std::vector<std::string> warnings;  ///< e.g. a truncated last message
   /// The topic `name` (multi id `multi_id`), or nullptr.
   const UlogTopic* topic(const std::string& name, int multi_id = 0) const;
   /// The logged messages as PX4's tools print them, one a line: "H:MM:SS LEVEL: message",

@@ -41,12 +41,12 @@ struct MpcVehicle {
 
 /// One Ipopt call.
 struct SolveRecord {
-  double t = 0.0;            ///< s
-  std::string status;        ///< Ipopt's return status, e.g. "Solve_Succeeded"
+  double t = 0.0;      ///< s
+  std::string status;  ///< Ipopt's return status, e.g. "Solve_Succeeded"
   int iterations = 0;
   double solve_time_ms = 0.0;  ///< wall time
   double cpu_time_ms = 0.0;    ///< process CPU time (what Ipopt's max_cpu_time counts)
-  bool fallback = false;     ///< the command did not come from this solve
+  bool fallback = false;       ///< the command did not come from this solve
   bool retried = false;      ///< a failed warm start was retried cold (times and iterations summed)
   std::string first_status;  ///< the warm attempt's status when retried
 };
@@ -105,7 +105,7 @@ class MpcGuidance final : public Guidance {
   long long calls_ = 0;
   std::unique_ptr<detail::PrimalDual> plan_;  ///< last successful solution
   bool have_plan_ = false;
-  int plan_age_ = 0;  ///< MPC steps since plan_ was computed
+  int plan_age_ = 0;                                   ///< MPC steps since plan_ was computed
   Eigen::Vector4d command_ = Eigen::Vector4d::Zero();  ///< held command (heading unwrapped)
   std::vector<SolveRecord> log_;
   std::size_t fallbacks_ = 0;

@@ -11,24 +11,24 @@ namespace wayguide::mpc {
 
 /// Cost weights per stage (docs/mpc.md, "Cost"). Channel order (x, y, z, ψ).
 struct MpcWeights {
-  Eigen::Vector4d tracking{20.0, 20.0, 20.0, 5.0};     ///< on (q − η)², 1/m², 1/rad²
-  Eigen::Vector4d rate_tracking{1.0, 1.0, 1.0, 0.2};   ///< on (q̇ − η̇)², s²/m², s²/rad²
+  Eigen::Vector4d tracking{20.0, 20.0, 20.0, 5.0};    ///< on (q − η)², 1/m², 1/rad²
+  Eigen::Vector4d rate_tracking{1.0, 1.0, 1.0, 0.2};  ///< on (q̇ − η̇)², s²/m², s²/rad²
   /// On (u_k − u_{k−1})², 1/m², 1/rad². Large on purpose: the prediction model has no attitude
   /// dynamics, and a command that moves faster than the attitude loop can follow makes the
   /// closed loop oscillate (docs/mpc.md, "Tuning").
   Eigen::Vector4d command_rate{100.0, 100.0, 100.0, 20.0};
-  double terminal = 10.0;  ///< multiplier of `tracking` and `rate_tracking` at stage N (≥ 1)
-  double speed_slack = 1.0e3;     ///< exact (L1) penalty per (m/s)² of speed-limit violation
+  double terminal = 10.0;      ///< multiplier of `tracking` and `rate_tracking` at stage N (≥ 1)
+  double speed_slack = 1.0e3;  ///< exact (L1) penalty per (m/s)² of speed-limit violation
   double obstacle_slack = 1.0e4;  ///< exact (L1) penalty per m of keep-out violation
 };
 
 /// Constraint bounds (docs/mpc.md, "Constraints"). The commanded acceleration of the inner
 /// position loop is a = K3 (r̄ − r) − K4 ṙ (eq. 5 over m), evaluated at the start of each stage.
 struct MpcConstraints {
-  double max_tilt = 0.6;            ///< θ_max of ‖a_xy‖ ≤ (g + a_z) tan θ_max, rad, in (0, π/2)
-  double min_thrust = 2.0;          ///< lower bound on the thrust's vertical part m (g + a_z), N
-  double max_thrust = 25.0;         ///< upper bound on ‖f̄‖ = m ‖a + g e3‖, N
-  double max_speed = 2.0;           ///< ‖ṙ‖ bound on the predicted states (soft), m/s
+  double max_tilt = 0.6;     ///< θ_max of ‖a_xy‖ ≤ (g + a_z) tan θ_max, rad, in (0, π/2)
+  double min_thrust = 2.0;   ///< lower bound on the thrust's vertical part m (g + a_z), N
+  double max_thrust = 25.0;  ///< upper bound on ‖f̄‖ = m ‖a + g e3‖, N
+  double max_speed = 2.0;    ///< ‖ṙ‖ bound on the predicted states (soft), m/s
   double max_command_offset = 1.0;  ///< ‖r̄ − r‖ bound, m
   double obstacle_margin = 0.05;    ///< added to the scenario's vehicle radius + clearance, m
   bool ignore_boxes = false;        ///< boxes have no smooth keep-out; true skips them silently
@@ -44,20 +44,20 @@ struct MpcSolverOptions {
   /// default because CPU time depends on machine load, and a cap that binds makes results
   /// depend on it; a real-time deployment sets it below the MPC step (docs/mpc.md).
   double max_cpu_time = 0.5;
-  double tolerance = 1.0e-6;         ///< Ipopt tol
+  double tolerance = 1.0e-6;             ///< Ipopt tol
   double acceptable_tolerance = 1.0e-4;  ///< Ipopt acceptable_tol
-  int acceptable_iterations = 5;     ///< Ipopt acceptable_iter
-  bool warm_start = true;            ///< shifted previous primal-dual solution as the start
+  int acceptable_iterations = 5;         ///< Ipopt acceptable_iter
+  bool warm_start = true;                ///< shifted previous primal-dual solution as the start
   /// Barrier parameter of warm starts (cold starts: 0.1). Measured on the paper flight at
   /// N = 20: 1e-3 → 3 iterations median, 1e-5 → 2, 1e-6 → 3, 1e-7 → 1 (same trajectory).
   double mu_init = 1.0e-7;
-  double warm_start_push = 1.0e-6;   ///< warm_start_bound_push, _mult_bound_push, _slack_bound_push
+  double warm_start_push = 1.0e-6;  ///< warm_start_bound_push, _mult_bound_push, _slack_bound_push
   std::string mu_strategy = "monotone";  ///< "monotone" or "adaptive"
-  int print_level = 0;               ///< Ipopt print_level, 0..12
+  int print_level = 0;                   ///< Ipopt print_level, 0..12
   std::string derivative_test = "none";  ///< "none", "first-order", "second-order"
-  std::string output_file;           ///< Ipopt output_file (empty: none), for the checker test
-  int mumps_mem_percent = 10;        ///< MUMPS workspace over-allocation, %
-  int mumps_pivot_order = 0;         ///< MUMPS ordering: 0 AMD, 2 AMF, 5 METIS, 7 automatic
+  std::string output_file;               ///< Ipopt output_file (empty: none), for the checker test
+  int mumps_mem_percent = 10;            ///< MUMPS workspace over-allocation, %
+  int mumps_pivot_order = 0;             ///< MUMPS ordering: 0 AMD, 2 AMF, 5 METIS, 7 automatic
 
   void validate() const;
 };
@@ -67,16 +67,16 @@ struct MpcSolverOptions {
 /// follows from their ratio.
 struct ObserverParams {
   Eigen::Vector4d disturbance_noise{2.0, 2.0, 2.0, 4.0};  ///< σ of ḋ, m/√s (rad/√s)
-  double position_noise = 2.0e-3;   ///< σ of the measured q, m (rad)
-  double velocity_noise = 1.0e-2;   ///< σ of the measured q̇, m/s (rad/s)
-  double model_noise = 1.0e-2;      ///< σ of the acceleration model error, m/s^1.5
+  double position_noise = 2.0e-3;                         ///< σ of the measured q, m (rad)
+  double velocity_noise = 1.0e-2;                         ///< σ of the measured q̇, m/s (rad/s)
+  double model_noise = 1.0e-2;  ///< σ of the acceleration model error, m/s^1.5
 
   void validate() const;
 };
 
 struct MpcParams {
-  int horizon = 20;     ///< N, stages (≥ 1)
-  double step = 0.05;   ///< h, s: a multiple of the guidance step; commands held in between
+  int horizon = 20;    ///< N, stages (≥ 1)
+  double step = 0.05;  ///< h, s: a multiple of the guidance step; commands held in between
   MpcWeights weights;
   MpcConstraints constraints;
   MpcSolverOptions solver;

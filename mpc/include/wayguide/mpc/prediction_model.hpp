@@ -24,8 +24,8 @@ struct DiscreteChannel {
 
 /// The four channels of eqs (6)–(7) under a zero-order hold of `step` seconds.
 struct DiscreteReducedModel {
-  double step = 0.0;                      ///< h, s
-  std::array<DiscreteChannel, 4> channel; ///< x, y, z, heading
+  double step = 0.0;                       ///< h, s
+  std::array<DiscreteChannel, 4> channel;  ///< x, y, z, heading
 
   /// A = exp(A_c h), B = ∫₀ʰ exp(A_c s) ds B_c, from the exponential of the augmented matrix.
   /// Throws std::invalid_argument for bad gains or a step that is not > 0.

@@ -42,11 +42,11 @@ struct KeepOut {
 
 /// What changes from one solve to the next.
 struct ProblemData {
-  State8 x0 = State8::Zero();                          ///< measured state, heading unwrapped
+  State8 x0 = State8::Zero();  ///< measured state, heading unwrapped
   Eigen::Vector4d previous_command = Eigen::Vector4d::Zero();  ///< u_{−1}
   Eigen::Vector4d disturbance = Eigen::Vector4d::Zero();       ///< d̂, input-referred
-  std::vector<Eigen::Vector4d> eta;      ///< η at stages 1..N
-  std::vector<Eigen::Vector4d> eta_dot;  ///< η̇ at stages 1..N
+  std::vector<Eigen::Vector4d> eta;                            ///< η at stages 1..N
+  std::vector<Eigen::Vector4d> eta_dot;                        ///< η̇ at stages 1..N
 };
 
 class MpcProblem {
@@ -65,9 +65,9 @@ class MpcProblem {
 
   /// Variable layout.
   int stage_size() const { return S_; }
-  int command_index(int k) const { return k * S_; }            ///< u_k, k = 0..N−1
-  int state_index(int k) const { return (k - 1) * S_ + 4; }    ///< x_k, k = 1..N
-  int speed_slack_index(int k) const { return k * S_ + 12; }   ///< s^v_k (on x_{k+1})
+  int command_index(int k) const { return k * S_; }           ///< u_k, k = 0..N−1
+  int state_index(int k) const { return (k - 1) * S_ + 4; }   ///< x_k, k = 1..N
+  int speed_slack_index(int k) const { return k * S_ + 12; }  ///< s^v_k (on x_{k+1})
   int obstacle_slack_index(int k, int j) const { return k * S_ + 13 + j; }
   /// Rows of stage k begin at `k * rows_per_stage()`: 8 dynamics, tilt, thrust, vertical thrust,
   /// offset, speed, then one per keep-out.
@@ -95,7 +95,7 @@ class MpcProblem {
   Eigen::VectorXd primal_from_commands(const std::vector<Eigen::Vector4d>& commands) const;
   /// Commanded acceleration a_k = K3 (u − r) − K4 ṙ of stage k at the point z, m/s².
   Vector3 commanded_acceleration(const double* z, int k) const;
-  State8 state(const double* z, int k) const;        ///< x_k (k = 0 gives x0)
+  State8 state(const double* z, int k) const;  ///< x_k (k = 0 gives x0)
   Eigen::Vector4d command(const double* z, int k) const;
 
  private:
@@ -104,9 +104,9 @@ class MpcProblem {
     RowType type;
     int stage;
     int keep_out;
-    int index;                        ///< global row index
-    std::vector<int> locals;          ///< global variable per local slot (−1: a parameter)
-    int jac_begin;                    ///< first Jacobian entry of this row
+    int index;                ///< global row index
+    std::vector<int> locals;  ///< global variable per local slot (−1: a parameter)
+    int jac_begin;            ///< first Jacobian entry of this row
     std::vector<std::pair<int, int>> hess_pairs;  ///< local (a, b) with an entry
     std::vector<int> hess_pos;                    ///< its position in the Hessian values
   };
@@ -130,7 +130,7 @@ class MpcProblem {
   int dynamics_jac_entries_ = 0;
   std::vector<int> hess_rows_, hess_cols_;
   std::vector<std::pair<int, double>> objective_hessian_;  ///< (position, value)
-  std::map<std::pair<int, int>, int> hess_index_;  ///< (row, col) → position
+  std::map<std::pair<int, int>, int> hess_index_;          ///< (row, col) → position
 };
 
 }  // namespace wayguide::mpc

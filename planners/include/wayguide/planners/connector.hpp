@@ -14,8 +14,8 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -56,19 +56,19 @@ struct ConnectorParams {
 
 /// A collision-free polyline from one point to another.
 struct Leg {
-  std::vector<Vector3> path;  ///< vertices, both ends included, m
-  double length = 0.0;        ///< m
-  double min_clearance = 0.0; ///< certified lower bound on the clearance along it, m
+  std::vector<Vector3> path;   ///< vertices, both ends included, m
+  double length = 0.0;         ///< m
+  double min_clearance = 0.0;  ///< certified lower bound on the clearance along it, m
 };
 
 /// Legs between every ordered pair of points; point 0 is the start.
 struct ConnectionTable {
   std::size_t size = 0;
-  std::vector<Leg> legs;          ///< size × size, row-major; legs[i*size+i] is empty
-  Eigen::MatrixXd length;         ///< path lengths, m (symmetric, zero diagonal)
+  std::vector<Leg> legs;               ///< size × size, row-major; legs[i*size+i] is empty
+  Eigen::MatrixXd length;              ///< path lengths, m (symmetric, zero diagonal)
   std::size_t roadmap_milestones = 0;  ///< PRM* only
   bool cut_by_time_budget = false;
-  double seconds = 0.0;           ///< wall-clock time spent connecting
+  double seconds = 0.0;  ///< wall-clock time spent connecting
 
   const Leg& leg(std::size_t from, std::size_t to) const { return legs[from * size + to]; }
 };

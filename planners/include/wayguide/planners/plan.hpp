@@ -42,10 +42,10 @@ struct PlanOptions {
 
 struct PlanProblem {
   Environment environment;
-  Waypoint start;                    ///< the vehicle's initial pose
-  std::vector<Place> places;         ///< to visit, in no particular order
+  Waypoint start;                          ///< the vehicle's initial pose
+  std::vector<Place> places;               ///< to visit, in no particular order
   std::optional<std::size_t> final_place;  ///< index into `places` of a fixed last place
-  double acceptance_radius = 0.10;   ///< m, the supervisor's; places closer than twice it overlap
+  double acceptance_radius = 0.10;  ///< m, the supervisor's; places closer than twice it overlap
 };
 
 /// One waypoint of the trackable sequence.
@@ -55,14 +55,14 @@ struct SequenceWaypoint {
 };
 
 struct PlanResult {
-  std::vector<std::size_t> order;   ///< indices into PlanProblem::places, in visiting order
-  std::vector<Leg> legs;            ///< legs[k] ends at places[order[k]]
+  std::vector<std::size_t> order;  ///< indices into PlanProblem::places, in visiting order
+  std::vector<Leg> legs;           ///< legs[k] ends at places[order[k]]
   std::vector<SequenceWaypoint> sequence;
-  double total_length = 0.0;            ///< m
+  double total_length = 0.0;              ///< m
   double straight_length_in_order = 0.0;  ///< straight lines along the same order, m
-  double straight_lower_bound = 0.0;      ///< best order over straight lines (no path is shorter), m
-  double min_segment_clearance = 0.0;     ///< certified, over consecutive waypoints, m
-  double required_clearance = 0.0;        ///< safety_clearance + path_margin, m
+  double straight_lower_bound = 0.0;   ///< best order over straight lines (no path is shorter), m
+  double min_segment_clearance = 0.0;  ///< certified, over consecutive waypoints, m
+  double required_clearance = 0.0;     ///< safety_clearance + path_margin, m
   bool exact = false;
   std::string planner;
   std::uint32_t seed = 1;
