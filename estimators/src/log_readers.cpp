@@ -425,7 +425,7 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
     const double e = rec.setpoint(k, 3) - rec.position(k, 3);
     rec.setpoint(k, 3) = rec.position(k, 3) + std::remainder(e, 2.0 * M_PI);
   }
-  if (pos.column[3] < 0) rec.warnings.push_back("no heading column: heading taken as 0");
+  if (pos.column[3] < 0) rec.warnings.emplace_back("no heading column: heading taken as 0");
   for (int c = 0; c < 4; ++c) {
     if (vel.column[c] < 0) {
       rec.velocity.col(c) = differentiate(rec.t, rec.position.col(c));

@@ -489,7 +489,7 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
     rec.warnings.push_back(std::to_string(non_finite) +
                            " samples dropped for a non-finite position, velocity or setpoint");
   }
-  if (!sp_has_yaw) rec.warnings.push_back("setpoint has no yaw: heading setpoint = heading");
+  if (!sp_has_yaw) rec.warnings.emplace_back("setpoint has no yaw: heading setpoint = heading");
   if (rows.size() < 10) {
     throw LogError(name + ": only " + std::to_string(rows.size()) +
                    " usable samples of vehicle_local_position with a setpoint");
@@ -510,7 +510,7 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
     rec.setpoint(k, 3) =
         rec.position(k, 3) + std::remainder(rec.setpoint(k, 3) - rec.position(k, 3), 2.0 * M_PI);
   }
-  rec.warnings.push_back("heading rate derived by central differences");
+  rec.warnings.emplace_back("heading rate derived by central differences");
   return rec;
 }
 

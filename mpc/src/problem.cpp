@@ -77,6 +77,7 @@ MpcProblem::MpcProblem(int horizon, const DiscreteReducedModel& model,
   for (int k = 0; k < N_; ++k) {
     const int base = k * R_ + 8;
     std::vector<int> acc_locals;  // (u_xyz, r_k, ṙ_k)
+    acc_locals.reserve(9);
     for (int i = 0; i < 3; ++i) acc_locals.push_back(command_index(k) + i);
     for (int i = 0; i < 3; ++i) acc_locals.push_back(x_of(k, i));
     for (int i = 0; i < 3; ++i) acc_locals.push_back(x_of(k, 4 + i));

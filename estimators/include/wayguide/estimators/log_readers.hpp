@@ -21,6 +21,8 @@ namespace wayguide::estimators {
 /// rate is derived by differentiation, a missing heading or heading setpoint is taken as zero
 /// (the heading channel is then not identifiable and is reported so), setpoint velocity and
 /// acceleration are optional.
+// The implicit copy of the string arrays makes clang-tidy see a compiler-made `__i0`:
+// NOLINTNEXTLINE(bugprone-reserved-identifier)
 struct ColumnMapping {
   std::string time;                           ///< column of the time stamp
   double time_scale = 1.0;                    ///< s per unit of the time column (1e-6 for µs)
