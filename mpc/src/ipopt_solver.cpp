@@ -5,6 +5,7 @@
 #include <IpTNLP.hpp>
 #include <IpUtils.hpp>
 #include <chrono>
+#include <mutex>
 #include <stdexcept>
 
 namespace wayguide::mpc::detail {
@@ -194,8 +195,21 @@ struct IpoptSolver::Impl {
   }
 };
 
+namespace {
+
+// Debian's MUMPS (libdmumps_seq) keeps global state and is not thread-safe: two solves at once
+// from a campaign's thread pool abort in DMUMPS_LOAD_INIT. Every call into Ipopt (and so into
+// MUMPS) holds this lock; the rest of a flight still runs in parallel.
+std::mutex& ipopt_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
 IpoptSolver::IpoptSolver(const MpcSolverOptions& options) : impl_(std::make_unique<Impl>()) {
   options.validate();
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
   impl_->options = options;
   // Ipopt 3.11 has no IpoptApplicationFactory; the console journal is created here and kept
   // quiet through print_level.
@@ -231,10 +245,14 @@ IpoptSolver::IpoptSolver(const MpcSolverOptions& options) : impl_(std::make_uniq
     throw std::runtime_error("Ipopt failed to initialise");
 }
 
-IpoptSolver::~IpoptSolver() = default;
+IpoptSolver::~IpoptSolver() {
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
+  impl_.reset();
+}
 
 SolveOutcome IpoptSolver::solve(const MpcProblem& problem, const PrimalDual& start,
                                 PrimalDual& solution, double cpu_budget) {
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
   Impl& s = *impl_;
   const bool warm = s.options.warm_start && start.has_multipliers;
   s.set("warm_start_init_point", std::string(warm ? "yes" : "no"));

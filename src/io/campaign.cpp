@@ -425,6 +425,16 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
       for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
       top.fail("methods", "unknown guidance law '" + m + "' (this build has: " + known + ")");
     }
+  // Laws of optional targets (mpc, mpc-do): flown when this build has them, left out otherwise,
+  // so that a campaign file serves every build.
+  for (const std::string& m : read_names(top, "optional_methods")) {
+    if (registry.contains(m)) {
+      methods.push_back(m);
+    } else {
+      std::cerr << "campaign " << file << ": '" << m
+                << "' is not in this build; left out of the campaign\n";
+    }
+  }
   std::vector<std::uint64_t> seeds = read_seeds(top, "seeds");
   std::vector<Setting> settings = read_settings(top);
 
