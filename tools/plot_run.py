@@ -105,14 +105,17 @@ def fig4(runs, out, waypoints=None):
     ax3.set_xlabel("x [m]")
     ax3.set_ylabel("y [m]")
     ax3.set_zlabel("z [m]")
-    ax3.legend(fontsize=8)
+    # One legend for both panels, below them, so that it hides no path.
+    handles, labels = ax3.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 5), fontsize=8, frameon=False)
     ax2.set_xlabel("x [m]")
     ax2.set_ylabel("y [m]")
     ax2.set_aspect("equal", adjustable="datalim")
     ax2.grid(alpha=0.3)
     ax2.set_title("top view")
     fig.suptitle("paths of every guidance law (cf. paper Fig. 4)")
-    fig.tight_layout()
+    rows = (len(labels) + 4) // 5
+    fig.tight_layout(rect=(0, 0.035 * rows + 0.02, 1, 1))
     fig.savefig(out, dpi=130)
     plt.close(fig)
 
