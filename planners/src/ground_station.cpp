@@ -157,7 +157,9 @@ Vector3 geodetic_to_enu(const GeodeticPoint& home, const GeodeticPoint& point) {
           cl * co * d.x() + cl * so * d.y() + sl * d.z()};
 }
 
-GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file) {
+namespace {
+
+GroundStationMission read_qgc_plan(const std::string& text, const std::string& file) {
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(text);
@@ -216,6 +218,19 @@ GroundStationMission parse_qgc_plan(const std::string& text, const std::string& 
   if (out.places.empty())
     throw MissionFileError(file + ": the mission has no waypoint (MAV_CMD_NAV_WAYPOINT) items");
   return out;
+}
+
+}  // namespace
+
+GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file) {
+  // nlohmann_json throws its own exceptions for what the checks above do not catch (a number
+  // past double's range, a key of the wrong type read with value(), text that is not UTF-8 in
+  // an error message): each is a malformed file, reported as such (found by fuzz_mission).
+  try {
+    return read_qgc_plan(text, file);
+  } catch (const nlohmann::json::exception& e) {
+    throw MissionFileError(file + ": malformed plan: " + e.what());
+  }
 }
 
 GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file) {

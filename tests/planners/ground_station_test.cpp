@@ -107,6 +107,23 @@ const char* kWpl =
     "3\t0\t3\t16\t0\t0\t0\t0\t47.396742\t8.546594\t8.0\t1\n"
     "4\t0\t3\t21\t0\t0\t0\t0\t47.396742\t8.546594\t0.0\t1\n";
 
+// fuzz_mission: nlohmann_json's own exceptions (a number past double's range, a key of the wrong
+// type) escaped parse_qgc_plan instead of a MissionFileError naming the file.
+TEST(QgcPlan, JsonLibraryErrorsAreMissionFileErrors) {
+  for (const std::string text :
+       {std::string("{\"fileType\": 1111111111111111111111e11111}"),
+        std::string("{\"fileType\": 5, \"mission\": {}}"),
+        std::string("{\"fileType\": \"Plan\", \"mission\": {\"plannedHomePosition\": "
+                    "[0, 0, 0], \"items\": [{\"type\": 3}]}}")}) {
+    try {
+      parse_qgc_plan(text, "f.plan");
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const MissionFileError& e) {
+      EXPECT_NE(std::string(e.what()).find("f.plan"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(QgcWpl, LoadsWaypointsToLocalEastNorthUp) {
   const GroundStationMission m = parse_qgc_wpl(kWpl, "test.waypoints");
   ASSERT_EQ(m.places.size(), 2u);
