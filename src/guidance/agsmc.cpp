@@ -50,8 +50,7 @@ AgsmcGuidance::AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains&
       model_((model.validate(), model)),
       name_(std::move(name)) {}
 
-AgsmcGuidance::Errors AgsmcGuidance::errors(const GuidanceInput& in) {
-  const TrackingErrors t = tracking_errors(in);
+AgsmcGuidance::Errors AgsmcGuidance::errors(const TrackingErrors& t) {
   Errors e;
   e.x1 = t.position.head<2>();
   e.x2 = t.rate.head<2>();
@@ -63,7 +62,7 @@ AgsmcGuidance::Errors AgsmcGuidance::errors(const GuidanceInput& in) {
 }
 
 void AgsmcGuidance::reset(const GuidanceInput& initial) {
-  const Errors e = errors(initial);
+  const Errors e = errors(tracking_errors(initial));
   sigma1_0_ = params_.C1.cwiseProduct(e.x1) + e.x2;
   sigma2_0_ = params_.C2 * e.x3 + e.x4;
   sigma3_0_ = params_.C3 * e.x5 + e.x6;
@@ -73,14 +72,14 @@ void AgsmcGuidance::reset(const GuidanceInput& initial) {
 }
 
 GuidanceCommand AgsmcGuidance::update(const GuidanceInput& in) {
-  const Errors e = errors(in);
+  const TrackingErrors tracking = tracking_errors(in);
+  const Errors e = errors(tracking);
   const ReferenceSample& ref = in.reference;
   const double t = in.t;
   const double dt = t - last_t_;
   last_t_ = t;
 
   const Eigen::Vector4d& k = model_.stiffness;
-  const Eigen::Vector4d& c = model_.damping;
   const Eigen::Vector3d decay = params_.global
                                     ? Eigen::Vector3d((-params_.lambda.array() * t).exp())
                                     : Eigen::Vector3d::Zero();
@@ -95,14 +94,10 @@ GuidanceCommand AgsmcGuidance::update(const GuidanceInput& in) {
   s_ << s1, s2, s3;
 
   // f2, f4, f6 of eqs (9), (11), (13)
-  const Eigen::Vector2d f2 = -k.head<2>().cwiseProduct(e.x1) - c.head<2>().cwiseProduct(e.x2) -
-                             k.head<2>().cwiseProduct(ref.eta.head<2>()) -
-                             c.head<2>().cwiseProduct(ref.eta_dot.head<2>()) -
-                             ref.eta_ddot.head<2>();
-  const double f4 =
-      -k[2] * e.x3 - c[2] * e.x4 - k[2] * ref.eta[2] - c[2] * ref.eta_dot[2] - ref.eta_ddot[2];
-  const double f6 =
-      -k[3] * e.x5 - c[3] * e.x6 - k[3] * ref.eta[3] - c[3] * ref.eta_dot[3] - ref.eta_ddot[3];
+  const Eigen::Vector4d f = reduced_drift(tracking, ref, model_);
+  const Eigen::Vector2d f2 = f.head<2>();
+  const double f4 = f[kChannelZ];
+  const double f6 = f[kChannelHeading];
 
   Eigen::Vector2d sat1;
   double adapt1_threshold;

@@ -83,10 +83,10 @@ GuidanceCommand SuperTwistingGuidance::update(const GuidanceInput& in) {
   last_t_ = t;
 
   const Eigen::Vector4d& k = model_.stiffness;
-  const Eigen::Vector4d& c = model_.damping;
   const Eigen::Vector4d C = slopes(params_);
   const Eigen::Vector3d beta_now = beta();
 
+  const Eigen::Vector4d f = reduced_drift(e, ref, model_);  // eqs (9), (11), (13)
   Eigen::Vector4d u;
   for (int j = 0; j < 4; ++j) {
     const int g = kGroup[j];
@@ -94,11 +94,8 @@ GuidanceCommand SuperTwistingGuidance::update(const GuidanceInput& in) {
     const double sigma = C[j] * e.position[j] + e.rate[j];
     const double s = sigma - decay * sigma0_[j];
     s_[j] = s;
-    // f of eqs (9), (11), (13) for this channel.
-    const double f = -k[j] * e.position[j] - c[j] * e.rate[j] - k[j] * ref.eta[j] -
-                     c[j] * ref.eta_dot[j] - ref.eta_ddot[j];
     const double twisting = alpha_[g] * std::sqrt(std::abs(s)) * sign(s) - v_[j];
-    u[j] = -(C[j] * e.rate[j] + f + params_.lambda[g] * decay * sigma0_[j] + twisting) / k[j];
+    u[j] = -(C[j] * e.rate[j] + f[j] + params_.lambda[g] * decay * sigma0_[j] + twisting) / k[j];
     // v̇ = −β sign(s), explicit Euler at the guidance rate; v enters the next command.
     v_[j] -= dt * beta_now[g] * sign(s);
   }

@@ -12,4 +12,12 @@ TrackingErrors tracking_errors(const GuidanceInput& in) {
   return e;
 }
 
+Eigen::Vector4d reduced_drift(const TrackingErrors& e, const ReferenceSample& ref,
+                              const ReducedModelGains& model) {
+  const Eigen::Vector4d& k = model.stiffness;
+  const Eigen::Vector4d& c = model.damping;
+  return -k.cwiseProduct(e.position) - c.cwiseProduct(e.rate) - k.cwiseProduct(ref.eta) -
+         c.cwiseProduct(ref.eta_dot) - ref.eta_ddot;
+}
+
 }  // namespace wayguide

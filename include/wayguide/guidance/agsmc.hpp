@@ -11,6 +11,7 @@
 
 #include "wayguide/guidance/guidance.hpp"
 #include "wayguide/guidance/reduced_model.hpp"
+#include "wayguide/guidance/tracking_errors.hpp"
 
 namespace wayguide {
 
@@ -53,7 +54,7 @@ class AgsmcGuidance final : public Guidance {
     Eigen::Vector2d x1, x2;
     double x3, x4, x5, x6;
   };
-  static Errors errors(const GuidanceInput& in);
+  static Errors errors(const TrackingErrors& tracking);
 
   AgsmcParams params_;
   ReducedModelGains model_;

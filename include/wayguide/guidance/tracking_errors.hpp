@@ -20,4 +20,10 @@ struct TrackingErrors {
 /// the corresponding rate errors.
 TrackingErrors tracking_errors(const GuidanceInput& input);
 
+/// The drift terms f2, f4, f6 of eqs (9), (11), (13), per channel (x, y, z, heading):
+/// `f = −k x_pos − c x_rate − k η − c η̇ − η̈` with the guidance model's stiffness `k` and
+/// damping `c` (K3, K4 in position; K1,33, K2,33 in heading).
+Eigen::Vector4d reduced_drift(const TrackingErrors& errors, const ReferenceSample& reference,
+                              const ReducedModelGains& model);
+
 }  // namespace wayguide
