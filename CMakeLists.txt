@@ -48,8 +48,10 @@ add_library(wayguide_io ${WAYGUIDE_IO_SOURCES})
 add_library(wayguide::io ALIAS wayguide_io)
 target_link_libraries(wayguide_io PUBLIC wayguide_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(wayguide_io PRIVATE ${WAYGUIDE_WARNINGS})
-target_compile_definitions(wayguide_io PUBLIC
-  WAYGUIDE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Only the file that finds the helper scripts knows the source tree's path, so nothing else is
+# rebuilt (or cached apart) for a checkout at another place.
+set_source_files_properties(src/io/helper_scripts.cpp PROPERTIES
+  COMPILE_DEFINITIONS WAYGUIDE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # The paper's scenario file is built in as the default scenario, so the two cannot drift apart.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/experiments/paper/scenario.yaml WAYGUIDE_PAPER_YAML)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc.tmp

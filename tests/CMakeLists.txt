@@ -7,6 +7,7 @@ add_executable(wayguide_tests ${WAYGUIDE_CORE_TESTS})
 target_link_libraries(wayguide_tests PRIVATE wayguide_app GTest::gtest_main)
 target_compile_definitions(wayguide_tests PRIVATE
   WAYGUIDE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  WAYGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   WAYGUIDE_BINARY="$<TARGET_FILE:wayguide>")
 add_dependencies(wayguide_tests wayguide)
 gtest_discover_tests(wayguide_tests DISCOVERY_TIMEOUT 60)

@@ -4,12 +4,12 @@
 
 #ifdef WAYGUIDE_HAS_PLANNERS
 
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/subprocess.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
 
 namespace wayguide::cli {
@@ -23,13 +23,22 @@ struct PlanArgs {
 };
 
 void plot(const std::filesystem::path& out) {
-  const std::filesystem::path script =
-      std::filesystem::path(WAYGUIDE_SOURCE_DIR) / "tools" / "plot_plan.py";
-  const std::string command = "/usr/bin/python3 '" + script.string() + "' '" +
-                              (out / "plan.json").string() + "' --out '" +
-                              (out / "figures").string() + "'";
-  if (std::system(command.c_str()) != 0)
-    std::cerr << "wayguide: warning: the figures were not drawn (" << command << " failed)\n";
+  const std::filesystem::path script = io::helper_script("plot_plan.py");
+  if (script.empty()) {
+    std::cerr << "wayguide: warning: no figures: tools/plot_plan.py is missing\n";
+    return;
+  }
+  int rc = 0;
+  try {
+    rc = io::run_program({"/usr/bin/python3", script.string(), (out / "plan.json").string(),
+                          "--out", (out / "figures").string()});
+  } catch (const std::exception& e) {
+    std::cerr << "wayguide: warning: the figures were not drawn: " << e.what() << "\n";
+    return;
+  }
+  if (rc != 0)
+    std::cerr << "wayguide: warning: the figures were not drawn (" << script << " exited with "
+              << rc << ")\n";
 }
 
 void plan(const PlanArgs& args) {

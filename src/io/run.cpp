@@ -2,11 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <iostream>
 
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/subprocess.hpp"
 
 namespace wayguide::io {
 
@@ -86,21 +85,21 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
 }
 
 bool make_figures(const std::filesystem::path& results_dir) {
-  const std::filesystem::path script =
-      std::filesystem::path(WAYGUIDE_SOURCE_DIR) / "tools" / "plot_run.py";
-  if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script)) {
-    std::cerr << "warning: no figures: /usr/bin/python3 or " << script << " is missing\n";
+  const std::filesystem::path script = helper_script("plot_run.py");
+  if (!std::filesystem::exists("/usr/bin/python3") || script.empty()) {
+    std::cerr << "warning: no figures: /usr/bin/python3 or tools/plot_run.py is missing\n";
     return false;
   }
-  // Quote the folder for the shell; a single quote inside it is closed, escaped and reopened.
-  std::string quoted = "'";
-  for (char c : results_dir.string())
-    quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  quoted += "'";
-  const std::string command = "/usr/bin/python3 '" + script.string() + "' " + quoted;
-  const int rc = std::system(command.c_str());
+  // An argument vector, never a shell command line: no path can be read as shell syntax.
+  int rc = 0;
+  try {
+    rc = run_program({"/usr/bin/python3", script.string(), results_dir.string()});
+  } catch (const std::exception& e) {
+    std::cerr << "warning: no figures: " << e.what() << "\n";
+    return false;
+  }
   if (rc != 0) {
-    std::cerr << "warning: the plotting script failed (" << command
+    std::cerr << "warning: the plotting script " << script << " failed (exit " << rc
               << "); the CSV and JSON results are complete\n";
     return false;
   }

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +10,7 @@
 
 #include "commands.hpp"
 #include "wayguide/io/campaign.hpp"
+#include "wayguide/io/subprocess.hpp"
 
 namespace wayguide {
 namespace {
@@ -188,9 +188,12 @@ TEST(CampaignReport, TablesRecomputedFromTheCsvMatchIt) {
   const auto registry = cli::make_registry();
   const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
   io::run_campaign(c, registry, quiet(dir / "o", 2));
-  const std::string cmd = "/usr/bin/python3 '" + (kRepo / "tools/campaign_report.py").string() +
-                          "' '" + (dir / "o").string() + "' --no-figures 2>/dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  io::SpawnOptions quiet_stderr;
+  quiet_stderr.stderr_file = "/dev/null";
+  ASSERT_EQ(io::run_program({"/usr/bin/python3", (kRepo / "tools/campaign_report.py").string(),
+                             (dir / "o").string(), "--no-figures"},
+                            quiet_stderr),
+            0);
 
   // Recompute here, from runs.csv, what the script reports.
   const auto runs = csv_rows(read(dir / "o" / "runs.csv"));

@@ -16,6 +16,7 @@ function(wayguide_fuzz_target name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${WAYGUIDE_FUZZ_FLAGS})
   target_link_options(${name} PRIVATE ${WAYGUIDE_FUZZ_FLAGS})
+  target_compile_definitions(${name} PRIVATE WAYGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_property(GLOBAL APPEND PROPERTY WAYGUIDE_FUZZ_TARGETS ${name})
 endfunction()
 

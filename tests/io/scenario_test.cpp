@@ -1,12 +1,12 @@
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 
 #include "wayguide/io/scenario.hpp"
+#include "wayguide/io/subprocess.hpp"
 
 namespace wayguide::io {
 namespace {
@@ -127,10 +127,11 @@ TEST(WayguideCommand, ExitsNonZeroOnABadScenario) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   { std::ofstream(dir / "bad.yaml") << edited("mass: 1.0", "mass: 0"); }
-  const std::string cmd = std::string(WAYGUIDE_BINARY) + " run " + (dir / "bad.yaml").string() +
-                          " --no-plots --out " + (dir / "out").string() + " 2> " +
-                          (dir / "err.txt").string();
-  const int rc = std::system(cmd.c_str());
+  SpawnOptions to_file;
+  to_file.stderr_file = dir / "err.txt";
+  const int rc = run_program({WAYGUIDE_BINARY, "run", (dir / "bad.yaml").string(), "--no-plots",
+                              "--out", (dir / "out").string()},
+                             to_file);
   EXPECT_NE(rc, 0);
   std::ifstream err(dir / "err.txt");
   std::stringstream s;
