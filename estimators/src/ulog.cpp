@@ -6,11 +6,21 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <functional>
+#include <limits>
 #include <sstream>
+#include <string_view>
 
 namespace wayguide::estimators {
 namespace {
+
+/// The largest body a ULog message can have: its size field has 16 bits. No format whose size is
+/// larger can be logged, so every size and offset is bounded by this before it is used.
+constexpr std::uint64_t kMaxMessage = 65535;
+/// Formats nest a few levels in PX4 (position_setpoint_triplet → position_setpoint); a chain longer
+/// than this is hostile and would only deepen the recursion.
+constexpr int kMaxDepth = 32;
+/// field_names() refuses to build more than this many bytes of names.
+constexpr std::size_t kMaxNameBytes = std::size_t{16} << 20;
 
 enum class Basic {
   Int8,
@@ -49,7 +59,7 @@ int basic_size(Basic b) {
   return 0;
 }
 
-bool parse_basic(const std::string& s, Basic& out) {
+bool parse_basic(std::string_view s, Basic& out) {
   static const std::pair<const char*, Basic> table[] = {
       {"int8_t", Basic::Int8},     {"uint8_t", Basic::UInt8},   {"int16_t", Basic::Int16},
       {"uint16_t", Basic::UInt16}, {"int32_t", Basic::Int32},   {"uint32_t", Basic::UInt32},
@@ -101,56 +111,162 @@ double read_basic(Basic b, const char* p) {
   return 0.0;
 }
 
-struct FieldDef {
-  std::string type;  ///< basic or nested format name
+bool is_padding(const std::string& field_name) { return field_name.rfind("_padding", 0) == 0; }
+
+}  // namespace
+
+namespace detail {
+
+struct UlogField {
+  std::string type;  ///< basic or nested format name, as written
   std::string name;
-  int array = 0;  ///< 0: scalar
+  bool array = false;
+  std::uint64_t count = 1;  ///< elements, 1..kMaxMessage
+  bool basic = false;
+  Basic basic_type = Basic::UInt8;
+  const UlogFormat* nested = nullptr;  ///< set when resolved, for a non-basic type
+  std::uint64_t offset = 0;            ///< bytes from the start of the format, set when resolved
+  std::uint64_t element_size = 0;      ///< set when resolved
+  /// Whether the reader decodes it: not padding, not char (text), not a nested type that holds
+  /// nothing numeric.
+  bool numeric = false;
 };
 
-struct FlatField {
+struct UlogFormat {
   std::string name;
-  Basic type;
-  int offset;
+  std::string text;  ///< the whole 'F' message, to tell a repeated definition from a changed one
+  std::vector<UlogField> fields;
+  enum class State { Unresolved, Resolving, Resolved } state = State::Unresolved;
+  std::uint64_t size = 0;    ///< bytes, <= kMaxMessage
+  std::uint64_t extent = 0;  ///< end of the last numeric byte: a data payload must be this long
 };
 
-struct Subscription {
-  std::size_t topic = 0;  ///< index into UlogFile::topics
-  std::vector<FlatField> layout;
-  int size = 0;
+struct UlogData {
+  std::string file;
+  std::string bytes;
+  std::map<std::string, UlogFormat, std::less<>> formats;
 };
 
-class Parser {
- public:
-  Parser(const std::string& bytes, std::string name) : b_(bytes), name_(std::move(name)) {}
+}  // namespace detail
 
-  UlogFile run() {
-    if (b_.size() < 16 || std::memcmp(b_.data(), "ULog\x01\x12\x35", 7) != 0) {
-      throw LogError(name_ + ": not a ULog file (bad magic in the 16-byte header)");
-    }
-    out_.version = static_cast<std::uint8_t>(b_[7]);
-    out_.start_timestamp_us = load<std::uint64_t>(b_.data() + 8);
-    std::size_t pos = 16;
-    while (pos + 3 <= b_.size()) {
-      const auto size = load<std::uint16_t>(b_.data() + pos);
-      const char type = b_[pos + 2];
-      const std::size_t body = pos + 3;
-      if (body + size > b_.size()) {
-        out_.warnings.push_back("truncated last message (type '" + std::string(1, type) +
-                                "') at byte " + std::to_string(pos) + " dropped");
+namespace {
+
+using detail::UlogData;
+using detail::UlogField;
+using detail::UlogFormat;
+
+struct Location {
+  Basic type = Basic::UInt8;
+  std::uint64_t offset = 0;
+};
+
+/// Parses "index]" after a '['; false unless a decimal number < count.
+bool parse_index(std::string_view text, std::uint64_t count, std::uint64_t& index) {
+  if (text.size() < 2 || text.back() != ']') return false;
+  text.remove_suffix(1);
+  if (text.size() > 6) return false;
+  index = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return false;
+    index = index * 10 + static_cast<std::uint64_t>(c - '0');
+  }
+  return index < count;
+}
+
+/// Finds `path` ("x", "current.x", "accel[1]", "a[2].b") in `format` without building any name.
+bool locate(const UlogFormat* format, std::string_view path, Location& out) {
+  std::uint64_t base = 0;
+  for (int depth = 0; format != nullptr && depth <= kMaxDepth; ++depth) {
+    const auto dot = path.find('.');
+    std::string_view token = path.substr(0, dot);
+    const auto bracket = token.find('[');
+    const std::string_view field_name = token.substr(0, bracket);
+    const UlogField* field = nullptr;
+    for (const auto& f : format->fields) {
+      if (f.numeric && f.name == field_name) {
+        field = &f;
         break;
       }
-      message(type, b_.data() + body, size, pos);
+    }
+    if (field == nullptr || field->array != (bracket != std::string_view::npos)) return false;
+    std::uint64_t index = 0;
+    if (field->array && !parse_index(token.substr(bracket + 1), field->count, index)) return false;
+    const std::uint64_t offset = base + field->offset + index * field->element_size;
+    if (dot == std::string_view::npos) {
+      if (!field->basic) return false;
+      out = {field->basic_type, offset};
+      return true;
+    }
+    if (field->basic) return false;
+    format = field->nested;
+    base = offset;
+    path.remove_prefix(dot + 1);
+  }
+  return false;
+}
+
+void append_names(const UlogFormat& format, const std::string& prefix,
+                  std::vector<std::string>& out, std::size_t& bytes, const std::string& what) {
+  for (const auto& f : format.fields) {
+    if (!f.numeric) continue;
+    for (std::uint64_t i = 0; i < f.count; ++i) {
+      std::string name = prefix + f.name + (f.array ? "[" + std::to_string(i) + "]" : "");
+      if (f.basic) {
+        bytes += name.size() + sizeof(std::string);
+        if (bytes > kMaxNameBytes) {
+          throw LogError(what + ": its field names take more than " +
+                         std::to_string(kMaxNameBytes >> 20) + " MiB");
+        }
+        out.push_back(std::move(name));
+      } else {
+        append_names(*f.nested, name + ".", out, bytes, what);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+class UlogParser {
+ public:
+  UlogParser(std::string bytes, const std::string& name) : data_(std::make_shared<UlogData>()) {
+    data_->file = name;
+    data_->bytes = std::move(bytes);
+  }
+
+  UlogFile run() {
+    const std::string& b = data_->bytes;
+    out_.file = data_->file;
+    if (b.size() < 16 || std::memcmp(b.data(), "ULog\x01\x12\x35", 7) != 0) {
+      throw LogError(data_->file + ": not a ULog file (bad magic in the 16-byte header)");
+    }
+    out_.version = static_cast<std::uint8_t>(b[7]);
+    out_.start_timestamp_us = load<std::uint64_t>(b.data() + 8);
+    std::size_t pos = 16;
+    // pos <= b.size() throughout, and every size below is at most 65535: no sum can wrap.
+    while (b.size() - pos >= 3) {
+      const std::size_t size = load<std::uint16_t>(b.data() + pos);
+      const char type = b[pos + 2];
+      const std::size_t body = pos + 3;
+      if (size > b.size() - body) {
+        out_.warnings.push_back("truncated last message (type '" + printable(type) + "') at byte " +
+                                std::to_string(pos) + " dropped");
+        break;
+      }
+      message(type, body, size, pos);
       pos = body + size;
     }
+    for (auto& t : out_.topics) t.data_ = data_;
     return std::move(out_);
   }
 
  private:
   [[noreturn]] void fail(std::size_t at, const std::string& why) const {
-    throw LogError(name_ + ": byte " + std::to_string(at) + ": " + why);
+    throw LogError(data_->file + ": byte " + std::to_string(at) + ": " + why);
   }
 
-  void message(char type, const char* p, std::size_t n, std::size_t at) {
+  void message(char type, std::size_t body, std::size_t n, std::size_t at) {
+    const char* p = data_->bytes.data() + body;
     switch (type) {
       case 'B':
         break;  // flag bits: appended data is read sequentially like the rest
@@ -175,7 +291,7 @@ class Parser {
       case 'R':
         break;
       case 'D':
-        data(p, n, at);
+        data(body, n, at);
         break;
       case 'L': {
         if (n < 9) fail(at, "logging message shorter than its header");
@@ -201,7 +317,7 @@ class Parser {
         ++out_.dropouts;
         break;
       default:
-        fail(at, std::string("unknown message type 0x") + hex(type));
+        fail(at, "unknown message type 0x" + hex(type));
     }
   }
 
@@ -211,30 +327,107 @@ class Parser {
     return buf;
   }
 
+  static std::string printable(char c) {
+    return (c >= 0x20 && c < 0x7f) ? std::string(1, c) : "0x" + hex(c);
+  }
+
   static int level(unsigned char c) { return (c >= '0' && c <= '7') ? c - '0' : (c <= 7 ? c : 6); }
 
+  // A format message: "name:type field;type[N] field;..." (fields parsed here, sizes resolved
+  // when a subscription needs them).
   void format(const std::string& text, std::size_t at) {
     const auto colon = text.find(':');
     if (colon == std::string::npos) fail(at, "format message without ':'");
     const std::string fname = text.substr(0, colon);
-    std::vector<FieldDef> fields;
-    std::istringstream in(text.substr(colon + 1));
-    std::string item;
-    while (std::getline(in, item, ';')) {
-      if (item.empty()) continue;
-      const auto space = item.find(' ');
-      if (space == std::string::npos) fail(at, "format '" + fname + "': field '" + item + "'");
-      FieldDef f;
-      f.type = item.substr(0, space);
-      f.name = item.substr(space + 1);
-      const auto br = f.type.find('[');
-      if (br != std::string::npos) {
-        f.array = std::atoi(f.type.c_str() + br + 1);
-        f.type = f.type.substr(0, br);
-      }
-      fields.push_back(f);
+    if (fname.empty()) fail(at, "format message without a name");
+    const auto existing = data_->formats.find(fname);
+    if (existing != data_->formats.end()) {
+      if (existing->second.text == text) return;
+      fail(at, "format '" + fname + "' defined a second time, differently");
     }
-    formats_[fname] = fields;
+    UlogFormat f;
+    f.name = fname;
+    f.text = text;
+    std::size_t begin = colon + 1;
+    while (begin < text.size()) {
+      auto end = text.find(';', begin);
+      if (end == std::string::npos) end = text.size();
+      const std::string item = text.substr(begin, end - begin);
+      begin = end + 1;
+      if (item.empty()) continue;
+      f.fields.push_back(field(fname, item, at));
+    }
+    data_->formats.emplace(fname, std::move(f));
+  }
+
+  UlogField field(const std::string& fname, const std::string& item, std::size_t at) const {
+    const auto space = item.find(' ');
+    if (space == std::string::npos || space == 0 || space + 1 == item.size()) {
+      fail(at, "format '" + fname + "': field '" + item + "' is not 'type name'");
+    }
+    UlogField f;
+    f.type = item.substr(0, space);
+    f.name = item.substr(space + 1);
+    const auto br = f.type.find('[');
+    if (br != std::string::npos) {
+      const std::string digits = f.type.substr(br + 1, f.type.size() - br - 2);
+      bool ok =
+          f.type.back() == ']' && !digits.empty() && digits.size() <= 5 &&
+          std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (ok) f.count = std::stoull(digits);
+      if (!ok || f.count < 1 || f.count > kMaxMessage) {
+        fail(at, "format '" + fname + "': field '" + f.name + "': array length '" +
+                     f.type.substr(br) + "' is not 1.." + std::to_string(kMaxMessage) +
+                     " (no ULog message holds more)");
+      }
+      f.array = true;
+      f.type = f.type.substr(0, br);
+    }
+    f.basic = parse_basic(f.type, f.basic_type);
+    return f;
+  }
+
+  // The size, offsets and extent of `name`, computed once (memoised in the format itself).
+  UlogFormat& resolve(const std::string& name, std::size_t at, int depth) {
+    const auto it = data_->formats.find(name);
+    if (it == data_->formats.end()) fail(at, "unknown type '" + name + "'");
+    UlogFormat& format = it->second;
+    if (format.state == UlogFormat::State::Resolved) return format;
+    if (format.state == UlogFormat::State::Resolving) {
+      fail(at, "format '" + name + "' contains itself");
+    }
+    if (depth > kMaxDepth) {
+      fail(at, "formats nested deeper than " + std::to_string(kMaxDepth) + " at '" + name + "'");
+    }
+    format.state = UlogFormat::State::Resolving;
+    std::uint64_t offset = 0;
+    for (auto& f : format.fields) {
+      if (f.basic) {
+        f.element_size = static_cast<std::uint64_t>(basic_size(f.basic_type));
+      } else {
+        const UlogFormat& nested = resolve(f.type, at, depth + 1);
+        f.nested = &nested;
+        f.element_size = nested.size;
+      }
+      f.offset = offset;
+      // Both factors are at most kMaxMessage and the offset is too: no overflow in 64 bits.
+      offset += f.element_size * f.count;
+      if (offset > kMaxMessage) {
+        fail(at, "format '" + name + "' is larger than " + std::to_string(kMaxMessage) +
+                     " bytes (at field '" + f.name + "'): no ULog message holds it");
+      }
+      const bool decoded =
+          !is_padding(f.name) && (f.basic ? f.basic_type != Basic::Char : f.nested->extent > 0);
+      f.numeric = decoded;
+      if (decoded) {
+        const std::uint64_t last = f.offset + (f.count - 1) * f.element_size;
+        format.extent =
+            std::max(format.extent, last + (f.basic ? f.element_size : f.nested->extent));
+      }
+    }
+    format.size = offset;
+    format.state = UlogFormat::State::Resolved;
+    return format;
   }
 
   void info(const char* p, std::size_t n, std::size_t at, bool parameter) {
@@ -253,10 +446,11 @@ class Parser {
       if (!parameter) out_.info[k] = std::string(value, value_len);
       return;
     }
-    if (parse_basic(type, basic) && static_cast<int>(value_len) >= basic_size(basic)) {
+    if (parse_basic(type, basic) && value_len >= static_cast<std::size_t>(basic_size(basic))) {
       const double v = read_basic(basic, value);
-      if (parameter) out_.parameters[k] = v;
-      else {
+      if (parameter) {
+        out_.parameters[k] = v;
+      } else {
         std::ostringstream s;
         s << v;
         out_.info[k] = s.str();
@@ -264,90 +458,40 @@ class Parser {
     }
   }
 
-  int type_size(const std::string& type, std::size_t at, int depth = 0) {
-    Basic basic = Basic::Double;
-    if (parse_basic(type, basic)) return basic_size(basic);
-    if (depth > 16) fail(at, "nested formats deeper than 16 (a cycle?)");
-    const auto it = formats_.find(type);
-    if (it == formats_.end()) fail(at, "unknown type '" + type + "'");
-    int size = 0;
-    for (const auto& f : it->second)
-      size += type_size(f.type, at, depth + 1) * std::max(f.array, 1);
-    return size;
-  }
-
-  void flatten(const std::string& type, const std::string& prefix, int offset,
-               std::vector<FlatField>& out, std::size_t at, int depth) {
-    const auto it = formats_.find(type);
-    if (it == formats_.end()) fail(at, "unknown format '" + type + "'");
-    for (const auto& f : it->second) {
-      const int count = std::max(f.array, 1);
-      Basic basic = Basic::Double;
-      const bool is_basic = parse_basic(f.type, basic);
-      const int elem = type_size(f.type, at, depth + 1);
-      const bool padding = f.name.rfind("_padding", 0) == 0;
-      for (int i = 0; i < count; ++i) {
-        const std::string name =
-            prefix + f.name + (f.array > 0 ? "[" + std::to_string(i) + "]" : "");
-        if (!padding && is_basic && basic != Basic::Char) {
-          out.push_back({name, basic, offset + i * elem});
-        } else if (!padding && !is_basic) {
-          flatten(f.type, name + ".", offset + i * elem, out, at, depth + 1);
-        }
-      }
-      offset += elem * count;
-    }
-  }
-
   void add(const char* p, std::size_t n, std::size_t at) {
     if (n < 3) fail(at, "subscription message shorter than its header");
     const int multi_id = static_cast<unsigned char>(p[0]);
     const auto msg_id = load<std::uint16_t>(p + 1);
-    const std::string topic(p + 3, n - 3);
-    Subscription s;
-    flatten(topic, "", 0, s.layout, at, 0);
-    s.size = type_size(topic, at);
     UlogTopic t;
-    t.name = topic;
+    t.name.assign(p + 3, n - 3);
     t.multi_id = multi_id;
-    for (const auto& f : s.layout) t.fields.push_back(f.name);
-    s.topic = out_.topics.size();
+    t.format_ = &resolve(t.name, at, 0);
+    subscriptions_[msg_id] = out_.topics.size();
     out_.topics.push_back(std::move(t));
-    subscriptions_[msg_id] = std::move(s);
   }
 
-  void data(const char* p, std::size_t n, std::size_t at) {
+  void data(std::size_t body, std::size_t n, std::size_t at) {
     if (n < 2) fail(at, "data message shorter than its id");
-    const auto msg_id = load<std::uint16_t>(p);
+    const auto msg_id = load<std::uint16_t>(data_->bytes.data() + body);
     const auto it = subscriptions_.find(msg_id);
-    if (it == subscriptions_.end())
+    if (it == subscriptions_.end()) {
       fail(at,
            "data for msg_id " + std::to_string(msg_id) + ", which no subscription ('A') announced");
-    const Subscription& s = it->second;
-    const char* payload = p + 2;
-    const int payload_size = static_cast<int>(n - 2);
-    std::vector<double> sample(s.layout.size(), std::nan(""));
-    for (std::size_t i = 0; i < s.layout.size(); ++i) {
-      const auto& f = s.layout[i];
-      // Trailing padding is not written, so a payload may be shorter than its format; a
-      // field that does not fit at all is an error.
-      if (f.offset + basic_size(f.type) > payload_size) {
-        fail(at, "field '" + f.name + "' of '" + out_.topics[s.topic].name +
-                     "' runs past the end of its data message");
-      }
-      sample[i] = read_basic(f.type, payload + f.offset);
     }
-    out_.topics[s.topic].samples.push_back(std::move(sample));
+    UlogTopic& topic = out_.topics[it->second];
+    // Trailing padding is not written, so a payload may be shorter than its format; one that
+    // does not hold every numeric field is an error.
+    if (n - 2 < topic.format_->extent) {
+      fail(at, "data message of '" + topic.name + "' has " + std::to_string(n - 2) +
+                   " bytes; its fields need " + std::to_string(topic.format_->extent));
+    }
+    topic.messages_.push_back(body + 2);
   }
 
-  const std::string& b_;
-  std::string name_;
+  std::shared_ptr<UlogData> data_;
   UlogFile out_;
-  std::map<std::string, std::vector<FieldDef>> formats_;
-  std::map<std::uint16_t, Subscription> subscriptions_;
+  std::map<std::uint16_t, std::size_t> subscriptions_;  ///< msg_id → index into out_.topics
 };
-
-}  // namespace
 
 std::string UlogLoggedMessage::level_name() const {
   static const char* names[] = {"EMERGENCY", "ALERT",  "CRITICAL", "ERROR",
@@ -355,17 +499,34 @@ std::string UlogLoggedMessage::level_name() const {
   return (level >= 0 && level <= 7) ? names[level] : "UNKNOWN";
 }
 
-int UlogTopic::field_index(const std::string& field) const {
-  const auto it = std::find(fields.begin(), fields.end(), field);
-  return it == fields.end() ? -1 : static_cast<int>(it - fields.begin());
+bool UlogTopic::has_field(const std::string& field) const {
+  Location where;
+  return format_ != nullptr && locate(format_, field, where);
 }
 
 std::vector<double> UlogTopic::column(const std::string& field) const {
-  const int i = field_index(field);
-  if (i < 0) throw LogError("ULog topic '" + name + "' has no field '" + field + "'");
+  Location where;
+  if (format_ == nullptr || !locate(format_, field, where)) {
+    throw LogError((data_ ? data_->file + ": " : std::string()) + "ULog topic '" + name +
+                   "' has no field '" + field + "'");
+  }
+  // Every payload is at least format_->extent bytes (checked when read), and the field lies
+  // inside the extent.
+  const char* bytes = data_->bytes.data();
   std::vector<double> out;
-  out.reserve(samples.size());
-  for (const auto& s : samples) out.push_back(s[static_cast<std::size_t>(i)]);
+  out.reserve(messages_.size());
+  for (const std::size_t payload : messages_) {
+    out.push_back(read_basic(where.type, bytes + payload + where.offset));
+  }
+  return out;
+}
+
+std::vector<std::string> UlogTopic::field_names() const {
+  std::vector<std::string> out;
+  if (format_ == nullptr) return out;
+  std::size_t bytes = 0;
+  append_names(*format_, "", out, bytes,
+               (data_ ? data_->file + ": " : std::string()) + "ULog topic '" + name + "'");
   return out;
 }
 
@@ -388,21 +549,91 @@ std::string UlogFile::messages_text() const {
   return out;
 }
 
-UlogFile parse_ulog(const std::string& bytes, const std::string& name) {
-  return Parser(bytes, name).run();
+UlogFile parse_ulog(std::string bytes, const std::string& name) {
+  return UlogParser(std::move(bytes), name).run();
 }
 
 UlogFile read_ulog(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) throw LogError(file + ": cannot open the ULog file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_ulog(ss.str(), file);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw LogError(file + ": cannot tell the size of the ULog file");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), size)) throw LogError(file + ": cannot read the ULog file");
+  return parse_ulog(std::move(bytes), file);
 }
+
+namespace {
+
+std::string seconds_text(double us) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6g s", us * 1e-6);
+  return buf;
+}
+
+/// The samples of `t` (µs) to keep, in order, strictly increasing. A sample stamped more than
+/// `max_gap_us` after the sample that follows it, and after the one before it, is a lone jump into
+/// the future: it is dropped. A sample not later than the last kept one is dropped. Each kind is
+/// a warning naming the first time; when `check_gaps`, a gap longer than `max_gap_us` between
+/// kept samples, or more than half the samples dropped, is a LogError naming the times.
+std::vector<std::size_t> checked_samples(const std::vector<double>& t, double max_gap_us,
+                                         bool check_gaps, const std::string& what,
+                                         std::vector<std::string>& warnings) {
+  std::vector<std::size_t> keep;
+  keep.reserve(t.size());
+  std::size_t ahead = 0, back = 0;
+  double first_ahead = 0.0, first_back = 0.0, first_back_after = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (keep.empty() || t[i] > t[keep.back()]) {
+      keep.push_back(i);
+      continue;
+    }
+    const double last = t[keep.back()];
+    const bool last_is_jump =
+        last - t[i] > max_gap_us && (keep.size() < 2 || t[i] > t[keep[keep.size() - 2]]);
+    if (last_is_jump) {
+      if (ahead++ == 0) first_ahead = last;
+      keep.back() = i;
+    } else {
+      if (back++ == 0) {
+        first_back = t[i];
+        first_back_after = last;
+      }
+    }
+  }
+  if (ahead > 0) {
+    warnings.push_back(what + ": " + std::to_string(ahead) +
+                       " sample(s) stamped far ahead of the samples around them dropped (first: " +
+                       seconds_text(first_ahead) + ")");
+  }
+  if (back > 0) {
+    const std::string text = std::to_string(back) + " sample(s) whose timestamp is not after the " +
+                             "one before dropped (first: " + seconds_text(first_back) + " after " +
+                             seconds_text(first_back_after) + ")";
+    if (check_gaps && back > keep.size()) {
+      throw LogError(what + ": timestamps go back in time: " + text + ", more than half the log");
+    }
+    warnings.push_back(what + ": " + text);
+  }
+  if (check_gaps) {
+    for (std::size_t k = 1; k < keep.size(); ++k) {
+      const double a = t[keep[k - 1]], b = t[keep[k]];
+      if (b - a > max_gap_us) {
+        throw LogError(what + ": timestamps jump from " + seconds_text(a) + " to " +
+                       seconds_text(b) + ", a gap of more than " + seconds_text(max_gap_us) +
+                       " without a sample");
+      }
+    }
+  }
+  return keep;
+}
+
+}  // namespace
 
 FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& name) {
   const UlogTopic* lp = ulog.topic("vehicle_local_position");
-  if (lp == nullptr || lp->samples.empty()) {
+  if (lp == nullptr || lp->empty()) {
     throw LogError(name + ": no samples of 'vehicle_local_position' in the ULog file");
   }
   // The setpoint topic and its field names, in order of preference.
@@ -423,7 +654,7 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
   const SetpointSource* src = nullptr;
   for (const auto& s : sources) {
     const UlogTopic* t = ulog.topic(s.topic);
-    if (t != nullptr && !t->samples.empty() && t->field_index(s.x) >= 0) {
+    if (t != nullptr && !t->empty() && t->has_field(s.x)) {
       sp = t;
       src = &s;
       break;
@@ -434,31 +665,36 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
                    ": no position setpoint topic (vehicle_local_position_setpoint, "
                    "trajectory_setpoint or position_setpoint_triplet) with samples");
   }
+  FlightRecord rec;
+  rec.source = name + " (ULog: vehicle_local_position, " + sp->name + ")";
   const auto t_lp = lp->column("timestamp");
   const auto t_sp = sp->column("timestamp");
-  const std::string yaw_field = lp->field_index("heading") >= 0 ? "heading" : "yaw";
+  const double max_gap_us = ulog_max_gap_s * 1e6;
+  const auto keep_lp =
+      checked_samples(t_lp, max_gap_us, true, name + ": vehicle_local_position", rec.warnings);
+  const auto keep_sp =
+      checked_samples(t_sp, max_gap_us, false, name + ": " + sp->name, rec.warnings);
+  const std::string yaw_field = lp->has_field("heading") ? "heading" : "yaw";
   std::vector<std::vector<double>> meas = {
       lp->column("x"),  lp->column("y"),  lp->column("z"), lp->column(yaw_field),
       lp->column("vx"), lp->column("vy"), lp->column("vz")};
   std::vector<std::vector<double>> set = {sp->column(src->x), sp->column(src->y),
                                           sp->column(src->z)};
-  const bool sp_has_yaw = sp->field_index(src->yaw) >= 0;
+  const bool sp_has_yaw = sp->has_field(src->yaw);
   if (sp_has_yaw) set.push_back(sp->column(src->yaw));
 
-  FlightRecord rec;
-  rec.source = name + " (ULog: vehicle_local_position, " + sp->name + ")";
-  std::vector<Eigen::Index> keep;
   std::size_t j = 0;
   std::size_t before_setpoint = 0, non_finite = 0;
   std::vector<double> last(set.size(), std::nan(""));
   std::vector<std::array<double, 12>> rows;
-  double previous_t = -1.0;
-  for (std::size_t i = 0; i < t_lp.size(); ++i) {
+  rows.reserve(keep_lp.size());
+  for (const std::size_t i : keep_lp) {
     // Hold the latest setpoint sample at or before this position sample; NaN fields (PX4 marks
     // unused setpoint axes NaN) keep the last finite value.
-    while (j < t_sp.size() && t_sp[j] <= t_lp[i]) {
+    while (j < keep_sp.size() && t_sp[keep_sp[j]] <= t_lp[i]) {
       for (std::size_t c = 0; c < set.size(); ++c) {
-        if (std::isfinite(set[c][j])) last[c] = set[c][j];
+        const double v = set[c][keep_sp[j]];
+        if (std::isfinite(v)) last[c] = v;
       }
       ++j;
     }
@@ -477,8 +713,6 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
       ++non_finite;
       continue;
     }
-    if (row[0] <= previous_t) continue;
-    previous_t = row[0];
     rows.push_back(row);
   }
   if (before_setpoint > 0) {

@@ -57,13 +57,13 @@ TEST(UlogReader, ReadsTheWholeSampleWithoutError) {
   EXPECT_TRUE(u.warnings.empty());
   const UlogTopic* lp = u.topic("vehicle_local_position");
   ASSERT_NE(lp, nullptr);
-  EXPECT_EQ(lp->samples.size(), 636u);
-  EXPECT_GE(lp->field_index("vx"), 0);
+  EXPECT_EQ(lp->size(), 636u);
+  EXPECT_TRUE(lp->has_field("vx"));
   EXPECT_GT(u.topics.size(), 50u);
   // Nested types are flattened with dotted names.
   const UlogTopic* triplet = u.topic("position_setpoint_triplet");
   ASSERT_NE(triplet, nullptr);
-  EXPECT_GE(triplet->field_index("current.x"), 0);
+  EXPECT_TRUE(triplet->has_field("current.x"));
   // Timestamps of a topic increase.
   const auto t = lp->column("timestamp");
   for (std::size_t i = 1; i < t.size(); ++i) ASSERT_GT(t[i], t[i - 1]);
