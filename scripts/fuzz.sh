@@ -1,17 +1,38 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (tests/fuzz/) in build-fuzz with clang 14, ASan and UBSan, and runs
-# each for SECONDS (default 60) over its seed corpus tests/fuzz/corpus/<reader>/. Fails on any crash,
-# hang (> 10 s on one input), leak, sanitizer report or undocumented exception; the input that
-# caused it is left in build-fuzz/findings/<target>/ and the log in build-fuzz/logs/<target>.log.
-#   scripts/fuzz.sh          # CI: a minute per reader
-#   scripts/fuzz.sh 3600     # an hour per reader
+# them over their seed corpora tests/fuzz/corpus/<reader>/ (plus tests/data/hostile/ for the ULog
+# reader) with the dictionary tests/fuzz/<reader>.dict. Two modes:
+#   scripts/fuzz.sh --ci       # deterministic, as CI runs it: replay every corpus file once, then
+#                              # each target with a fixed -seed and a bounded -runs, from the
+#                              # checked-in corpus only (a fresh work folder each time)
+#   scripts/fuzz.sh [SECONDS]  # a random campaign: SECONDS per target (default 600), a random
+#                              # seed, the corpus growing in build-fuzz/corpus/<reader>/
+# Every input runs under a memory limit (-rss_limit_mb, -malloc_limit_mb: one allocation larger
+# than that is a finding, so an allocation bomb is caught before it exhausts the machine) and a
+# time limit (-timeout). Fails on any crash, hang, leak, memory bomb, sanitizer report or
+# undocumented exception; the input that caused it is left in build-fuzz/findings/<target>/ and
+# the log in build-fuzz/logs/<target>.log.
 # Environment: WAYGUIDE_FUZZ_BUILD_DIR (default build-fuzz), WAYGUIDE_FUZZ_JOBS (build jobs, 1),
-# WAYGUIDE_FUZZ_TARGETS (space-separated subset, default all).
+# WAYGUIDE_FUZZ_TARGETS (space-separated subset, default all), WAYGUIDE_FUZZ_RUNS (executions per
+# target in --ci, default 100000), WAYGUIDE_FUZZ_SEED (seed in --ci, default 1),
+# WAYGUIDE_FUZZ_RSS_MB (default 1024), WAYGUIDE_FUZZ_MALLOC_MB (default 64),
+# WAYGUIDE_FUZZ_TIMEOUT_S (default 10).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds="${1:-60}"
+mode=random
+seconds=600
+case "${1:-}" in
+  --ci) mode=ci ;;
+  "") ;;
+  *[!0-9]*) echo "usage: scripts/fuzz.sh [--ci | SECONDS]" >&2; exit 2 ;;
+  *) seconds="$1" ;;
+esac
 build="${WAYGUIDE_FUZZ_BUILD_DIR:-build-fuzz}"
 jobs="${WAYGUIDE_FUZZ_JOBS:-1}"
+runs="${WAYGUIDE_FUZZ_RUNS:-100000}"
+seed="${WAYGUIDE_FUZZ_SEED:-1}"
+limits=(-rss_limit_mb="${WAYGUIDE_FUZZ_RSS_MB:-1024}" -malloc_limit_mb="${WAYGUIDE_FUZZ_MALLOC_MB:-64}"
+        -timeout="${WAYGUIDE_FUZZ_TIMEOUT_S:-10}")
 cxx=clang++-14
 command -v "$cxx" >/dev/null || { echo "fuzz.sh: $cxx not found (apt-get install clang-14)" >&2; exit 2; }
 
@@ -25,27 +46,55 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DWAYGUIDE_WITH_MPC=OFF -DWAYGUIDE_WITH_PLANNERS=OFF -DWAYGUIDE_WITH_ESTIMATORS=OFF >/dev/null
 cmake --build "$build" --target fuzz_all -j "$jobs"
 
+# The seed folders of a reader: its corpus, and for the ULog reader the hostile files that
+# broke an earlier reader (regression inputs).
+seed_dirs() {
+  echo "tests/fuzz/corpus/$1"
+  [[ "$1" == ulog ]] && echo "tests/data/hostile"
+  return 0
+}
+
 targets="${WAYGUIDE_FUZZ_TARGETS:-$(cat "$build/tests/fuzz/targets.txt")}"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 failed=()
 for t in $targets; do
   reader="${t#fuzz_}"
-  corpus="tests/fuzz/corpus/$reader"
-  work="$build/corpus/$reader"      # grows while fuzzing; the checked-in seeds stay as they are
+  mapfile -t seeds < <(seed_dirs "$reader")
   findings="$build/findings/$t"
-  mkdir -p "$work" "$findings" "$build/logs"
+  log="$build/logs/$t.log"
+  mkdir -p "$findings" "$build/logs"
   dict=()
   [[ -f "tests/fuzz/$reader.dict" ]] && dict=(-dict="tests/fuzz/$reader.dict")
-  echo "fuzz.sh: $t for ${seconds} s"
-  if "$build/tests/fuzz/$t" "$work" "$corpus" "${dict[@]}" -max_total_time="$seconds" \
-       -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
-       -artifact_prefix="$findings/" >"$build/logs/$t.log" 2>&1; then
-    grep -E '^(stat::number_of_executed_units|stat::new_units_added)' "$build/logs/$t.log" |
-      tr '\n' ' ' | sed "s/^/fuzz.sh: $t ok: /"; echo
+  common=("${limits[@]}" -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/")
+  ok=true
+  if [[ "$mode" == ci ]]; then
+    # 1. Replay: every checked-in input once (a regression input must stay harmless).
+    mapfile -t files < <(find "${seeds[@]}" -type f ! -name README.md | sort)
+    echo "fuzz.sh: $t: replaying ${#files[@]} inputs"
+    if ! "$build/tests/fuzz/$t" "${common[@]}" "${files[@]}" >"$log" 2>&1; then ok=false; fi
+    # 2. Fuzz from the checked-in corpus only, with a fixed seed and number of executions.
+    work="$build/ci-corpus/$reader"
+    rm -rf "$work"
+    mkdir -p "$work"
+    if $ok; then
+      echo "fuzz.sh: $t: -seed=$seed -runs=$runs"
+      if ! "$build/tests/fuzz/$t" "$work" "${seeds[@]}" "${dict[@]}" "${common[@]}" \
+           -seed="$seed" -runs="$runs" >>"$log" 2>&1; then ok=false; fi
+    fi
   else
-    echo "fuzz.sh: $t FAILED; log $build/logs/$t.log, input(s) in $findings/" >&2
-    tail -n 40 "$build/logs/$t.log" >&2
+    work="$build/corpus/$reader"  # grows while fuzzing; the checked-in seeds stay as they are
+    mkdir -p "$work"
+    echo "fuzz.sh: $t for ${seconds} s"
+    if ! "$build/tests/fuzz/$t" "$work" "${seeds[@]}" "${dict[@]}" "${common[@]}" \
+         -max_total_time="$seconds" >"$log" 2>&1; then ok=false; fi
+  fi
+  if $ok; then
+    grep -E '^(stat::number_of_executed_units|stat::new_units_added|stat::peak_rss_mb)' "$log" |
+      tail -n 3 | tr '\n' ' ' | sed "s/^/fuzz.sh: $t ok: /"; echo
+  else
+    echo "fuzz.sh: $t FAILED; log $log, input(s) in $findings/" >&2
+    tail -n 40 "$log" >&2
     failed+=("$t")
   fi
 done
@@ -53,4 +102,8 @@ if ((${#failed[@]})); then
   echo "fuzz.sh: findings in: ${failed[*]}" >&2
   exit 1
 fi
-echo "fuzz.sh: all targets ran ${seconds} s without a finding"
+if [[ "$mode" == ci ]]; then
+  echo "fuzz.sh: every corpus input replayed; every target ran $runs executions (seed $seed) without a finding"
+else
+  echo "fuzz.sh: all targets ran ${seconds} s without a finding"
+fi

@@ -360,3 +360,37 @@ TEST(UlogHostileFiles, TheFutureTimestampIsAWarningAndTheRestOfTheLogIsKept) {
 
 }  // namespace
 }  // namespace wayguide::estimators
+
+namespace wayguide::estimators {
+namespace {
+
+// The fuzzer's ULog seeds (tests/fuzz/make_corpus.py) must read, so that fuzzing starts deep in
+// the reader: each gives the outcome it was written for.
+TEST(UlogFuzzSeeds, EachReadsToTheOutcomeItWasWrittenFor) {
+  const std::string dir = kData + "/../fuzz/corpus/ulog/";
+  const auto record = [&](const std::string& f) {
+    return flight_record_from_ulog(read_ulog(dir + f), f);
+  };
+  EXPECT_EQ(record("flight.ulg").size(), 20);
+  EXPECT_EQ(record("truncated.ulg").size(), 20);  // the last setpoint is cut
+  EXPECT_EQ(record("triplet.ulg").size(), 15);
+  EXPECT_NE(record("triplet.ulg").source.find("position_setpoint_triplet"), std::string::npos);
+  EXPECT_EQ(record("trajectory.ulg").size(), 12);
+  EXPECT_EQ(record("time-jump.ulg").size(), 19);
+  EXPECT_EQ(record("time-back.ulg").size(), 19);
+  EXPECT_NE(error_of([&] { record("time-gap.ulg"); }).find("timestamps jump"), std::string::npos);
+  const UlogFile triplet = read_ulog(dir + "triplet.ulg");
+  ASSERT_NE(triplet.topic("sensor_combined", 1), nullptr);
+  EXPECT_EQ(triplet.topic("sensor_combined", 1)->column("accel[2]").back(), -3.0);
+  ASSERT_NE(triplet.topic("wind"), nullptr);
+  EXPECT_FLOAT_EQ(static_cast<float>(triplet.topic("wind")->column("s[1].gyro_rad[2]").back()),
+                  0.3f);
+  const UlogFile limits = read_ulog(dir + "limits.ulg");
+  ASSERT_NE(limits.topic("n29"), nullptr);
+  std::string deepest;
+  for (int d = 0; d < 29; ++d) deepest += "inner.";
+  EXPECT_EQ(limits.topic("n29")->column(deepest + "x"), std::vector<double>{2.0});
+}
+
+}  // namespace
+}  // namespace wayguide::estimators

@@ -16,4 +16,10 @@ namespace wayguide::fuzz {
   std::abort();
 }
 
+/// A harness's own check of what a reader returned failed: a finding like a crash.
+[[noreturn]] inline void broken_invariant(const char* what) {
+  std::fprintf(stderr, "broken invariant: %s\n", what);
+  std::abort();
+}
+
 }  // namespace wayguide::fuzz

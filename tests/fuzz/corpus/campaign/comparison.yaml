@@ -7,6 +7,7 @@ name: comparison
 description: All guidance laws, the paper's disturbance with random phases, 50 seeds
 scenarios: [../paper/scenario.yaml]
 methods: [agsmc, asmc, smc_fixed, agsmc_unit, super_twisting, unsupervised]
+optional_methods: [mpc, mpc-do]   # flown when the build has the Ipopt target
 seeds: {first: 1, count: 50}
 settings:
   - name: random_phase

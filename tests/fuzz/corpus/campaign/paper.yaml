@@ -5,6 +5,7 @@ name: paper
 description: The paper's scenario and disturbance, AGSMC vs unsupervised guidance (its Figs. 2–4 and table)
 scenarios: [scenario.yaml]
 methods: [agsmc, unsupervised]
+optional_methods: [mpc, mpc-do]   # flown when the build has the Ipopt target
 seeds: [1]
 settings:
   - name: paper

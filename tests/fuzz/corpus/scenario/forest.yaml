@@ -9,7 +9,7 @@ simulation:
   step: 0.01
   end: after_last_waypoint  # stop hold_time s after the last place, fail at time_limit
   hold_time: 2.0
-  time_limit: 400.0
+  time_limit: 600.0
   initial_position: [0, 0, 0]
   initial_heading: 0.0
 
@@ -82,3 +82,5 @@ planning:
   time_budget: 30.0        # s, wall-clock cap (the sample budget decides the result)
   exact_limit: 12          # Held-Karp up to 12 places
   intermediate_heading: next_place
+  max_step_length: 1.0     # m: split longer steps (the paper's legs are 1 m)
+  max_heading_step: 0.5    # rad: split larger turns (the paper's are pi/6)
