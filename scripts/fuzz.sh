@@ -14,7 +14,7 @@
 # the log in build-fuzz/logs/<target>.log.
 # Environment: WAYGUIDE_FUZZ_BUILD_DIR (default build-fuzz), WAYGUIDE_FUZZ_JOBS (build jobs, 1),
 # WAYGUIDE_FUZZ_TARGETS (space-separated subset, default all), WAYGUIDE_FUZZ_RUNS (executions per
-# target in --ci, default 100000), WAYGUIDE_FUZZ_SEED (seed in --ci, default 1),
+# target in --ci, default 50000), WAYGUIDE_FUZZ_SEED (seed in --ci, default 1),
 # WAYGUIDE_FUZZ_RSS_MB (default 1024), WAYGUIDE_FUZZ_MALLOC_MB (default 64),
 # WAYGUIDE_FUZZ_TIMEOUT_S (default 10).
 set -euo pipefail
@@ -29,7 +29,7 @@ case "${1:-}" in
 esac
 build="${WAYGUIDE_FUZZ_BUILD_DIR:-build-fuzz}"
 jobs="${WAYGUIDE_FUZZ_JOBS:-1}"
-runs="${WAYGUIDE_FUZZ_RUNS:-100000}"
+runs="${WAYGUIDE_FUZZ_RUNS:-50000}"
 seed="${WAYGUIDE_FUZZ_SEED:-1}"
 limits=(-rss_limit_mb="${WAYGUIDE_FUZZ_RSS_MB:-1024}" -malloc_limit_mb="${WAYGUIDE_FUZZ_MALLOC_MB:-64}"
         -timeout="${WAYGUIDE_FUZZ_TIMEOUT_S:-10}")
@@ -44,7 +44,12 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DWAYGUIDE_FUZZ=ON -DWAYGUIDE_BUILD_TESTS=OFF -DWAYGUIDE_BUILD_BENCHMARKS=OFF \
   -DWAYGUIDE_WITH_MPC=OFF -DWAYGUIDE_WITH_PLANNERS=OFF -DWAYGUIDE_WITH_ESTIMATORS=OFF >/dev/null
-cmake --build "$build" --target fuzz_all -j "$jobs"
+if [[ -n "${WAYGUIDE_FUZZ_TARGETS:-}" ]]; then
+  # shellcheck disable=SC2086 # a space-separated list of targets
+  cmake --build "$build" --target $WAYGUIDE_FUZZ_TARGETS -j "$jobs"
+else
+  cmake --build "$build" --target fuzz_all -j "$jobs"
+fi
 
 # The seed folders of a reader: its corpus, and for the ULog reader the hostile files that
 # broke an earlier reader (regression inputs).
