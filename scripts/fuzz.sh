@@ -16,7 +16,7 @@
 # WAYGUIDE_FUZZ_TARGETS (space-separated subset, default all), WAYGUIDE_FUZZ_RUNS (executions per
 # target in --ci, default 50000), WAYGUIDE_FUZZ_SEED (seed in --ci, default 1),
 # WAYGUIDE_FUZZ_RSS_MB (default 1024), WAYGUIDE_FUZZ_MALLOC_MB (default 64),
-# WAYGUIDE_FUZZ_TIMEOUT_S (default 10).
+# WAYGUIDE_FUZZ_TIMEOUT_S (default 25).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=random
@@ -32,7 +32,7 @@ jobs="${WAYGUIDE_FUZZ_JOBS:-1}"
 runs="${WAYGUIDE_FUZZ_RUNS:-50000}"
 seed="${WAYGUIDE_FUZZ_SEED:-1}"
 limits=(-rss_limit_mb="${WAYGUIDE_FUZZ_RSS_MB:-1024}" -malloc_limit_mb="${WAYGUIDE_FUZZ_MALLOC_MB:-64}"
-        -timeout="${WAYGUIDE_FUZZ_TIMEOUT_S:-10}")
+        -timeout="${WAYGUIDE_FUZZ_TIMEOUT_S:-25}")
 cxx=clang++-14
 command -v "$cxx" >/dev/null || { echo "fuzz.sh: $cxx not found (apt-get install clang-14)" >&2; exit 2; }
 

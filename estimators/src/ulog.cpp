@@ -368,6 +368,10 @@ class UlogParser {
     UlogField f;
     f.type = item.substr(0, space);
     f.name = item.substr(space + 1);
+    // '.', '[' and ']' address nested and array fields: a name holding one could not be found.
+    if (f.name.find_first_of(".[]") != std::string::npos) {
+      fail(at, "format '" + fname + "': field name '" + f.name + "' contains '.', '[' or ']'");
+    }
     const auto br = f.type.find('[');
     if (br != std::string::npos) {
       const std::string digits = f.type.substr(br + 1, f.type.size() - br - 2);

@@ -157,6 +157,20 @@ TEST(UlogReader, ArrayLengthOutsideOneTo65535IsAnErrorNamingFormatAndField) {
   }
 }
 
+// Found by fuzz_ulog: a field named "v3:float[3] " was listed by field_names() but could not be
+// looked up, since '[' starts an index.
+TEST(UlogReader, AFieldNameWithAPathCharacterIsAnError) {
+  for (const std::string name : {"a.b", "v3:float[3] ", "x]"}) {
+    UlogWriter w;
+    w.format("T:float " + name + ";");
+    const std::string e = error_of([&] { parse_ulog(w.bytes, "names.ulg"); });
+    EXPECT_NE(e.find("names.ulg: byte 16: format 'T': field name '" + name +
+                     "' contains '.', '[' or ']'"),
+              std::string::npos)
+        << e;
+  }
+}
+
 TEST(UlogReader, FormatLargerThanAMessageIsAnErrorBeforeAnyAllocation) {
   UlogWriter w;
   w.format("P:uint8_t[60000] _padding0;");

@@ -117,7 +117,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::size_t columns = 0;
     for (const UlogTopic& topic : ulog.topics) {
       for (const std::string& field : topic.field_names()) {
-        if (!topic.has_field(field)) wayguide::fuzz::broken_invariant("a listed field not found");
+        if (!topic.has_field(field)) {
+          wayguide::fuzz::broken_invariant(("listed field '" + field + "' not found").c_str());
+        }
         (void)topic.column(field);
         if (++columns >= 256) break;
       }
