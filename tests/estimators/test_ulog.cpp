@@ -11,7 +11,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -276,7 +278,22 @@ struct ChildRead {
   long max_rss_kb = 0;
 };
 
+ChildRead run_in_child(const std::function<std::string()>& work);
+
 ChildRead read_in_child(const std::string& file, bool idle = false) {
+  return run_in_child([&]() -> std::string {
+    if (idle) return "clean read";
+    const UlogFile u = read_ulog(file);
+    const FlightRecord r = flight_record_from_ulog(u, file);
+    std::string message = "clean read: " + std::to_string(r.size()) + " samples";
+    for (const auto& w : r.warnings) message += "\n" + w;
+    return message;
+  });
+}
+
+// Runs `work` in a forked child; exit 0 with its text, 1 with a LogError's, 2 with another
+// exception's.
+ChildRead run_in_child(const std::function<std::string()>& work) {
   int fds[2];
   if (::pipe(fds) != 0) return {};
   const pid_t pid = ::fork();
@@ -284,20 +301,15 @@ ChildRead read_in_child(const std::string& file, bool idle = false) {
     ::close(fds[0]);
     ::alarm(kSanitized ? 60 : 10);  // a hang ends as SIGALRM, not as a stuck test
     int code = 0;
-    std::string message = "clean read";
-    if (!idle) {
-      try {
-        const UlogFile u = read_ulog(file);
-        const FlightRecord r = flight_record_from_ulog(u, file);
-        message = "clean read: " + std::to_string(r.size()) + " samples";
-        for (const auto& w : r.warnings) message += "\n" + w;
-      } catch (const LogError& e) {
-        code = 1;
-        message = e.what();
-      } catch (const std::exception& e) {
-        code = 2;
-        message = e.what();
-      }
+    std::string message;
+    try {
+      message = work();
+    } catch (const LogError& e) {
+      code = 1;
+      message = e.what();
+    } catch (const std::exception& e) {
+      code = 2;
+      message = e.what();
     }
     (void)!::write(fds[1], message.data(), message.size());
     ::_exit(code);
@@ -362,6 +374,46 @@ TEST(UlogHostileFiles, EachIsReadWithinASecondAndAFewMegabytesToAnErrorNamingThe
       EXPECT_NE(r.message.find(h.expected), std::string::npos);
     }
   }
+}
+
+TEST(UlogHostileFiles, EveryBitFlipOfEveryLengthFieldIsReadInBoundedMemory) {
+  const std::string seed = kData + "/../fuzz/corpus/ulog/triplet.ulg";
+  std::string bytes;
+  {
+    std::ifstream in(seed, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 1000u);
+  const ChildRead idle = read_in_child("", true);
+  const ChildRead r = run_in_child([&]() -> std::string {
+    std::size_t reads = 0, errors = 0;
+    for (std::size_t pos = 16; pos + 3 <= bytes.size();) {
+      const std::size_t size =
+          static_cast<unsigned char>(bytes[pos]) |
+          (static_cast<std::size_t>(static_cast<unsigned char>(bytes[pos + 1])) << 8);
+      for (int bit = 0; bit < 16; ++bit) {
+        std::string flipped = bytes;
+        flipped[pos + static_cast<std::size_t>(bit / 8)] ^= static_cast<char>(1 << (bit % 8));
+        ++reads;
+        try {
+          const UlogFile u = parse_ulog(flipped, "flipped.ulg");
+          for (const auto& t : u.topics) {
+            for (const auto& f : t.field_names()) (void)t.column(f);
+          }
+        } catch (const LogError&) {
+          ++errors;
+        }
+      }
+      pos += 3 + size;
+    }
+    return std::to_string(reads) + " reads, " + std::to_string(errors) + " errors";
+  });
+  SCOPED_TRACE(r.message);
+  std::printf("%s: %.3f s CPU, %ld kB above an idle child\n", r.message.c_str(), r.cpu_s,
+              r.max_rss_kb - idle.max_rss_kb);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_LT(r.cpu_s, kSanitized ? 20.0 : 2.0);
+  EXPECT_LT(r.max_rss_kb - idle.max_rss_kb, kSanitized ? 200 * 1024 : 8 * 1024);
 }
 
 TEST(UlogHostileFiles, TheFutureTimestampIsAWarningAndTheRestOfTheLogIsKept) {
