@@ -14,6 +14,7 @@
 #include "wayguide/estimators/log_readers.hpp"
 #include "wayguide/estimators/preprocess.hpp"
 #include "wayguide/estimators/report.hpp"
+#include "wayguide/io/atomic_file.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -67,7 +68,7 @@ est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std
   return est::read_flight_log(file, format, mapping);
 }
 
-int identify(const IdentifyArgs& a) {
+int identify(const IdentifyArgs& a, bool& writing) {
   const std::string format = a.format.empty() ? guess_format(a.log) : a.format;
   est::PreprocessOptions pre;
   pre.step = a.step;
@@ -114,7 +115,10 @@ int identify(const IdentifyArgs& a) {
   }
   est::ReportContext ctx{a.log, format, a.validate};
   const auto outputs = est::render_outputs(fit, ctx);
-  est::write_outputs(a.out, outputs);
+  // All files are written whole before any is renamed into place: a full disk changes nothing
+  // and leaves no temporary (io::write_files_together's message says what it did).
+  writing = true;
+  io::write_files_together(a.out, outputs);
   if (!a.quiet) {
     for (const auto& w : fit.warnings) std::cerr << "warning: " << w << "\n";
     std::cerr << "identified " << to_string(opt.model.structure) << " model from " << a.log << " ("
@@ -183,11 +187,14 @@ void add_identify_command(CLI::App& app) {
   cmd->add_flag("--sinusoid", a->sinusoid, "Fit a sinusoid to each channel of d^(t)");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   cmd->callback([a] {
+    bool writing = false;
     try {
-      identify(*a);
+      identify(*a, writing);
     } catch (const std::exception& e) {
-      // A failed fit writes no model: everything is rendered before anything is written.
-      std::cerr << "identify: failed, no model written: " << e.what() << "\n";
+      // Everything is rendered before anything is written, so a failed fit writes nothing; a
+      // failure while writing says itself which files it changed.
+      std::cerr << "identify: failed" << (writing ? "" : ", no model written") << ": " << e.what()
+                << "\n";
       throw CLI::RuntimeError(1);
     }
   });

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/result_folder.hpp"
 #include "wayguide/io/subprocess.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
 
@@ -41,28 +42,49 @@ void plot(const std::filesystem::path& out) {
               << rc << ")\n";
 }
 
+// Every entry `wayguide plan` writes: mission.yaml, plan.md, plan.json, figures/.
+std::filesystem::path foreign_to_plan(const std::filesystem::path& dir) {
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::filesystem::path name = entry.path().filename();
+    if (io::is_leftover_of_a_writer(name)) continue;
+    if (entry.is_directory() && name == "figures") continue;
+    if (entry.is_regular_file() &&
+        (name == "mission.yaml" || name == "plan.md" || name == "plan.json"))
+      continue;
+    return name;
+  }
+  return {};
+}
+
 void plan(const PlanArgs& args) {
   planners::register_scenario_keys();
   io::Scenario scenario = io::load_scenario(args.scenario);
   if (!planners::has_places(scenario))
     throw io::ConfigError(scenario.file + ": the scenario has no `places:` to plan");
-  const std::filesystem::path out = args.out;
-  io::ensure_writable_directory(out);
 
+  // The mission is read, checked and planned before any output folder exists.
   planners::PlanOptions options;
   const planners::PlanProblem problem = planners::problem_from_scenario(scenario, options);
   const planners::PlanResult result = planners::plan_scenario(scenario);
+  const std::string mission = planners::mission_scenario_yaml(scenario, result);
+  const std::string table = planners::plan_table_markdown(problem, result, args.reproducible);
+  const std::string json = planners::plan_json(problem, result, args.reproducible).dump(2) + "\n";
 
-  io::write_file_atomically(out / "mission.yaml",
-                            planners::mission_scenario_yaml(scenario, result));
-  io::write_file_atomically(out / "plan.md",
-                            planners::plan_table_markdown(problem, result, args.reproducible));
-  io::write_file_atomically(out / "plan.json",
-                            planners::plan_json(problem, result, args.reproducible).dump(2) + "\n");
-  std::cout << planners::plan_table_markdown(problem, result, args.reproducible);
-  if (!args.no_plots) plot(out);
-  std::cerr << "wrote " << (out / "mission.yaml").string() << "; fly it with `wayguide run "
-            << (out / "mission.yaml").string() << "`\n";
+  const std::filesystem::path target = args.out;
+  io::ResultFolder folder(target, foreign_to_plan, "wayguide plan");
+  const std::filesystem::path out = folder.dir();
+  try {
+    io::write_file_atomically(out / "mission.yaml", mission);
+    io::write_file_atomically(out / "plan.md", table);
+    io::write_file_atomically(out / "plan.json", json);
+    if (!args.no_plots) plot(out);
+    folder.commit();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());
+  }
+  std::cout << table;
+  std::cerr << "wrote " << (target / "mission.yaml").string() << "; fly it with `wayguide run "
+            << (target / "mission.yaml").string() << "`\n";
 }
 
 }  // namespace

@@ -5,8 +5,11 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "wayguide/io/interrupt.hpp"
 
 int main(int argc, char** argv) {
+  // Before any other thread starts: SIGINT and SIGTERM then end a command cleanly (exit 130/143).
+  wayguide::io::install_interrupt_handling();
   CLI::App app{
       "wayguide: waypoint guidance of multirotor aerial vehicles (AGSMC and baselines).\n"
       "Run `wayguide <command> --help` for the options of a command."};

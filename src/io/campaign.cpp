@@ -14,9 +14,11 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/interrupt.hpp"
 #include "wayguide/io/results.hpp"
 #include "wayguide/io/run.hpp"
 #include "wayguide/math/rotation.hpp"
@@ -614,6 +616,13 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
                               std::any_of(campaign.runs.begin(), campaign.runs.end(),
                                           [](const CampaignRun& r) { return r.record_trajectory; });
   if (any_trajectory) ensure_writable_directory(dir / "trajectories");
+  // Temporaries of a campaign that was killed while it wrote (NAME.tmp.PID) are not results.
+  std::size_t stale = remove_stale_temporaries(dir);
+  if (fs::is_directory(dir / "trajectories"))
+    stale += remove_stale_temporaries(dir / "trajectories");
+  if (stale > 0)
+    std::cerr << "campaign: removed " << stale << " unfinished temporar"
+              << (stale == 1 ? "y" : "ies") << " of a campaign that was killed\n";
 
   const std::size_t n = campaign.runs.size();
   std::vector<std::optional<std::string>> rows(n);
@@ -677,6 +686,17 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   std::FILE* journal = std::fopen((dir / "journal.csv").c_str(), "a");
   if (!journal)
     throw std::runtime_error("cannot append to '" + (dir / "journal.csv").string() + "'");
+  // On SIGINT or SIGTERM every finished run is in the journal (whole lines: they are written
+  // under the write gate), and --resume goes on from there.
+  std::atomic<std::size_t> journaled{reused};
+  const InterruptCleanup on_interrupt([&] {
+    std::error_code ec;
+    if (!fs::exists(dir / "journal.csv", ec))
+      return "the campaign's results in '" + dir.string() + "' are complete";
+    return std::to_string(journaled.load()) + " of " + std::to_string(n) + " runs are kept in '" +
+           (dir / "journal.csv").string() +
+           "'; run the same command with --resume to fly the others";
+  });
 
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < n; ++i)
@@ -707,7 +727,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     std::cerr.flush();
   };
 
-  const auto worker = [&] {
+  const auto work = [&] {
     for (;;) {
       const std::size_t k = next.fetch_add(1);
       if (k >= pending.size()) return;
@@ -733,8 +753,12 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       ++done;
       if (!r.success) ++failed_now;
       const std::string line = r.row + "," + number_cell(r.wall_time_s) + "\n";
-      std::fputs(line.c_str(), journal);
-      std::fflush(journal);
+      {
+        const WriteGuard whole_line;
+        std::fputs(line.c_str(), journal);
+        std::fflush(journal);
+        ++journaled;
+      }
       if (show && std::chrono::steady_clock::now() - last_print > std::chrono::milliseconds(200)) {
         last_print = std::chrono::steady_clock::now();
         print_progress(false);
@@ -742,17 +766,36 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     }
   };
 
+  // Nothing may leave a worker: an exception stops the campaign (the journal keeps what ran).
+  const auto worker = [&] {
+    try {
+      work();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!fatal) fatal = std::current_exception();
+      next = pending.size();
+    }
+  };
+
   unsigned threads =
       options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : options.threads;
   threads = static_cast<unsigned>(
       std::min<std::size_t>(threads, std::max<std::size_t>(pending.size(), 1)));
-  if (threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
+  // The calling thread is one of the workers. Where the system cannot start as many threads as
+  // asked (a process or memory limit), the campaign goes on with those it could start: the rows
+  // do not depend on the number of threads.
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      std::cerr << "campaign: warning: could start only " << pool.size() + 1 << " of " << threads
+                << " threads (" << e.what() << "); going on with " << pool.size() + 1 << "\n";
+      break;
+    }
   }
+  worker();
+  for (auto& t : pool) t.join();
   std::fclose(journal);
   if (fatal) std::rethrow_exception(fatal);
 
@@ -767,15 +810,18 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     timing_csv += std::to_string(i) + "," + number_cell(wall[i]) + "\n";
     if (!success[i]) ++summary.failed;
   }
-  write_file_atomically(dir / "runs.csv", runs_csv);
-  write_file_atomically(dir / "timing.csv", timing_csv);
   {
+    // The final phase as one: an interrupt waits for it, so the journal goes only when runs.csv,
+    // timing.csv and campaign.yaml are all new.
     std::ifstream in(campaign.file);
     std::stringstream text;
     text << in.rdbuf();
+    const WriteGuard final_phase;
+    write_file_atomically(dir / "runs.csv", runs_csv);
+    write_file_atomically(dir / "timing.csv", timing_csv);
     write_file_atomically(dir / "campaign.yaml", text.str());
+    fs::remove(dir / "journal.csv");
   }
-  fs::remove(dir / "journal.csv");
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (show) print_progress(true);

@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <initializer_list>
 #include <iostream>
 
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/result_folder.hpp"
 #include "wayguide/io/subprocess.hpp"
 
 namespace wayguide::io {
@@ -33,7 +36,33 @@ std::unique_ptr<Guidance> build_guidance(const Scenario& scenario, const std::st
   return registry.build(name, map, guidance_context(scenario));
 }
 
+bool is_run_file(const std::filesystem::directory_entry& entry,
+                 std::initializer_list<const char*> names) {
+  const std::string name = entry.path().filename().string();
+  return entry.is_regular_file() &&
+         std::any_of(names.begin(), names.end(), [&name](const char* n) { return name == n; });
+}
+
 }  // namespace
+
+std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    const fs::path name = entry.path().filename();
+    if (is_leftover_of_a_writer(name)) continue;
+    if (entry.is_directory()) {
+      if (name == "figures") continue;  // tools/plot_run.py's
+      for (const fs::directory_entry& inner : fs::directory_iterator(entry.path())) {
+        if (is_leftover_of_a_writer(inner.path().filename())) continue;
+        if (!is_run_file(inner, {"metrics.json", "timeseries.csv"}))
+          return name / inner.path().filename();
+      }
+      continue;
+    }
+    if (!is_run_file(entry, {"summary.md", "summary.csv", "waypoints.csv"})) return name;
+  }
+  return {};
+}
 
 RunResult run_guidance(const Scenario& scenario, const std::string& guidance,
                        const GuidanceRegistry& registry, StepObserver* observer) {
@@ -48,39 +77,53 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
   if (guidance.empty()) throw ConfigError("no guidance law to run");
   // Everything that can be wrong with the input is found before the first flight.
   for (const std::string& name : guidance) (void)build_guidance(scenario, name, registry);
-  ensure_writable_directory(options.out_dir);
-  for (const std::string& name : guidance) ensure_writable_directory(options.out_dir / name);
-
+  // The outputs are written into a fresh folder beside the target and put in its place when all
+  // of them are whole, so that the folder never mixes two runs' files.
+  ResultFolder folder(options.out_dir, foreign_to_run_results, "wayguide run");
+  const std::filesystem::path out = folder.dir();
   std::vector<SummaryRow> rows;
-  std::size_t index = 0;
-  for (const std::string& name : guidance) {
-    ++index;
-    TimeseriesRecorder recorder;
-    const RunResult result =
-        run_guidance(scenario, name, registry, options.write_timeseries ? &recorder : nullptr);
-    const std::filesystem::path dir = options.out_dir / name;
-    if (options.write_timeseries) write_file_atomically(dir / "timeseries.csv", recorder.csv());
-    write_file_atomically(
-        dir / "metrics.json",
-        metrics_json(scenario.name, name, scenario.sim.seed, result, options.reproducible).dump(2) +
-            "\n");
-    if (options.progress) {
-      std::cerr << fmt::format(
-          "[{}/{}] {:<14} {:<10} {}/{} waypoints, RMS error {:.4f} m, {:.2f} s\n", index,
-          guidance.size(), name, to_string(result.status), result.metrics.waypoints_reached,
-          result.metrics.waypoints_total, result.metrics.rms_tracking_error_m,
-          result.metrics.wall_time_s);
+  try {
+    for (const std::string& name : guidance) {
+      std::error_code ec;
+      std::filesystem::create_directories(out / name, ec);
+      if (ec)
+        throw std::runtime_error("cannot create the folder '" + (out / name).string() +
+                                 "': " + ec.message());
     }
-    rows.push_back({name, result});
+    std::size_t index = 0;
+    for (const std::string& name : guidance) {
+      ++index;
+      TimeseriesRecorder recorder;
+      const RunResult result =
+          run_guidance(scenario, name, registry, options.write_timeseries ? &recorder : nullptr);
+      const std::filesystem::path dir = out / name;
+      if (options.write_timeseries) write_file_atomically(dir / "timeseries.csv", recorder.csv());
+      write_file_atomically(
+          dir / "metrics.json",
+          metrics_json(scenario.name, name, scenario.sim.seed, result, options.reproducible)
+                  .dump(2) +
+              "\n");
+      if (options.progress) {
+        std::cerr << fmt::format(
+            "[{}/{}] {:<14} {:<10} {}/{} waypoints, RMS error {:.4f} m, {:.2f} s\n", index,
+            guidance.size(), name, to_string(result.status), result.metrics.waypoints_reached,
+            result.metrics.waypoints_total, result.metrics.rms_tracking_error_m,
+            result.metrics.wall_time_s);
+      }
+      rows.push_back({name, result});
+    }
+    std::string waypoints = "x[m],y[m],z[m],psi[rad]\n";
+    for (const Waypoint& w : scenario.sim.waypoints)
+      waypoints += fmt::format("{},{},{},{}\n", w.position_g.x(), w.position_g.y(),
+                               w.position_g.z(), w.heading);
+    write_file_atomically(out / "waypoints.csv", waypoints);
+    write_file_atomically(out / "summary.md", summary_markdown(scenario.name, rows));
+    write_file_atomically(out / "summary.csv", summary_csv(rows));
+    if (options.plots) make_figures(out);
+    folder.commit();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());
   }
-  std::string waypoints = "x[m],y[m],z[m],psi[rad]\n";
-  for (const Waypoint& w : scenario.sim.waypoints)
-    waypoints += fmt::format("{},{},{},{}\n", w.position_g.x(), w.position_g.y(), w.position_g.z(),
-                             w.heading);
-  write_file_atomically(options.out_dir / "waypoints.csv", waypoints);
-  write_file_atomically(options.out_dir / "summary.md", summary_markdown(scenario.name, rows));
-  write_file_atomically(options.out_dir / "summary.csv", summary_csv(rows));
-  if (options.plots) make_figures(options.out_dir);
   return rows;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -92,6 +93,43 @@ double parse_number(const YAML::Node& value, const std::string& where) {
   return v;
 }
 
+std::size_t first_invalid_utf8(const std::string& text) {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned char c = p[i];
+    std::size_t len = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    if ((c & 0xE0) == 0xC0) {
+      len = 2;
+      cp = c & 0x1Fu;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3;
+      cp = c & 0x0Fu;
+    } else if ((c & 0xF8) == 0xF0) {
+      len = 4;
+      cp = c & 0x07u;
+    } else {
+      return i;
+    }
+    if (i + len > n) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      if ((p[i + k] & 0xC0) != 0x80) return i;
+      cp = (cp << 6) | (p[i + k] & 0x3Fu);
+    }
+    // Overlong forms, UTF-16 surrogates and code points past U+10FFFF are not UTF-8.
+    const std::uint32_t min_cp[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min_cp[len] || (cp >= 0xD800 && cp <= 0xDFFF) || cp > 0x10FFFF) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+
 YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
     : node_(node), file_(std::move(file)), path_(std::move(path)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
@@ -165,6 +203,14 @@ std::string YamlMap::string(const std::string& key, const std::string& fallback)
   const std::optional<YAML::Node> v = get(key);
   if (!v) return fallback;
   if (!v->IsScalar()) fail(key, "expected a string");
+  // Text goes on into JSON and CSV files, which hold UTF-8 only: a bad byte is an error here,
+  // with the file and line, not a failed write after the flights.
+  if (const std::size_t bad = first_invalid_utf8(v->Scalar()); bad != std::string::npos) {
+    std::ostringstream msg;
+    msg << "is not UTF-8 text (byte " << bad << " is 0x" << std::hex
+        << static_cast<int>(static_cast<unsigned char>(v->Scalar()[bad])) << ")";
+    fail(key, msg.str());
+  }
   return v->Scalar();
 }
 

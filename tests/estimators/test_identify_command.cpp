@@ -1,6 +1,9 @@
 // `wayguide identify` as a user runs it: a model on success, nothing on failure.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -51,6 +54,47 @@ TEST(IdentifyCommand, FailedFitWritesNoModel) {
        "--format", "nanobench", "--out", out.string()});
   EXPECT_NE(rc, 0);
   EXPECT_FALSE(fs::exists(out / "model.yaml"));
+}
+
+// A full disk while the outputs are written (a file size limit on this process: writes past it
+// fail as on a full disk): nothing changes, no temporary stays, and the message says so.
+TEST(IdentifyCommand, FullDiskWritesNothingAndLeavesNoTemporaries) {
+  const fs::path dir = fs::temp_directory_path() / "wayguide_identify_cmd_full";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  testing::ExcitationFlight f;
+  f.duration = 30.0;
+  f.paper_disturbance = false;
+  std::ofstream(dir / "timeseries.csv") << testing::excitation_flight_csv(f);
+  const auto identify = [&dir](const std::string& out) {
+    return run_cli({"identify", (dir / "timeseries.csv").string(), "--window", "3,30",
+                    "--no-motion-detect", "-q", "--out", (dir / out).string()});
+  };
+  ASSERT_EQ(identify("ok"), 0);
+  const std::uintmax_t model_size = fs::file_size(dir / "ok" / "model.yaml");
+  std::uintmax_t largest = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "ok"))
+    if (e.is_regular_file()) largest = std::max(largest, e.file_size());
+  ASSERT_GT(largest, model_size);  // model.yaml fits, another file does not
+
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto old_handler = ::signal(SIGXFSZ, SIG_IGN);
+  rlimit limited = saved;
+  limited.rlim_cur = static_cast<rlim_t>(model_size + 1);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
+  ::testing::internal::CaptureStderr();
+  const int rc = identify("out");
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  ::signal(SIGXFSZ, old_handler);
+
+  EXPECT_NE(rc, 0);
+  EXPECT_FALSE(fs::exists(dir / "out" / "model.yaml"));
+  EXPECT_NE(err.find("no file in"), std::string::npos) << err;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "out"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,18 +1,27 @@
-// End-to-end faults of `wayguide run` (issue 7): a run killed mid-way leaves every result file
-// whole or absent; the same input gives the same bytes; an unwritable output folder is an error
-// before anything flies. These start the real binary (WAYGUIDE_BINARY) as a child process.
+// End-to-end faults of `wayguide run`, `plan` and `campaign`: a run killed at any point, or
+// stopped by a full disk, leaves its folder as one run's results (the previous ones or the new
+// ones, never a mix); SIGINT and SIGTERM stop a command cleanly with 130 and 143; bad text and
+// foreign folders are errors before anything flies; a campaign that cannot start its threads goes
+// on with fewer. These start the real binary (WAYGUIDE_BINARY) as a child process.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/mount.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -51,10 +60,13 @@ class TempDir {
   fs::path path_;
 };
 
-// Starts `wayguide <args>` with its output to `log`; returns the child's pid.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+// Starts `wayguide <args>` with its output to `log`; returns the child's pid. `limit`, when
+// given, runs in the child before the program starts (to set resource limits).
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log,
+            const std::function<void()>& limit = {}) {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    if (limit) limit();
     std::FILE* out = std::freopen(log.c_str(), "w", stderr);
     if (out == nullptr || std::freopen("/dev/null", "w", stdout) == nullptr) ::_exit(126);
     std::vector<char*> argv;
@@ -77,8 +89,64 @@ int wait_for(pid_t pid) {
   return 128 + WTERMSIG(status);
 }
 
-int run_to_end(const std::vector<std::string>& args, const fs::path& log) {
-  return wait_for(spawn(args, log));
+int run_to_end(const std::vector<std::string>& args, const fs::path& log,
+               const std::function<void()>& limit = {}) {
+  return wait_for(spawn(args, log, limit));
+}
+
+// Every file under `root` (hidden ones too), relative to it, with its bytes: two snapshots are
+// equal when the folders hold the same files with the same contents.
+std::map<fs::path, std::string> snapshot(const fs::path& root) {
+  std::map<fs::path, std::string> files;
+  if (!fs::exists(root)) return files;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_regular_file()) files[fs::relative(e.path(), root)] = read_file(e.path());
+  return files;
+}
+
+// The entries beside `target` whose names start with "." + its name: what a run into it left.
+std::vector<std::string> left_beside(const fs::path& target) {
+  std::vector<std::string> out;
+  const std::string prefix = "." + target.filename().string() + ".";
+  for (const auto& e : fs::directory_iterator(target.parent_path())) {
+    const std::string name = e.path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) == 0) out.push_back(name);
+  }
+  return out;
+}
+
+// Every file under `root` whose name marks a writer's temporary (NAME.tmp.PID).
+std::vector<fs::path> temporaries_under(const fs::path& root) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) out.push_back(e.path());
+  return out;
+}
+
+// Waits until `done()` or `seconds` pass; returns done().
+bool wait_until(const std::function<bool()>& done, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!done() && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  return done();
+}
+
+// The pid of a process that has ended (and been reaped): no process runs under it.
+pid_t dead_pid() {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return pid;
+}
+
+// A write past `bytes` fails with EFBIG (SIGXFSZ ignored) instead of growing the file.
+std::function<void()> file_size_limit(rlim_t bytes) {
+  return [bytes] {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{bytes, bytes};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+  };
 }
 
 std::vector<std::string> paper_run_args(const fs::path& out) {
@@ -144,7 +212,7 @@ std::vector<fs::path> result_files(const fs::path& root) {
   return files;
 }
 
-TEST(RunInterruption, KilledRunLeavesEveryResultFileAbsentOrWhole) {
+TEST(RunInterruption, KilledRunLeavesTheFolderAsOneRunsResults) {
   TempDir tmp("interrupt");
   // How long a whole run takes here sets the kill delays, so that they land before, among and
   // after the writes whatever the machine's speed (the test asserts nothing about time).
@@ -156,14 +224,23 @@ TEST(RunInterruption, KilledRunLeavesEveryResultFileAbsentOrWhole) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   expect_absent_or_whole(first);
   ASSERT_TRUE(fs::exists(first / "agsmc" / "metrics.json"));
+  const auto new_run = snapshot(first);
+  // Another run's results: one law only, so a mix with the new run's files shows (an agsmc/
+  // beside a summary without it).
+  std::vector<std::string> other_args = paper_run_args(tmp.path() / "other");
+  other_args.insert(other_args.end(), {"--guidance", "unsupervised"});
+  ASSERT_EQ(run_to_end(other_args, tmp.path() / "other.log"), 0);
+  const auto old_run = snapshot(tmp.path() / "other");
+  ASSERT_NE(old_run, new_run);
 
-  // Half of the kills write into an empty folder (absent or new), half over a whole earlier
-  // run's files (previous or new, never a mix within one file).
+  // Half of the kills write into an absent folder (absent or new after), half over the other
+  // run's results (exactly those or exactly the new ones after).
   const double fractions[] = {0.05, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9, 0.97};
   int killed = 0;
   for (std::size_t k = 0; k < std::size(fractions); ++k) {
     const fs::path out = tmp.path() / ("kill" + std::to_string(k));
-    if (k % 2 == 1) fs::copy(first, out, fs::copy_options::recursive);
+    const bool over_old = k % 2 == 1;
+    if (over_old) fs::copy(tmp.path() / "other", out, fs::copy_options::recursive);
     const pid_t pid = spawn(paper_run_args(out), tmp.path() / "kill.log");
     std::this_thread::sleep_for(std::chrono::duration<double>(fractions[k] * whole_s));
     ::kill(pid, SIGKILL);
@@ -171,7 +248,20 @@ TEST(RunInterruption, KilledRunLeavesEveryResultFileAbsentOrWhole) {
     if (code == 128 + SIGKILL) ++killed;
     SCOPED_TRACE("kill at " + std::to_string(fractions[k]) + " of a run, exit " +
                  std::to_string(code));
-    if (fs::exists(out)) expect_absent_or_whole(out);
+    const auto after = snapshot(out);
+    if (over_old) {
+      EXPECT_TRUE(after == old_run || after == new_run) << out << " mixes two runs' files";
+    } else {
+      EXPECT_TRUE(!fs::exists(out) || after == new_run) << out << " holds part of a run";
+    }
+    // The next run into the folder clears what the killed one left beside it, and says so.
+    const bool leftovers = !left_beside(out).empty();
+    ASSERT_EQ(run_to_end(paper_run_args(out), tmp.path() / "again.log"), 0)
+        << read_file(tmp.path() / "again.log");
+    EXPECT_TRUE(left_beside(out).empty());
+    if (leftovers)
+      EXPECT_NE(read_file(tmp.path() / "again.log").find("removed"), std::string::npos);
+    EXPECT_EQ(snapshot(out), new_run);
   }
   // The kills must really have interrupted runs for the test to mean anything.
   EXPECT_GE(killed, 4);
@@ -224,5 +314,301 @@ TEST(RunOutputFolder, UnwritableFolderIsAnErrorBeforeAnythingFlies) {
     ::chmod(ro.c_str(), 0755);
   }
 }
+
+TEST(RunOutputFolder, FolderWithOtherFilesIsRefusedBeforeAnythingFlies) {
+  TempDir tmp("foreign");
+  const fs::path out = tmp.path() / "mine";
+  fs::create_directories(out / "agsmc");
+  std::ofstream(out / "notes.txt") << "my notes\n";
+  const fs::path log = tmp.path() / "run.log";
+  EXPECT_EQ(run_to_end(paper_run_args(out), log), 1);
+  const std::string err = read_file(log);
+  EXPECT_NE(err.find("notes.txt"), std::string::npos) << err;  // says which entry
+  EXPECT_EQ(err.find("[1/"), std::string::npos) << "a flight ran before the error: " << err;
+  EXPECT_EQ(read_file(out / "notes.txt"), "my notes\n");
+  EXPECT_TRUE(left_beside(out).empty());
+}
+
+TEST(RunOutputFolder, FailedWriteLeavesThePreviousResultsAndNoTemporaries) {
+  TempDir tmp("fsize");
+  std::vector<std::string> other_args = paper_run_args(tmp.path() / "out");
+  other_args.insert(other_args.end(), {"--guidance", "unsupervised"});
+  ASSERT_EQ(run_to_end(other_args, tmp.path() / "other.log"), 0);
+  const auto old_run = snapshot(tmp.path() / "out");
+  // A file size limit makes a write fail as a full disk does: at the first time series (any
+  // limit below its size) or, without time series, at the first metrics.json (about 1 kB). The
+  // limit holds for the log too, which must have room for the message.
+  for (const bool timeseries : {true, false}) {
+    for (const rlim_t limit : {rlim_t{512}, rlim_t{1000}}) {
+      std::vector<std::string> args = paper_run_args(tmp.path() / "out");
+      if (!timeseries) args.push_back("--no-timeseries");
+      const fs::path log = tmp.path() / "run.log";
+      EXPECT_EQ(run_to_end(args, log, file_size_limit(limit)), 1);
+      const std::string err = read_file(log);
+      EXPECT_NE(err.find("previous results are as they were"), std::string::npos) << err;
+      EXPECT_EQ(snapshot(tmp.path() / "out"), old_run);
+      EXPECT_TRUE(left_beside(tmp.path() / "out").empty());
+    }
+  }
+}
+
+// Mounts a tmpfs of about `bytes` at `at` in a mount namespace of this test process alone (it
+// vanishes with the process); returns why not where that cannot be done (not root, say).
+std::string mount_private_tmpfs(const fs::path& at, std::uintmax_t bytes) {
+  fs::create_directories(at);
+  if (::unshare(CLONE_NEWNS) != 0 ||
+      ::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0)
+    return std::string("cannot make a mount namespace here: ") + std::strerror(errno);
+  const std::string size = "size=" + std::to_string((bytes + 4095) / 4096 * 4096);
+  if (::mount("tmpfs", at.c_str(), "tmpfs", 0, size.c_str()) != 0)
+    return std::string("cannot mount a tmpfs here: ") + std::strerror(errno);
+  return {};
+}
+
+// A folder that cannot be renamed (a mount point) is written in place under a marker: a run
+// killed there leaves the marker, and the next run says that it replaces unfinished results.
+TEST(RunOutputFolder, MountPointIsWrittenInPlaceUnderAMarker) {
+  TempDir tmp("mountpoint");
+  ASSERT_EQ(run_to_end(paper_run_args(tmp.path() / "new"), tmp.path() / "new.log"), 0);
+  const auto new_run = snapshot(tmp.path() / "new");
+  const fs::path disk = tmp.path() / "disk";
+  const std::string why = mount_private_tmpfs(disk, std::uintmax_t{64} << 20);
+  if (!why.empty()) GTEST_SKIP() << why;
+  const fs::path marker = disk / ".wayguide-incomplete";
+  const fs::path log = tmp.path() / "run.log";
+  const pid_t pid = spawn(paper_run_args(disk), log);
+  const bool marked = wait_until([&] { return fs::exists(marker); }, 30.0);
+  ::kill(pid, SIGKILL);
+  wait_for(pid);
+  EXPECT_TRUE(marked) << read_file(log);
+  const bool interrupted = fs::exists(marker);  // else it finished before the kill
+  ASSERT_EQ(run_to_end(paper_run_args(disk), log), 0) << read_file(log);
+  const std::string err = read_file(log);
+  EXPECT_NE(err.find("written in place"), std::string::npos) << err;
+  if (interrupted) EXPECT_NE(err.find("did not finish"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(marker));
+  EXPECT_EQ(snapshot(disk), new_run);
+  ::umount2(disk.c_str(), MNT_DETACH);
+}
+
+// A real full disk: a small tmpfs (where this test may mount one: as root, else skipped) with
+// room for the earlier results and one new time series, so that the run fails half-way, after
+// agsmc/ is written and before unsupervised/ is.
+TEST(RunOutputFolder, FullDiskHalfWayLeavesThePreviousResults) {
+  TempDir tmp("fulldisk");
+  const fs::path work = tmp.path() / "staging";
+  std::vector<std::string> other_args = paper_run_args(work / "other");
+  other_args.insert(other_args.end(), {"--guidance", "unsupervised"});
+  ASSERT_EQ(run_to_end(other_args, tmp.path() / "other.log"), 0);
+  std::uintmax_t old_bytes = 0;
+  for (const auto& [name, text] : snapshot(work / "other")) old_bytes += text.size() + 4096;
+  const std::uintmax_t series = fs::file_size(work / "other" / "unsupervised" / "timeseries.csv");
+
+  const fs::path disk = tmp.path() / "disk";
+  const std::string why = mount_private_tmpfs(disk, old_bytes + series + series / 2);
+  if (!why.empty()) GTEST_SKIP() << why;
+  fs::copy(work / "other", disk / "out", fs::copy_options::recursive);
+  const auto old_run = snapshot(disk / "out");
+
+  const fs::path log = tmp.path() / "run.log";
+  EXPECT_EQ(run_to_end(paper_run_args(disk / "out"), log), 1);
+  const std::string err = read_file(log);
+  EXPECT_NE(err.find("[1/2] agsmc"), std::string::npos) << "agsmc was to be written: " << err;
+  EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
+  EXPECT_NE(err.find("previous results are as they were"), std::string::npos) << err;
+  EXPECT_EQ(snapshot(disk / "out"), old_run);
+  EXPECT_TRUE(left_beside(disk / "out").empty());
+  ::umount2(disk.c_str(), MNT_DETACH);
+}
+
+TEST(RunInput, NonUtf8NameIsAnErrorWithFileAndLineBeforeAnythingIsWritten) {
+  TempDir tmp("utf8");
+  std::string yaml = read_file(fs::path(WAYGUIDE_SOURCE_DIR) / "experiments/paper/scenario.yaml");
+  const std::size_t at = yaml.find("\nname: paper");
+  ASSERT_NE(at, std::string::npos);
+  const long line = 2 + static_cast<long>(std::count(yaml.begin(), yaml.begin() + at, '\n'));
+  yaml.replace(at, 12, "\nname: \"caf\xe9\"");  // Latin-1, not UTF-8
+  const fs::path file = tmp.path() / "latin1.yaml";
+  std::ofstream(file, std::ios::binary) << yaml;
+  const fs::path out = tmp.path() / "out";
+  const fs::path log = tmp.path() / "run.log";
+  EXPECT_EQ(run_to_end({"run", file.string(), "--no-plots", "--out", out.string()}, log), 1);
+  const std::string err = read_file(log);
+  EXPECT_NE(err.find(file.string() + ":" + std::to_string(line) + ": name: is not UTF-8"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("[1/"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+#ifdef WAYGUIDE_HAS_PLANNERS
+TEST(PlanInput, NonUtf8PlaceNameOrBadInputCreatesNoFolder) {
+  TempDir tmp("plan-utf8");
+  std::string yaml = read_file(fs::path(WAYGUIDE_SOURCE_DIR) / "experiments/forest/scenario.yaml");
+  const std::size_t at = yaml.find("{name: A,");
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, 9, "{name: \"A\xff\",");
+  const fs::path file = tmp.path() / "forest.yaml";
+  std::ofstream(file, std::ios::binary) << yaml;
+  const fs::path out = tmp.path() / "out";
+  const fs::path log = tmp.path() / "plan.log";
+  EXPECT_EQ(run_to_end({"plan", file.string(), "--no-plots", "--out", out.string()}, log), 1);
+  const std::string err = read_file(log);
+  EXPECT_NE(err.find("name: is not UTF-8"), std::string::npos) << err;
+  EXPECT_NE(err.find(file.string() + ":"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+  // A scenario without places: an error, and still no folder.
+  std::ofstream(tmp.path() / "empty.yaml") << "name: nothing\n";
+  EXPECT_EQ(
+      run_to_end(
+          {"plan", (tmp.path() / "empty.yaml").string(), "--no-plots", "--out", out.string()}, log),
+      1);
+  EXPECT_FALSE(fs::exists(out));
+}
+#endif
+
+// The raw wait status: an exit with 130 and death by SIGINT must be told apart here.
+int wait_status(pid_t pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {}
+  return status;
+}
+
+TEST(RunSignals, SigintAndSigtermEndTheRunCleanlyWith130And143) {
+  TempDir tmp("signals");
+  std::vector<std::string> other_args = paper_run_args(tmp.path() / "other");
+  other_args.insert(other_args.end(), {"--guidance", "unsupervised"});
+  ASSERT_EQ(run_to_end(other_args, tmp.path() / "other.log"), 0);
+  const auto old_run = snapshot(tmp.path() / "other");
+  ASSERT_EQ(run_to_end(paper_run_args(tmp.path() / "new"), tmp.path() / "new.log"), 0);
+  const auto new_run = snapshot(tmp.path() / "new");
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const fs::path out = tmp.path() / ("out" + std::to_string(sig));
+    fs::copy(tmp.path() / "other", out, fs::copy_options::recursive);
+    const fs::path log = tmp.path() / "sig.log";
+    const pid_t pid = spawn(paper_run_args(out), log);
+    // Once the run writes (its staging folder exists beside the target), stop it.
+    const bool writing = wait_until([&] { return !left_beside(out).empty(); }, 30.0);
+    ::kill(pid, sig);
+    const int status = wait_status(pid);
+    if (!writing) {
+      ADD_FAILURE() << "the run never started writing: " << read_file(log);
+      continue;
+    }
+    const std::string err = read_file(log);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      // The run finished before the signal came: then its results are whole and new.
+      EXPECT_EQ(snapshot(out), new_run) << err;
+      continue;
+    }
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal, not by its handler: " << err;
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    EXPECT_NE(err.find(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"),
+              std::string::npos)
+        << err;
+    EXPECT_NE(err.find("nothing was written"), std::string::npos) << err;
+    EXPECT_EQ(snapshot(out), old_run);
+    EXPECT_TRUE(left_beside(out).empty());
+  }
+}
+
+#ifdef WAYGUIDE_HAS_CAMPAIGN
+fs::path tiny_campaign(const fs::path& dir, int seeds) {
+  const fs::path file = dir / "campaign.yaml";
+  std::ofstream(file)
+      << "name: tiny\n"
+      << "scenarios: ["
+      << (fs::path(WAYGUIDE_SOURCE_DIR) / "experiments/paper/scenario.yaml").string() << "]\n"
+      << "methods: [unsupervised]\n"
+      << "seeds: {first: 1, count: " << seeds << "}\n"
+      << "settings:\n"
+      << "  - name: short\n"
+      << "    set: {simulation.duration: 3}\n";
+  return file;
+}
+
+std::vector<std::string> campaign_args(const fs::path& file, const fs::path& out,
+                                       const std::string& jobs) {
+  return {"campaign", file.string(), "-j", jobs, "--progress", "never", "--out", out.string()};
+}
+
+std::size_t lines_in(const fs::path& file) {
+  const std::string text = read_file(file);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(CampaignSignals, InterruptedCampaignSaysSoAndResumesToTheSameRows) {
+  TempDir tmp("campaign-signal");
+  const fs::path file = tiny_campaign(tmp.path(), 40);
+  ASSERT_EQ(run_to_end(campaign_args(file, tmp.path() / "ref", "2"), tmp.path() / "ref.log"), 0)
+      << read_file(tmp.path() / "ref.log");
+  const fs::path out = tmp.path() / "out";
+  const fs::path log = tmp.path() / "sig.log";
+  const pid_t pid = spawn(campaign_args(file, out, "1"), log);
+  // The header and two finished runs in the journal, then SIGTERM.
+  const bool started = wait_until([&] { return lines_in(out / "journal.csv") >= 3; }, 60.0);
+  ::kill(pid, SIGTERM);
+  const int status = wait_status(pid);
+  ASSERT_TRUE(started) << read_file(log);
+  const std::string err = read_file(log);
+  if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal, not by its handler: " << err;
+    EXPECT_EQ(WEXITSTATUS(status), 143) << err;
+    EXPECT_NE(err.find("interrupted by SIGTERM"), std::string::npos) << err;
+    EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+    EXPECT_TRUE(temporaries_under(out).empty());
+    // Whole lines only: every line of the journal ends with a newline.
+    const std::string journal = read_file(out / "journal.csv");
+    ASSERT_FALSE(journal.empty());
+    EXPECT_EQ(journal.back(), '\n');
+  }
+  std::vector<std::string> resume = campaign_args(file, out, "2");
+  resume.push_back("--resume");
+  ASSERT_EQ(run_to_end(resume, tmp.path() / "resume.log"), 0)
+      << read_file(tmp.path() / "resume.log");
+  EXPECT_EQ(read_file(out / "runs.csv"), read_file(tmp.path() / "ref" / "runs.csv"));
+  EXPECT_TRUE(temporaries_under(out).empty());
+}
+
+TEST(CampaignResume, RemovesTheTemporariesOfAKilledCampaign) {
+  TempDir tmp("campaign-stale");
+  const fs::path file = tiny_campaign(tmp.path(), 2);
+  const fs::path out = tmp.path() / "out";
+  ASSERT_EQ(run_to_end(campaign_args(file, out, "1"), tmp.path() / "a.log"), 0);
+  // What a campaign killed in its final phase leaves: a temporary of timing.csv (and of a
+  // trajectory) under the pid of a process that is gone.
+  const std::string pid = std::to_string(dead_pid());
+  std::ofstream(out / ("timing.csv.tmp." + pid)) << "run,wall_time_s\n0,";
+  ASSERT_TRUE(fs::is_directory(out / "trajectories"));
+  std::ofstream(out / "trajectories" / ("x.csv.tmp." + pid)) << "t[s]\n";
+  std::vector<std::string> resume = campaign_args(file, out, "1");
+  resume.push_back("--resume");
+  ASSERT_EQ(run_to_end(resume, tmp.path() / "b.log"), 0) << read_file(tmp.path() / "b.log");
+  EXPECT_TRUE(temporaries_under(out).empty());
+  EXPECT_NE(read_file(tmp.path() / "b.log").find("removed 2"), std::string::npos)
+      << read_file(tmp.path() / "b.log");
+}
+
+// Threads that cannot be created (here: each would need a 1 GiB stack in a 1.5 GiB address
+// space) are a warning, and the campaign goes on with the threads it has, to the same rows.
+TEST(CampaignThreads, ThreadsThatCannotStartLeaveTheCampaignToFewer) {
+  TempDir tmp("campaign-threads");
+  const fs::path file = tiny_campaign(tmp.path(), 6);
+  ASSERT_EQ(run_to_end(campaign_args(file, tmp.path() / "ref", "1"), tmp.path() / "ref.log"), 0);
+  const auto limited = [] {
+    const rlimit stack{rlim_t{1} << 30, rlim_t{1} << 30};
+    ::setrlimit(RLIMIT_STACK, &stack);
+    const rlimit memory{rlim_t{3} << 29, rlim_t{3} << 29};
+    ::setrlimit(RLIMIT_AS, &memory);
+  };
+  const fs::path log = tmp.path() / "j1000.log";
+  ASSERT_EQ(run_to_end(campaign_args(file, tmp.path() / "out", "1000"), log, limited), 0)
+      << read_file(log);
+  const std::string err = read_file(log);
+  EXPECT_NE(err.find("could start only"), std::string::npos) << err;
+  EXPECT_EQ(err.find("terminate"), std::string::npos) << err;
+  EXPECT_EQ(read_file(tmp.path() / "out" / "runs.csv"), read_file(tmp.path() / "ref" / "runs.csv"));
+}
+#endif
 
 }  // namespace

@@ -28,10 +28,19 @@ struct RunOptions {
 };
 
 /// Runs every named law on the scenario and writes DIR/<law>/{timeseries.csv,metrics.json},
-/// DIR/summary.{md,csv} and, with plots, DIR/figures/. Throws for bad input before anything runs.
+/// DIR/waypoints.csv, DIR/summary.{md,csv} and, with plots, DIR/figures/, as one unit
+/// (io/result_folder.hpp): into a fresh folder beside DIR that takes DIR's place when every file
+/// is written. Throws for bad input before anything runs, ConfigError when DIR holds files that
+/// are not a run's results, and std::runtime_error (saying that DIR is as it was) when a file
+/// cannot be written.
 std::vector<SummaryRow> run_and_write(const Scenario& scenario,
                                       const std::vector<std::string>& guidance,
                                       const GuidanceRegistry& registry, const RunOptions& options);
+
+/// The first entry of `dir` that `wayguide run` does not write, or an empty path when `dir`
+/// holds only a run's results (DIR/<law>/{metrics.json,timeseries.csv}, DIR/summary.{md,csv},
+/// DIR/waypoints.csv, DIR/figures/, and temporaries of a killed writer).
+std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir);
 
 /// Runs the plotting script on a results folder; returns false (with a warning on stderr) when
 /// /usr/bin/python3 or matplotlib is missing or the script fails.

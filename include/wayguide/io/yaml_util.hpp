@@ -29,6 +29,7 @@ class YamlMap {
   double positive(const std::string& key, double fallback);     ///< > 0
   double nonnegative(const std::string& key, double fallback);  ///< >= 0
   bool boolean(const std::string& key, bool fallback);
+  /// Text, checked to be UTF-8 (it may reach JSON and CSV outputs).
   std::string string(const std::string& key, const std::string& fallback);
   std::string choice(const std::string& key, const std::string& fallback,
                      std::initializer_list<const char*> allowed);
@@ -65,6 +66,9 @@ class YamlMap {
 
 /// Loads a YAML file; a syntax error names the file and line.
 YAML::Node load_yaml_file(const std::string& file);
+
+/// The offset of the first byte of `text` that does not belong to well-formed UTF-8, or npos.
+std::size_t first_invalid_utf8(const std::string& text);
 
 /// Reads a number from a scalar node, accepting `pi`-expressions such as "pi/6" or "-2*pi/3".
 double parse_number(const YAML::Node& value, const std::string& where);
