@@ -45,7 +45,7 @@ void plot(const std::filesystem::path& out) {
 // Every entry `wayguide plan` writes: mission.yaml, plan.md, plan.json, figures/.
 std::filesystem::path foreign_to_plan(const std::filesystem::path& dir) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::filesystem::path name = entry.path().filename();
+    std::filesystem::path name = entry.path().filename();
     if (io::is_leftover_of_a_writer(name)) continue;
     if (entry.is_directory() && name == "figures") continue;
     if (entry.is_regular_file() &&

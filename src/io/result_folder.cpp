@@ -88,12 +88,17 @@ bool is_leftover_of_a_writer(const fs::path& name) {
 ResultFolder::ResultFolder(fs::path target, const ForeignEntryFinder& foreign, std::string command)
     : target_(std::move(target)), command_(std::move(command)) {
   std::error_code ec;
-  fs::path resolved = fs::absolute(target_, ec).lexically_normal();
+  // Symbolic links are followed: the staging folder goes beside the real folder, and the link
+  // stays a link.
+  fs::path resolved = fs::weakly_canonical(fs::absolute(target_, ec), ec).lexically_normal();
   if (ec) throw std::runtime_error("cannot resolve the output folder " + quoted(target_));
   while (!resolved.has_filename() && resolved.has_relative_path())
     resolved = resolved.parent_path();
   resolved_ = resolved;
   const fs::path parent = resolved_.parent_path();
+  for (fs::path p = parent; !p.empty() && !fs::exists(p, ec) && p != p.parent_path();
+       p = p.parent_path())
+    created_parent_ = p;
   fs::create_directories(parent, ec);
   if (ec)
     throw std::runtime_error("cannot create the output folder " + quoted(target_) + ": " +
@@ -126,7 +131,13 @@ ResultFolder::ResultFolder(fs::path target, const ForeignEntryFinder& foreign, s
   });
 
   // A mount point (or the root) cannot be renamed over: such a folder is written in place.
+  // Nor is the current folder (or one above it) swapped away under the user's feet.
   bool renamable = resolved_.has_relative_path();
+  const fs::path cwd = fs::current_path(ec);
+  if (!ec && renamable) {
+    const fs::path rel = cwd.lexically_relative(resolved_);
+    if (!rel.empty() && *rel.begin() != "..") renamable = false;
+  }
   if (existed_ && renamable) {
     struct stat own {
     }, above{};
@@ -147,8 +158,11 @@ ResultFolder::ResultFolder(fs::path target, const ForeignEntryFinder& foreign, s
                                ": cannot create " + quoted(staging) +
                                " beside it: " + std::strerror(err));
   }
-  in_place_ = true;
-  dir_ = resolved_;
+  {
+    const WriteGuard guard;  // an interrupt sees both or neither
+    in_place_ = true;
+    dir_ = resolved_;
+  }
   fs::create_directories(resolved_, ec);
   if (ec)
     throw std::runtime_error("cannot create the output folder " + quoted(target_) + ": " +
@@ -173,10 +187,15 @@ ResultFolder::ResultFolder(fs::path target, const ForeignEntryFinder& foreign, s
 }
 
 ResultFolder::~ResultFolder() {
-  if (!committed_ && !in_place_ && !dir_.empty()) {
+  if (!committed_) {
     const WriteGuard guard;
     std::error_code ec;
-    fs::remove_all(dir_, ec);
+    if (!in_place_ && !dir_.empty()) fs::remove_all(dir_, ec);
+    // The folders above the target that this run created, where they stayed empty.
+    if (!created_parent_.empty())
+      for (fs::path p = resolved_.parent_path(); p != created_parent_.parent_path() && !p.empty();
+           p = p.parent_path())
+        if (!fs::remove(p, ec)) break;
   }
   cleanup_.reset();
 }

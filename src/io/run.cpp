@@ -48,7 +48,7 @@ bool is_run_file(const std::filesystem::directory_entry& entry,
 std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
-    const fs::path name = entry.path().filename();
+    fs::path name = entry.path().filename();
     if (is_leftover_of_a_writer(name)) continue;
     if (entry.is_directory()) {
       if (name == "figures") continue;  // tools/plot_run.py's

@@ -55,6 +55,7 @@ class ResultFolder {
   std::filesystem::path target_;    // as the user gave it, for messages
   std::filesystem::path resolved_;  // absolute, no trailing separator
   std::filesystem::path dir_;
+  std::filesystem::path created_parent_;  // the topmost folder above the target created here
   std::string command_;
   bool in_place_ = false;
   bool existed_ = false;
