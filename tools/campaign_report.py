@@ -10,6 +10,8 @@ Reads DIR/runs.csv and writes, per (scenario, setting) group and method:
   DIR/report/summary.csv  the same numbers, one row per (scenario, setting, method), full precision
   DIR/report/box_<metric>.png, sweep_<parameter>.png, trajectories_<setting>.png  (matplotlib)
 
+Success is the share of runs whose status is `completed`; `degraded` runs (the guidance's solver
+fell back on most steps) are counted in the success cell and in summary.csv's degraded_runs.
 The rank orders the methods of a group by success rate (higher first), then by the mean of
 the ranking metric (lower first; default rms_tracking_error_m). Means and standard deviations
 (sample, n − 1) are over the runs where the metric is defined; "worst" is the largest value.
@@ -69,6 +71,8 @@ def aggregate(runs, rank_metric="rms_tracking_error_m"):
             row = OrderedDict(scenario=scenario, setting=setting, parameter=rs[0]["parameter"],
                               value=rs[0]["value"], method=method, runs=len(rs))
             row["success_rate"] = sum(1 for r in rs if r["status"] == "completed") / len(rs)
+            # Flown to the end, but mostly by the solver's fallback: not a success, and said so.
+            row["degraded_runs"] = sum(1 for r in rs if r["status"] == "degraded")
             for col, _, _ in METRICS:
                 m, s, w, n = mean_std_worst([number(r[col]) for r in rs])
                 row[col + "_mean"], row[col + "_std"], row[col + "_worst"], row[col + "_n"] = m, s, w, n
@@ -102,7 +106,8 @@ def markdown(summary, title=None):
     if title:
         lines += [f"## {title}", ""]
     lines.append("Each cell: mean ± standard deviation (worst) over the runs where the metric is "
-                 "defined. Success: every waypoint reached without divergence.")
+                 "defined. Success: status completed (every waypoint reached, without "
+                 "divergence, collision, or a guidance that fell back on most steps: degraded).")
     lines.append("")
     group = None
     for row in summary:
@@ -113,7 +118,10 @@ def markdown(summary, title=None):
             header = ["rank", "method", "runs", "success"] + [f"{label} [{unit}]" for _, label, unit in METRICS]
             lines.append("| " + " | ".join(header) + " |")
             lines.append("|" + "|".join(["---:", ":---", "---:", "---:"] + ["---:"] * len(METRICS)) + "|")
-        cells = [str(row["rank"]), f"`{row['method']}`", str(row["runs"]), f"{100 * row['success_rate']:.0f} %"]
+        success = f"{100 * row['success_rate']:.0f} %"
+        if row["degraded_runs"]:
+            success += f" ({row['degraded_runs']} degraded)"
+        cells = [str(row["rank"]), f"`{row['method']}`", str(row["runs"]), success]
         cells += [cell(row, col) for col, _, _ in METRICS]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

@@ -90,9 +90,10 @@ class MpcTnlp final : public Ipopt::TNLP {
   bool get_constraints_linearity(Index m, LinearityType* types) override {
     // Dynamics and the vertical-thrust rows are linear; Ipopt then skips their Hessians.
     const int R = p_.rows_per_stage();
+    const int nx = p_.state_size();
     for (Index i = 0; i < m; ++i) {
       const int r = i % R;
-      types[i] = (r < 8 || r == 10) ? LINEAR : NON_LINEAR;
+      types[i] = (r < nx || r == nx + 2) ? LINEAR : NON_LINEAR;
     }
     return true;
   }

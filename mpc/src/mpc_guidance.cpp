@@ -76,7 +76,10 @@ MpcGuidance::MpcGuidance(const MpcParams& params, const ReducedModelGains& model
     throw std::invalid_argument(msg.str());
   }
   environment.validate();
-  model_ = DiscreteReducedModel::zero_order_hold(gains_, params_.step);
+  model_ = params_.attitude_lag ? DiscreteReducedModel::zero_order_hold_with_lag(
+                                      gains_, params_.step, params_.attitude_time_constant)
+                                : DiscreteReducedModel::zero_order_hold(gains_, params_.step);
+  lag_decay_ = std::exp(-vehicle_.guidance_step / params_.attitude_time_constant);
   problem_ = std::make_unique<MpcProblem>(params_.horizon, model_, gains_, params_.weights,
                                           params_.constraints, vehicle_.mass, vehicle_.gravity,
                                           keep_outs_from(environment, params_.constraints));
@@ -109,6 +112,11 @@ void MpcGuidance::reset(const GuidanceInput& initial) {
   plan_age_ = 0;
   log_.clear();
   fallbacks_ = 0;
+  consecutive_failures_ = 0;
+  skips_left_ = 0;
+  retry_interval_ = 1;
+  lag_acceleration_.setZero();
+  lag_drive_.setZero();
   Eigen::Vector4d q, q_dot;
   measured(initial, q, q_dot);
   command_ = q;  // "stay here": the previous command of the first solve
@@ -121,13 +129,37 @@ GuidanceCommand MpcGuidance::update(const GuidanceInput& input) {
     measured(input, q, q_dot);
     observer_->update(command_, q, q_dot);
   }
-  if (calls_ % steps_per_solve_ == 0) solve(input);
+  if (params_.attitude_lag && calls_ > 0) {
+    // The inner loop's first-order response to the acceleration commanded over the last step.
+    lag_acceleration_ = lag_decay_ * lag_acceleration_ + (1.0 - lag_decay_) * lag_drive_;
+  }
+  if (calls_ % steps_per_solve_ == 0) {
+    if (skips_left_ > 0) {
+      // Too many failures in a row: no Ipopt call this MPC step.
+      --skips_left_;
+      SolveRecord record;
+      record.t = input.t;
+      record.status = "Skipped_After_Failures";
+      record.fallback = true;
+      record.skipped = true;
+      ++fallbacks_;
+      fall_back(input);
+      log_.push_back(std::move(record));
+    } else {
+      solve(input);
+    }
+  }
   ++calls_;
   if (!command_.allFinite()) {
     // Never reached with a finite state and reference; the guard keeps the promise regardless.
     const GuidanceCommand ref = reference_command(input);
     command_ << ref.position_g, ref.heading;
     ++fallbacks_;
+  }
+  if (params_.attitude_lag) {
+    const Eigen::Vector2d offset = command_.head<2>() - input.r_g.head<2>();
+    lag_drive_ = gains_.stiffness.head<2>().cwiseProduct(offset) -
+                 gains_.damping.head<2>().cwiseProduct(input.v_g.head<2>());
   }
   GuidanceCommand out;
   out.position_g = command_.head<3>();
@@ -270,6 +302,7 @@ void MpcGuidance::solve(const GuidanceInput& input) {
   data.x0 << q, q_dot;
   data.previous_command = command_;
   data.disturbance = disturbance_estimate();
+  data.lag0 = lag_acceleration_;
   std::vector<Eigen::Vector4d> eta_ddot;
   predict_reference(input, data, eta_ddot);
   problem_->set_data(data);
@@ -317,26 +350,51 @@ void MpcGuidance::solve(const GuidanceInput& input) {
     have_plan_ = true;
     plan_age_ = 0;
     command_ = problem_->command(plan_->z.data(), 0);
+    consecutive_failures_ = 0;
+    retry_interval_ = 1;
   } else {
     record.fallback = true;
     ++fallbacks_;
-    if (have_plan_ && plan_age_ + 1 < N) {
-      ++plan_age_;
-      command_ = problem_->command(plan_->z.data(), plan_age_);
-    } else {
-      have_plan_ = false;
-      const GuidanceCommand ref = reference_command(input);
-      command_ << ref.position_g, ref.heading;
+    fall_back(input);
+    ++consecutive_failures_;
+    const int limit = params_.solver.max_consecutive_failures;
+    if (limit > 0 && consecutive_failures_ >= limit) {
+      skips_left_ = retry_interval_;
+      retry_interval_ = std::min(2 * retry_interval_, params_.solver.max_retry_interval);
     }
   }
   log_.push_back(std::move(record));
 }
 
+void MpcGuidance::fall_back(const GuidanceInput& input) {
+  if (have_plan_ && plan_age_ + 1 < params_.horizon) {
+    ++plan_age_;
+    command_ = problem_->command(plan_->z.data(), plan_age_);
+  } else {
+    have_plan_ = false;
+    const GuidanceCommand ref = reference_command(input);
+    command_ << ref.position_g, ref.heading;
+  }
+}
+
+GuidanceHealth MpcGuidance::health() const {
+  GuidanceHealth h;
+  h.decisions = log_.size();
+  for (const SolveRecord& r : log_)
+    if (r.fallback) ++h.fallbacks;
+  return h;
+}
+
 std::vector<std::pair<std::string, double>> MpcGuidance::statistics() const {
   std::vector<double> times, iterations;
-  std::size_t cpu_caps = 0, iteration_caps = 0, retries = 0;
+  std::size_t cpu_caps = 0, iteration_caps = 0, retries = 0, skipped = 0;
   std::map<std::string, int> failed;
   for (const SolveRecord& r : log_) {
+    if (r.skipped) {
+      ++skipped;
+      ++failed[r.status];
+      continue;
+    }
     times.push_back(r.solve_time_ms);
     iterations.push_back(r.iterations);
     if (r.status == "Maximum_CpuTime_Exceeded") ++cpu_caps;
@@ -354,7 +412,8 @@ std::vector<std::pair<std::string, double>> MpcGuidance::statistics() const {
        times.empty() ? std::numeric_limits<double>::quiet_NaN() : times.back()},
       {"iterations_median", quantile(iterations, 0.5)},
       {"fallbacks", static_cast<double>(fallbacks_)},
-      {"solves", static_cast<double>(log_.size())},
+      {"solves", static_cast<double>(log_.size() - skipped)},
+      {"skipped_solves", static_cast<double>(skipped)},
       {"cpu_cap_hits", static_cast<double>(cpu_caps)},
       {"iteration_cap_hits", static_cast<double>(iteration_caps)},
       {"cold_retries", static_cast<double>(retries)},

@@ -41,6 +41,9 @@ void MpcSolverOptions::validate() const {
   if (mumps_mem_percent < 0) fail("mpc.solver.mumps_mem_percent", ">= 0", mumps_mem_percent);
   if (mumps_pivot_order < 0 || mumps_pivot_order > 7)
     fail("mpc.solver.mumps_pivot_order", "in 0..7", mumps_pivot_order);
+  if (max_consecutive_failures < 0)
+    fail("mpc.solver.max_consecutive_failures", ">= 0", max_consecutive_failures);
+  if (max_retry_interval < 1) fail("mpc.solver.max_retry_interval", ">= 1", max_retry_interval);
   if (derivative_test != "none" && derivative_test != "first-order" &&
       derivative_test != "second-order")
     throw std::invalid_argument(
@@ -59,6 +62,7 @@ void MpcParams::validate() const {
   if (horizon < 1) fail("mpc.horizon", ">= 1", horizon);
   if (horizon > 500) fail("mpc.horizon", "<= 500", horizon);
   positive("mpc.step", step);
+  positive("mpc.attitude_time_constant", attitude_time_constant);
   nonnegative4("mpc.weights.tracking", weights.tracking);
   nonnegative4("mpc.weights.rate_tracking", weights.rate_tracking);
   nonnegative4("mpc.weights.command_rate", weights.command_rate);
@@ -90,7 +94,7 @@ void MpcParams::validate() const {
 MpcParams MpcParams::offset_free() {
   MpcParams p;
   p.disturbance_observer = true;
-  p.weights.command_rate.head<3>().setConstant(400.0);
+  p.weights.command_rate.head<3>().setConstant(1.0);
   return p;
 }
 

@@ -12,6 +12,10 @@ constexpr double kInf = 1.0e20;  // Ipopt's "no bound" (nlp_*_bound_inf is 1e19)
 constexpr double kTiltSmoothing = 1.0e-2;  // ε of √(‖a_xy‖² + ε²), m/s²: keeps the cone smooth at 0
 constexpr double kMinDistance = 1.0e-9;
 
+/// Position of component p (0: q, 1: q̇, 2: the lagged acceleration) of channel c in a stage's
+/// state, and of its dynamics row: (q(4), q̇(4), a_x, a_y).
+int lag_slot(int p, int c) { return p < 2 ? p * 4 + c : 8 + c; }
+
 }  // namespace
 
 double KeepOut::centre_distance(const Vector3& p) const {
@@ -37,10 +41,14 @@ MpcProblem::MpcProblem(int horizon, const DiscreteReducedModel& model,
   }
   K3_ = gains.stiffness.head<3>();
   K4_ = gains.damping.head<3>();
+  // The weight is on the command's rate (u_k − u_{k−1})/h; divided by h twice, in this order,
+  // it gives the per-stage weight exactly (0.25 s²/m² at h = 0.05 s is 100.0, bit for bit).
+  for (int c = 0; c < 4; ++c) rate_[c] = weights_.command_rate[c] / model_.step / model_.step;
   tan_tilt_ = std::tan(constraints_.max_tilt);
   const int J = static_cast<int>(keep_outs_.size());
-  S_ = 13 + J;
-  R_ = 13 + J;
+  nx_ = model_.state_size();
+  S_ = 5 + nx_ + J;
+  R_ = 5 + nx_ + J;
   n_ = N_ * S_;
   m_ = N_ * R_;
   data_.eta.assign(N_, Eigen::Vector4d::Zero());
@@ -48,7 +56,31 @@ MpcProblem::MpcProblem(int horizon, const DiscreteReducedModel& model,
 
   // Jacobian: the dynamics rows first (constant entries), stage by stage.
   const auto x_of = [&](int k, int i) { return k == 0 ? -1 : state_index(k) + i; };
-  for (int k = 0; k < N_; ++k) {
+  for (int k = 0; k < N_ && model_.has_lag(); ++k) {
+    // (q, q̇, a) of the horizontal channels: component p of channel c sits at lag_slot(p, c).
+    for (int p = 0; p < 3; ++p) {
+      for (int c = 0; c < 4; ++c) {
+        if (c >= 2 && p == 2) continue;
+        const int row = k * R_ + lag_slot(p, c);
+        jac_rows_.push_back(row);
+        jac_cols_.push_back(state_index(k + 1) + lag_slot(p, c));
+        jac_constant_.push_back(1.0);
+        const int order = c < 2 ? 3 : 2;
+        if (k > 0) {
+          for (int q = 0; q < order; ++q) {
+            jac_rows_.push_back(row);
+            jac_cols_.push_back(x_of(k, lag_slot(q, c)));
+            jac_constant_.push_back(c < 2 ? -model_.lag_channel[c].A(p, q)
+                                          : -model_.channel[c].A(p, q));
+          }
+        }
+        jac_rows_.push_back(row);
+        jac_cols_.push_back(command_index(k) + c);
+        jac_constant_.push_back(c < 2 ? -model_.lag_channel[c].B(p) : -model_.channel[c].B(p));
+      }
+    }
+  }
+  for (int k = 0; k < N_ && !model_.has_lag(); ++k) {
     for (int p = 0; p < 2; ++p) {
       for (int c = 0; c < 4; ++c) {
         const int row = k * R_ + p * 4 + c;
@@ -75,7 +107,7 @@ MpcProblem::MpcProblem(int horizon, const DiscreteReducedModel& model,
   // Inequality rows with their local variables and the dense groups of their Hessians.
   std::vector<std::vector<int>> groups;
   for (int k = 0; k < N_; ++k) {
-    const int base = k * R_ + 8;
+    const int base = k * R_ + nx_;
     std::vector<int> acc_locals;  // (u_xyz, r_k, ṙ_k)
     acc_locals.reserve(9);
     for (int i = 0; i < 3; ++i) acc_locals.push_back(command_index(k) + i);
@@ -135,7 +167,7 @@ MpcProblem::MpcProblem(int horizon, const DiscreteReducedModel& model,
   }
   for (int k = 0; k < N_; ++k) {
     for (int c = 0; c < 4; ++c) {
-      const double r = weights_.command_rate[c];
+      const double r = rate_[c];
       const double diag = k + 1 < N_ ? 4.0 * r : 2.0 * r;  // u_k appears in two differences
       add_objective(command_index(k) + c, command_index(k) + c, diag);
       if (k > 0) add_objective(command_index(k) + c, command_index(k - 1) + c, -2.0 * r);
@@ -184,7 +216,28 @@ void MpcProblem::variable_bounds(double* lower, double* upper) const {
 
 void MpcProblem::constraint_bounds(double* lower, double* upper) const {
   const double a_max_sq = std::pow(constraints_.max_thrust / mass_, 2);
-  for (int k = 0; k < N_; ++k) {
+  for (int k = 0; k < N_ && model_.has_lag(); ++k) {
+    for (int p = 0; p < 3; ++p) {
+      for (int c = 0; c < 4; ++c) {
+        if (c >= 2 && p == 2) continue;
+        double rhs = 0.0;
+        if (c < 2) {
+          const DiscreteLagChannel& ch = model_.lag_channel[c];
+          rhs = ch.B(p) * data_.disturbance[c];
+          if (k == 0)
+            rhs += ch.A(p, 0) * data_.x0[c] + ch.A(p, 1) * data_.x0[4 + c] +
+                   ch.A(p, 2) * data_.lag0[c];
+        } else {
+          const DiscreteChannel& ch = model_.channel[c];
+          rhs = ch.B(p) * data_.disturbance[c];
+          if (k == 0) rhs += ch.A(p, 0) * data_.x0[c] + ch.A(p, 1) * data_.x0[4 + c];
+        }
+        const int row = k * R_ + lag_slot(p, c);
+        lower[row] = upper[row] = rhs;
+      }
+    }
+  }
+  for (int k = 0; k < N_ && !model_.has_lag(); ++k) {
     for (int p = 0; p < 2; ++p) {
       for (int c = 0; c < 4; ++c) {
         const DiscreteChannel& ch = model_.channel[c];
@@ -376,7 +429,7 @@ double MpcProblem::objective(const double* z) const {
   for (int k = 0; k < N_; ++k) {
     const double* u = z + command_index(k);
     const double* up = k == 0 ? data_.previous_command.data() : z + command_index(k - 1);
-    for (int c = 0; c < 4; ++c) f += weights_.command_rate[c] * (u[c] - up[c]) * (u[c] - up[c]);
+    for (int c = 0; c < 4; ++c) f += rate_[c] * (u[c] - up[c]) * (u[c] - up[c]);
     f += weights_.speed_slack * z[speed_slack_index(k)];
     for (int j = 0; j < static_cast<int>(keep_outs_.size()); ++j)
       f += weights_.obstacle_slack * z[obstacle_slack_index(k, j)];
@@ -399,7 +452,7 @@ void MpcProblem::gradient(const double* z, double* grad) const {
     const int ui = command_index(k);
     const double* up = k == 0 ? data_.previous_command.data() : z + command_index(k - 1);
     for (int c = 0; c < 4; ++c) {
-      const double g = 2.0 * weights_.command_rate[c] * (z[ui + c] - up[c]);
+      const double g = 2.0 * rate_[c] * (z[ui + c] - up[c]);
       grad[ui + c] += g;
       if (k > 0) grad[command_index(k - 1) + c] -= g;
     }
@@ -410,7 +463,27 @@ void MpcProblem::gradient(const double* z, double* grad) const {
 }
 
 void MpcProblem::constraints(const double* z, double* g) const {
-  for (int k = 0; k < N_; ++k) {
+  for (int k = 0; k < N_ && model_.has_lag(); ++k) {
+    const double* xn = z + state_index(k + 1);
+    const double* u = z + command_index(k);
+    for (int p = 0; p < 3; ++p) {
+      for (int c = 0; c < 4; ++c) {
+        if (c >= 2 && p == 2) continue;
+        const int order = c < 2 ? 3 : 2;
+        const double b = c < 2 ? model_.lag_channel[c].B(p) : model_.channel[c].B(p);
+        double v = xn[lag_slot(p, c)] - b * u[c];
+        if (k > 0) {
+          const double* x = z + state_index(k);
+          for (int q = 0; q < order; ++q) {
+            const double a = c < 2 ? model_.lag_channel[c].A(p, q) : model_.channel[c].A(p, q);
+            v -= a * x[lag_slot(q, c)];
+          }
+        }
+        g[k * R_ + lag_slot(p, c)] = v;
+      }
+    }
+  }
+  for (int k = 0; k < N_ && !model_.has_lag(); ++k) {
     const double* xn = z + state_index(k + 1);
     const double* u = z + command_index(k);
     for (int p = 0; p < 2; ++p) {
@@ -466,11 +539,21 @@ Eigen::VectorXd MpcProblem::primal_from_commands(
   if (static_cast<int>(commands.size()) != N_)
     throw std::invalid_argument("MpcProblem::primal_from_commands needs one command per stage");
   Eigen::VectorXd z = Eigen::VectorXd::Zero(n_);
-  State8 x = data_.x0;
-  for (int k = 0; k < N_; ++k) {
-    z.segment<4>(command_index(k)) = commands[k];
-    x = model_.propagate(x, commands[k], data_.disturbance);
-    z.segment<8>(state_index(k + 1)) = x;
+  if (model_.has_lag()) {
+    Eigen::VectorXd x(nx_);
+    x << data_.x0, data_.lag0;
+    for (int k = 0; k < N_; ++k) {
+      z.segment<4>(command_index(k)) = commands[k];
+      x = model_.propagate_full(x, commands[k], data_.disturbance);
+      z.segment(state_index(k + 1), nx_) = x;
+    }
+  } else {
+    State8 x = data_.x0;
+    for (int k = 0; k < N_; ++k) {
+      z.segment<4>(command_index(k)) = commands[k];
+      x = model_.propagate(x, commands[k], data_.disturbance);
+      z.segment<8>(state_index(k + 1)) = x;
+    }
   }
   // Slacks at the smallest feasible value (plus a little, to sit inside their bound).
   double w[9];

@@ -27,6 +27,8 @@ MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
 
   p.horizon = read_int(map, "horizon", p.horizon, 500);
   p.step = map.positive("step", p.step);
+  p.attitude_lag = map.boolean("attitude_lag", p.attitude_lag);
+  p.attitude_time_constant = map.positive("attitude_time_constant", p.attitude_time_constant);
 
   io::YamlMap w = map.map("weights");
   p.weights.tracking = w.vector("tracking", p.weights.tracking, 4);
@@ -63,6 +65,10 @@ MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
   o.warm_start_push = s.positive("warm_start_push", o.warm_start_push);
   o.mu_strategy = s.choice("mu_strategy", o.mu_strategy, {"monotone", "adaptive"});
   o.print_level = read_int(s, "print_level", o.print_level, 12);
+  o.max_consecutive_failures =
+      read_int(s, "max_consecutive_failures", o.max_consecutive_failures, 100000);
+  o.max_retry_interval = read_int(s, "max_retry_interval", o.max_retry_interval, 100000);
+  if (o.max_retry_interval < 1) s.fail("max_retry_interval", "must be >= 1");
   s.finish();
 
   if (disturbance_observer) {

@@ -173,6 +173,10 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     sc.sim.divergence.max_tracking_error =
         d.positive("max_tracking_error", sc.sim.divergence.max_tracking_error);
     sc.sim.divergence.max_tilt = d.positive("max_tilt", sc.sim.divergence.max_tilt);
+    sc.sim.divergence.max_fallback_fraction =
+        d.nonnegative("max_fallback_fraction", sc.sim.divergence.max_fallback_fraction);
+    if (sc.sim.divergence.max_fallback_fraction > 1.0)
+      d.fail("max_fallback_fraction", "must be in [0, 1]");
     d.finish();
   }
   sc.sim.vehicle = read_vehicle(top.map("vehicle"));

@@ -22,6 +22,8 @@ const char* to_string(MissionStatus status) {
       return "collided";
     case MissionStatus::SolverFailed:
       return "solver_failed";
+    case MissionStatus::Degraded:
+      return "degraded";
   }
   return "unknown";
 }
@@ -57,6 +59,12 @@ void SimulationConfig::validate() const {
     fail("simulation.time_limit must be > 0 and simulation.hold_time >= 0");
   if (!positive(divergence.max_tracking_error)) fail("divergence.max_tracking_error must be > 0");
   if (!positive(divergence.max_tilt)) fail("divergence.max_tilt must be > 0");
+  if (!(divergence.max_fallback_fraction >= 0.0 && divergence.max_fallback_fraction <= 1.0)) {
+    std::ostringstream msg;
+    msg << "divergence.max_fallback_fraction must be in [0, 1], got "
+        << divergence.max_fallback_fraction;
+    fail(msg.str());
+  }
   environment.validate();
 }
 
@@ -216,6 +224,21 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
       result.status = MissionStatus::TimedOut;
       result.reason =
           describe_waypoint(config.waypoints, i, result.metrics.min_distance_to_waypoint_m[i]);
+    }
+  }
+  if (result.status == MissionStatus::Completed || result.status == MissionStatus::TimedOut) {
+    // A flight flown mostly by the fallback says nothing about the law: say so.
+    const GuidanceHealth health = guidance.health();
+    const double fraction = config.divergence.max_fallback_fraction;
+    if (health.decisions > 0 &&
+        static_cast<double>(health.fallbacks) > fraction * static_cast<double>(health.decisions)) {
+      std::ostringstream msg;
+      msg << "guidance '" << guidance.name() << "' fell back on " << health.fallbacks << " of "
+          << health.decisions
+          << " solver decisions (more than divergence.max_fallback_fraction = " << fraction
+          << "); otherwise " << to_string(result.status) << ": " << result.reason;
+      result.status = MissionStatus::Degraded;
+      result.reason = msg.str();
     }
   }
   result.metrics.wall_time_s =

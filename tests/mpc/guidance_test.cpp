@@ -134,33 +134,90 @@ TEST(MpcGuidance, FailingSolvesFallBackAndAreCounted) {
   SimulationConfig c = paper_config(3.0);
   NoDisturbance none;
   MpcParams p;
-  p.solver.max_iterations = 0;  // every solve stops before converging
+  p.solver.max_iterations = 0;            // every solve stops before converging
+  p.solver.max_consecutive_failures = 0;  // and every MPC step still tries
   MpcGuidance mpc(p, ReducedModelGains{}, vehicle_of(c), c.environment);
   const RunResult r = simulate(c, mpc, none);
-  ASSERT_TRUE(flew_through(r.status)) << r.reason;
+  // Flown by the fallback throughout: the status says so, with the count.
+  ASSERT_EQ(r.status, MissionStatus::Degraded) << r.reason;
+  EXPECT_NE(r.reason.find("fell back on 60 of 60"), std::string::npos) << r.reason;
   const auto s = stats(r);
   EXPECT_EQ(s.at("solves"), 60.0);
+  EXPECT_EQ(s.at("skipped_solves"), 0.0);
   EXPECT_EQ(s.at("fallbacks"), 60.0);
   EXPECT_EQ(s.at("iteration_cap_hits"), 60.0);
   EXPECT_EQ(s.at("failed_status.Maximum_Iterations_Exceeded"), 60.0);
+  EXPECT_EQ(mpc.health().decisions, 60u);
+  EXPECT_EQ(mpc.health().fallbacks, 60u);
   // With no plan ever, the fallback is the reference itself (held over each MPC step), so the
   // flight is the unsupervised one to within the hold.
   UnsupervisedGuidance unsupervised;
   const RunResult u = simulate(c, unsupervised, none);
   EXPECT_NEAR(r.metrics.rms_tracking_error_m, u.metrics.rms_tracking_error_m, 0.01);
+  // Allowed every fallback, the same flight keeps its own outcome.
+  c.divergence.max_fallback_fraction = 1.0;
+  EXPECT_TRUE(flew_through(simulate(c, mpc, none).status));
 }
 
-TEST(MpcGuidance, ACpuCapOfAlmostZeroIsCountedAndTheRunCompletes) {
+TEST(MpcGuidance, RepeatedFailuresPauseTheSolverAtGrowingIntervals) {
+  SimulationConfig c = paper_config(3.0);  // 60 MPC steps
+  NoDisturbance none;
+  MpcParams p;
+  p.solver.max_iterations = 0;
+  p.solver.max_consecutive_failures = 5;
+  p.solver.max_retry_interval = 8;
+  MpcGuidance mpc(p, ReducedModelGains{}, vehicle_of(c), c.environment);
+  const RunResult r = simulate(c, mpc, none);
+  EXPECT_EQ(r.status, MissionStatus::Degraded) << r.reason;
+  // Solves at steps 0–4, then pauses of 1, 2, 4, 8, 8, ... MPC steps between single retries.
+  std::vector<int> solved;
+  for (std::size_t i = 0; i < mpc.solve_log().size(); ++i)
+    if (!mpc.solve_log()[i].skipped) solved.push_back(static_cast<int>(i));
+  const std::vector<int> expected = {0, 1, 2, 3, 4, 6, 9, 14, 23, 32, 41, 50, 59};
+  EXPECT_EQ(solved, expected);
+  const auto s = stats(r);
+  EXPECT_EQ(s.at("solves"), 13.0);
+  EXPECT_EQ(s.at("skipped_solves"), 47.0);
+  EXPECT_EQ(s.at("fallbacks"), 60.0);
+  EXPECT_EQ(s.at("failed_status.Skipped_After_Failures"), 47.0);
+}
+
+TEST(MpcGuidance, AnAbsurdModelEndsDegradedAfterFewSolves) {
+  // Stiffness 1e9: no solve converges within the iteration cap, and each failed solve costs
+  // about 0.25 s of CPU at the default cap of 100 iterations. The flight must say that its
+  // numbers are the fallback's, and the pauses bound the solver's work. A cap of 20 iterations
+  // and three failures before the first pause keep the test short; with the defaults the
+  // paper's 40 s flight calls Ipopt on 22 of its 800 MPC steps (docs/mpc.md, "Faults").
+  SimulationConfig c = paper_config(1.0);
+  NoDisturbance none;
+  ReducedModelGains absurd;
+  absurd.stiffness.setConstant(1.0e9);
+  MpcParams p;
+  p.solver.max_consecutive_failures = 3;
+  p.solver.max_iterations = 20;
+  MpcGuidance mpc(p, absurd, vehicle_of(c), c.environment);
+  const RunResult r = simulate(c, mpc, none);
+  ASSERT_EQ(r.status, MissionStatus::Degraded) << r.reason;
+  const auto s = stats(r);
+  EXPECT_EQ(s.at("solves") + s.at("skipped_solves"), 20.0);
+  EXPECT_LE(s.at("solves"), 6.0);  // steps 0, 1, 2, 4, 7, 12 at most
+  EXPECT_GT(s.at("fallbacks"), 10.0);
+}
+
+TEST(MpcGuidance, ACpuCapOfAlmostZeroIsCountedAndTheRunFliesToItsEnd) {
   SimulationConfig c = paper_config(2.0);
   NoDisturbance none;
   MpcParams p;
   p.solver.max_cpu_time = 1e-9;
   MpcGuidance mpc(p, ReducedModelGains{}, vehicle_of(c), c.environment);
   const RunResult r = simulate(c, mpc, none);
-  ASSERT_TRUE(flew_through(r.status)) << r.reason;
   const auto s = stats(r);
   EXPECT_GT(s.at("cpu_cap_hits"), 0.0);
   EXPECT_GE(s.at("fallbacks"), s.at("cpu_cap_hits"));
+  // The run flies to its end; degraded where most MPC steps fell back.
+  const double decisions = s.at("solves") + s.at("skipped_solves");
+  if (s.at("fallbacks") > 0.5 * decisions) EXPECT_EQ(r.status, MissionStatus::Degraded) << r.reason;
+  else EXPECT_TRUE(flew_through(r.status)) << r.reason;
 }
 
 TEST(MpcGuidance, IsDeterministicAfterReset) {

@@ -21,7 +21,7 @@ struct Fixture {
   Eigen::VectorXd z;
   std::mt19937 rng{7};
 
-  Fixture() {
+  explicit Fixture(bool attitude_lag = false) {
     params.horizon = 5;
     params.constraints.max_tilt = 0.3;
     // Moderate penalties keep the objective O(100), so that the forward differences of Ipopt's
@@ -30,21 +30,26 @@ struct Fixture {
     params.weights.obstacle_slack = 3.0;
     params.weights.tracking << 1.0, 2.0, 1.5, 0.5;
     params.weights.rate_tracking << 0.2, 0.1, 0.3, 0.05;
+    // Per second; per stage at h = 0.05 s these are 1, 0.5, 2 and 0.3.
     params.weights.command_rate << 1.0, 0.5, 2.0, 0.3;
+    params.weights.command_rate *= params.step * params.step;
     params.weights.terminal = 2.0;
     std::vector<KeepOut> keep_outs = {{KeepOut::Kind::Sphere, Vector3(2.0, 0.5, 1.0), 0.4},
                                       {KeepOut::Kind::Cylinder, Vector3(-1.0, 1.5, 0.0), 0.3}};
     ReducedModelGains g;
     g.stiffness << 3.0, 2.0, 4.0, 3.0;
     g.damping << 4.5, 3.5, 5.0, 4.5;
-    problem = std::make_unique<MpcProblem>(
-        params.horizon, DiscreteReducedModel::zero_order_hold(g, params.step), g, params.weights,
-        params.constraints, 1.2, 9.81, keep_outs);
+    const DiscreteReducedModel model =
+        attitude_lag ? DiscreteReducedModel::zero_order_hold_with_lag(g, params.step, 0.25)
+                     : DiscreteReducedModel::zero_order_hold(g, params.step);
+    problem = std::make_unique<MpcProblem>(params.horizon, model, g, params.weights,
+                                           params.constraints, 1.2, 9.81, keep_outs);
     std::uniform_real_distribution<double> uni(-1.0, 1.0);
     ProblemData data;
     for (int i = 0; i < 8; ++i) data.x0[i] = 0.5 * uni(rng);
     data.previous_command = Eigen::Vector4d(uni(rng), uni(rng), uni(rng), uni(rng));
     data.disturbance = Eigen::Vector4d(0.05, -0.02, 0.01, 0.1);
+    data.lag0 = Eigen::Vector2d(0.4 * uni(rng), 0.4 * uni(rng));
     for (int k = 0; k < params.horizon; ++k) {
       data.eta.push_back(Eigen::Vector4d(uni(rng), uni(rng), 1.0 + uni(rng), uni(rng)));
       data.eta_dot.push_back(0.3 * Eigen::Vector4d(uni(rng), uni(rng), uni(rng), uni(rng)));
@@ -80,8 +85,7 @@ struct Fixture {
   }
 };
 
-TEST(MpcProblem, GradientMatchesFiniteDifferences) {
-  Fixture f;
+void expect_gradient_matches_finite_differences(const Fixture& f) {
   Eigen::VectorXd grad(f.problem->num_variables());
   f.problem->gradient(f.z.data(), grad.data());
   const double h = 1e-6;
@@ -94,8 +98,15 @@ TEST(MpcProblem, GradientMatchesFiniteDifferences) {
   }
 }
 
-TEST(MpcProblem, JacobianMatchesFiniteDifferences) {
-  Fixture f;
+TEST(MpcProblem, GradientMatchesFiniteDifferences) {
+  expect_gradient_matches_finite_differences(Fixture{});
+}
+
+TEST(MpcProblem, GradientMatchesFiniteDifferencesWithTheAttitudeLag) {
+  expect_gradient_matches_finite_differences(Fixture{true});
+}
+
+void expect_jacobian_matches_finite_differences(const Fixture& f) {
   const Eigen::MatrixXd J = f.dense_jacobian(f.z);
   const double h = 1e-6;
   for (int i = 0; i < f.z.size(); ++i) {
@@ -108,8 +119,15 @@ TEST(MpcProblem, JacobianMatchesFiniteDifferences) {
   }
 }
 
-TEST(MpcProblem, HessianOfLagrangianMatchesFiniteDifferences) {
-  Fixture f;
+TEST(MpcProblem, JacobianMatchesFiniteDifferences) {
+  expect_jacobian_matches_finite_differences(Fixture{});
+}
+
+TEST(MpcProblem, JacobianMatchesFiniteDifferencesWithTheAttitudeLag) {
+  expect_jacobian_matches_finite_differences(Fixture{true});
+}
+
+void expect_hessian_matches_finite_differences(Fixture& f) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   Eigen::VectorXd lambda(f.problem->num_constraints());
   for (int i = 0; i < lambda.size(); ++i) lambda[i] = uni(f.rng);
@@ -135,6 +153,56 @@ TEST(MpcProblem, HessianOfLagrangianMatchesFiniteDifferences) {
   }
 }
 
+TEST(MpcProblem, HessianOfLagrangianMatchesFiniteDifferences) {
+  Fixture f;
+  expect_hessian_matches_finite_differences(f);
+}
+
+TEST(MpcProblem, HessianOfLagrangianMatchesFiniteDifferencesWithTheAttitudeLag) {
+  Fixture f(true);
+  expect_hessian_matches_finite_differences(f);
+}
+
+TEST(MpcProblem, CommandRateWeightIsPerSecond) {
+  // At h = 0.05 s the defaults are 100 and 20 per stage exactly (the paper flight's numbers
+  // depend on it), and halving the step quadruples the weight on a step of the command.
+  const MpcParams p;
+  const ReducedModelGains g;
+  const auto problem_at = [&](double h) {
+    return MpcProblem(p.horizon, DiscreteReducedModel::zero_order_hold(g, h), g, p.weights,
+                      p.constraints, 1.0, 9.81, {});
+  };
+  const MpcProblem standard = problem_at(0.05);
+  EXPECT_EQ(standard.command_rate_per_stage(), Eigen::Vector4d(100.0, 100.0, 100.0, 20.0));
+  EXPECT_EQ(MpcProblem(p.horizon, DiscreteReducedModel::zero_order_hold(g, 0.05), g,
+                       MpcParams::offset_free().weights, p.constraints, 1.0, 9.81, {})
+                .command_rate_per_stage(),
+            Eigen::Vector4d(400.0, 400.0, 400.0, 20.0));
+  const MpcProblem fine = problem_at(0.025);
+  for (int c = 0; c < 4; ++c)
+    EXPECT_NEAR(fine.command_rate_per_stage()[c], 4.0 * standard.command_rate_per_stage()[c], 1e-9);
+  // A ramp of the command at the same rate in m/s costs the same per stage at either step, as
+  // the tracking terms do.
+  const auto ramp_cost = [&](const MpcProblem& problem, double h) {
+    ProblemData data;
+    data.eta.assign(problem.horizon(), Eigen::Vector4d::Zero());
+    data.eta_dot.assign(problem.horizon(), Eigen::Vector4d::Zero());
+    MpcProblem copy = problem;
+    copy.set_data(data);
+    std::vector<Eigen::Vector4d> commands;
+    for (int k = 0; k < problem.horizon(); ++k)
+      commands.push_back(Eigen::Vector4d(0.2 * h * (k + 1), 0.0, 0.0, 0.0));
+    Eigen::VectorXd z = copy.primal_from_commands(commands);
+    const double with_rate = copy.objective(z.data());
+    for (int k = 0; k < problem.horizon(); ++k) z[copy.command_index(k)] = 0.0;
+    // Only the command-rate term depends on the commands once the states are fixed.
+    return with_rate - copy.objective(z.data());
+  };
+  const double expected = p.horizon * p.weights.command_rate[0] * 0.2 * 0.2;
+  EXPECT_NEAR(ramp_cost(standard, 0.05), expected, 1e-9 * expected);
+  EXPECT_NEAR(ramp_cost(fine, 0.025), expected, 1e-9 * expected);
+}
+
 TEST(MpcProblem, HessianStructureIsLowerTriangularWithoutDuplicates) {
   Fixture f;
   std::set<std::pair<int, int>> seen;
@@ -145,20 +213,31 @@ TEST(MpcProblem, HessianStructureIsLowerTriangularWithoutDuplicates) {
   }
 }
 
-TEST(MpcProblem, PrimalFromCommandsSatisfiesTheDynamicsAndSlackRows) {
-  Fixture f;
+void expect_primal_from_commands_feasible(const Fixture& f) {
   std::vector<Eigen::Vector4d> commands(f.params.horizon, Eigen::Vector4d(0.3, -0.2, 1.0, 0.1));
   const Eigen::VectorXd z = f.problem->primal_from_commands(commands);
   const Eigen::VectorXd g = f.constraints(z);
   Eigen::VectorXd lo(g.size()), hi(g.size());
   f.problem->constraint_bounds(lo.data(), hi.data());
   const int R = f.problem->rows_per_stage();
+  const int nx = f.problem->state_size();
   for (int k = 0; k < f.params.horizon; ++k) {
-    for (int r = 0; r < 8; ++r) EXPECT_NEAR(g[k * R + r], lo[k * R + r], 1e-12);
-    EXPECT_LE(g[k * R + 12], hi[k * R + 12]);  // speed, after its slack
-    EXPECT_GE(g[k * R + 13], lo[k * R + 13]);  // sphere keep-out, after its slack
-    EXPECT_GE(g[k * R + 14], lo[k * R + 14]);  // cylinder keep-out
+    for (int r = 0; r < nx; ++r) EXPECT_NEAR(g[k * R + r], lo[k * R + r], 1e-12);
+    EXPECT_LE(g[k * R + nx + 4], hi[k * R + nx + 4]);  // speed, after its slack
+    EXPECT_GE(g[k * R + nx + 5], lo[k * R + nx + 5]);  // sphere keep-out, after its slack
+    EXPECT_GE(g[k * R + nx + 6], lo[k * R + nx + 6]);  // cylinder keep-out
   }
+}
+
+TEST(MpcProblem, PrimalFromCommandsSatisfiesTheDynamicsAndSlackRows) {
+  expect_primal_from_commands_feasible(Fixture{});
+}
+
+TEST(MpcProblem, PrimalFromCommandsSatisfiesTheDynamicsWithTheAttitudeLag) {
+  const Fixture f(true);
+  EXPECT_EQ(f.problem->state_size(), 10);
+  EXPECT_EQ(f.problem->rows_per_stage(), 10 + 5 + 2);
+  expect_primal_from_commands_feasible(f);
 }
 
 TEST(MpcProblem, TiltRowIsNegativeExactlyInsideTheCone) {

@@ -59,6 +59,35 @@ TEST(MpcRegistry, ReadsNestedKeys) {
   EXPECT_DOUBLE_EQ(p.observer.disturbance_noise[2], 0.5);
 }
 
+TEST(MpcRegistry, ReadsTheAttitudeLagAndThePauses) {
+  const auto plain = build("mpc", "{}");
+  const MpcParams& d = dynamic_cast<const MpcGuidance*>(plain.get())->params();
+  EXPECT_FALSE(d.attitude_lag);
+  EXPECT_EQ(dynamic_cast<const MpcGuidance*>(plain.get())->problem().state_size(), 8);
+  EXPECT_EQ(d.weights.command_rate, Eigen::Vector4d(0.25, 0.25, 0.25, 0.05));
+  const auto g = build("mpc",
+                       "attitude_lag: true\nattitude_time_constant: 0.3\n"
+                       "weights: {command_rate: [0.1, 0.1, 0.1, 0.02]}\n"
+                       "solver: {max_consecutive_failures: 0, max_retry_interval: 4}\n");
+  const auto* m = dynamic_cast<const MpcGuidance*>(g.get());
+  EXPECT_TRUE(m->params().attitude_lag);
+  EXPECT_DOUBLE_EQ(m->params().attitude_time_constant, 0.3);
+  EXPECT_EQ(m->problem().state_size(), 10);
+  EXPECT_NEAR(m->problem().command_rate_per_stage()[0], 0.1 / 0.05 / 0.05, 1e-12);
+  EXPECT_EQ(m->params().solver.max_consecutive_failures, 0);
+  EXPECT_EQ(m->params().solver.max_retry_interval, 4);
+  for (const char* bad :
+       {"attitude_time_constant: 0\n", "attitude_time_constant: .nan\n", "attitude_lag: 3\n",
+        "solver: {max_retry_interval: 0}\n", "solver: {max_consecutive_failures: -1}\n"}) {
+    try {
+      build("mpc", bad);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const io::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("scenario.yaml"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(MpcRegistry, RejectsAnUnknownKeyByName) {
   try {
     build("mpc", "weights: {tracking: 1, trackign: 2}\n");

@@ -43,6 +43,13 @@ struct GuidanceDiagnostics {
   Eigen::Vector3d switching_gain = Eigen::Vector3d::Zero();  ///< (κ1, κ2, κ3)
 };
 
+/// How often a law with its own solver fell back instead of using a solution. Laws without a
+/// solver report zero decisions; the simulator then never calls a run degraded.
+struct GuidanceHealth {
+  std::size_t decisions = 0;  ///< solver decisions due so far (solves attempted or skipped)
+  std::size_t fallbacks = 0;  ///< of those, how many left the command to the fallback
+};
+
 /// Thrown by a guidance law whose solver failed beyond what its own fallback can absorb; the
 /// simulator ends the run with MissionStatus::SolverFailed and this message.
 class SolverFailure : public std::runtime_error {
@@ -67,6 +74,10 @@ class Guidance {
 
   /// Per-run statistics to add to metrics.json; a key "a.b" nests as {"a": {"b": ...}}.
   virtual std::vector<std::pair<std::string, double>> statistics() const { return {}; }
+
+  /// Solver decisions and fallbacks of the current run; a run whose fallbacks exceed
+  /// `DivergenceParams::max_fallback_fraction` of its decisions ends MissionStatus::Degraded.
+  virtual GuidanceHealth health() const { return {}; }
 };
 
 }  // namespace wayguide

@@ -26,6 +26,10 @@ enum class MissionStatus {
   Diverged,      ///< non-finite state or command, or an error beyond its bound
   Collided,      ///< the vehicle's sphere touched an obstacle
   SolverFailed,  ///< the guidance's solver failed beyond its fallback
+  /// The flight ran to its end (completed or timed out) but the guidance's solver fell back on
+  /// more than `DivergenceParams::max_fallback_fraction` of its decisions: the numbers are those
+  /// of the fallback, not of the law. The reason gives the count and the outcome otherwise.
+  Degraded,
 };
 const char* to_string(MissionStatus status);
 
@@ -45,6 +49,9 @@ struct EndCondition {
 struct DivergenceParams {
   double max_tracking_error = 3.0;  ///< ‖r − η_{1:3}‖ bound, m
   double max_tilt = 1.3;            ///< bound on the angle between z_b and z_g, rad
+  /// A run that ends completed or timed out is reported degraded instead when its guidance fell
+  /// back on more than this fraction of its solver decisions (Guidance::health()), in [0, 1].
+  double max_fallback_fraction = 0.5;
 };
 
 /// What the guidance sees: the true state, or a corrupted one (noise, delay).

@@ -10,7 +10,9 @@
 /// waypoint where the plan reaches the active one). Out: r̄ (m, ground) and ψ̄ (rad).
 /// Faults: a solve that does not converge (or hits the CPU cap) is counted and its Ipopt status
 /// recorded; the guidance then follows the previous plan, shifted, and once that runs out the
-/// reference itself (r̄ = η_{1:3}, ψ̄ = η4). It never outputs a non-finite command.
+/// reference itself (r̄ = η_{1:3}, ψ̄ = η4). After `solver.max_consecutive_failures` failures
+/// in a row it retries at growing intervals and falls back in between (status
+/// "Skipped_After_Failures"). It never outputs a non-finite command.
 
 #include <memory>
 #include <string>
@@ -49,6 +51,7 @@ struct SolveRecord {
   bool fallback = false;       ///< the command did not come from this solve
   bool retried = false;      ///< a failed warm start was retried cold (times and iterations summed)
   std::string first_status;  ///< the warm attempt's status when retried
+  bool skipped = false;      ///< no Ipopt call: paused after too many failures in a row
 };
 
 /// The keep-out regions the MPC derives from an environment: spheres and vertical cylinders,
@@ -69,9 +72,13 @@ class MpcGuidance final : public Guidance {
   GuidanceCommand update(const GuidanceInput& input) override;
   std::string name() const override { return name_; }
 
-  /// solve_time_ms.{median,p95,p99,max}, iterations_median, fallbacks, solves, cpu_cap_hits,
+  /// solve_time_ms.{median,p95,p99,max}, iterations_median, fallbacks, solves (Ipopt calls),
+  /// skipped_solves, cpu_cap_hits,
   /// iteration_cap_hits, cold_retries and failed_status.<Ipopt status> counts.
   std::vector<std::pair<std::string, double>> statistics() const override;
+  /// Decisions: MPC steps so far (solved or skipped); fallbacks: those whose command did not
+  /// come from their own solve.
+  GuidanceHealth health() const override;
 
   const MpcParams& params() const { return params_; }
   const MpcProblem& problem() const { return *problem_; }
@@ -90,6 +97,8 @@ class MpcGuidance final : public Guidance {
   void shift_into(int shift, detail::PrimalDual& start) const;
   void push_out_of_keep_outs(const ProblemData& data, Eigen::VectorXd& z) const;
   GuidanceCommand reference_command(const GuidanceInput& input) const;
+  /// The command of a step without a fresh solution: the previous plan, else the reference.
+  void fall_back(const GuidanceInput& input);
 
   MpcParams params_;
   ReducedModelGains gains_;
@@ -109,6 +118,14 @@ class MpcGuidance final : public Guidance {
   Eigen::Vector4d command_ = Eigen::Vector4d::Zero();  ///< held command (heading unwrapped)
   std::vector<SolveRecord> log_;
   std::size_t fallbacks_ = 0;
+  int consecutive_failures_ = 0;  ///< failed solves in a row
+  int skips_left_ = 0;            ///< MPC steps to skip before the next retry
+  int retry_interval_ = 1;        ///< the next pause, MPC steps (doubles up to the cap)
+  /// The attitude lag's state: (a_x, a_y) now, and the commanded acceleration held since the
+  /// last call, m/s². Zero at hover.
+  Eigen::Vector2d lag_acceleration_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d lag_drive_ = Eigen::Vector2d::Zero();
+  double lag_decay_ = 0.0;  ///< exp(−T/τ)
 };
 
 }  // namespace wayguide::mpc

@@ -13,10 +13,12 @@ namespace wayguide::mpc {
 struct MpcWeights {
   Eigen::Vector4d tracking{20.0, 20.0, 20.0, 5.0};    ///< on (q − η)², 1/m², 1/rad²
   Eigen::Vector4d rate_tracking{1.0, 1.0, 1.0, 0.2};  ///< on (q̇ − η̇)², s²/m², s²/rad²
-  /// On (u_k − u_{k−1})², 1/m², 1/rad². Large on purpose: the prediction model has no attitude
-  /// dynamics, and a command that moves faster than the attitude loop can follow makes the
-  /// closed loop oscillate (docs/mpc.md, "Tuning").
-  Eigen::Vector4d command_rate{100.0, 100.0, 100.0, 20.0};
+  /// On the command's rate ((u_k − u_{k−1})/h)², s²/m², s²/rad², per stage like the others, so
+  /// that a change of the step h keeps its meaning (per stage it is command_rate/h/h on
+  /// (u_k − u_{k−1})²: 100 per m² at h = 0.05 s). Large on purpose: the prediction model has no
+  /// attitude dynamics, and a command that moves faster than the attitude loop can follow makes
+  /// the closed loop oscillate (docs/mpc.md, "Tuning").
+  Eigen::Vector4d command_rate{0.25, 0.25, 0.25, 0.05};
   double terminal = 10.0;      ///< multiplier of `tracking` and `rate_tracking` at stage N (≥ 1)
   double speed_slack = 1.0e3;  ///< exact (L1) penalty per (m/s)² of speed-limit violation
   double obstacle_slack = 1.0e4;  ///< exact (L1) penalty per m of keep-out violation
@@ -55,9 +57,15 @@ struct MpcSolverOptions {
   std::string mu_strategy = "monotone";  ///< "monotone" or "adaptive"
   int print_level = 0;                   ///< Ipopt print_level, 0..12
   std::string derivative_test = "none";  ///< "none", "first-order", "second-order"
-  std::string output_file;               ///< Ipopt output_file (empty: none), for the checker test
-  int mumps_mem_percent = 10;            ///< MUMPS workspace over-allocation, %
-  int mumps_pivot_order = 0;             ///< MUMPS ordering: 0 AMD, 2 AMF, 5 METIS, 7 automatic
+  /// After this many failed solves in a row (≥ 0; 0: never) the MPC stops calling Ipopt at
+  /// every step and retries after 1, 2, 4, … MPC steps, at most `max_retry_interval`, falling
+  /// back in between; a success returns to solving every step. Bounds the work of a flight whose
+  /// problem cannot be solved (an absurd model) without touching one whose solves succeed.
+  int max_consecutive_failures = 5;
+  int max_retry_interval = 64;  ///< MPC steps (≥ 1) between retries, at most
+  std::string output_file;      ///< Ipopt output_file (empty: none), for the checker test
+  int mumps_mem_percent = 10;   ///< MUMPS workspace over-allocation, %
+  int mumps_pivot_order = 0;    ///< MUMPS ordering: 0 AMD, 2 AMF, 5 METIS, 7 automatic
 
   void validate() const;
 };
@@ -81,13 +89,19 @@ struct MpcParams {
   MpcConstraints constraints;
   MpcSolverOptions solver;
   bool disturbance_observer = false;  ///< true: the offset-free `mpc-do`
+  /// Predict with the attitude loop's lag: the horizontal accelerations follow the commanded
+  /// ones as a first-order response of time constant `attitude_time_constant` (docs/mpc.md).
+  bool attitude_lag = false;
+  /// τ of that response, s (> 0). 0.25 s is K2/K1 of the paper's attitude loop (15/60), the
+  /// time constant of the first-order fit of ω̇ = −K1 α̃ − K2 ω.
+  double attitude_time_constant = 0.25;
   ObserverParams observer;
 
   /// Throws std::invalid_argument naming the field ("mpc.weights.terminal") and the value.
   void validate() const;
 
-  /// The defaults of `mpc-do`: the observer on, and a position command-rate weight of 400
-  /// instead of 100. The observer adds a loop through the unmodelled attitude lag; with the
+  /// The defaults of `mpc-do`: the observer on, and a position command-rate weight of 1 s²/m²
+  /// instead of 0.25 (400 per m² per stage at h = 0.05 s instead of 100). The observer adds a loop through the unmodelled attitude lag; with the
   /// plain MPC's weight that loop oscillates (docs/mpc.md, "Tuning").
   static MpcParams offset_free();
 };

@@ -4,7 +4,7 @@
 /// and no dependence on the solver (the Ipopt adapter lives in src/). docs/mpc.md has the
 /// equations; in short, with stages k = 0..N−1, commands u_k, predicted states x_{k+1}:
 ///
-///   min  Σ_{k=1..N} w_k [‖q_k − η_k‖²_Q + ‖q̇_k − η̇_k‖²_V] + Σ_{k=0..N−1} ‖u_k − u_{k−1}‖²_R
+///   min  Σ_{k=1..N} w_k [‖q_k − η_k‖²_Q + ‖q̇_k − η̇_k‖²_V] + Σ_{k=0..N−1} ‖(u_k − u_{k−1})/h‖²_R
 ///        + ρ_v Σ s^v_k + ρ_o Σ s^o_{k,j}
 ///   s.t. x_{k+1} = A x_k + B (u_k + d̂)                         (ZOH of eqs 6–7, linear)
 ///        a_k = K3 (u_{k,1:3} − r_k) − K4 ṙ_k                     (commanded acceleration, eq. 5)
@@ -14,8 +14,10 @@
 ///        ‖ṙ_{k+1}‖² − s^v_k ≤ v_max²,  s^v_k ≥ 0                    (speed, soft)
 ///        dist_j(r_{k+1}) + s^o_{k,j} ≥ R_j,  s^o ≥ 0               (keep-out, soft)
 ///
-/// with w_k = 1 and w_N = `terminal`. Variables are ordered stage by stage,
-/// [u_k (4), x_{k+1} (8), s^v_k, s^o_{k,1..J}], which keeps the KKT matrix banded.
+/// with w_k = 1 and w_N = `terminal`; R is a weight on the command's rate (per second), applied
+/// per stage as R/h/h on the squared step. Variables are ordered stage by stage,
+/// [u_k (4), x_{k+1} (8, or 10 with the attitude lag), s^v_k, s^o_{k,1..J}], which keeps the
+/// KKT matrix banded.
 
 #include <Eigen/Core>
 #include <map>
@@ -47,6 +49,8 @@ struct ProblemData {
   Eigen::Vector4d disturbance = Eigen::Vector4d::Zero();       ///< d̂, input-referred
   std::vector<Eigen::Vector4d> eta;                            ///< η at stages 1..N
   std::vector<Eigen::Vector4d> eta_dot;                        ///< η̇ at stages 1..N
+  /// (a_x, a_y) at stage 0, m/s²: the lagged acceleration, for a model with the attitude lag.
+  Eigen::Vector2d lag0 = Eigen::Vector2d::Zero();
 };
 
 class MpcProblem {
@@ -65,13 +69,16 @@ class MpcProblem {
 
   /// Variable layout.
   int stage_size() const { return S_; }
-  int command_index(int k) const { return k * S_; }           ///< u_k, k = 0..N−1
-  int state_index(int k) const { return (k - 1) * S_ + 4; }   ///< x_k, k = 1..N
-  int speed_slack_index(int k) const { return k * S_ + 12; }  ///< s^v_k (on x_{k+1})
-  int obstacle_slack_index(int k, int j) const { return k * S_ + 13 + j; }
-  /// Rows of stage k begin at `k * rows_per_stage()`: 8 dynamics, tilt, thrust, vertical thrust,
-  /// offset, speed, then one per keep-out.
+  int state_size() const { return nx_; }                     ///< 8, or 10 with the attitude lag
+  int command_index(int k) const { return k * S_; }          ///< u_k, k = 0..N−1
+  int state_index(int k) const { return (k - 1) * S_ + 4; }  ///< x_k, k = 1..N
+  int speed_slack_index(int k) const { return k * S_ + 4 + nx_; }  ///< s^v_k (on x_{k+1})
+  int obstacle_slack_index(int k, int j) const { return k * S_ + 5 + nx_ + j; }
+  /// Rows of stage k begin at `k * rows_per_stage()`: `state_size()` dynamics, tilt, thrust,
+  /// vertical thrust, offset, speed, then one per keep-out.
   int rows_per_stage() const { return R_; }
+  /// The command-rate weight per stage, R/h/h, on (u_k − u_{k−1})².
+  const Eigen::Vector4d& command_rate_per_stage() const { return rate_; }
 
   void set_data(const ProblemData& data);
   const ProblemData& data() const { return data_; }
@@ -115,9 +122,10 @@ class MpcProblem {
   void gather(const Row& r, const double* z, double* w) const;
   int add_hessian_entry(int i, int j);
 
-  int N_, S_, R_, n_, m_;
+  int N_, nx_, S_, R_, n_, m_;
   DiscreteReducedModel model_;
   Eigen::Vector3d K3_, K4_;
+  Eigen::Vector4d rate_;  ///< command-rate weight per stage
   MpcWeights weights_;
   MpcConstraints constraints_;
   double mass_, gravity_, tan_tilt_;
