@@ -147,6 +147,19 @@ ColumnMapping mapping_preset(const std::string& name) {
     m.setpoint_heading = "cmd_psi";
     return m;
   }
+  if (name == "wayguide_measured") {
+    // timeseries.csv of a flight with a measurement model: what the guidance saw (meas_*),
+    // noise and delay included, as a real log holds it; the setpoint is the command as before.
+    m = mapping_preset("wayguide");
+    for (int i = 0; i < 3; ++i) {
+      const std::string a = kAxis[i];
+      m.position[i] = "meas_r_" + a;
+      m.velocity[i] = "meas_v_" + a;
+    }
+    m.heading = "meas_psi";
+    m.heading_rate = "meas_psi_dot";
+    return m;
+  }
   if (name == "acsl") {
     // ACSL flight stack (andrealaffly/ACSL-flightstack-accessories): five bracketed logger
     // fields, then values named by the header; the reference is "User-defined". Its frame is
@@ -188,7 +201,7 @@ ColumnMapping mapping_preset(const std::string& name) {
     return m;
   }
   throw std::invalid_argument("unknown mapping preset '" + name +
-                              "' (known: wayguide, acsl, nanobench)");
+                              "' (known: wayguide, wayguide_measured, acsl, nanobench)");
 }
 
 namespace {
@@ -463,6 +476,19 @@ FlightRecord read_delimited_log(const std::string& file, const ColumnMapping& ma
   return parse_delimited_log(ss.str(), file, mapping);
 }
 
+bool log_has_measured_columns(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string header;
+  if (!in || !std::getline(in, header)) return false;
+  return header.find("meas_r_x") != std::string::npos;
+}
+
+ColumnMapping preset_for_log(const std::string& format, const std::string& file) {
+  if (format == "wayguide" && log_has_measured_columns(file))
+    return mapping_preset("wayguide_measured");
+  return mapping_preset(format);
+}
+
 FlightRecord read_flight_log(const std::string& file, const std::string& format,
                              const std::optional<ColumnMapping>& mapping) {
   if (format == "ulog") return flight_record_from_ulog(read_ulog(file), file);
@@ -473,7 +499,13 @@ FlightRecord read_flight_log(const std::string& file, const std::string& format,
     return read_delimited_log(file, *mapping);
   }
   if (format == "wayguide" || format == "acsl" || format == "nanobench") {
-    return read_delimited_log(file, mapping ? *mapping : mapping_preset(format));
+    FlightRecord rec = read_delimited_log(file, mapping ? *mapping : preset_for_log(format, file));
+    if (!mapping && format == "wayguide" && log_has_measured_columns(file)) {
+      rec.warnings.emplace_back(
+          "fitted on the measured signals (meas_* columns: what the guidance saw), not the "
+          "true state");
+    }
+    return rec;
   }
   throw std::invalid_argument("unknown log format '" + format +
                               "' (known: wayguide, csv, acsl, nanobench, ulog)");

@@ -172,17 +172,6 @@ struct Setting {
   MeasurementParams measurement;
 };
 
-MeasurementParams read_measurement(YamlMap m) {
-  MeasurementParams p;
-  p.position_noise = m.nonnegative("position_noise", p.position_noise);
-  p.velocity_noise = m.nonnegative("velocity_noise", p.velocity_noise);
-  p.heading_noise = m.nonnegative("heading_noise", p.heading_noise);
-  p.heading_rate_noise = m.nonnegative("heading_rate_noise", p.heading_rate_noise);
-  p.delay = m.nonnegative("delay", p.delay);
-  m.finish();
-  return p;
-}
-
 std::vector<std::pair<std::string, YAML::Node>> read_overrides(YamlMap& map,
                                                                const std::string& key) {
   std::vector<std::pair<std::string, YAML::Node>> out;
@@ -557,10 +546,12 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
     YamlMap map(params, sc.file, "guidance." + run.method);
     std::unique_ptr<Guidance> guidance = registry.build(run.method, map, guidance_context(sc));
     std::unique_ptr<Disturbance> disturbance = build_disturbance(sc);
-    NoisyDelayedMeasurement measurement(combo.measurement);
+    // A setting's own measurement replaces the scenario's; without one the scenario's holds.
+    const MeasurementParams& seen = combo.measurement.ideal() ? sc.measurement : combo.measurement;
+    NoisyDelayedMeasurement measurement(seen);
     result =
         simulate(sc.sim, *guidance, *disturbance, run.record_trajectory ? &trajectory : nullptr,
-                 combo.measurement.ideal() ? nullptr : &measurement);
+                 seen.ideal() ? nullptr : &measurement);
     status = to_string(result.status);
   } catch (const std::exception& e) {
     result = RunResult{};

@@ -80,12 +80,24 @@ const std::vector<std::string>& timeseries_columns() {
   return columns;
 }
 
+const std::vector<std::string>& measured_timeseries_columns() {
+  static const std::vector<std::string> columns = {
+      "meas_r_x[m]",   "meas_r_y[m]",   "meas_r_z[m]",   "meas_v_x[m/s]",
+      "meas_v_y[m/s]", "meas_v_z[m/s]", "meas_psi[rad]", "meas_psi_dot[rad/s]"};
+  return columns;
+}
+
 void TimeseriesRecorder::on_step(const StepRecord& record) { rows_.push_back(record); }
 
 std::string TimeseriesRecorder::csv() const {
   std::string out;
   const auto& columns = timeseries_columns();
   for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i];
+  // The measured columns only when there was a measurement model: an ideal flight's file is
+  // what it always was.
+  const bool measured = !rows_.empty() && rows_.front().has_measurement;
+  if (measured)
+    for (const std::string& c : measured_timeseries_columns()) out += "," + c;
   out += '\n';
   std::string line;
   for (const StepRecord& r : rows_) {
@@ -107,6 +119,12 @@ std::string TimeseriesRecorder::csv() const {
     line += fmt::format(",{}", r.active_waypoint + 1);
     for (double w : r.state.rotor_speed) put(line, w);
     for (bool s : r.rotors.saturated) line += s ? ",1" : ",0";
+    if (measured) {
+      for (int i = 0; i < 3; ++i) put(line, r.measured_r_g[i]);
+      for (int i = 0; i < 3; ++i) put(line, r.measured_v_g[i]);
+      put(line, r.measured_heading);
+      put(line, r.measured_heading_rate);
+    }
     out += line;
     out += '\n';
   }

@@ -22,6 +22,7 @@ GuidanceContext guidance_context(const Scenario& scenario) {
   const RotorParams& rotor = scenario.sim.vehicle.rotor;
   ctx.max_total_thrust = 4.0 * rotor.thrust_coefficient * rotor.max_speed * rotor.max_speed;
   ctx.rho_hat = scenario.rho_hat;
+  ctx.channel_rho_hat = scenario.channel_rho_hat;
   return ctx;
 }
 
@@ -68,7 +69,11 @@ RunResult run_guidance(const Scenario& scenario, const std::string& guidance,
                        const GuidanceRegistry& registry, StepObserver* observer) {
   std::unique_ptr<Guidance> g = build_guidance(scenario, guidance, registry);
   std::unique_ptr<Disturbance> d = build_disturbance(scenario);
-  return simulate(scenario.sim, *g, *d, observer);
+  // No measurement model at all when it is ideal: the default flight takes the same path as
+  // always, bit for bit.
+  NoisyDelayedMeasurement measurement(scenario.measurement);
+  return simulate(scenario.sim, *g, *d, observer,
+                  scenario.measurement.ideal() ? nullptr : &measurement);
 }
 
 std::vector<SummaryRow> run_and_write(const Scenario& scenario,

@@ -137,6 +137,17 @@ Environment read_environment(YamlMap map) {
 
 }  // namespace
 
+MeasurementParams read_measurement(YamlMap m) {
+  MeasurementParams p;
+  p.position_noise = m.nonnegative("position_noise", p.position_noise);
+  p.velocity_noise = m.nonnegative("velocity_noise", p.velocity_noise);
+  p.heading_noise = m.nonnegative("heading_noise", p.heading_noise);
+  p.heading_rate_noise = m.nonnegative("heading_rate_noise", p.heading_rate_noise);
+  p.delay = m.nonnegative("delay", p.delay);
+  m.finish();
+  return p;
+}
+
 void allow_extra_scenario_key(const std::string& key) {
   std::lock_guard<std::mutex> lock(extra_keys_mutex());
   extra_keys().insert(key);
@@ -199,6 +210,8 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
       w.fail("list", "the waypoint list is empty (give waypoints.list, or places to plan)");
     w.finish();
   }
+  if (top.has("measurement")) sc.measurement = read_measurement(top.map("measurement"));
+  else top.node("measurement");
   if (top.has("environment")) sc.sim.environment = read_environment(top.map("environment"));
   else top.node("environment");
 
@@ -221,14 +234,20 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
         const IdentifiedModel m = load_model_file(model.string());
         sc.guidance_model = m.gains;
         sc.rho_hat = m.rho;
+        sc.channel_rho_hat = m.channel_rho;
       } catch (const ConfigError& e) {
         gm.fail("from_file", e.what());
       }
     }
     sc.guidance_model.stiffness = gm.positive_vector("stiffness", sc.guidance_model.stiffness, 4);
     sc.guidance_model.damping = gm.positive_vector("damping", sc.guidance_model.damping, 4);
-    if (gm.has("rho")) sc.rho_hat = gm.nonnegative("rho", 0.0);
-    else gm.node("rho");
+    if (gm.has("rho")) {
+      // A bound given here replaces the file's, per-channel bounds included.
+      sc.rho_hat = gm.nonnegative("rho", 0.0);
+      sc.channel_rho_hat.setConstant(-1.0);
+    } else {
+      gm.node("rho");
+    }
     gm.finish();
   } else {
     top.node("guidance_model");

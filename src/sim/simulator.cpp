@@ -172,6 +172,11 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
       record.diagnostics = guidance.diagnostics();
       record.active_waypoint = supervisor.active_index();
       record.rotors = inner.rotors;
+      record.has_measurement = measurement != nullptr;
+      record.measured_r_g = input.r_g;
+      record.measured_v_g = input.v_g;
+      record.measured_heading = input.heading;
+      record.measured_heading_rate = input.heading_rate;
       observer->on_step(record);
     }
 

@@ -16,7 +16,8 @@ namespace wayguide::io {
 class TimeseriesRecorder final : public StepObserver {
  public:
   void on_step(const StepRecord& record) override;
-  /// Header (with units) and one row per step.
+  /// Header (with units) and one row per step. When the flight had a measurement model, the
+  /// columns of measured_timeseries_columns() follow: what the guidance saw.
   std::string csv() const;
   std::size_t rows() const { return rows_.size(); }
 
@@ -26,6 +27,11 @@ class TimeseriesRecorder final : public StepObserver {
 
 /// The column names of timeseries.csv, with units in brackets.
 const std::vector<std::string>& timeseries_columns();
+
+/// The columns added after timeseries_columns() when the flight had a measurement model
+/// (scenario key `measurement`): the position, velocity, heading and heading rate the guidance
+/// saw, noise and delay included.
+const std::vector<std::string>& measured_timeseries_columns();
 
 /// Shortest round-trip text of a double; non-finite values become "" (CSV) by the callers.
 std::string format_number(double value);

@@ -14,6 +14,7 @@
 
 #include "wayguide/guidance/reduced_model.hpp"
 #include "wayguide/io/yaml_util.hpp"
+#include "wayguide/sim/measurement.hpp"
 #include "wayguide/sim/simulator.hpp"
 #include "wayguide/vehicle/disturbance.hpp"
 
@@ -32,7 +33,17 @@ struct Scenario {
   YAML::Node disturbances;                  ///< the `disturbances` list (may be null: none)
   YAML::Node extra;       ///< top-level keys owned by other targets (planning, ...)
   double rho_hat = -1.0;  ///< identified disturbance bound, when a model file gave one
+  /// Per-channel bounds (x, y, z, heading: m, m, m, rad) of the identified disturbance, when the
+  /// model file gave them; negative when unknown.
+  Eigen::Vector4d channel_rho_hat = Eigen::Vector4d::Constant(-1.0);
+  /// What the guidance sees (`measurement:`); ideal (the true state) by default.
+  MeasurementParams measurement;
 };
+
+/// Reads a `measurement:` mapping (position_noise, velocity_noise, heading_noise,
+/// heading_rate_noise: σ in m, m/s, rad, rad/s; delay: s). Negative, NaN or unknown keys: a
+/// ConfigError naming the file, the line and the key. Scenarios and campaign settings share it.
+MeasurementParams read_measurement(YamlMap map);
 
 /// Reads and validates a scenario file. Unknown keys, wrong types, NaN, non-positive masses or
 /// gains, an empty waypoint list: a ConfigError naming the file, the line and the key.

@@ -99,6 +99,13 @@ struct StepRecord {
   GuidanceDiagnostics diagnostics;
   std::size_t active_waypoint = 0;
   RotorCommand rotors;
+  /// What the guidance saw at t (its measurement model's output); set only when the flight has a
+  /// measurement model, so that the record of an ideal flight is what it always was.
+  bool has_measurement = false;
+  Vector3 measured_r_g = Vector3::Zero();  ///< m
+  Vector3 measured_v_g = Vector3::Zero();  ///< m/s
+  double measured_heading = 0.0;           ///< rad
+  double measured_heading_rate = 0.0;      ///< rad/s
 };
 
 /// Receives every step (the CSV writer is one).

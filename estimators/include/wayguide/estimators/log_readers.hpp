@@ -50,9 +50,18 @@ struct ColumnMapping {
   void validate() const;
 };
 
-/// Presets: "wayguide" (timeseries.csv of `wayguide run`), "acsl" (ACSL flight stack log),
-/// "nanobench" (NanoBench pid_aligned.csv). Throws std::invalid_argument for another name.
+/// Presets: "wayguide" (timeseries.csv of `wayguide run`: the true state), "wayguide_measured"
+/// (the same file of a flight with a measurement model: its meas_* columns, what the guidance
+/// saw), "acsl" (ACSL flight stack log), "nanobench" (NanoBench pid_aligned.csv). Throws
+/// std::invalid_argument for another name.
 ColumnMapping mapping_preset(const std::string& name);
+
+/// Whether a log's header has wayguide's measured columns (meas_r_x, ...).
+bool log_has_measured_columns(const std::string& file);
+
+/// The preset for a log of `format`: for "wayguide", "wayguide_measured" when the log has the
+/// measured columns (a real log holds measurements, not the truth), else the format's preset.
+ColumnMapping preset_for_log(const std::string& format, const std::string& file);
 
 /// Reads a mapping from YAML text (keys as the struct's fields; `preset: NAME` starts from a
 /// preset; lists for the 3-vectors: `position: [px, py, pz]`). Errors name `file` and the key.
@@ -69,7 +78,8 @@ FlightRecord read_delimited_log(const std::string& file, const ColumnMapping& ma
 FlightRecord parse_delimited_log(const std::string& text, const std::string& name,
                                  const ColumnMapping& mapping);
 
-/// Reads a log by format name: wayguide, csv (needs `mapping`), acsl, nanobench, ulog.
+/// Reads a log by format name: wayguide, csv (needs `mapping`), acsl, nanobench, ulog. Without
+/// a mapping, a wayguide log is read with preset_for_log() (its measured columns when it has them).
 FlightRecord read_flight_log(const std::string& file, const std::string& format,
                              const std::optional<ColumnMapping>& mapping = std::nullopt);
 
