@@ -150,7 +150,9 @@ std::string model_yaml(const Identification& fit, const ReportContext& ctx) {
     }
     o << "    rms_output_error: " << num(ch.rms_residual) << "\n"
       << "    disturbance_max: " << num(ch.disturbance_max) << "\n"
-      << "    disturbance_quantile: " << num(ch.disturbance_quantile) << "\n";
+      << "    disturbance_quantile: " << num(ch.disturbance_quantile) << "\n"
+      << "    disturbance_noise: " << num(ch.disturbance_noise) << "\n"
+      << "    disturbance_bound: " << num(ch.disturbance_bound) << "\n";
     if (ch.disturbance_sinusoid) {
       const Sinusoid& s = *ch.disturbance_sinusoid;
       o << "    disturbance_sinusoid: {offset: " << num(s.offset)
@@ -159,9 +161,14 @@ std::string model_yaml(const Identification& fit, const ReportContext& ctx) {
         << "}\n";
     }
   }
-  o << "rho: " << num(fit.disturbance.rho) << "\n"
-    << "rho_quantile: " << num(fit.disturbance.rho_quantile) << "\n"
-    << "rho_quantile_level: " << num(fit.disturbance.quantile_level) << "\n";
+  const DisturbanceEstimate& d = fit.disturbance;
+  o << "rho: " << num(d.rho) << "\n"
+    << "rho_max: " << num(d.rho_max) << "\n"
+    << "rho_quantile: " << num(d.rho_quantile) << "\n"
+    << "rho_quantile_level: " << num(d.quantile_level) << "\n"
+    << "rho_confidence: " << num(d.confidence) << "\n"
+    << "rho_bound_level: " << num(d.bound_level) << "\n"
+    << "disturbance_cutoff_hz: " << num(fit.disturbance_cutoff_hz) << "\n";
   if (!fit.warnings.empty()) {
     o << "warnings:\n";
     for (const auto& w : fit.warnings) o << "  - " << quoted(w) << "\n";

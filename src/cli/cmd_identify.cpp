@@ -39,7 +39,9 @@ struct IdentifyArgs {
   double segment = 4.0;
   double robust_scale = 0.05;
   double cutoff = 4.0;
-  double quantile = 0.99;
+  double quantile = 0.95;
+  double confidence = 0.90;
+  double disturbance_cutoff = 1.0;
   bool sinusoid = false;
   bool quiet = false;
 };
@@ -53,8 +55,9 @@ std::string guess_format(const std::string& file) {
 est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std::string& format) {
   std::optional<est::ColumnMapping> mapping;
   if (!a.mapping_file.empty() || !a.map.empty()) {
-    est::ColumnMapping m =
-        (format == "csv" || format == "ulog") ? est::ColumnMapping{} : est::mapping_preset(format);
+    est::ColumnMapping m = (format == "csv" || format == "ulog")
+                               ? est::ColumnMapping{}
+                               : est::preset_for_log(format, file);
     if (!a.mapping_file.empty()) {
       std::ifstream in(a.mapping_file);
       if (!in) throw std::runtime_error(a.mapping_file + ": cannot open the column mapping");
@@ -87,6 +90,8 @@ int identify(const IdentifyArgs& a, bool& writing) {
   opt.robust_loss_scale = a.robust_scale;
   opt.smoothing_cutoff_hz = a.cutoff;
   opt.rho_quantile_level = a.quantile;
+  opt.rho_confidence = a.confidence;
+  opt.disturbance_cutoff_hz = a.disturbance_cutoff;
   opt.fit_disturbance_sinusoid = a.sinusoid;
 
   const est::FlightRecord raw = read(a.log, a, format);
@@ -131,8 +136,13 @@ int identify(const IdentifyArgs& a, bool& writing) {
                 << ch.validation.nrmse_position << ", tracking error "
                 << ch.validation.nrmse_tracking_error << "\n";
     }
-    std::cerr << "  rho " << fit.disturbance.rho << " (quantile " << fit.disturbance.quantile_level
-              << ": " << fit.disturbance.rho_quantile << ")\nwrote " << a.out << "/model.yaml\n";
+    const est::DisturbanceEstimate& d = fit.disturbance;
+    std::cerr << "  rho " << d.rho << " (per channel:";
+    for (const auto& ch : fit.channels)
+      std::cerr << " " << ch.name << " " << ch.disturbance_bound << " (noise sigma "
+                << ch.disturbance_noise << ")";
+    std::cerr << "; " << d.quantile_level << "-quantile bounds at confidence " << d.confidence
+              << "; raw max |d^| " << d.rho_max << ")\nwrote " << a.out << "/model.yaml\n";
   }
   return 0;
 }
@@ -182,7 +192,13 @@ void add_identify_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--cutoff", a->cutoff, "Smoothing cutoff before differentiation, Hz")
       ->capture_default_str();
-  cmd->add_option("--quantile", a->quantile, "Quantile of |d^| reported beside its maximum")
+  cmd->add_option("--quantile", a->quantile,
+                  "Quantile p of each |d^_i| that its bound (and rho) stands for")
+      ->capture_default_str();
+  cmd->add_option("--confidence", a->confidence, "Confidence of the upper bound on that quantile")
+      ->capture_default_str();
+  cmd->add_option("--disturbance-cutoff", a->disturbance_cutoff,
+                  "Smoothing cutoff of the signals d^ is computed from, Hz")
       ->capture_default_str();
   cmd->add_flag("--sinusoid", a->sinusoid, "Fit a sinusoid to each channel of d^(t)");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");

@@ -1,6 +1,9 @@
 #include "wayguide/io/guidance_registry.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <limits>
 
 #include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/guidance/excitation.hpp"
@@ -33,6 +36,65 @@ ExcitationParams read_excitation(YamlMap& p) {
   return e;
 }
 
+// κ(0) at the bound the log implies, so that the sliding mode holds from t = 0. The proof of
+// Prop. 1 needs κ1 > ‖B1 γ‖, κ2 > B2 |γz|, κ3 > B3 |β| with B1 = diag(K3,11, K3,22),
+// B2 = K3,33, B3 = K1,33. With each channel's own bound b (identify's disturbance_bound):
+// κ1 = m ‖(K3,11 b_x, K3,22 b_y)‖₂, κ2 = m K3,33 b_z, κ3 = m K1,33 b_ψ. With one bound ρ on the
+// whole vector: κ1 = m ‖B1‖ ρ (the induced 2-norm, max(K3,11, K3,22)), κ2 = m K3,33 ρ,
+// κ3 = m K1,33 ρ.
+Eigen::Vector3d kappa0_from_rho(YamlMap& p, const GuidanceContext& ctx) {
+  YamlMap k = p.map("kappa0_from_rho");
+  const double margin = k.positive("margin", 1.0);
+  const bool given = k.has("rho");
+  const double rho = given ? k.nonnegative("rho", 0.0) : ctx.rho_hat;
+  k.finish();
+  const Eigen::Vector4d& K = ctx.model.stiffness;
+  const Eigen::Vector4d& b = ctx.channel_rho_hat;
+  Eigen::Vector3d kappa = Eigen::Vector3d::Zero();
+  std::string source;
+  if (!given && (b.array() >= 0.0).all()) {
+    kappa << Eigen::Vector2d(K[0] * b[0], K[1] * b[1]).norm(), K[2] * b[2], K[3] * b[3];
+    source = fmt::format("the per-channel bounds ({}, {}, {}, {})", b[0], b[1], b[2], b[3]);
+  } else if (rho >= 0.0) {
+    kappa << K.head<2>().maxCoeff() * rho, K[2] * rho, K[3] * rho;
+    source = fmt::format("rho = {}", rho);
+  } else {
+    p.fail("kappa0_from_rho",
+           "no disturbance bound known: give kappa0_from_rho.rho or guidance_model.from_file "
+           "with a rho");
+  }
+  kappa *= margin;
+  // What no vehicle can give is an error, not a flight: a lateral switching gain of g or more
+  // asks for a tilt of 45° or more from the switching term alone, and a vertical one beyond what
+  // the rotors can add to hover (or beyond g, which would cut the thrust to zero) cannot be met.
+  // Such a bound is almost always sensor noise left in d̂, not a disturbance.
+  const double g = ctx.gravity;
+  const double climb = ctx.max_total_thrust > 0.0 ? ctx.max_total_thrust / ctx.vehicle_mass - g
+                                                  : std::numeric_limits<double>::infinity();
+  const double vertical = std::min(g, climb);
+  const auto implausible = [&](const std::string& why) {
+    p.fail(
+        "kappa0_from_rho",
+        fmt::format("kappa(0) = ({:.4g}, {:.4g}, {:.4g}) from {} (margin {}) is implausible: {}; "
+                    "a bound this large is usually sensor noise left in the identified "
+                    "disturbance (identify with a lower --disturbance-cutoff, or give "
+                    "kappa0_from_rho.rho)",
+                    kappa[0], kappa[1], kappa[2], source, margin, why));
+  };
+  if (!kappa.allFinite()) implausible("it is not finite");
+  if (kappa[0] >= g)
+    implausible(
+        fmt::format("kappa1(0) = {:.4g} m/s^2 >= g = {} m/s^2 would ask for a tilt of "
+                    "45 deg or more from the switching term alone",
+                    kappa[0], g));
+  if (kappa[1] >= vertical)
+    implausible(
+        fmt::format("kappa2(0) = {:.4g} m/s^2 exceeds the {:.4g} m/s^2 the rotors can "
+                    "add to or take from hover",
+                    kappa[1], vertical));
+  return kappa;
+}
+
 AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
   a.C1 = p.positive_vector("C1", a.C1, 2);
   a.C2 = p.positive("C2", a.C2);
@@ -47,22 +109,8 @@ AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
   a.saturation =
       sat == "componentwise" ? SaturationMode::Componentwise : SaturationMode::UnitVector;
   a.global = p.boolean("global", a.global);
-  if (p.has("kappa0_from_rho")) {
-    // κ(0) at the bound the log implies (the proof of Prop. 1: κ1 > ‖B1‖ρ, κ2 > B2ρ, κ3 > B3ρ),
-    // so that the sliding mode holds from t = 0.
-    YamlMap k = p.map("kappa0_from_rho");
-    const double margin = k.positive("margin", 1.0);
-    const double rho = k.has("rho") ? k.nonnegative("rho", 0.0) : ctx.rho_hat;
-    k.finish();
-    if (rho < 0.0)
-      p.fail("kappa0_from_rho",
-             "no disturbance bound known: give kappa0_from_rho.rho or guidance_model.from_file "
-             "with a rho");
-    const double b1 = ctx.model.stiffness.head<2>().maxCoeff();  // ‖diag(K3,11, K3,22)‖₂
-    a.kappa0 = margin * rho * Eigen::Vector3d(b1, ctx.model.stiffness[2], ctx.model.stiffness[3]);
-  } else {
-    p.node("kappa0_from_rho");
-  }
+  if (p.has("kappa0_from_rho")) a.kappa0 = kappa0_from_rho(p, ctx);
+  else p.node("kappa0_from_rho");
   try {
     a.validate();
   } catch (const std::invalid_argument& e) {

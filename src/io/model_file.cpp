@@ -16,6 +16,7 @@ IdentifiedModel load_model_file(const std::string& file) {
     if (!c.has("stiffness") || !c.has("damping")) c.fail_here("needs stiffness and damping");
     m.gains.stiffness[i] = c.positive("stiffness", 1.0);
     m.gains.damping[i] = c.positive("damping", 1.0);
+    if (c.has("disturbance_bound")) m.channel_rho[i] = c.nonnegative("disturbance_bound", 0.0);
   }
   if (top.has("rho")) m.rho = top.nonnegative("rho", 0.0);
   return m;  // other keys are descriptive: no finish()

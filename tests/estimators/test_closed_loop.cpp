@@ -1,6 +1,7 @@
 // Identified model → guidance → flight, on the full 6-DOF simulator (issue 4's closed loop).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "six_dof_flight.hpp"
@@ -110,14 +111,16 @@ TEST(IdentificationClosedLoop, AgsmcOnIdentifiedGainsTracksWithin10PercentOfNomi
 TEST(IdentificationClosedLoop, KappaFromRhoHatShrinksTheEarlyExcursion) {
   const auto& f = identified();
   const ReducedModelGains g = gains_of(f.paper);
-  const double rho = f.windy_lagged.disturbance.rho;
-  ASSERT_GT(rho, 0.0);
-  // κ(0) from the proof of Prop. 1: the bound times each channel's input gain, with a margin.
-  // Margin 1: at 1.2 the paper scenario's switching chatters the attitude loop into divergence
-  // after ~20 s (docs/identification.md), whatever the early excursion.
+  ASSERT_GT(f.windy_lagged.disturbance.rho, 0.0);
+  // κ(0) from the proof of Prop. 1 as kappa0_from_rho makes it: each channel's bound times its
+  // input gain, with a margin. Margin 1: at 1.2 the paper scenario's switching chatters the
+  // attitude loop into divergence after ~20 s (docs/identification.md), whatever the early
+  // excursion.
   const double margin = 1.0;
-  const Eigen::Vector3d kappa0(margin * g.stiffness.head<2>().norm() * rho,
-                               margin * g.stiffness[2] * rho, margin * g.stiffness[3] * rho);
+  Eigen::Vector4d b;
+  for (int c = 0; c < 4; ++c) b[c] = f.windy_lagged.channels[c].disturbance_bound;
+  const Eigen::Vector3d kappa0(margin * std::hypot(g.stiffness[0] * b[0], g.stiffness[1] * b[1]),
+                               margin * g.stiffness[2] * b[2], margin * g.stiffness[3] * b[3]);
   const RunResult from_zero = fly_paper(g, Eigen::Vector3d::Zero());
   const RunResult from_rho = fly_paper(g, kappa0);
   ASSERT_EQ(from_zero.status, MissionStatus::Completed) << from_zero.reason;
@@ -127,10 +130,15 @@ TEST(IdentificationClosedLoop, KappaFromRhoHatShrinksTheEarlyExcursion) {
 }
 
 TEST(IdentificationClosedLoop, RhoHatOfLaggedModelMatchesThePaperDisturbance) {
-  // The paper's disturbance, input-referred: γ = f_d/(m K3) = 0.2/3 sin t per axis and
-  // β = τ_d/(J33 K1,33) = 0.01/(0.03·3) sin 2t, so max ‖(γ, β)‖ = 0.141 (over 40 s).
+  // The paper's disturbance, input-referred, as the closed loop feels it: γ = f_d/(m K3) =
+  // 0.2/3 sin t per axis and β = τ_d/(J33 K1,33) = 0.01/(0.03·3) sin 2t, plus the tilt the
+  // torque causes, which turns thrust sideways. Measured on the true state at hover
+  // (experiments/identified/effective_truth.py): max ‖(γ, β)‖ = 0.167, per-channel maxima
+  // (0.110, 0.110, 0.067, 0.114), whose norm is 0.204. ρ̂ = ‖b‖ bounds the former and, with exact
+  // per-channel bounds, would equal the latter.
   const auto& f = identified();
-  EXPECT_NEAR(f.windy_lagged.disturbance.rho, 0.141, 0.04);
+  EXPECT_GT(f.windy_lagged.disturbance.rho, 0.9 * 0.167);
+  EXPECT_LT(f.windy_lagged.disturbance.rho, 1.1 * 0.204);
   // On a calm flight the lagged model leaves far less unexplained than the paper's structure.
   EXPECT_LT(f.lagged.disturbance.rho, 0.5 * f.paper.disturbance.rho);
 }

@@ -26,6 +26,8 @@ struct GuidanceContext {
   double gravity = 9.81;        ///< m/s²
   double max_total_thrust = 0;  ///< N, 4 k_f ω_max²
   double rho_hat = -1.0;        ///< identified disturbance bound (input-referred), < 0 if unknown
+  /// Per-channel identified bounds (x, y, z, heading: m, m, m, rad); negative where unknown.
+  Eigen::Vector4d channel_rho_hat = Eigen::Vector4d::Constant(-1.0);
 };
 
 using GuidanceBuilder =

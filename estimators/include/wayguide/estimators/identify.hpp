@@ -12,8 +12,10 @@
 /// 3. standard errors from ceres::Covariance, scaled by the residual variance;
 /// 4. the disturbance `d̂(t)` that the fitted model leaves unexplained, input-referred as in
 ///    eqs (6)–(7): `q̈ = a_c(q, q̇, u) + k d` (with a lag: `τ_l q⃛ + q̈ = a_c + k d`), so
-///    `d̂ = (τ_l q⃛ + q̈ − a_c)/k`, with q̈, q⃛ from the smoothed logged velocity;
-///    `ρ̂ = max_t ‖d̂(t)‖` over (γ, β) and a high quantile.
+///    `d̂ = (τ_l q⃛ + q̈ − a_c)/k`, with q̈, q⃛ from the logged velocity smoothed at its own,
+///    lower cutoff (`disturbance_cutoff_hz`); per channel a bound `b_i`: the upper confidence
+///    bound of a quantile of |d̂_i| with the sensor noise's share removed, and `ρ̂ = ‖b‖`
+///    (docs/identification.md derives it).
 ///
 /// Fit quality on a validation record (gains fixed, initial state estimated, one free run):
 /// `nrmse_position = rms(q̂ − q) / rms(q − mean q)` and
@@ -40,11 +42,15 @@ class IdentificationError : public std::runtime_error {
 
 struct IdentifyOptions {
   ModelOptions model;
-  double shooting_segment_s = 4.0;        ///< length of one shooting segment, s
-  double robust_loss_scale = 0.05;        ///< Huber threshold on a segment's RMS error, m or rad
-  int max_iterations = 100;               ///< Levenberg–Marquardt iterations per channel
-  double smoothing_cutoff_hz = 4.0;       ///< zero-phase low-pass before differentiation, Hz
-  double rho_quantile_level = 0.99;       ///< the quantile of ‖d̂‖ reported beside its maximum
+  double shooting_segment_s = 4.0;   ///< length of one shooting segment, s
+  double robust_loss_scale = 0.05;   ///< Huber threshold on a segment's RMS error, m or rad
+  int max_iterations = 100;          ///< Levenberg–Marquardt iterations per channel
+  double smoothing_cutoff_hz = 4.0;  ///< zero-phase low-pass before differentiation, Hz
+  double rho_quantile_level = 0.95;  ///< p: the quantile of |d̂_i| that bounds channel i
+  double rho_confidence = 0.90;      ///< confidence of the upper bound on that quantile
+  /// Zero-phase low-pass of the signals d̂ is computed from, Hz: lower than
+  /// `smoothing_cutoff_hz`, since d̂ (an acceleration residual) amplifies the sensor noise.
+  double disturbance_cutoff_hz = 1.0;
   bool fit_disturbance_sinusoid = false;  ///< fit a + A sin(ω t + φ) to each d̂_i
   double max_delay_s = 0.3;               ///< upper bound of τ_d, s
   bool compute_covariance = true;
@@ -77,19 +83,27 @@ struct ChannelFit {
   std::optional<FitQuality> other_flight;  ///< on another flight, when given
   double rms_residual = 0.0;  ///< RMS output error on the identification part, m or rad
   int iterations = 0;
-  std::string solver_report;     ///< Ceres' brief report
-  double disturbance_max = 0.0;  ///< max |d̂_i|, m or rad
-  double disturbance_quantile = 0.0;
+  std::string solver_report;          ///< Ceres' brief report
+  double disturbance_max = 0.0;       ///< max |d̂_i|, m or rad
+  double disturbance_quantile = 0.0;  ///< the p-quantile of |d̂_i|
+  /// σ of the sensor noise's share of d̂_i, propagated from the noise estimated in the log
+  double disturbance_noise = 0.0;
+  /// b_i: the bound on |d_i| (confidence bound of the p-quantile, noise removed), m or rad
+  double disturbance_bound = 0.0;
   std::optional<Sinusoid> disturbance_sinusoid;
 };
 
 /// The input-referred disturbance the fitted model leaves unexplained.
 struct DisturbanceEstimate {
-  Eigen::VectorXd t;    ///< s
-  ChannelMatrix d_hat;  ///< (γ_x, γ_y, γ_z, β): m, m, m, rad
-  double rho = 0.0;     ///< max ‖d̂‖
-  double rho_quantile = 0.0;
-  double quantile_level = 0.99;
+  Eigen::VectorXd t;          ///< s
+  ChannelMatrix d_hat;        ///< (γ_x, γ_y, γ_z, β): m, m, m, rad
+  double rho = 0.0;           ///< ‖b‖ over the channels' bounds: what the guidance designs on
+  double rho_max = 0.0;       ///< max ‖d̂‖ (noise included)
+  double rho_quantile = 0.0;  ///< the p-quantile of ‖d̂‖ (noise included)
+  double quantile_level = 0.95;  ///< p
+  double confidence = 0.90;
+  double bound_level = 0.95;       ///< the level of the order statistic the bounds were read at
+  double effective_samples = 0.0;  ///< independent samples of d̂: duration × 2 × cutoff
 };
 
 /// The model predicted on a record (for figures and NRMSEs).
@@ -107,8 +121,10 @@ struct Identification {
   Prediction validation_prediction;
   std::optional<Prediction> other_flight_prediction;
   std::vector<std::string> warnings;
-  double step = 0.0;                 ///< s, of the identification record
-  double smoothing_cutoff_hz = 4.0;  ///< as in the options, reused by predict()
+  double step = 0.0;                   ///< s, of the identification record
+  double smoothing_cutoff_hz = 4.0;    ///< as in the options, reused by predict()
+  double disturbance_cutoff_hz = 1.0;  ///< as in the options, reused by estimate_disturbance()
+  double rho_confidence = 0.90;        ///< as in the options
   double identification_duration_s = 0.0;
   double validation_duration_s = 0.0;
 };
@@ -132,7 +148,7 @@ void evaluate_other_flight(Identification& fit, const FlightRecord& other);
 /// vehicle, with the fitted gains: for a bound measured on a disturbed flight with gains
 /// identified on a calm one.
 void estimate_disturbance(Identification& fit, const FlightRecord& record,
-                          double quantile_level = 0.99, bool sinusoid = false);
+                          double quantile_level = 0.95, bool sinusoid = false);
 
 /// Simulates one channel from the initial state `x0` over the record's setpoints (RK4 at the
 /// record step, the delay interpolated): the model's position at each sample. For tests and for
