@@ -94,6 +94,25 @@ if "$wayguide" run experiments/paper/scenario.yaml --out "results/paper-run" --r
   } >>"$tmp"
 fi
 
+# The identify-and-fly loop at several sensor-noise levels (experiments/identified).
+if [ -x "$build/wayguide" ] && "$wayguide" identify --help >/dev/null 2>&1; then
+  /usr/bin/python3 experiments/identified/run_identified.py --wayguide "$wayguide" \
+    --out "results/identified${quick:+-quick}" $quick >/dev/null 2>&1 || true
+  if [ -f "results/identified${quick:+-quick}/tables.md" ]; then
+    {
+      echo
+      echo "## Identify and fly"
+      echo
+      awk 'NR>1 && /^$/ && started {exit} NR>1 && !/^#/ && !/^$/ {started=1; print}' experiments/identified/README.md
+      echo
+      echo "Script: [\`experiments/identified/run_identified.py\`](../experiments/identified/run_identified.py)"
+      echo "(README there); means over the seeds, a new flight (seed + 1000) for every design."
+      echo
+      cat "results/identified${quick:+-quick}/tables.md"
+    } >>"$tmp"
+  fi
+fi
+
 if [ "$bench" = 1 ] && [ -x "$build/bench/campaign/bench_campaign" ]; then
   {
     echo
