@@ -33,4 +33,5 @@ settings:
 trajectories: {seed: 1, settings: [random_phase]}
 quick:
   seeds: 2
+  waypoints: 1
   duration: 8

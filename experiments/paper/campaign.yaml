@@ -11,4 +11,5 @@ settings:
   - name: paper
 trajectories: {seed: 1, settings: [paper]}
 quick:
+  waypoints: 1
   duration: 10

@@ -28,5 +28,6 @@ settings:
 trajectories: {seed: 1, settings: [pole=2]}
 quick:
   seeds: 1
-  duration: 6
+  waypoints: 1
+  duration: 8
   settings: [epsilon1=0.01, epsilon1=0.6, pole=3]

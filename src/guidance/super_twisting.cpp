@@ -121,7 +121,9 @@ GuidanceDiagnostics SuperTwistingGuidance::diagnostics() const {
   d.has_sliding_variables = true;
   d.sliding_variable = s_;
   d.has_switching_gains = true;
+  d.gain = GuidanceDiagnostics::Gain::Alpha;
   d.switching_gain = alpha_;
+  d.switching_gain_max = params_.alpha_max;
   return d;
 }
 

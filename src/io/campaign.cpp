@@ -170,7 +170,40 @@ struct Setting {
   std::vector<std::pair<std::string, YAML::Node>> set;  // path → value
   std::vector<std::pair<std::string, double>> scale;    // path → factor
   MeasurementParams measurement;
+  InitialConditionDraws initial;
 };
+
+RandomVector read_random_vector(YamlMap& parent, const std::string& key) {
+  RandomVector v;
+  if (!parent.has(key)) {
+    parent.node(key);
+    return v;
+  }
+  YamlMap m = parent.map(key);
+  const int shapes = int{m.has("box")} + int{m.has("sphere")} + int{m.has("ball")};
+  if (shapes != 1) m.fail_here("give exactly one of box: [a, a, a], sphere: r or ball: r");
+  if (m.has("box")) {
+    v.shape = RandomVector::Shape::Box;
+    v.half_width = m.vector("box", Eigen::Vector3d::Zero(), 3);
+    if ((v.half_width.array() < 0.0).any()) m.fail("box", "half-widths must be >= 0");
+  } else {
+    v.shape = m.has("sphere") ? RandomVector::Shape::Sphere : RandomVector::Shape::Ball;
+    const char* k = m.has("sphere") ? "sphere" : "ball";
+    v.radius = m.nonnegative(k, 0.0);
+  }
+  m.finish();
+  return v;
+}
+
+InitialConditionDraws read_initial_conditions(YamlMap m) {
+  InitialConditionDraws d;
+  d.velocity = read_random_vector(m, "velocity");
+  d.position_offset = read_random_vector(m, "position_offset");
+  d.attitude = read_random_vector(m, "attitude");
+  d.rates = read_random_vector(m, "rates");
+  m.finish();
+  return d;
+}
 
 std::vector<std::pair<std::string, YAML::Node>> read_overrides(YamlMap& map,
                                                                const std::string& key) {
@@ -201,6 +234,7 @@ std::vector<Setting> read_settings(YamlMap& top) {
     Setting base;
     base.set = read_overrides(m, "set");
     base.measurement = read_measurement(m.map("measurement"));
+    base.initial = read_initial_conditions(m.map("initial_conditions"));
     if (m.has("sweep")) {
       YamlMap sw = m.map("sweep");
       const std::string name = sw.string("name", "");
@@ -296,6 +330,43 @@ void set_duration(YAML::Node tree, double duration, const std::string& where) {
                 YAML::Node(format_number(duration)), where);
 }
 
+constexpr double kHalfPi = 1.5707963267948966;
+
+// Quick mode's shorter mission: the first `count` waypoints of the list.
+void keep_first_waypoints(YAML::Node tree, std::uint64_t count) {
+  YAML::Node list = tree["waypoints"] ? tree["waypoints"]["list"] : YAML::Node();
+  if (!list || !list.IsSequence() || list.size() <= count) return;
+  YAML::Node kept(YAML::NodeType::Sequence);
+  for (std::size_t i = 0; i < count; ++i) kept.push_back(list[i]);
+  tree["waypoints"]["list"] = kept;
+}
+
+// The draws must not start a run beyond a divergence bound (it would end at its first step).
+void check_initial_draws(const SimulationConfig& sim, const InitialConditionDraws& d) {
+  const double offset = sim.initial_position_offset.norm() + d.position_offset.max_norm();
+  if (!(offset < sim.divergence.max_tracking_error))
+    throw ConfigError(fmt::format(
+        "initial_conditions.position_offset can start {} m off the reference, not below "
+        "divergence.max_tracking_error = {} m",
+        offset, sim.divergence.max_tracking_error));
+  if (d.attitude.shape == RandomVector::Shape::None) return;
+  const Vector3 base = sim.initial_attitude.value_or(Vector3::Zero());
+  const Vector3 spread = d.attitude.shape == RandomVector::Shape::Box
+                             ? Vector3(d.attitude.half_width)
+                             : Vector3::Constant(d.attitude.radius);
+  // D33 = cos α1 cos α2: the largest |α1| and |α2| give the largest tilt.
+  const double a1 = std::abs(base.x()) + spread.x();
+  const double a2 = std::abs(base.y()) + spread.y();
+  const double tilt = a1 >= kHalfPi || a2 >= kHalfPi
+                          ? kHalfPi
+                          : std::acos(std::clamp(std::cos(a1) * std::cos(a2), -1.0, 1.0));
+  if (!(tilt < sim.divergence.max_tilt))
+    throw ConfigError(
+        fmt::format("initial_conditions.attitude can tilt the vehicle by {} rad, not below "
+                    "divergence.max_tilt = {} rad",
+                    tilt, sim.divergence.max_tilt));
+}
+
 std::string measurement_text(const MeasurementParams& m) {
   return fmt::format("{},{},{},{},{}", m.position_noise, m.velocity_noise, m.heading_noise,
                      m.heading_rate_noise, m.delay);
@@ -341,6 +412,85 @@ std::mutex& prepare_mutex() {
 
 // ---- public -----------------------------------------------------------------------------------
 
+double RandomVector::max_norm() const {
+  switch (shape) {
+    case Shape::None:
+      return 0.0;
+    case Shape::Box:
+      return half_width.norm();
+    case Shape::Sphere:
+    case Shape::Ball:
+      return radius;
+  }
+  return 0.0;
+}
+
+Eigen::Vector3d RandomVector::draw(SeededRandom& rng) const {
+  if (shape == Shape::None) return Eigen::Vector3d::Zero();
+  if (shape == Shape::Box) {
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) v[i] = (2.0 * rng.uniform() - 1.0) * half_width[i];
+    return v;
+  }
+  // A uniform direction: an isotropic normal vector, normalised.
+  Eigen::Vector3d n;
+  do {
+    for (int i = 0; i < 3; ++i) n[i] = rng.normal();
+  } while (n.norm() < 1e-12);
+  n.normalize();
+  const double length = shape == Shape::Sphere ? radius : radius * std::cbrt(rng.uniform());
+  return length * n;
+}
+
+std::string RandomVector::text() const {
+  switch (shape) {
+    case Shape::None:
+      return "-";
+    case Shape::Box:
+      return fmt::format("box {} {} {}", half_width.x(), half_width.y(), half_width.z());
+    case Shape::Sphere:
+      return fmt::format("sphere {}", radius);
+    case Shape::Ball:
+      return fmt::format("ball {}", radius);
+  }
+  return "-";
+}
+
+bool InitialConditionDraws::any() const {
+  return velocity.shape != RandomVector::Shape::None ||
+         position_offset.shape != RandomVector::Shape::None ||
+         attitude.shape != RandomVector::Shape::None || rates.shape != RandomVector::Shape::None;
+}
+
+std::string InitialConditionDraws::text() const {
+  return "velocity " + velocity.text() + "; position_offset " + position_offset.text() +
+         "; attitude " + attitude.text() + "; rates " + rates.text();
+}
+
+void InitialConditionDraws::apply(std::uint64_t seed, SimulationConfig& sim) const {
+  // One stream per quantity, so that drawing one more quantity leaves the others' draws alone.
+  const auto stream = [seed](std::uint64_t k) {
+    return SeededRandom(derive_seed(seed, 0x696e6974000ULL + k));  // "init" + k
+  };
+  if (velocity.shape != RandomVector::Shape::None) {
+    SeededRandom rng = stream(0);
+    sim.initial_velocity += velocity.draw(rng);
+  }
+  if (position_offset.shape != RandomVector::Shape::None) {
+    SeededRandom rng = stream(1);
+    sim.initial_position_offset += position_offset.draw(rng);
+  }
+  if (attitude.shape != RandomVector::Shape::None) {
+    SeededRandom rng = stream(2);
+    sim.initial_attitude =
+        sim.initial_attitude.value_or(Vector3(0.0, 0.0, sim.initial_heading)) + attitude.draw(rng);
+  }
+  if (rates.shape != RandomVector::Shape::None) {
+    SeededRandom rng = stream(3);
+    sim.initial_rates += rates.draw(rng);
+  }
+}
+
 void set_yaml_path(YAML::Node tree, const std::string& path, const YAML::Node& value,
                    const std::string& where) {
   const std::vector<std::string> parts = split_path(path);
@@ -384,6 +534,11 @@ const std::vector<std::string>& campaign_columns() {
                                                    "gain_final_1",
                                                    "gain_final_2",
                                                    "gain_final_3",
+                                                   "adaptive_gain",
+                                                   "gains_at_cap",
+                                                   "gain_time_at_cap_s",
+                                                   "initial_speed_m_s",
+                                                   "initial_offset_m",
                                                    "reason",
                                                    "config_hash"};
   return columns;
@@ -443,6 +598,7 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
   }
 
   std::optional<double> duration;
+  std::optional<std::uint64_t> quick_waypoints;
   YamlMap q = top.map("quick");
   if (quick) {
     if (q.has("seeds")) {
@@ -451,6 +607,10 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
       if (seeds.size() > n) seeds.resize(n);
     }
     if (q.has("duration")) duration = q.positive("duration", 10.0);
+    if (q.has("waypoints")) {
+      quick_waypoints = q.unsigned_integer("waypoints", 1);
+      if (*quick_waypoints == 0) q.fail("waypoints", "must be >= 1");
+    }
     const std::vector<std::string> only = read_names(q, "settings");
     std::vector<Setting> kept;
     for (const Setting& s : settings)
@@ -463,7 +623,7 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
     if (!trajectory_seed || std::find(seeds.begin(), seeds.end(), *trajectory_seed) == seeds.end())
       trajectory_seed = seeds.front();
   } else {
-    for (const char* k : {"seeds", "duration", "settings", "methods"}) q.node(k);
+    for (const char* k : {"seeds", "duration", "waypoints", "settings", "methods"}) q.node(k);
   }
   q.finish();
   top.finish();
@@ -477,6 +637,7 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
       YAML::Node tree = YAML::Clone(original);
       for (const auto& [path, value] : s.set) set_yaml_path(tree, path, value, where);
       for (const auto& [path, factor] : s.scale) scale_yaml_path(tree, path, factor, where);
+      if (quick_waypoints) keep_first_waypoints(tree, *quick_waypoints);
       if (duration) set_duration(tree, *duration, where);
       YAML::Emitter emitter;
       emitter << tree;
@@ -487,9 +648,11 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
       combo.value = s.value;
       combo.yaml = emitter.c_str();
       combo.measurement = s.measurement;
+      combo.initial = s.initial;
       Scenario sc;
       try {
         sc = parse_scenario(combo.yaml, scenario_file);
+        check_initial_draws(sc.sim, s.initial);
         for (const std::string& m : methods) {
           YAML::Node params = sc.guidance_params ? sc.guidance_params[m] : YAML::Node();
           YamlMap map(params, scenario_file, "guidance." + m);
@@ -514,7 +677,8 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
           r.seed = seed;
           r.record_trajectory = traj_setting && trajectory_seed && seed == *trajectory_seed;
           r.hash = fnv1a_hex(combo.yaml + "\n" + m + "\n" + std::to_string(seed) + "\n" +
-                             measurement_text(combo.measurement));
+                             measurement_text(combo.measurement) +
+                             (combo.initial.any() ? "\n" + combo.initial.text() : ""));
           c.runs.push_back(r);
         }
       }
@@ -535,9 +699,14 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
   RunResult result;
   std::string status;
   TrajectoryRecorder trajectory;
+  double initial_speed = std::nan("");
+  double initial_offset = std::nan("");
   try {
     Scenario sc = parse_scenario(combo.yaml, combo.scenario_file);
     sc.sim.seed = run.seed;
+    combo.initial.apply(run.seed, sc.sim);
+    initial_speed = sc.sim.initial_velocity.norm();
+    initial_offset = sc.sim.initial_position_offset.norm();
     if (prepare) {
       std::lock_guard<std::mutex> lock(prepare_mutex());
       prepare(sc);
@@ -590,7 +759,12 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
   num(m.min_clearance_m);
   num(m.flight_time_s);
   for (std::size_t i = 0; i < 3; ++i)
-    num(i < m.kappa_final.size() ? m.kappa_final[i] : std::nan(""));
+    num(i < m.adaptive_gain_final.size() ? m.adaptive_gain_final[i] : std::nan(""));
+  text(m.adaptive_gain);
+  row += ',' + (m.adaptive_gain.empty() ? std::string() : std::to_string(m.adaptive_gains_at_cap));
+  num(m.adaptive_gain.empty() ? std::nan("") : m.adaptive_gain_time_at_cap_s);
+  num(initial_speed);
+  num(initial_offset);
   row += ',' + csv_quoted(result.reason);
   row += ',' + run.hash;
   if (run.record_trajectory && status != "error") out.trajectory_csv = trajectory.csv();

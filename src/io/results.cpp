@@ -143,7 +143,13 @@ nlohmann::json metrics_json(const std::string& scenario, const std::string& guid
   j["waypoints_total"] = m.waypoints_total;
   j["waypoints_reached"] = m.waypoints_reached;
   j["waypoint_reach_time_s"] = list(m.waypoint_reach_time_s);
-  j["kappa_final"] = list(m.kappa_final);
+  // κ and super-twisting's α are different gains in different units: never one key for both.
+  j[m.adaptive_gain == "alpha" ? "alpha_final" : "kappa_final"] = list(m.adaptive_gain_final);
+  if (!m.adaptive_gain.empty()) {
+    j["adaptive_gain"] = m.adaptive_gain;
+    j["adaptive_gains_at_cap"] = m.adaptive_gains_at_cap;
+    j["adaptive_gain_time_at_cap_s"] = number_or_null(m.adaptive_gain_time_at_cap_s);
+  }
   j["rms_tracking_error_m"] = number_or_null(m.rms_tracking_error_m);
   j["rms_tracking_error_after_first_waypoint_m"] =
       number_or_null(m.rms_tracking_error_after_first_waypoint_m);
@@ -177,20 +183,24 @@ std::string summary_markdown(const std::string& scenario, const std::vector<Summ
   std::ostringstream out;
   out << "# " << scenario << "\n\n"
       << "| guidance | status | waypoints | RMS error [m] | RMS error after 1st waypoint [m] "
-         "| max error [m] | RMS heading error [rad] | TV(r̄1, r̄2, r̄3, ψ̄) | κ final |\n"
-      << "|---|---|---|---|---|---|---|---|---|\n";
+         "| max error [m] | RMS heading error [rad] | TV(r̄1, r̄2, r̄3, ψ̄) | max tilt [rad] "
+         "| adaptive gain final |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const SummaryRow& row : rows) {
     const RunMetrics& m = row.result.metrics;
     std::string tv, kappa;
     for (std::size_t i = 0; i < 4; ++i)
       tv += (i ? ", " : "") + cell(m.command_total_variation[i], 3);
-    for (std::size_t i = 0; i < m.kappa_final.size(); ++i)
-      kappa += (i ? ", " : "") + cell(m.kappa_final[i], 3);
+    for (std::size_t i = 0; i < m.adaptive_gain_final.size(); ++i)
+      kappa += (i ? ", " : "") + cell(m.adaptive_gain_final[i], 3);
+    if (!kappa.empty()) kappa = (m.adaptive_gain == "alpha" ? "α " : "κ ") + kappa;
+    if (m.adaptive_gains_at_cap > 0)
+      kappa += " (" + std::to_string(m.adaptive_gains_at_cap) + " at cap)";
     out << "| " << row.guidance << " | " << to_string(row.result.status) << " | "
         << m.waypoints_reached << "/" << m.waypoints_total << " | " << cell(m.rms_tracking_error_m)
         << " | " << cell(m.rms_tracking_error_after_first_waypoint_m) << " | "
         << cell(m.max_tracking_error_m) << " | " << cell(m.rms_heading_error_rad) << " | " << tv
-        << " | " << (kappa.empty() ? "–" : kappa) << " |\n";
+        << " | " << cell(m.max_tilt_rad, 3) << " | " << (kappa.empty() ? "–" : kappa) << " |\n";
   }
   out << "\n";
   for (const SummaryRow& row : rows)
@@ -202,8 +212,8 @@ std::string summary_csv(const std::vector<SummaryRow>& rows) {
   std::string out =
       "guidance,status,waypoints_reached,waypoints_total,rms_tracking_error_m,"
       "rms_tracking_error_after_first_waypoint_m,max_tracking_error_m,rms_heading_error_rad,"
-      "tv_cmd_x,tv_cmd_y,tv_cmd_z,tv_cmd_psi,kappa1_final,kappa2_final,kappa3_final,"
-      "min_clearance_m,steps\n";
+      "tv_cmd_x,tv_cmd_y,tv_cmd_z,tv_cmd_psi,max_tilt_rad,adaptive_gain,gain_final_1,"
+      "gain_final_2,gain_final_3,adaptive_gains_at_cap,min_clearance_m,steps\n";
   for (const SummaryRow& row : rows) {
     const RunMetrics& m = row.result.metrics;
     std::string line = row.guidance + "," + to_string(row.result.status) + "," +
@@ -214,8 +224,11 @@ std::string summary_csv(const std::vector<SummaryRow>& rows) {
     put(line, m.max_tracking_error_m);
     put(line, m.rms_heading_error_rad);
     for (double tv : m.command_total_variation) put(line, tv);
+    put(line, m.max_tilt_rad);
+    line += "," + m.adaptive_gain;
     for (std::size_t i = 0; i < 3; ++i)
-      put(line, i < m.kappa_final.size() ? m.kappa_final[i] : std::nan(""));
+      put(line, i < m.adaptive_gain_final.size() ? m.adaptive_gain_final[i] : std::nan(""));
+    line += "," + std::to_string(m.adaptive_gains_at_cap);
     put(line, m.min_clearance_m);
     line += "," + std::to_string(m.steps);
     out += line + "\n";

@@ -1,5 +1,7 @@
 #include "wayguide/io/scenario.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <mutex>
@@ -176,10 +178,13 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     sc.sim.end.time_limit = s.positive("time_limit", sc.sim.end.time_limit);
     sc.sim.initial_position = vec3(s, "initial_position", Vector3::Zero());
     sc.sim.initial_heading = s.number("initial_heading", 0.0);
+    sc.sim.initial_position_offset = vec3(s, "initial_position_offset", Vector3::Zero());
+    sc.sim.initial_velocity = vec3(s, "initial_velocity", Vector3::Zero());
+    if (s.has("initial_attitude"))
+      sc.sim.initial_attitude = vec3(s, "initial_attitude", Vector3::Zero());
+    sc.sim.initial_rates = vec3(s, "initial_rates", Vector3::Zero());
     s.finish();
     if (sc.sim.step > 0.1) s.fail("step", "must be <= 0.1 s for the inner loops to be stable");
-  }
-  {
     YamlMap d = top.map("divergence");
     sc.sim.divergence.max_tracking_error =
         d.positive("max_tracking_error", sc.sim.divergence.max_tracking_error);
@@ -189,6 +194,17 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     if (sc.sim.divergence.max_fallback_fraction > 1.0)
       d.fail("max_fallback_fraction", "must be in [0, 1]");
     d.finish();
+    // A start beyond a divergence bound would end the flight at its first step.
+    if (!(sc.sim.initial_position_offset.norm() < sc.sim.divergence.max_tracking_error))
+      s.fail(
+          "initial_position_offset",
+          fmt::format("its length {} m must be below divergence.max_tracking_error = {} m",
+                      sc.sim.initial_position_offset.norm(), sc.sim.divergence.max_tracking_error));
+    if (sc.sim.initial_attitude &&
+        !(initial_tilt(*sc.sim.initial_attitude) < sc.sim.divergence.max_tilt))
+      s.fail("initial_attitude",
+             fmt::format("it tilts the vehicle by {} rad, not below divergence.max_tilt = {} rad",
+                         initial_tilt(*sc.sim.initial_attitude), sc.sim.divergence.max_tilt));
   }
   sc.sim.vehicle = read_vehicle(top.map("vehicle"));
   if (top.has("controller_vehicle"))

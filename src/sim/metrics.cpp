@@ -52,6 +52,22 @@ void MetricsAccumulator::add_clearance(double clearance) {
       std::isnan(m_.min_clearance_m) ? clearance : std::min(m_.min_clearance_m, clearance);
 }
 
+namespace {
+
+// A gain sits at its ceiling when the clamp holds it there (to round-off).
+bool at_ceiling(double gain, double ceiling) {
+  return std::isfinite(ceiling) && gain >= ceiling - 1e-12 * std::max(1.0, std::abs(ceiling));
+}
+
+}  // namespace
+
+void MetricsAccumulator::add_gains(const GuidanceDiagnostics& d, double dt) {
+  if (!d.has_switching_gains) return;
+  bool any = false;
+  for (int i = 0; i < 3; ++i) any = any || at_ceiling(d.switching_gain[i], d.switching_gain_max[i]);
+  if (any) m_.adaptive_gain_time_at_cap_s += dt;
+}
+
 RunMetrics MetricsAccumulator::finish(const std::vector<double>& reach_times,
                                       const Guidance& guidance, double flight_time) const {
   RunMetrics m = m_;
@@ -69,8 +85,12 @@ RunMetrics MetricsAccumulator::finish(const std::vector<double>& reach_times,
   m.waypoint_reach_time_s = reach_times;
   m.waypoints_reached = reach_times.size();
   const GuidanceDiagnostics d = guidance.diagnostics();
-  if (d.has_switching_gains)
-    m.kappa_final.assign(d.switching_gain.data(), d.switching_gain.data() + 3);
+  if (d.has_switching_gains) {
+    m.adaptive_gain_final.assign(d.switching_gain.data(), d.switching_gain.data() + 3);
+    m.adaptive_gain = to_string(d.gain);
+    for (int i = 0; i < 3; ++i)
+      if (at_ceiling(d.switching_gain[i], d.switching_gain_max[i])) ++m.adaptive_gains_at_cap;
+  }
   m.guidance_statistics = guidance.statistics();
   m.flight_time_s = flight_time;
   m.max_tilt_rad = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0));

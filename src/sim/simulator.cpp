@@ -28,6 +28,23 @@ const char* to_string(MissionStatus status) {
   return "unknown";
 }
 
+double initial_tilt(const Vector3& angles123) {
+  return std::acos(std::clamp(dcm_from_angles123(angles123)(2, 2), -1.0, 1.0));
+}
+
+PlantState initial_plant_state(const SimulationConfig& config) {
+  // Rotors at hover trim (thrust m g, no torque) and inner loops without memory, as the paper
+  // starts; only what the configuration names moves off that trim, so a default start is the
+  // paper's bit for bit.
+  PlantState s =
+      MultirotorPlant(config.vehicle).hover_state(config.initial_position, config.initial_heading);
+  if (!config.initial_position_offset.isZero(0.0)) s.r_g += config.initial_position_offset;
+  s.v_g = config.initial_velocity;
+  if (config.initial_attitude) s.D_bg = dcm_from_angles123(*config.initial_attitude);
+  s.w_b = config.initial_rates;
+  return s;
+}
+
 void PerfectMeasurement::measure(double /*t*/, const PlantState& truth, GuidanceInput& out) {
   out.r_g = truth.r_g;
   out.v_g = truth.v_g;
@@ -51,6 +68,9 @@ void SimulationConfig::validate() const {
   if (waypoints.empty()) fail("the waypoint list is empty");
   if (!initial_position.allFinite() || !std::isfinite(initial_heading))
     fail("the initial position and heading must be finite");
+  if (!initial_position_offset.allFinite() || !initial_velocity.allFinite() ||
+      !initial_rates.allFinite() || (initial_attitude && !initial_attitude->allFinite()))
+    fail("the initial position offset, velocity, attitude and rates must be finite");
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (end.mode == EndCondition::Mode::FixedDuration && !positive(end.duration))
     fail("simulation.duration must be > 0");
@@ -64,6 +84,23 @@ void SimulationConfig::validate() const {
     msg << "divergence.max_fallback_fraction must be in [0, 1], got "
         << divergence.max_fallback_fraction;
     fail(msg.str());
+  }
+  // A flight that starts beyond a divergence bound would end at its first step.
+  if (!(initial_position_offset.norm() < divergence.max_tracking_error)) {
+    std::ostringstream msg;
+    msg << "simulation.initial_position_offset (" << initial_position_offset.norm()
+        << " m) must be shorter than divergence.max_tracking_error = "
+        << divergence.max_tracking_error << " m";
+    fail(msg.str());
+  }
+  if (initial_attitude) {
+    const double tilt = initial_tilt(*initial_attitude);
+    if (!(tilt < divergence.max_tilt)) {
+      std::ostringstream msg;
+      msg << "simulation.initial_attitude tilts the vehicle by " << tilt
+          << " rad, not below divergence.max_tilt = " << divergence.max_tilt << " rad";
+      fail(msg.str());
+    }
   }
   environment.validate();
 }
@@ -102,7 +139,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
                              : config.end.time_limit;
   const auto max_steps = static_cast<std::size_t>(std::llround(horizon / T));
 
-  PlantState state = plant.hover_state(config.initial_position, config.initial_heading);
+  PlantState state = initial_plant_state(config);
   reference.reset(Eigen::Vector4d(config.initial_position.x(), config.initial_position.y(),
                                   config.initial_position.z(), config.initial_heading));
   supervisor.reset(config.initial_heading);
@@ -162,6 +199,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
                      state.D_bg(2, 2), input.reference, command, saturated,
                      supervisor.reached_count() > 0);
     if (check_clearance) metrics.add_clearance(config.environment.clearance(state.r_g));
+    metrics.add_gains(guidance.diagnostics(), T);
 
     if (observer) {
       record.t = t;

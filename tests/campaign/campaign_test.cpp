@@ -247,12 +247,19 @@ TEST_P(ShippedExperiment, QuickModeRunsEveryRowWithoutError) {
   EXPECT_EQ(s.total, c.runs.size());
   const auto rows = csv_rows(read(dir / "runs.csv"));
   ASSERT_EQ(rows.size(), c.runs.size() + 1);
-  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i][7], "error") << rows[i].back();
+  std::size_t completed = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_NE(rows[i][7], "error") << rows[i].back();
+    completed += rows[i][7] == "completed";
+  }
+  // Quick mode shortens the mission with the clock, so that a quick run can complete.
+  EXPECT_GT(completed, 0u) << GetParam() << ": no quick run completed";
   fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Experiments, ShippedExperiment,
-                         ::testing::Values("paper", "comparison", "robustness", "tuning"));
+                         ::testing::Values("paper", "comparison", "robustness", "tuning",
+                                           "global_term"));
 
 }  // namespace
 }  // namespace wayguide

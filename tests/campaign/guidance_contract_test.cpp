@@ -88,8 +88,8 @@ TEST_P(NewLawOnPaperScenario, VisitsEveryWaypointAndBeatsUnsupervisedAfterTheFir
   EXPECT_EQ(law.metrics.waypoints_reached, 5u);
   EXPECT_LT(law.metrics.rms_tracking_error_after_first_waypoint_m,
             0.5 * open.metrics.rms_tracking_error_after_first_waypoint_m);
-  ASSERT_EQ(law.metrics.kappa_final.size(), 3u);
-  for (double k : law.metrics.kappa_final) EXPECT_TRUE(std::isfinite(k));
+  ASSERT_EQ(law.metrics.adaptive_gain_final.size(), 3u);
+  for (double k : law.metrics.adaptive_gain_final) EXPECT_TRUE(std::isfinite(k));
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, NewLawOnPaperScenario,
@@ -100,9 +100,9 @@ TEST(FixedGainSmc, KeepsItsGainFromTheKnownBound) {
   const io::Scenario sc = io::paper_scenario();
   const RunResult r = io::run_guidance(sc, "smc_fixed", cli::make_registry());
   // 1.2 × (√2·0.2/1, 0.2/1, 0.01/0.03): never adapted.
-  EXPECT_NEAR(r.metrics.kappa_final[0], 1.2 * std::sqrt(2.0) * 0.2, 1e-12);
-  EXPECT_NEAR(r.metrics.kappa_final[1], 1.2 * 0.2, 1e-12);
-  EXPECT_NEAR(r.metrics.kappa_final[2], 1.2 * 0.01 / 0.03, 1e-12);
+  EXPECT_NEAR(r.metrics.adaptive_gain_final[0], 1.2 * std::sqrt(2.0) * 0.2, 1e-12);
+  EXPECT_NEAR(r.metrics.adaptive_gain_final[1], 1.2 * 0.2, 1e-12);
+  EXPECT_NEAR(r.metrics.adaptive_gain_final[2], 1.2 * 0.01 / 0.03, 1e-12);
 }
 
 TEST(ConventionalAsmc, EqualsAgsmcWhenTheFlightStartsOnItsReference) {

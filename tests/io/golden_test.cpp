@@ -76,7 +76,7 @@ std::string fingerprint(const std::string& law, const RunResult& result,
   s += "  reach";
   for (double t : m.waypoint_reach_time_s) s += fmt::format(" {}", t);
   s += "\n  kappa";
-  for (double k : m.kappa_final) s += fmt::format(" {}", k);
+  for (double k : m.adaptive_gain_final) s += fmt::format(" {}", k);
   s += fmt::format("\n  trajectory_hash {:016x}\n", digest.hash());
   return s + digest.sample();
 }

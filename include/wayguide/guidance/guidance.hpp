@@ -4,6 +4,7 @@
 /// vehicle state and the reference η to position and heading commands for the inner loops.
 
 #include <Eigen/Core>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -37,11 +38,25 @@ struct GuidanceInput {
 
 /// Internal signals worth logging; empty for laws without them.
 struct GuidanceDiagnostics {
+  /// Which adaptive gain `switching_gain` holds.
+  enum class Gain {
+    Kappa,  ///< the switching gains κ of eqs (23)–(25), m/s², m/s², rad/s²
+    Alpha,  ///< super-twisting's α, m^{1/2} s^{-3/2} (rad^{1/2} s^{-3/2} for ψ)
+  };
   bool has_sliding_variables = false;
   Eigen::Vector4d sliding_variable = Eigen::Vector4d::Zero();  ///< (s1x, s1y, s2, s3)
   bool has_switching_gains = false;
-  Eigen::Vector3d switching_gain = Eigen::Vector3d::Zero();  ///< (κ1, κ2, κ3)
+  Gain gain = Gain::Kappa;
+  Eigen::Vector3d switching_gain = Eigen::Vector3d::Zero();  ///< of (x–y, z, ψ)
+  /// Ceiling of each adaptive gain (infinite where it is unbounded).
+  Eigen::Vector3d switching_gain_max =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
 };
+
+/// "kappa" or "alpha".
+inline const char* to_string(GuidanceDiagnostics::Gain gain) {
+  return gain == GuidanceDiagnostics::Gain::Alpha ? "alpha" : "kappa";
+}
 
 /// How often a law with its own solver fell back instead of using a solution. Laws without a
 /// solver report zero decisions; the simulator then never calls a run degraded.

@@ -22,8 +22,35 @@
 #include "wayguide/io/guidance_registry.hpp"
 #include "wayguide/io/scenario.hpp"
 #include "wayguide/sim/measurement.hpp"
+#include "wayguide/sim/random.hpp"
 
 namespace wayguide::io {
+
+/// A random 3-vector drawn per run: uniform in a box [−a, a] per axis, on a sphere of radius r
+/// (a uniform direction at that length), or in a ball of radius r (uniform in volume).
+struct RandomVector {
+  enum class Shape { None, Box, Sphere, Ball };
+  Shape shape = Shape::None;
+  Eigen::Vector3d half_width = Eigen::Vector3d::Zero();  ///< a of the box
+  double radius = 0.0;                                   ///< r of the sphere or ball
+  /// The longest vector it can draw.
+  double max_norm() const;
+  Eigen::Vector3d draw(SeededRandom& rng) const;
+  std::string text() const;  ///< for the configuration hash
+};
+
+/// A setting's `initial_conditions:`: each run draws these from its own seed (one stream per
+/// quantity) and adds them to the scenario's simulation.initial_* values.
+struct InitialConditionDraws {
+  RandomVector velocity;         ///< m/s, ground frame
+  RandomVector position_offset;  ///< m, ground frame
+  RandomVector attitude;         ///< 1-2-3 angles, rad
+  RandomVector rates;            ///< rad/s, body frame
+  bool any() const;
+  std::string text() const;
+  /// Adds this run's draws to `sim` (deterministic in `seed`).
+  void apply(std::uint64_t seed, SimulationConfig& sim) const;
+};
 
 /// One flight of a campaign.
 struct CampaignRun {
@@ -44,6 +71,7 @@ struct CampaignCombination {
   std::string value;              ///< the swept value as written, empty when not a sweep
   std::string yaml;               ///< the scenario after the overrides, as YAML text
   MeasurementParams measurement;  ///< what the guidance sees
+  InitialConditionDraws initial;  ///< random initial conditions, drawn per run
 };
 
 struct Campaign {

@@ -78,8 +78,17 @@ struct SimulationConfig {
   ReferenceFilterParams reference;
   SupervisorParams supervisor;
   std::vector<Waypoint> waypoints;
+  /// Where the reference starts: at rest at this position and heading. The vehicle starts there
+  /// too, in hover trim, unless the initial_* offsets below say otherwise.
   Vector3 initial_position = Vector3::Zero();  ///< m
   double initial_heading = 0.0;                ///< rad
+  /// The vehicle starts at initial_position + this, m (ground frame).
+  Vector3 initial_position_offset = Vector3::Zero();
+  Vector3 initial_velocity = Vector3::Zero();  ///< v_g(0), m/s (ground frame)
+  /// 1-2-3 angles of D^{b/g}(0), rad; the third is the vehicle's heading. Unset: level, at
+  /// initial_heading.
+  std::optional<Vector3> initial_attitude;
+  Vector3 initial_rates = Vector3::Zero();  ///< ω_b(0), rad/s (body frame)
   EndCondition end;
   DivergenceParams divergence;
   Environment environment;
@@ -120,6 +129,13 @@ struct RunResult {
   std::string reason;
   RunMetrics metrics;
 };
+
+/// The plant state at t = 0: hover trim at initial_position and initial_heading, moved by the
+/// configuration's initial offset, velocity, attitude and rates.
+PlantState initial_plant_state(const SimulationConfig& config);
+
+/// The angle between z_b and z_g of the attitude with these 1-2-3 angles, rad.
+double initial_tilt(const Vector3& angles123);
 
 /// Runs one flight. The guidance, disturbance and measurement are reset at the start; the same
 /// configuration and seed give the same result bit for bit. Never throws for what happens in
