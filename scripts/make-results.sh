@@ -47,10 +47,13 @@ tmp=$(mktemp)
   echo "In every table a cell is mean ± standard deviation (worst case) over the runs where the"
   echo "metric is defined; *success* is the share of runs that reached every waypoint without"
   echo "diverging; *rank* orders the methods by success, then mean RMS tracking error."
-  echo "RMS error is ‖r − η_{1:3}‖ over the flight; TV is the total variation Σ|Δu| of a command."
+  echo "RMS error is ‖r − η_{1:3}‖ over the flight; TV is the total variation Σ|Δu| of a command"
+  echo "(the chattering), for each of r̄1, r̄2, r̄3 and ψ̄; max tilt is the largest angle between z_b"
+  echo "and z_g; *gain at cap* counts the runs whose adaptive gain (κ, or the super-twisting's α)"
+  echo "ends at its ceiling."
 } >"$tmp"
 
-for name in paper comparison robustness tuning; do
+for name in paper comparison robustness tuning global_term; do
   file="experiments/$name/campaign.yaml"
   [ -f "$file" ] || continue
   dir="results/$name${quick:+-quick}"
@@ -60,12 +63,26 @@ for name in paper comparison robustness tuning; do
   cp "$dir"/report/*.png "$figs/$name/" 2>/dev/null || true
   {
     echo
-    echo "## ${name^}"
+    title=${name//_/ }
+    echo "## ${title^}"
     echo
     if [ -f "experiments/$name/README.md" ]; then
       # The README's first paragraph after its title says what the experiment is.
       awk 'NR>1 && /^$/ && started {exit} NR>1 && !/^#/ && !/^$/ {started=1; print}' "experiments/$name/README.md"
       echo
+    fi
+    if [ -f "experiments/$name/findings.md" ]; then
+      # What the numbers show, in words (measured on these runs; update it with them).
+      cat "experiments/$name/findings.md"
+      echo
+    fi
+    if [ "$name" = global_term ]; then
+      # The reaching phase of one flight started off its reference, AGSMC against ASMC.
+      "$wayguide" run experiments/global_term/scenario.yaml -g agsmc,asmc --out "results/global_term-run" \
+        --no-plots --reproducible >/dev/null
+      /usr/bin/python3 experiments/global_term/plot_reaching.py \
+        agsmc=results/global_term-run/agsmc/timeseries.csv asmc=results/global_term-run/asmc/timeseries.csv \
+        --out "$figs/$name/reaching_phase.png" 2>/dev/null
     fi
     echo "Campaign: [\`experiments/$name/campaign.yaml\`](../experiments/$name/campaign.yaml)."
     sed -e '1,/^$/d' "$dir/report/tables.md" | sed -e 's/^### /#### /'

@@ -68,9 +68,15 @@ def fig3(name, d, out):
     axes[0].set_ylabel("sliding variables")
     axes[0].legend(fontsize=8, ncol=4)
     axes[0].grid(alpha=0.3)
-    for key, label in [("kappa1", "κ1"), ("kappa2", "κ2"), ("kappa3", "κ3")]:
+    # κ of the AGSMC family, or the super-twisting's α (its own columns: other units).
+    gains = [("kappa1", "κ1"), ("kappa2", "κ2"), ("kappa3", "κ3")]
+    ylabel = "switching gains κ"
+    if np.all(np.isnan(d["kappa1"])) and "alpha_xy" in d and not np.all(np.isnan(d["alpha_xy"])):
+        gains = [("alpha_xy", "α (x–y)"), ("alpha_z", "α (z)"), ("alpha_psi", "α (ψ)")]
+        ylabel = "super-twisting gains α"
+    for key, label in gains:
         axes[1].plot(t, d[key], lw=1.4, label=label)
-    axes[1].set_ylabel("switching gains")
+    axes[1].set_ylabel(ylabel)
     axes[1].set_xlabel("t [s]")
     axes[1].legend(fontsize=8)
     axes[1].grid(alpha=0.3)

@@ -2,7 +2,7 @@
 # phases of the six sinusoids uniformly on [0, 2π) (sum_of_sines with random_phases). A second
 # setting adds sensor noise and a 20 ms delay to the state the guidance sees. (The flight starts
 # at rest on its reference, so σ(0) = 0 and the AGSMC's global term vanishes: agsmc and asmc
-# coincide bit for bit unless noise makes σ(0) ≠ 0.)
+# coincide bit for bit unless noise makes σ(0) ≠ 0; experiments/global_term starts them off it.)
 name: comparison
 description: All guidance laws, the paper's disturbance with random phases, 50 seeds
 scenarios: [../paper/scenario.yaml]

@@ -76,7 +76,10 @@ const std::vector<std::string>& timeseries_columns() {
                                                    "sat1[-]",
                                                    "sat2[-]",
                                                    "sat3[-]",
-                                                   "sat4[-]"};
+                                                   "sat4[-]",
+                                                   "alpha_xy[m^0.5/s^1.5]",
+                                                   "alpha_z[m^0.5/s^1.5]",
+                                                   "alpha_psi[rad^0.5/s^1.5]"};
   return columns;
 }
 
@@ -114,11 +117,16 @@ std::string TimeseriesRecorder::csv() const {
     const double nan = std::nan("");
     for (int i = 0; i < 4; ++i)
       put(line, r.diagnostics.has_sliding_variables ? r.diagnostics.sliding_variable[i] : nan);
-    for (int i = 0; i < 3; ++i)
-      put(line, r.diagnostics.has_switching_gains ? r.diagnostics.switching_gain[i] : nan);
+    // κ and the super-twisting's α are different gains: each has its own columns.
+    const bool kappa =
+        r.diagnostics.has_switching_gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Kappa;
+    const bool alpha =
+        r.diagnostics.has_switching_gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Alpha;
+    for (int i = 0; i < 3; ++i) put(line, kappa ? r.diagnostics.switching_gain[i] : nan);
     line += fmt::format(",{}", r.active_waypoint + 1);
     for (double w : r.state.rotor_speed) put(line, w);
     for (bool s : r.rotors.saturated) line += s ? ",1" : ",0";
+    for (int i = 0; i < 3; ++i) put(line, alpha ? r.diagnostics.switching_gain[i] : nan);
     if (measured) {
       for (int i = 0; i < 3; ++i) put(line, r.measured_r_g[i]);
       for (int i = 0; i < 3; ++i) put(line, r.measured_v_g[i]);

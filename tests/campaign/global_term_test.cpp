@@ -54,6 +54,21 @@ void expect_error(const std::string& text, const std::string& pattern) {
   }
 }
 
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cell;
+  bool q = false;
+  for (char c : line) {
+    if (c == '"') q = !q;
+    else if (c == ',' && !q) {
+      f.push_back(cell);
+      cell.clear();
+    } else cell += c;
+  }
+  f.push_back(cell);
+  return f;
+}
+
 class FirstStep final : public StepObserver {
  public:
   void on_step(const StepRecord& r) override {
@@ -154,6 +169,27 @@ TEST(AdaptiveGain, SuperTwistingReportsAlphaAndItsCeilingNotKappa) {
   EXPECT_EQ(j["adaptive_gains_at_cap"], 2);
 }
 
+TEST(AdaptiveGain, TimeseriesKeepsAlphaOutOfTheKappaColumns) {
+  const io::Scenario sc =
+      io::parse_scenario(with_simulation_line("  initial_rates: [0, 0, 0]", "0.2"), "short.yaml");
+  io::TimeseriesRecorder recorder;
+  (void)io::run_guidance(sc, "super_twisting", cli::make_registry(), &recorder);
+  std::istringstream csv(recorder.csv());
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  const auto names = fields(header);
+  const auto cells = fields(row);
+  ASSERT_EQ(names.size(), cells.size());
+  const auto at = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(it, names.end()) << name;
+    return cells[static_cast<std::size_t>(it - names.begin())];
+  };
+  EXPECT_EQ(at("kappa1[m/s^2]"), "");
+  EXPECT_EQ(at("alpha_xy[m^0.5/s^1.5]"), "1");  // α(0) = alpha0 = 1
+}
+
 // ---- campaigns ----------------------------------------------------------------------------
 
 fs::path temp_dir(const std::string& name) {
@@ -178,21 +214,6 @@ fs::path campaign_file(const fs::path& dir, const std::string& initial_condition
                       << "    initial_conditions: " << initial_conditions << "\n"
                       << quick;
   return file;
-}
-
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> f;
-  std::string cell;
-  bool q = false;
-  for (char c : line) {
-    if (c == '"') q = !q;
-    else if (c == ',' && !q) {
-      f.push_back(cell);
-      cell.clear();
-    } else cell += c;
-  }
-  f.push_back(cell);
-  return f;
 }
 
 std::size_t column(const std::string& name) {
