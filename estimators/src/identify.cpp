@@ -509,9 +509,18 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
           fit.standard_error[i] = std::sqrt(std::max(0.0, cov[i * kParameterCount + i]) * sigma2);
         }
       }
-    } else {
-      warnings.push_back(std::string("channel ") + fit.name +
-                         ": the covariance could not be computed (the fit is rank-deficient)");
+    }
+    // A model whose uncertainty is unknown or infinite is not a result: fail, naming why.
+    for (int i = 0; i < kParameterCount; ++i) {
+      if (!free[static_cast<std::size_t>(i)] || std::isfinite(fit.standard_error[i])) continue;
+      throw IdentificationError(
+          std::string("channel ") + fit.name + ": the standard error of " + parameter_name(i) +
+          " is not finite (" +
+          (std::isnan(fit.standard_error[i])
+               ? "the covariance could not be computed: the fit is rank-deficient"
+               : "the residuals are not finite") +
+          "): the log does not determine this channel; choose a time window where its setpoint "
+          "moves, or another model structure");
     }
   }
   z0_out = x0.front()[kZ];
@@ -813,6 +822,7 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
   check_uniform(validation);
   Identification out;
   out.model = options.model;
+  out.has_standard_errors = options.compute_covariance;
   out.smoothing_cutoff_hz = options.smoothing_cutoff_hz;
   out.disturbance_cutoff_hz = options.disturbance_cutoff_hz;
   out.rho_confidence = options.rho_confidence;

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -101,6 +102,19 @@ class Header {
 };
 
 const char* kAxis[3] = {"x", "y", "z"};
+
+// The size of a log file, checked against the limit before a byte of it is read.
+std::uintmax_t log_file_size(const std::string& file, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec) throw LogError(file + ": cannot open the log (" + ec.message() + ")");
+  if (size > max_bytes) {
+    throw LogError(file + ": " + std::to_string(size) + " bytes, more than the limit of " +
+                   std::to_string(max_bytes) +
+                   " bytes for a log (raise it with wayguide identify --max-log-mb)");
+  }
+  return size;
+}
 
 }  // namespace
 
@@ -278,10 +292,16 @@ ColumnMapping parse_column_mapping(const std::string& yaml_text, const std::stri
   // (found by fuzz_column_mapping).
   try {
     if (root["preset"]) m = mapping_preset(root["preset"].as<std::string>());
+    // yaml-cpp keeps both of two equal keys when iterating but answers root[key] with the first:
+    // a key given twice is an error, not a silent choice.
+    std::map<std::string, int> seen;
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
-      if (key == "preset") continue;
       const std::string where = file + ":" + std::to_string(kv.first.Mark().line + 1);
+      if (const auto [it, inserted] = seen.emplace(key, kv.first.Mark().line); !inserted)
+        throw std::invalid_argument(where + ": '" + key + "': duplicate key (first at line " +
+                                    std::to_string(it->second + 1) + ")");
+      if (key == "preset") continue;
       std::vector<std::string> values;
       if (kv.second.IsSequence()) {
         for (const auto& v : kv.second) values.push_back(v.as<std::string>());
@@ -316,11 +336,19 @@ void apply_mapping_override(ColumnMapping& mapping, const std::string& assignmen
 FlightRecord parse_delimited_log(const std::string& text, const std::string& name,
                                  const ColumnMapping& mapping) {
   mapping.validate();
-  std::istringstream in(text);
+  // Lines are taken from `text` itself, one at a time, not from a stream holding a copy of it.
+  std::size_t next = 0;
+  const auto getline = [&text, &next](std::string& line) {
+    if (next >= text.size()) return false;
+    const std::size_t end = std::min(text.find('\n', next), text.size());
+    line.assign(text, next, end - next);
+    next = end + 1;
+    return true;
+  };
   std::string line;
   std::size_t line_no = 0;
   std::vector<std::string> header_names;
-  while (std::getline(in, line)) {
+  while (getline(line)) {
     ++line_no;
     if (trim(line).empty() || trim(line)[0] == '#') continue;
     header_names = split(strip_brackets(line, mapping.bracket_prefix_fields, line_no, name),
@@ -359,7 +387,7 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
   std::vector<std::array<double, 21>> rows;
   std::size_t dropped_nan = 0, dropped_repeat = 0;
   double first_nan_time = kNaN;
-  while (std::getline(in, line)) {
+  while (getline(line)) {
     ++line_no;
     if (trim(line).empty() || trim(line)[0] == '#') continue;
     const auto fields = split(strip_brackets(line, mapping.bracket_prefix_fields, line_no, name),
@@ -468,12 +496,16 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
   return rec;
 }
 
-FlightRecord read_delimited_log(const std::string& file, const ColumnMapping& mapping) {
+FlightRecord read_delimited_log(const std::string& file, const ColumnMapping& mapping,
+                                std::uintmax_t max_bytes) {
+  const std::uintmax_t size = log_file_size(file, max_bytes);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw LogError(file + ": cannot open the log");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_delimited_log(ss.str(), file, mapping);
+  // Read once into a string of the file's size: no stream buffer copies beside it.
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return parse_delimited_log(text, file, mapping);
 }
 
 bool log_has_measured_columns(const std::string& file) {
@@ -490,16 +522,21 @@ ColumnMapping preset_for_log(const std::string& format, const std::string& file)
 }
 
 FlightRecord read_flight_log(const std::string& file, const std::string& format,
-                             const std::optional<ColumnMapping>& mapping) {
-  if (format == "ulog") return flight_record_from_ulog(read_ulog(file), file);
+                             const std::optional<ColumnMapping>& mapping,
+                             std::uintmax_t max_bytes) {
+  if (format == "ulog") {
+    (void)log_file_size(file, max_bytes);
+    return flight_record_from_ulog(read_ulog(file), file);
+  }
   if (format == "csv") {
     if (!mapping) {
       throw std::invalid_argument("--format csv needs a column mapping (--mapping FILE or --map)");
     }
-    return read_delimited_log(file, *mapping);
+    return read_delimited_log(file, *mapping, max_bytes);
   }
   if (format == "wayguide" || format == "acsl" || format == "nanobench") {
-    FlightRecord rec = read_delimited_log(file, mapping ? *mapping : preset_for_log(format, file));
+    FlightRecord rec =
+        read_delimited_log(file, mapping ? *mapping : preset_for_log(format, file), max_bytes);
     if (!mapping && format == "wayguide" && log_has_measured_columns(file)) {
       rec.warnings.emplace_back(
           "fitted on the measured signals (meas_* columns: what the guidance saw), not the "

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -46,8 +47,21 @@ FlightRecord resample(const FlightRecord& record, double step) {
   if (!(step > 0.0)) throw LogError(record.source + ": resampling step must be > 0");
   if (record.size() < 2) throw LogError(record.source + ": fewer than two samples to resample");
   const double t0 = record.t(0);
-  const auto n =
-      static_cast<Eigen::Index>(std::floor((record.duration() + 1e-9 * step) / step)) + 1;
+  // Bounded before anything is allocated: one time stamp of 1e12 s in a 60 s log would
+  // otherwise ask for 1e14 samples. Resampling never needs more than a few times the samples it
+  // has, even at a finer step than the log's.
+  const double samples = std::floor((record.duration() + 1e-9 * step) / step) + 1.0;
+  const double most = 16.0 * static_cast<double>(record.size()) + 1000.0;
+  if (!(samples <= most)) {
+    std::ostringstream msg;
+    msg << record.source << ": resampling " << record.duration() << " s at a step of " << step
+        << " s would make " << samples << " samples from " << record.size()
+        << " (more than 16 times as many): the time stamps span far more than the samples do (a "
+           "time stamp far in the future, or a long gap); choose a time window (--window) or a "
+           "step (--step)";
+    throw LogError(msg.str());
+  }
+  const auto n = static_cast<Eigen::Index>(samples);
   FlightRecord out;
   out.source = record.source;
   out.warnings = record.warnings;

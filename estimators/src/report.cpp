@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -113,9 +114,83 @@ std::string prediction_csv(const Prediction& p) {
   return o.str();
 }
 
+// Every number an output holds, checked before anything is rendered: a non-finite gain,
+// standard error, NRMSE or bound is a failed identification, never a ".nan" in model.yaml.
+class FiniteCheck {
+ public:
+  void value(const std::string& channel, const std::string& what, double v) {
+    if (std::isfinite(v)) return;
+    std::string& list = problems_[channel];
+    list += (list.empty() ? "" : ", ") + what + " = " + num_text(v);
+  }
+  void series(const std::string& channel, const std::string& what, const Eigen::VectorXd& t,
+              const Eigen::VectorXd& y) {
+    for (Eigen::Index k = 0; k < y.size(); ++k) {
+      if (std::isfinite(y(k))) continue;
+      value(channel, what + " at t = " + num(k < t.size() ? t(k) : std::nan("")), y(k));
+      return;
+    }
+  }
+  void prediction(const Prediction& p, const std::string& part) {
+    for (int c = 0; c < 4; ++c) {
+      series(kChannelNames[c], "measured " + part, p.t, p.measured.col(c));
+      series(kChannelNames[c], "predicted " + part, p.t, p.predicted.col(c));
+      series(kChannelNames[c], "setpoint " + part, p.t, p.setpoint.col(c));
+    }
+  }
+  void throw_if_any() const {
+    if (problems_.empty()) return;
+    std::string msg = "non-finite results (no output written):";
+    for (const auto& [channel, list] : problems_) msg += " " + channel + ": " + list + ";";
+    msg.pop_back();
+    throw IdentificationError(msg);
+  }
+
+ private:
+  static std::string num_text(double v) { return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"); }
+  std::map<std::string, std::string> problems_;
+};
+
+void require_finite(const Identification& fit) {
+  FiniteCheck check;
+  for (int c = 0; c < 4; ++c) {
+    const ChannelFit& ch = fit.channels[c];
+    const std::string channel = std::string("channel ") + kChannelNames[c];
+    for (int i = 0; i < kParameterCount; ++i) {
+      if (!ch.estimated[i]) continue;
+      check.value(channel, parameter_name(i), ch.value[i]);
+      if (fit.has_standard_errors)
+        check.value(channel, std::string(parameter_name(i)) + "_std", ch.standard_error[i]);
+    }
+    check.value(channel, "nrmse_position", ch.validation.nrmse_position);
+    check.value(channel, "nrmse_tracking_error", ch.validation.nrmse_tracking_error);
+    if (ch.other_flight) {
+      check.value(channel, "nrmse_position_other_flight", ch.other_flight->nrmse_position);
+      check.value(channel, "nrmse_tracking_error_other_flight",
+                  ch.other_flight->nrmse_tracking_error);
+    }
+    check.value(channel, "rms_output_error", ch.rms_residual);
+    check.value(channel, "disturbance_max", ch.disturbance_max);
+    check.value(channel, "disturbance_quantile", ch.disturbance_quantile);
+    if (ch.disturbance_sinusoid) {
+      const Sinusoid& s = *ch.disturbance_sinusoid;
+      for (const double v : {s.offset, s.amplitude, s.angular_frequency, s.phase})
+        check.value(channel, "disturbance_sinusoid", v);
+    }
+    check.series(channel, "d^", fit.disturbance.t, fit.disturbance.d_hat.col(c));
+  }
+  check.value("model", "rho", fit.disturbance.rho);
+  check.value("model", "rho_quantile", fit.disturbance.rho_quantile);
+  check.value("model", "step_s", fit.step);
+  check.prediction(fit.validation_prediction, "(validation)");
+  if (fit.other_flight_prediction) check.prediction(*fit.other_flight_prediction, "(other flight)");
+  check.throw_if_any();
+}
+
 }  // namespace
 
 std::string model_yaml(const Identification& fit, const ReportContext& ctx) {
+  require_finite(fit);
   std::ostringstream o;
   o << "# Identified by `wayguide identify` from " << ctx.log << " (" << ctx.format << ").\n"
     << "# Reduced closed-loop model per channel (docs/identification.md):\n"
@@ -138,8 +213,9 @@ std::string model_yaml(const Identification& fit, const ReportContext& ctx) {
     o << "  " << kChannelNames[c] << ":\n";
     for (int i = 0; i < kParameterCount; ++i) {
       if (!ch.estimated[i]) continue;
-      o << "    " << parameter_name(i) << ": " << num(ch.value[i]) << "\n"
-        << "    " << parameter_name(i) << "_std: " << num(ch.standard_error[i]) << "\n";
+      o << "    " << parameter_name(i) << ": " << num(ch.value[i]) << "\n";
+      if (fit.has_standard_errors)
+        o << "    " << parameter_name(i) << "_std: " << num(ch.standard_error[i]) << "\n";
     }
     o << "    nrmse_position: " << num(ch.validation.nrmse_position) << "\n"
       << "    nrmse_tracking_error: " << num(ch.validation.nrmse_tracking_error) << "\n";

@@ -1,9 +1,13 @@
 #include "wayguide/planners/ground_station.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <map>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -89,7 +93,8 @@ struct RawItem {
   std::string name;
 };
 
-void add_item(GroundStationMission& mission, const RawItem& item, double& heading) {
+void add_item(GroundStationMission& mission, const RawItem& item, double& heading,
+              double max_distance_m) {
   if (item.command != kNavWaypoint && item.command != kNavSplineWaypoint) {
     std::ostringstream msg;
     msg << item.where << ": MAV_CMD " << item.command << " (" << command_name(item.command)
@@ -118,6 +123,18 @@ void add_item(GroundStationMission& mission, const RawItem& item, double& headin
   Place place;
   place.name = item.name;
   place.pose.position_g = geodetic_to_enu(mission.home, point);
+  if (const double distance = place.pose.position_g.norm(); !(distance <= max_distance_m)) {
+    std::ostringstream msg;
+    msg.precision(10);
+    msg << item.where << ": latitude " << item.latitude << ", longitude " << item.longitude
+        << " lies " << std::llround(distance) << " m from home, more than the limit of "
+        << max_distance_m << " m (limits.max_place_distance in the scenario)";
+    if (item.latitude == 0.0 && item.longitude == 0.0)
+      msg << "; 0/0 is ArduPilot's placeholder for a waypoint without a position";
+    else if (mission.home.latitude_deg == 0.0 && mission.home.longitude_deg == 0.0)
+      msg << "; the home position is 0/0, ArduPilot's placeholder for a home not yet known";
+    throw MissionFileError(msg.str());
+  }
   place.pose.heading = heading;
   mission.places.push_back(place);
 }
@@ -159,13 +176,139 @@ Vector3 geodetic_to_enu(const GeodeticPoint& home, const GeodeticPoint& point) {
 
 namespace {
 
-GroundStationMission read_qgc_plan(const std::string& text, const std::string& file) {
+// ---- duplicate keys ------------------------------------------------------------------------
+// nlohmann_json keeps the last of two equal keys without a word; a plan file is read once more
+// through the SAX interface to reject them, with both lines. The SAX events carry no position,
+// so the text is fed through an iterator that remembers how far the parser has read: when a key
+// arrives, the lexer stands on its closing quote.
+
+class TrackingIterator {
+ public:
+  using iterator_category = std::input_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+
+  TrackingIterator(const char* p, const char** read_up_to) : p_(p), read_up_to_(read_up_to) {}
+  reference operator*() const { return *p_; }
+  TrackingIterator& operator++() {
+    ++p_;
+    *read_up_to_ = p_;
+    return *this;
+  }
+  TrackingIterator operator++(int) {
+    TrackingIterator old = *this;
+    ++*this;
+    return old;
+  }
+  bool operator==(const TrackingIterator& other) const { return p_ == other.p_; }
+  bool operator!=(const TrackingIterator& other) const { return p_ != other.p_; }
+
+ private:
+  const char* p_;
+  const char** read_up_to_;
+};
+
+class DuplicateKeySax {
+ public:
+  using json = nlohmann::json;
+  DuplicateKeySax(const std::string& text, std::string file, const char** read_up_to)
+      : text_(text), file_(std::move(file)), read_up_to_(read_up_to), counted_(text.data()) {}
+
+  bool null() { return value(); }
+  bool boolean(bool /*v*/) { return value(); }
+  bool number_integer(json::number_integer_t /*v*/) { return value(); }
+  bool number_unsigned(json::number_unsigned_t /*v*/) { return value(); }
+  bool number_float(json::number_float_t /*v*/, const json::string_t& /*text*/) { return value(); }
+  bool string(json::string_t& /*v*/) { return value(); }
+  bool binary(json::binary_t& /*v*/) { return value(); }
+  bool start_object(std::size_t /*n*/) {
+    value();
+    frames_.push_back(Frame(true));
+    return true;
+  }
+  bool end_object() {
+    frames_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t /*n*/) {
+    value();
+    frames_.push_back(Frame(false));
+    return true;
+  }
+  bool end_array() {
+    frames_.pop_back();
+    return true;
+  }
+  bool key(json::string_t& k) {
+    Frame& f = frames_.back();
+    f.key = k;
+    const std::size_t line = current_line();
+    const auto [it, inserted] = f.seen.emplace(k, line);
+    if (!inserted)
+      throw MissionFileError(file_ + ":" + std::to_string(line) + ": " + path() +
+                             ": duplicate key (first at line " + std::to_string(it->second) +
+                             "); a key may appear only once in an object");
+    return true;
+  }
+  bool parse_error(std::size_t /*position*/, const std::string& /*token*/,
+                   const nlohmann::detail::exception& /*e*/) {
+    return false;  // the DOM parse has reported syntax errors already
+  }
+
+ private:
+  struct Frame {
+    explicit Frame(bool object) : is_object(object) {}
+    bool is_object = false;
+    std::string key;
+    std::size_t index = 0;
+    std::map<std::string, std::size_t> seen;  // key -> its line
+  };
+
+  bool value() {
+    if (!frames_.empty() && !frames_.back().is_object) ++frames_.back().index;
+    return true;
+  }
+  std::string path() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.is_object) out += (out.empty() ? "" : ".") + f.key;
+      else out += "[" + std::to_string(f.index == 0 ? 0 : f.index - 1) + "]";
+    }
+    return out.empty() ? "<top>" : out;
+  }
+  // Lines are counted once over the text as the parser moves on, not from the start each time.
+  std::size_t current_line() {
+    for (; counted_ < *read_up_to_ && counted_ < text_.data() + text_.size(); ++counted_)
+      if (*counted_ == '\n') ++line_;
+    return line_;
+  }
+
+  const std::string& text_;
+  std::string file_;
+  const char** read_up_to_;
+  const char* counted_;
+  std::size_t line_ = 1;
+  std::vector<Frame> frames_;
+};
+
+void reject_duplicate_keys(const std::string& text, const std::string& file) {
+  const char* read_up_to = text.data();
+  DuplicateKeySax sax(text, file, &read_up_to);
+  nlohmann::json::sax_parse(TrackingIterator(text.data(), &read_up_to),
+                            TrackingIterator(text.data() + text.size(), &read_up_to), &sax);
+}
+
+GroundStationMission read_qgc_plan(const std::string& text, const std::string& file,
+                                   double max_distance_m) {
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw MissionFileError(file + ": not valid JSON: " + e.what());
   }
+  reject_duplicate_keys(text, file);
   if (!root.is_object() || root.value("fileType", std::string()) != "Plan")
     throw MissionFileError(file + ": not a QGroundControl plan (\"fileType\": \"Plan\" missing)");
   if (!root.contains("mission") || !root["mission"].is_object())
@@ -213,7 +356,7 @@ GroundStationMission read_qgc_plan(const std::string& text, const std::string& f
       raw.longitude = json_number(p[5], where + ".params[5]");
       raw.altitude = json_number(p[6], where + ".params[6]");
     }
-    add_item(out, raw, heading);
+    add_item(out, raw, heading, max_distance_m);
   }
   if (out.places.empty())
     throw MissionFileError(file + ": the mission has no waypoint (MAV_CMD_NAV_WAYPOINT) items");
@@ -222,18 +365,20 @@ GroundStationMission read_qgc_plan(const std::string& text, const std::string& f
 
 }  // namespace
 
-GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file) {
+GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file,
+                                    double max_distance_m) {
   // nlohmann_json throws its own exceptions for what the checks above do not catch (a number
   // past double's range, a key of the wrong type read with value(), text that is not UTF-8 in
   // an error message): each is a malformed file, reported as such (found by fuzz_mission).
   try {
-    return read_qgc_plan(text, file);
+    return read_qgc_plan(text, file, max_distance_m);
   } catch (const nlohmann::json::exception& e) {
     throw MissionFileError(file + ": malformed plan: " + e.what());
   }
 }
 
-GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file) {
+GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file,
+                                   double max_distance_m) {
   std::istringstream in(text);
   std::string line;
   std::size_t line_number = 0;
@@ -282,7 +427,7 @@ GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& f
     raw.longitude = v[9];
     raw.altitude = v[10];
     raw.name = "wp" + fields[0];
-    add_item(out, raw, heading);
+    add_item(out, raw, heading, max_distance_m);
   }
   if (!have_home) throw MissionFileError(file + ": the mission has no home item (item 0)");
   if (out.places.empty())
@@ -290,7 +435,7 @@ GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& f
   return out;
 }
 
-GroundStationMission read_mission_file(const std::string& file) {
+GroundStationMission read_mission_file(const std::string& file, double max_distance_m) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw MissionFileError(file + ": cannot open the mission file");
   std::ostringstream buffer;
@@ -298,8 +443,9 @@ GroundStationMission read_mission_file(const std::string& file) {
   const std::string text = buffer.str();
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw MissionFileError(file + ": the mission file is empty");
-  if (text.compare(first, 7, "QGC WPL") == 0) return parse_qgc_wpl(text.substr(first), file);
-  if (text[first] == '{') return parse_qgc_plan(text, file);
+  if (text.compare(first, 7, "QGC WPL") == 0)
+    return parse_qgc_wpl(text.substr(first), file, max_distance_m);
+  if (text[first] == '{') return parse_qgc_plan(text, file, max_distance_m);
   throw MissionFileError(file +
                          ": neither a QGroundControl .plan (JSON) nor a 'QGC WPL 110' mission");
 }

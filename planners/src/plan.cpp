@@ -93,18 +93,41 @@ void PlanOptions::validate() const {
 
 std::vector<SequenceWaypoint> split_long_steps(const Waypoint& start,
                                                const std::vector<SequenceWaypoint>& sequence,
-                                               double max_step_length, double max_heading_step) {
-  std::vector<SequenceWaypoint> out;
+                                               double max_step_length, double max_heading_step,
+                                               std::size_t max_waypoints) {
+  const auto parts_of = [&](const Waypoint& from, const Waypoint& to) {
+    double parts = 1.0;
+    if (max_step_length > 0.0)
+      parts = std::max(
+          parts, std::ceil((to.position_g - from.position_g).norm() / max_step_length - 1e-9));
+    if (max_heading_step > 0.0)
+      parts = std::max(
+          parts, std::ceil(std::abs(wrap(to.heading - from.heading)) / max_heading_step - 1e-9));
+    return parts;
+  };
+  // Counted first: a place 5000 km away at 1 m a step would be millions of waypoints.
+  double total = 0.0;
   Waypoint previous = start;
+  for (const SequenceWaypoint& w : sequence) {
+    total += parts_of(previous, w.waypoint);
+    previous = w.waypoint;
+  }
+  if (!(total <= static_cast<double>(max_waypoints))) {
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "the planned route splits into " << total << " waypoints (steps of at most "
+        << max_step_length << " m and " << max_heading_step
+        << " rad), more than limits.max_waypoints = " << max_waypoints
+        << "; raise planning.max_step_length or limits.max_waypoints";
+    throw std::invalid_argument(msg.str());
+  }
+  std::vector<SequenceWaypoint> out;
+  out.reserve(static_cast<std::size_t>(total));
+  previous = start;
   for (const SequenceWaypoint& w : sequence) {
     const Vector3 step = w.waypoint.position_g - previous.position_g;
     const double turn = wrap(w.waypoint.heading - previous.heading);
-    double parts = 1.0;
-    if (max_step_length > 0.0)
-      parts = std::max(parts, std::ceil(step.norm() / max_step_length - 1e-9));
-    if (max_heading_step > 0.0)
-      parts = std::max(parts, std::ceil(std::abs(turn) / max_heading_step - 1e-9));
-    const auto count = static_cast<std::size_t>(parts);
+    const auto count = static_cast<std::size_t>(parts_of(previous, w.waypoint));
     for (std::size_t k = 1; k < count; ++k) {
       const double f = static_cast<double>(k) / static_cast<double>(count);
       SequenceWaypoint inserted;
@@ -253,7 +276,7 @@ PlanResult plan_mission(const PlanProblem& problem, const PlanOptions& options) 
   result.sequence = split_long_steps(
       problem.start,
       trackable_sequence(problem, result.order, result.legs, options.intermediate_heading),
-      options.max_step_length, options.max_heading_step);
+      options.max_step_length, options.max_heading_step, options.max_waypoints);
 
   // What the vehicle flies is the straight segment between consecutive waypoints: certify those.
   result.min_segment_clearance = std::numeric_limits<double>::infinity();

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "wayguide/io/results.hpp"
 #include "wayguide/io/yaml_util.hpp"
 
@@ -69,16 +71,27 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
   if (has_list == has_file)
     places.fail_here(has_list ? "give either places.list or places.mission_file, not both"
                               : "give places.list or places.mission_file");
+  const io::ScenarioLimits& limits = scenario.limits;
   if (has_list) {
     const std::vector<YAML::Node> items = places.sequence("list");
-    for (std::size_t i = 0; i < items.size(); ++i)
+    for (std::size_t i = 0; i < items.size(); ++i) {
       problem.places.push_back(read_place(items[i], file, i));
+      const double distance =
+          (problem.places.back().pose.position_g - problem.start.position_g).norm();
+      if (!(distance <= limits.max_place_distance)) {
+        const io::YamlMap context(YAML::Node(YAML::NodeType::Map), file, "places");
+        throw io::ConfigError(fmt::format(
+            "{}: places.list[{}]: {:.6g} m from the start, more than limits.max_place_distance = "
+            "{} m (raise it in the scenario's limits section to allow more)",
+            context.where(items[i]), i, distance, limits.max_place_distance));
+      }
+    }
     if (problem.places.empty()) places.fail("list", "the list of places is empty");
   } else {
     std::filesystem::path mission = places.string("mission_file", "");
     if (mission.is_relative()) mission = std::filesystem::path(scenario.directory) / mission;
     try {
-      GroundStationMission m = read_mission_file(mission.string());
+      GroundStationMission m = read_mission_file(mission.string(), limits.max_place_distance);
       problem.places = std::move(m.places);
       for (const std::string& warning : m.warnings)
         std::fprintf(stderr, "wayguide: warning: %s\n", warning.c_str());
@@ -86,6 +99,12 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
       places.fail("mission_file", e.what());
     }
   }
+  // The order is planned over all pairs of places: n² legs.
+  if (problem.places.size() > limits.max_places)
+    places.fail(has_list ? "list" : "mission_file",
+                fmt::format("{} places, more than limits.max_places = {} (raise it in the "
+                            "scenario's limits section to allow more)",
+                            problem.places.size(), limits.max_places));
   if (places.has("final")) {
     const std::string final_name = places.string("final", "");
     for (std::size_t i = 0; i < problem.places.size(); ++i)
@@ -133,6 +152,7 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
           : IntermediateHeading::TravelDirection;
   options.max_step_length = planning.nonnegative("max_step_length", options.max_step_length);
   options.max_heading_step = planning.nonnegative("max_heading_step", options.max_heading_step);
+  options.max_waypoints = static_cast<std::size_t>(limits.max_waypoints);
   planning.finish();
   try {
     options.validate();

@@ -44,6 +44,7 @@ struct IdentifyArgs {
   double disturbance_cutoff = 1.0;
   bool sinusoid = false;
   bool quiet = false;
+  double max_log_mb = static_cast<double>(est::kDefaultMaxLogBytes) / (1024.0 * 1024.0);
 };
 
 std::string guess_format(const std::string& file) {
@@ -68,7 +69,10 @@ est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std
     for (const auto& kv : a.map) est::apply_mapping_override(m, kv);
     mapping = m;
   }
-  return est::read_flight_log(file, format, mapping);
+  if (!(a.max_log_mb >= 0.0 && a.max_log_mb <= 1e12))
+    throw std::invalid_argument("--max-log-mb must be between 0 and 1e12");
+  return est::read_flight_log(file, format, mapping,
+                              static_cast<std::uintmax_t>(a.max_log_mb * 1024.0 * 1024.0));
 }
 
 int identify(const IdentifyArgs& a, bool& writing) {
@@ -201,6 +205,9 @@ void add_identify_command(CLI::App& app) {
                   "Smoothing cutoff of the signals d^ is computed from, Hz")
       ->capture_default_str();
   cmd->add_flag("--sinusoid", a->sinusoid, "Fit a sinusoid to each channel of d^(t)");
+  cmd->add_option("--max-log-mb", a->max_log_mb,
+                  "Largest log file to read, MiB (a larger one is refused before it is read)")
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   cmd->callback([a] {
     bool writing = false;

@@ -10,9 +10,11 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <system_error>
 #include <thread>
@@ -95,16 +97,26 @@ bool is_index(const std::string& s) {
   return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
 }
 
+// An index into a list of `size`, or nothing: "99999999999999999999" is no index of any list,
+// not an exception from std::stoul.
+std::optional<std::size_t> list_index(const std::string& s, std::size_t size) {
+  if (!is_index(s) || s.size() > 18) return std::nullopt;
+  const auto i = static_cast<std::size_t>(std::stoull(s));
+  if (i >= size) return std::nullopt;
+  return i;
+}
+
 void set_at(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
             const YAML::Node& value, const std::string& where, const std::string& path) {
   const std::string& key = parts[i];
   const bool last = i + 1 == parts.size();
   if (node.IsSequence()) {
-    if (!is_index(key) || std::stoul(key) >= node.size())
+    const std::optional<std::size_t> index = list_index(key, node.size());
+    if (!index)
       throw ConfigError(where + ": override '" + path + "': '" + key +
                         "' is not an index of a list of " + std::to_string(node.size()));
-    YAML::Node child = node[std::stoul(key)];
-    if (last) node[std::stoul(key)] = YAML::Clone(value);
+    YAML::Node child = node[*index];
+    if (last) node[*index] = YAML::Clone(value);
     else set_at(child, parts, i + 1, value, where, path);
     return;
   }
@@ -137,8 +149,9 @@ YAML::Node find_path(YAML::Node node, const std::vector<std::string>& parts,
   YAML::Node cur = node;
   for (const std::string& key : parts) {
     YAML::Node next;
-    if (cur.IsSequence() && is_index(key) && std::stoul(key) < cur.size())
-      next = cur[std::stoul(key)];
+    const std::optional<std::size_t> index =
+        cur.IsSequence() ? list_index(key, cur.size()) : std::nullopt;
+    if (index) next = cur[*index];
     else if (cur.IsMap() && cur[key]) next = cur[key];
     else throw ConfigError(where + ": path '" + path + "' does not exist in the scenario");
     cur.reset(next);
@@ -167,6 +180,7 @@ struct Setting {
   std::string group;  // the sweep's name, or the setting's own name
   std::string parameter;
   std::string value;
+  std::string where;                                    // "file:line" of the setting, for messages
   std::vector<std::pair<std::string, YAML::Node>> set;  // path → value
   std::vector<std::pair<std::string, double>> scale;    // path → factor
   MeasurementParams measurement;
@@ -226,12 +240,14 @@ std::vector<Setting> read_settings(YamlMap& top) {
   if (items.empty()) {
     Setting s;
     s.name = s.group = "scenario";
+    s.where = top.file();
     out.push_back(s);
     return out;
   }
   for (std::size_t i = 0; i < items.size(); ++i) {
     YamlMap m(items[i], top.file(), "settings[" + std::to_string(i) + "]");
     Setting base;
+    base.where = m.where(items[i]);
     base.set = read_overrides(m, "set");
     base.measurement = read_measurement(m.map("measurement"));
     base.initial = read_initial_conditions(m.map("initial_conditions"));
@@ -282,7 +298,8 @@ std::vector<Setting> read_settings(YamlMap& top) {
   return out;
 }
 
-std::vector<std::uint64_t> read_seeds(YamlMap& top, const std::string& key) {
+std::vector<std::uint64_t> read_seeds(YamlMap& top, const std::string& key,
+                                      std::uint64_t max_runs) {
   std::vector<std::uint64_t> seeds;
   const YAML::Node node = top.yaml()[key];
   if (!node) {
@@ -295,6 +312,13 @@ std::vector<std::uint64_t> read_seeds(YamlMap& top, const std::string& key) {
     const std::uint64_t count = m.unsigned_integer("count", 1);
     m.finish();
     if (count == 0) top.fail(key, "count must be >= 1");
+    // Checked before a seed is made: {count: 1000000000000} is an error, not std::bad_alloc.
+    if (count > max_runs)
+      m.fail("count", fmt::format("{} seeds, more than limits.max_runs = {} (raise it in the "
+                                  "campaign's limits section to allow more)",
+                                  count, max_runs));
+    if (first > std::numeric_limits<std::uint64_t>::max() - (count - 1))
+      m.fail("first", "first + count - 1 is past the largest seed, 2^64 - 1");
     for (std::uint64_t i = 0; i < count; ++i) seeds.push_back(first + i);
   } else {
     for (const YAML::Node& n : top.sequence(key)) {
@@ -581,7 +605,14 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
                 << "' is not in this build; left out of the campaign\n";
     }
   }
-  std::vector<std::uint64_t> seeds = read_seeds(top, "seeds");
+  std::uint64_t max_runs = kDefaultMaxCampaignRuns;
+  {
+    YamlMap l = top.map("limits");
+    max_runs = l.unsigned_integer("max_runs", max_runs);
+    if (max_runs == 0) l.fail("max_runs", "must be >= 1");
+    l.finish();
+  }
+  std::vector<std::uint64_t> seeds = read_seeds(top, "seeds", max_runs);
   std::vector<Setting> settings = read_settings(top);
 
   std::optional<std::uint64_t> trajectory_seed;
@@ -628,12 +659,27 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
   q.finish();
   top.finish();
 
+  // The number of runs is known now, before any scenario is parsed or any run is made.
+  {
+    const long double runs = static_cast<long double>(scenario_files.size()) *
+                             static_cast<long double>(settings.size()) *
+                             static_cast<long double>(methods.size()) *
+                             static_cast<long double>(seeds.size());
+    if (runs > static_cast<long double>(max_runs))
+      top.fail(top.has("seeds") ? "seeds" : "settings",
+               fmt::format("{} scenarios x {} settings x {} methods x {} seeds = {:.4g} runs, more "
+                           "than limits.max_runs = {} (raise it in the campaign's limits section "
+                           "to allow more)",
+                           scenario_files.size(), settings.size(), methods.size(), seeds.size(),
+                           static_cast<double>(runs), max_runs));
+  }
+
   // Every combination is parsed, and every law built on it, before anything flies.
   std::size_t index = 0;
   for (const std::string& scenario_file : scenario_files) {
     const YAML::Node original = load_yaml_file(scenario_file);
     for (const Setting& s : settings) {
-      const std::string where = file + ": setting '" + s.name + "'";
+      const std::string where = s.where + ": setting '" + s.name + "'";
       YAML::Node tree = YAML::Clone(original);
       for (const auto& [path, value] : s.set) set_yaml_path(tree, path, value, where);
       for (const auto& [path, factor] : s.scale) scale_yaml_path(tree, path, factor, where);

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "wayguide/io/model_file.hpp"
 #include "wayguide/sim/disturbances.hpp"
 
@@ -65,9 +67,14 @@ InnerLoopGains read_inner_loop(YamlMap map) {
   return g;
 }
 
-std::vector<Waypoint> read_waypoint_list(YamlMap& map, const std::string& key) {
+std::vector<Waypoint> read_waypoint_list(YamlMap& map, const std::string& key,
+                                         std::uint64_t max_waypoints) {
   std::vector<Waypoint> list;
   const std::vector<YAML::Node> items = map.sequence(key);
+  if (items.size() > max_waypoints)
+    map.fail(key, fmt::format("{} waypoints, more than limits.max_waypoints = {} (raise it in the "
+                              "scenario's limits section to allow more)",
+                              items.size(), max_waypoints));
   for (std::size_t i = 0; i < items.size(); ++i) {
     const YAML::Node& item = items[i];
     const std::string where =
@@ -112,6 +119,37 @@ Obstacle read_obstacle(YamlMap map, std::size_t index) {
     map.fail_here(e.what());
   }
   return o;
+}
+
+ScenarioLimits read_limits(YamlMap map) {
+  ScenarioLimits l;
+  const auto at_least_one = [&map](const char* key, std::uint64_t fallback) {
+    const std::uint64_t v = map.unsigned_integer(key, fallback);
+    if (v == 0) map.fail(key, "must be >= 1");
+    return v;
+  };
+  l.max_steps = at_least_one("max_steps", l.max_steps);
+  l.max_waypoints = at_least_one("max_waypoints", l.max_waypoints);
+  l.max_places = at_least_one("max_places", l.max_places);
+  l.max_place_distance = map.positive("max_place_distance", l.max_place_distance);
+  map.finish();
+  return l;
+}
+
+// The number of steps is known before anything flies: a duration of 1e300 s or a step of
+// 1e-300 s is an error here, not a hang.
+void check_step_count(YamlMap& s, const EndCondition& end, double step, std::uint64_t max_steps) {
+  const bool fixed = end.mode == EndCondition::Mode::FixedDuration;
+  const char* horizon_key = fixed ? "duration" : "time_limit";
+  const double horizon = fixed ? end.duration : end.time_limit;
+  const double steps = horizon / step;
+  if (steps <= static_cast<double>(max_steps)) return;
+  // Blame the step when the horizon alone, at the default step, would be within the limit.
+  const bool step_is_why = s.has("step") && horizon / 0.01 <= static_cast<double>(max_steps);
+  s.fail(step_is_why ? "step" : horizon_key,
+         fmt::format("{} s at a step of {} s is {:.3g} steps, more than limits.max_steps = {} "
+                     "(raise it in the scenario's limits section to allow more)",
+                     horizon, step, steps, max_steps));
 }
 
 Environment read_environment(YamlMap map) {
@@ -165,6 +203,8 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
 
   sc.name = top.string("name", std::filesystem::path(file).stem().string());
   sc.sim.seed = top.unsigned_integer("seed", 1);
+  if (top.has("limits")) sc.limits = read_limits(top.map("limits"));
+  else top.node("limits");
 
   {
     YamlMap s = top.map("simulation");
@@ -185,6 +225,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     sc.sim.initial_rates = vec3(s, "initial_rates", Vector3::Zero());
     s.finish();
     if (sc.sim.step > 0.1) s.fail("step", "must be <= 0.1 s for the inner loops to be stable");
+    check_step_count(s, sc.sim.end, sc.sim.step, sc.limits.max_steps);
     YamlMap d = top.map("divergence");
     sc.sim.divergence.max_tracking_error =
         d.positive("max_tracking_error", sc.sim.divergence.max_tracking_error);
@@ -220,7 +261,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     YamlMap w = top.map("waypoints");
     sc.sim.supervisor.acceptance_radius = w.positive("acceptance_radius", 0.10);
     sc.sim.supervisor.heading_tolerance = w.positive("heading_tolerance", 0.05);
-    sc.sim.waypoints = read_waypoint_list(w, "list");
+    sc.sim.waypoints = read_waypoint_list(w, "list", sc.limits.max_waypoints);
     const bool has_places = root["places"].IsDefined();
     if (sc.sim.waypoints.empty() && !has_places)
       w.fail("list", "the waypoint list is empty (give waypoints.list, or places to plan)");
@@ -316,15 +357,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
 }
 
 Scenario parse_scenario(const std::string& text, const std::string& file) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    std::ostringstream msg;
-    msg << file << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
-    throw ConfigError(msg.str());
-  }
-  return parse_scenario_node(root, file);
+  return parse_scenario_node(parse_yaml_text(text, file), file);
 }
 
 Scenario load_scenario(const std::string& file) {

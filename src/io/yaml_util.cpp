@@ -1,10 +1,14 @@
 #include "wayguide/io/yaml_util.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <vector>
 
 namespace wayguide::io {
 namespace {
@@ -59,20 +63,108 @@ bool parse_pi_expression(const std::string& text, double& value) {
   return true;
 }
 
+// Sees the parser's events, not the loaded tree: yaml-cpp keeps only the first of two equal
+// keys, and an alias shared many times is walked once here, as it is written.
+class DuplicateKeyChecker final : public YAML::EventHandler {
+ public:
+  explicit DuplicateKeyChecker(std::string file) : file_(std::move(file)) {}
+
+  void OnDocumentStart(const YAML::Mark& /*mark*/) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override { node(mark, nullptr); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override { node(mark, nullptr); }
+  void OnScalar(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                const std::string& value) override {
+    node(mark, &value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/,
+                       YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {
+    node(mark, nullptr);
+    frames_.push_back(Frame(false));
+  }
+  void OnSequenceEnd() override { frames_.pop_back(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                  YAML::EmitterStyle::value /*style*/) override {
+    node(mark, nullptr);
+    frames_.push_back(Frame(true));
+  }
+  void OnMapEnd() override { frames_.pop_back(); }
+
+ private:
+  struct Frame {
+    explicit Frame(bool mapping) : is_map(mapping) {}
+    bool is_map = false;
+    bool expecting_key = true;
+    std::string key = "?";            // the key whose value comes next (maps)
+    std::size_t index = 0;            // the index of the next item (sequences)
+    std::map<std::string, int> seen;  // key -> its line (0-based)
+  };
+
+  std::string path() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.is_map) out += (out.empty() ? "" : ".") + f.key;
+      else out += "[" + std::to_string(f.index == 0 ? 0 : f.index - 1) + "]";
+    }
+    return out;
+  }
+
+  // Every node, key or value, passes here before its own children.
+  void node(const YAML::Mark& mark, const std::string* scalar) {
+    if (frames_.empty()) return;
+    Frame& parent = frames_.back();
+    if (!parent.is_map) {
+      ++parent.index;
+      return;
+    }
+    if (!parent.expecting_key) {
+      parent.expecting_key = true;
+      return;
+    }
+    parent.expecting_key = false;
+    parent.key = scalar ? *scalar : "?";
+    if (!scalar) return;  // a complex key: YamlMap rejects it where keys are read
+    const auto [it, inserted] = parent.seen.emplace(*scalar, mark.line);
+    if (!inserted) {
+      std::ostringstream msg;
+      msg << file_ << ":" << mark.line + 1 << ": " << path() << ": duplicate key (first at line "
+          << it->second + 1 << "); a key may appear only once in a mapping";
+      throw ConfigError(msg.str());
+    }
+  }
+
+  std::string file_;
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
-YAML::Node load_yaml_file(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
+void reject_duplicate_keys(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DuplicateKeyChecker checker(file);
+  parser.HandleNextDocument(checker);  // YAML::Load reads the first document only
+}
+
+YAML::Node parse_yaml_text(const std::string& text, const std::string& file) {
+  YAML::Node root;
   try {
-    return YAML::Load(text.str());
+    root = YAML::Load(text);
+    reject_duplicate_keys(text, file);
   } catch (const YAML::Exception& e) {
     std::ostringstream msg;
     msg << file << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
     throw ConfigError(msg.str());
   }
+  return root;
+}
+
+YAML::Node load_yaml_file(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(file + ": cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_yaml_text(text.str(), file);
 }
 
 double parse_number(const YAML::Node& value, const std::string& where) {

@@ -52,6 +52,10 @@ struct InitialConditionDraws {
   void apply(std::uint64_t seed, SimulationConfig& sim) const;
 };
 
+/// The most runs (scenarios × settings × methods × seeds) a campaign may have unless its
+/// `limits.max_runs` allows more; checked before any run is made.
+constexpr std::uint64_t kDefaultMaxCampaignRuns = 1000000;
+
 /// One flight of a campaign.
 struct CampaignRun {
   std::size_t index = 0;        ///< position in the campaign's fixed order (rows sort by it)

@@ -20,6 +20,16 @@
 
 namespace wayguide::io {
 
+/// Bounds on the work and memory a scenario may ask for, checked when it is read, before
+/// anything flies (docs/reliability.md lists them). A scenario raises them in its `limits`
+/// section.
+struct ScenarioLimits {
+  std::uint64_t max_steps = 1000000;     ///< simulation steps: duration (or time_limit) / step
+  std::uint64_t max_waypoints = 100000;  ///< waypoints, listed or planned
+  std::uint64_t max_places = 1000;       ///< places to plan a route through (the order is n²)
+  double max_place_distance = 50000.0;   ///< m, the farthest a place may lie from home
+};
+
 /// A scenario as read from its file: the simulation configuration plus what is built per run
 /// (guidance laws and disturbances are built fresh for every run from these nodes).
 struct Scenario {
@@ -38,6 +48,7 @@ struct Scenario {
   Eigen::Vector4d channel_rho_hat = Eigen::Vector4d::Constant(-1.0);
   /// What the guidance sees (`measurement:`); ideal (the true state) by default.
   MeasurementParams measurement;
+  ScenarioLimits limits;
 };
 
 /// Reads a `measurement:` mapping (position_noise, velocity_noise, heading_noise,
@@ -46,7 +57,8 @@ struct Scenario {
 MeasurementParams read_measurement(YamlMap map);
 
 /// Reads and validates a scenario file. Unknown keys, wrong types, NaN, non-positive masses or
-/// gains, an empty waypoint list: a ConfigError naming the file, the line and the key.
+/// gains, an empty waypoint list, a key given twice, more steps or waypoints than `limits`
+/// allow: a ConfigError naming the file, the line and the key.
 Scenario load_scenario(const std::string& file);
 
 /// Parses a scenario from YAML text (`file` is used in messages and to resolve relative paths).

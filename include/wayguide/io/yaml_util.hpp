@@ -64,11 +64,20 @@ class YamlMap {
   std::vector<std::string> used_;
 };
 
-/// Loads a YAML file; a syntax error names the file and line.
+/// Loads a YAML file; a syntax error or a duplicate key names the file and line.
 YAML::Node load_yaml_file(const std::string& file);
 
 /// The offset of the first byte of `text` that does not belong to well-formed UTF-8, or npos.
 std::size_t first_invalid_utf8(const std::string& text);
+
+/// Parses YAML text (`file` names it in messages). A syntax error is a ConfigError with the
+/// line; so is a key given twice in one mapping (yaml-cpp would keep the first silently), with
+/// both lines and the key's path.
+YAML::Node parse_yaml_text(const std::string& text, const std::string& file);
+
+/// Throws ConfigError for the first mapping in the first document of `text` that has a key
+/// twice (file, both lines, the key's path); a syntax error is a YAML::Exception.
+void reject_duplicate_keys(const std::string& text, const std::string& file);
 
 /// Reads a number from a scalar node, accepting `pi`-expressions such as "pi/6" or "-2*pi/3".
 double parse_number(const YAML::Node& value, const std::string& where);

@@ -121,6 +121,7 @@ struct Identification {
   Prediction validation_prediction;
   std::optional<Prediction> other_flight_prediction;
   std::vector<std::string> warnings;
+  bool has_standard_errors = true;     ///< IdentifyOptions::compute_covariance
   double step = 0.0;                   ///< s, of the identification record
   double smoothing_cutoff_hz = 4.0;    ///< as in the options, reused by predict()
   double disturbance_cutoff_hz = 1.0;  ///< as in the options, reused by estimate_disturbance()
@@ -131,7 +132,8 @@ struct Identification {
 
 /// Identifies all four channels from `identification` and scores them on `validation`. Throws
 /// LogError for a record that is not uniformly sampled or too short for one shooting segment,
-/// IdentificationError when a channel's fit fails (non-finite, solver failure).
+/// IdentificationError when a channel's fit fails (non-finite gains or standard errors, solver
+/// failure), naming the channel and the reason.
 Identification identify(const FlightRecord& identification, const FlightRecord& validation,
                         const IdentifyOptions& options);
 

@@ -9,6 +9,7 @@
 /// warning); a missing column is an error naming the column and listing the header; a gap
 /// (a step > 5× the median step) is a warning with its time, and resampling interpolates it.
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -72,15 +73,24 @@ ColumnMapping parse_column_mapping(const std::string& yaml_text, const std::stri
 /// `position=px:py:pz`). Throws std::invalid_argument naming the key.
 void apply_mapping_override(ColumnMapping& mapping, const std::string& assignment);
 
-/// Reads a delimited log. Throws LogError (file, row, column, reason).
-FlightRecord read_delimited_log(const std::string& file, const ColumnMapping& mapping);
+/// The largest log file read unless the caller allows more (`wayguide identify --max-log-mb`):
+/// 256 MiB. Reading a delimited log of N bytes holds the text once and at most 21 numbers per
+/// row of at least 14 bytes, about 26 N in all; a larger file is refused before it is read.
+constexpr std::uintmax_t kDefaultMaxLogBytes = 256ull * 1024 * 1024;
+
+/// Reads a delimited log. Throws LogError (file, row, column, reason), and for a file larger
+/// than `max_bytes` before reading it.
+FlightRecord read_delimited_log(const std::string& file, const ColumnMapping& mapping,
+                                std::uintmax_t max_bytes = kDefaultMaxLogBytes);
 /// Same, from text already in memory (`name` is used in messages).
 FlightRecord parse_delimited_log(const std::string& text, const std::string& name,
                                  const ColumnMapping& mapping);
 
 /// Reads a log by format name: wayguide, csv (needs `mapping`), acsl, nanobench, ulog. Without
 /// a mapping, a wayguide log is read with preset_for_log() (its measured columns when it has them).
+/// A file larger than `max_bytes` is a LogError before it is read, whatever its format.
 FlightRecord read_flight_log(const std::string& file, const std::string& format,
-                             const std::optional<ColumnMapping>& mapping = std::nullopt);
+                             const std::optional<ColumnMapping>& mapping = std::nullopt,
+                             std::uintmax_t max_bytes = kDefaultMaxLogBytes);
 
 }  // namespace wayguide::estimators

@@ -46,16 +46,26 @@ class MissionFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The farthest a waypoint may lie from home unless the caller allows more, m (a scenario's
+/// `limits.max_place_distance`). Farther is a MissionFileError naming the item: a mission that
+/// spans a continent is a placeholder (ArduPilot's 0/0 latitude/longitude) or a typo, and
+/// planning through it would split it into millions of waypoints.
+constexpr double kDefaultMaxMissionDistance = 50000.0;
+
 /// Parses a QGroundControl .plan (JSON: mission.items[], mission.plannedHomePosition). Keeps
 /// SimpleItems with MAV_CMD_NAV_WAYPOINT (16) or MAV_CMD_NAV_SPLINE_WAYPOINT (82); other commands
-/// and complex items (surveys, ...) are left out with a warning.
-GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file);
+/// and complex items (surveys, ...) are left out with a warning. A key given twice in one JSON
+/// object is a MissionFileError with both lines.
+GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file,
+                                    double max_distance_m = kDefaultMaxMissionDistance);
 
 /// Parses a "QGC WPL 110" mission: tab-separated INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 LAT LON
 /// ALT AUTOCONTINUE; item 0 is the home position.
-GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file);
+GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file,
+                                   double max_distance_m = kDefaultMaxMissionDistance);
 
 /// Reads either format, told apart by content (a "QGC WPL" first line or a JSON object).
-GroundStationMission read_mission_file(const std::string& file);
+GroundStationMission read_mission_file(const std::string& file,
+                                       double max_distance_m = kDefaultMaxMissionDistance);
 
 }  // namespace wayguide::planners

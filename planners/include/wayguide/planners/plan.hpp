@@ -6,6 +6,7 @@
 /// where a leg bends.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,9 @@ struct PlanOptions {
   /// gains stay tame; 0 disables the split.
   double max_step_length = 1.0;
   double max_heading_step = 0.5;
+  /// The most waypoints the split sequence may have (a scenario's `limits.max_waypoints`):
+  /// more is an error before they are made.
+  std::size_t max_waypoints = 100000;
   std::uint32_t seed = 1;  ///< OMPL's generator is seeded with it at the start of plan_mission()
   void validate() const;
 };
@@ -93,10 +97,11 @@ std::vector<SequenceWaypoint> trackable_sequence(const PlanProblem& problem,
 
 /// Splits every step longer than `max_step_length` (m) or turning more than `max_heading_step`
 /// (rad) into equal parts; the inserted waypoints lie on the segment, so its clearance holds.
-/// A limit of 0 is no limit.
-std::vector<SequenceWaypoint> split_long_steps(const Waypoint& start,
-                                               const std::vector<SequenceWaypoint>& sequence,
-                                               double max_step_length, double max_heading_step);
+/// A limit of 0 is no limit. Throws std::invalid_argument, before splitting, when the result
+/// would hold more than `max_waypoints`.
+std::vector<SequenceWaypoint> split_long_steps(
+    const Waypoint& start, const std::vector<SequenceWaypoint>& sequence, double max_step_length,
+    double max_heading_step, std::size_t max_waypoints = std::numeric_limits<std::size_t>::max());
 
 /// The table of `wayguide plan`: order, leg lengths, totals against the straight-line bound,
 /// planning time, exact or heuristic (Markdown).
