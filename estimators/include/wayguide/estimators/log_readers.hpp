@@ -74,8 +74,8 @@ ColumnMapping parse_column_mapping(const std::string& yaml_text, const std::stri
 void apply_mapping_override(ColumnMapping& mapping, const std::string& assignment);
 
 /// The largest log file read unless the caller allows more (`wayguide identify --max-log-mb`):
-/// 256 MiB. Reading a delimited log of N bytes holds the text once and at most 21 numbers per
-/// row of at least 14 bytes, about 26 N in all; a larger file is refused before it is read.
+/// 256 MiB, refused before a byte is read. Reading a delimited log holds its text once and 21
+/// numbers per data row, twice (while reading, then in the record).
 constexpr std::uintmax_t kDefaultMaxLogBytes = 256ull * 1024 * 1024;
 
 /// Reads a delimited log. Throws LogError (file, row, column, reason), and for a file larger
