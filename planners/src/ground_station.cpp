@@ -225,7 +225,7 @@ class DuplicateKeySax {
   bool binary(json::binary_t& /*v*/) { return value(); }
   bool start_object(std::size_t /*n*/) {
     value();
-    frames_.push_back(Frame(true));
+    frames_.emplace_back(true);
     return true;
   }
   bool end_object() {
@@ -234,7 +234,7 @@ class DuplicateKeySax {
   }
   bool start_array(std::size_t /*n*/) {
     value();
-    frames_.push_back(Frame(false));
+    frames_.emplace_back(false);
     return true;
   }
   bool end_array() {

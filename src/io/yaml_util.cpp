@@ -80,13 +80,13 @@ class DuplicateKeyChecker final : public YAML::EventHandler {
   void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/,
                        YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {
     node(mark, nullptr);
-    frames_.push_back(Frame(false));
+    frames_.emplace_back(false);
   }
   void OnSequenceEnd() override { frames_.pop_back(); }
   void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
                   YAML::EmitterStyle::value /*style*/) override {
     node(mark, nullptr);
-    frames_.push_back(Frame(true));
+    frames_.emplace_back(true);
   }
   void OnMapEnd() override { frames_.pop_back(); }
 
