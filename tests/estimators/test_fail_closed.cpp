@@ -154,6 +154,18 @@ TEST(IdentifyFailClosed, ALogWhereOnlyOneAxisMovesIsAFailureNamingAChannel) {
   expect_fail_closed(o);
 }
 
+// The hostile ULog where only x moves (tests/data/hostile/): its other channels once came out
+// with NaN standard errors and exit 0.
+TEST(IdentifyFailClosed, TheXOnlyUlogIsAFailureWithoutAModel) {
+  const fs::path dir = temp_dir("x_only");
+  const int rc = run_cli(
+      {"identify", std::string(WAYGUIDE_TEST_DATA_DIR) + "/hostile/ulog-x-only-nan-model.ulg", "-q",
+       "--out", (dir / "out").string()});
+  EXPECT_NE(rc, 0);
+  EXPECT_FALSE(fs::exists(dir / "out" / "model.yaml"));
+  fs::remove_all(dir);
+}
+
 TEST(IdentifyFailClosed, OneTimeStampFarInTheFutureIsAnErrorNotAHugeResampling) {
   // The last row stamped 1e12 s: resampled at 0.01 s, 1e14 samples.
   const std::string& csv = good_csv();
