@@ -172,6 +172,8 @@ void require_finite(const Identification& fit) {
     check.value(channel, "rms_output_error", ch.rms_residual);
     check.value(channel, "disturbance_max", ch.disturbance_max);
     check.value(channel, "disturbance_quantile", ch.disturbance_quantile);
+    check.value(channel, "disturbance_noise", ch.disturbance_noise);
+    check.value(channel, "disturbance_bound", ch.disturbance_bound);
     if (ch.disturbance_sinusoid) {
       const Sinusoid& s = *ch.disturbance_sinusoid;
       for (const double v : {s.offset, s.amplitude, s.angular_frequency, s.phase})
@@ -181,6 +183,7 @@ void require_finite(const Identification& fit) {
   }
   check.value("model", "rho", fit.disturbance.rho);
   check.value("model", "rho_quantile", fit.disturbance.rho_quantile);
+  check.value("model", "rho_max", fit.disturbance.rho_max);
   check.value("model", "step_s", fit.step);
   check.prediction(fit.validation_prediction, "(validation)");
   if (fit.other_flight_prediction) check.prediction(*fit.other_flight_prediction, "(other flight)");
