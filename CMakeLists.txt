@@ -1,9 +1,11 @@
-cmake_minimum_required(VERSION 3.20)
+cmake_minimum_required(VERSION 3.21)
 project(wayguide VERSION 0.1.0 LANGUAGES CXX)
 
 # ---- options --------------------------------------------------------------------------------
-option(WAYGUIDE_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(WAYGUIDE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Tests and benchmarks are built by default only when wayguide is the top-level project, not when
+# another project pulls it in with add_subdirectory or FetchContent.
+option(WAYGUIDE_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(WAYGUIDE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(WAYGUIDE_WITH_MPC "Build the Ipopt MPC guidance (mpc/)" ON)
 option(WAYGUIDE_WITH_PLANNERS "Build the OMPL waypoint planners (planners/)" ON)
 option(WAYGUIDE_WITH_ESTIMATORS "Build the Ceres closed-loop identification (estimators/)" ON)
@@ -14,6 +16,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -32,13 +35,27 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+# ---- version and build provenance ------------------------------------------------------------
+set(WAYGUIDE_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(cmake/version.hpp.in ${WAYGUIDE_GENERATED}/include/wayguide/version.hpp @ONLY)
+set(WAYGUIDE_BUILD_INFO_CPP ${WAYGUIDE_GENERATED}/build_info.cpp)
+set(WAYGUIDE_BUILD_INFO_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+  -DOUT=${WAYGUIDE_BUILD_INFO_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/write_build_info.cmake)
+execute_process(COMMAND ${WAYGUIDE_BUILD_INFO_COMMAND})
+# Re-read the commit at every build; the file changes (and one file recompiles) only when it does.
+add_custom_target(wayguide_build_info COMMAND ${WAYGUIDE_BUILD_INFO_COMMAND}
+  BYPRODUCTS ${WAYGUIDE_BUILD_INFO_CPP} VERBATIM)
+
 # ---- the core: math → vehicle → control → guidance → sim. Eigen only. -----------------------
 file(GLOB WAYGUIDE_CORE_SOURCES CONFIGURE_DEPENDS
   src/math/*.cpp src/vehicle/*.cpp src/control/*.cpp src/guidance/*.cpp src/sim/*.cpp)
-add_library(wayguide_core ${WAYGUIDE_CORE_SOURCES})
+add_library(wayguide_core ${WAYGUIDE_CORE_SOURCES} ${WAYGUIDE_BUILD_INFO_CPP})
 add_library(wayguide::core ALIAS wayguide_core)
+add_dependencies(wayguide_core wayguide_build_info)
 target_include_directories(wayguide_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${WAYGUIDE_GENERATED}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(wayguide_core PUBLIC Eigen3::Eigen)
 target_compile_options(wayguide_core PRIVATE ${WAYGUIDE_WARNINGS})
 
@@ -47,6 +64,8 @@ file(GLOB WAYGUIDE_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
 add_library(wayguide_io ${WAYGUIDE_IO_SOURCES})
 add_library(wayguide::io ALIAS wayguide_io)
 target_link_libraries(wayguide_io PUBLIC wayguide_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
+set_target_properties(wayguide_core PROPERTIES EXPORT_NAME core)
+set_target_properties(wayguide_io PROPERTIES EXPORT_NAME io)
 target_compile_options(wayguide_io PRIVATE ${WAYGUIDE_WARNINGS})
 # Only the file that finds the helper scripts knows the source tree's path, so nothing else is
 # rebuilt (or cached apart) for a checkout at another place.
@@ -96,6 +115,40 @@ endif()
 add_executable(wayguide src/cli/main.cpp)
 target_link_libraries(wayguide PRIVATE wayguide_app)
 target_compile_options(wayguide PRIVATE ${WAYGUIDE_WARNINGS})
+
+# ---- install: the libraries, their headers, the command, its helper scripts, a package config --
+install(TARGETS wayguide_core wayguide_io EXPORT wayguideTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/wayguide DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${WAYGUIDE_GENERATED}/include/wayguide/version.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wayguide)
+foreach(ext IN ITEMS mpc planners estimators)
+  string(TOUPPER ${ext} ext_upper)
+  set(WAYGUIDE_EXPORT_${ext_upper} FALSE)
+  if(TARGET wayguide_${ext})
+    set(WAYGUIDE_EXPORT_${ext_upper} TRUE)
+    set_target_properties(wayguide_${ext} PROPERTIES EXPORT_NAME ${ext})
+    target_include_directories(wayguide_${ext} PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    install(TARGETS wayguide_${ext} EXPORT wayguideTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(DIRECTORY ${ext}/include/wayguide DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+endforeach()
+install(TARGETS wayguide RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The binary finds these as ../share/wayguide/tools beside itself (io::helper_script).
+install(DIRECTORY tools/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wayguide/tools
+  FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/wayguide)
+install(FILES LICENSE CITATION.cff CHANGELOG.md README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+include(CMakePackageConfigHelpers)
+set(WAYGUIDE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/wayguide)
+install(EXPORT wayguideTargets NAMESPACE wayguide:: DESTINATION ${WAYGUIDE_CMAKE_DIR})
+configure_package_config_file(cmake/wayguideConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/wayguideConfig.cmake INSTALL_DESTINATION ${WAYGUIDE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/wayguideConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wayguideConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/wayguideConfigVersion.cmake DESTINATION ${WAYGUIDE_CMAKE_DIR})
 
 if(WAYGUIDE_BUILD_TESTS)
   enable_testing()

@@ -20,3 +20,8 @@ foreach(part IN ITEMS mpc planners estimators campaign)
     endif()
   endif()
 endforeach()
+
+# The installed tree: find_package(wayguide) from a project outside, --version, the helper scripts.
+add_test(NAME Install.ConsumerBuildsAgainstInstalledWayguide
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.ConsumerBuildsAgainstInstalledWayguide PROPERTIES TIMEOUT 300)

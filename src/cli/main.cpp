@@ -3,9 +3,11 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #include "wayguide/io/interrupt.hpp"
+#include "wayguide/version.hpp"
 
 int main(int argc, char** argv) {
   // Before any other thread starts: SIGINT and SIGTERM then end a command cleanly (exit 130/143).
@@ -13,6 +15,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "wayguide: waypoint guidance of multirotor aerial vehicles (AGSMC and baselines).\n"
       "Run `wayguide <command> --help` for the options of a command."};
+  app.set_version_flag("--version", std::string("wayguide ") + wayguide::version_string() + " (" +
+                                        wayguide::build_commit() + ")");
   app.require_subcommand(1);
   wayguide::cli::add_run_command(app);
 #ifdef WAYGUIDE_HAS_CAMPAIGN
