@@ -22,6 +22,9 @@ foreach(part IN ITEMS mpc planners estimators campaign)
 endforeach()
 
 # The installed tree: find_package(wayguide) from a project outside, --version, the helper scripts.
+# Not in the sanitizer build, whose static libraries only link into instrumented programs.
+if(NOT WAYGUIDE_SANITIZE)
 add_test(NAME Install.ConsumerBuildsAgainstInstalledWayguide
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Install.ConsumerBuildsAgainstInstalledWayguide PROPERTIES TIMEOUT 300)
+endif()
