@@ -9,11 +9,10 @@ std::filesystem::path helper_script(const std::string& name) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path installed =
-        exe.parent_path().parent_path() / "share" / "wayguide" / "tools" / name;
+    fs::path installed = exe.parent_path().parent_path() / "share" / "wayguide" / "tools" / name;
     if (fs::exists(installed, ec)) return installed;
   }
-  const fs::path source = fs::path(WAYGUIDE_SOURCE_DIR) / "tools" / name;
+  fs::path source = fs::path(WAYGUIDE_SOURCE_DIR) / "tools" / name;
   if (fs::exists(source, ec)) return source;
   return {};
 }
