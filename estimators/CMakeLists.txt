@@ -1,4 +1,4 @@
-# wayguide_estimators: closed-loop identification from flight logs (issue 4).
+# wayguide_estimators: closed-loop identification from flight logs.
 # The only target that links Ceres. It depends on the core (Eigen) and yaml-cpp (column mappings,
 # model files), never on io/ or cli/, so that the core keeps building with Eigen alone.
 find_package(Ceres 2.0 REQUIRED)

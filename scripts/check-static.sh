@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Static checks of wayguide's own C++ (issue 7), failing on any finding:
+# Static checks of wayguide's own C++, failing on any finding:
 #   1. clang-format 14 --dry-run -Werror with the repo's .clang-format on every tracked C++ file
 #      of the project (include/ src/ tests/ bench/ and the optional targets; nothing vendored);
 #   2. clang-tidy 14 with the repo's .clang-tidy (warnings are errors) on the .cpp files of src/

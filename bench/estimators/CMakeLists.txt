@@ -1,4 +1,4 @@
-# Benchmark of the identification (issue 4): a 60 s, 100 Hz log, four channels, paper structure.
+# Benchmark of the identification: a 60 s, 100 Hz log, four channels, paper structure.
 find_package(benchmark REQUIRED)
 add_executable(bench_identification bench_identification.cpp)
 target_link_libraries(bench_identification PRIVATE wayguide_estimators benchmark::benchmark)

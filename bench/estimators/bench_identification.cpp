@@ -1,4 +1,4 @@
-// Speed of the identification (issue 4): a log of N seconds at 100 Hz, four channels, the
+// Speed of the identification: a log of N seconds at 100 Hz, four channels, the
 // paper's structure (and, for comparison, feedforward-integral with delay and lag). The target
 // is "well under a second" for 60 s; the log-length sweep shows how it grows.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Solve times of the MPC guidance over the paper flight (SPEC §4 waypoints, the paper's
+// Solve times of the MPC guidance over the paper flight (docs/model.md §4 waypoints, the paper's
 // sinusoidal disturbance, 40 s, 800 solves at the 0.05 s MPC step), for horizons N = 10, 20, 40.
 // One benchmark iteration is one whole flight; the counters are per-solve statistics:
 //   median_ms, p99_ms, max_ms   wall time of the Ipopt calls

@@ -1,5 +1,5 @@
 # The paper's experiment (Roéfero et al., COBEM 2021, §4): its scenario, its disturbance with the
-# zero phases of SPEC §6, the AGSMC against the unsupervised guidance. One seed: nothing in this
+# zero phases of docs/model.md §6, the AGSMC against the unsupervised guidance. One seed: nothing in this
 # scenario is random. The table of docs/results.md §1; Figs. 2–4 come from `wayguide run`.
 name: paper
 description: The paper's scenario and disturbance, AGSMC vs unsupervised guidance (its Figs. 2–4 and table)

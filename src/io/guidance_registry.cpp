@@ -12,7 +12,7 @@
 namespace wayguide::io {
 namespace {
 
-// The identification flight (issue 4, include/wayguide/guidance/excitation.hpp).
+// The identification flight (include/wayguide/guidance/excitation.hpp).
 ExcitationParams read_excitation(YamlMap& p) {
   ExcitationParams e;
   e.type = p.choice("type", "prbs", {"prbs", "chirp"}) == "chirp" ? ExcitationType::Chirp
@@ -190,7 +190,7 @@ std::unique_ptr<Guidance> GuidanceRegistry::build(const std::string& name, YamlM
 
 GuidanceRegistry GuidanceRegistry::with_core_laws() {
   GuidanceRegistry r;
-  r.add("agsmc", "adaptive global sliding-mode guidance (the paper, SPEC §5)",
+  r.add("agsmc", "adaptive global sliding-mode guidance (the paper, docs/model.md §5)",
         [](YamlMap& p, const GuidanceContext& ctx) {
           return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, AgsmcParams{}), ctx.model,
                                                  "agsmc");

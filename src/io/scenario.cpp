@@ -279,7 +279,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   sc.file = file;
   (void)build_disturbance(sc);
 
-  // The gains the guidance designs on: the inner loop's by default (SPEC §3).
+  // The gains the guidance designs on: the inner loop's by default (docs/model.md §3).
   sc.guidance_model.stiffness << sc.sim.inner_loop.K3, sc.sim.inner_loop.K1.z();
   sc.guidance_model.damping << sc.sim.inner_loop.K4, sc.sim.inner_loop.K2.z();
   if (top.has("guidance_model")) {

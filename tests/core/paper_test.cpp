@@ -1,4 +1,4 @@
-// The paper's scenario end to end (SPEC §6b: what a faithful run looks like).
+// The paper's scenario end to end (docs/model.md §7: what a faithful run looks like).
 #include <gtest/gtest.h>
 
 #include <cmath>

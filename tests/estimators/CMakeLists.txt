@@ -1,5 +1,5 @@
-# Tests of wayguide_estimators (issue 4). Fixtures are in tests/data/ (small excerpts of real logs
-# with their licences); nothing here reads ../shared.
+# Tests of wayguide_estimators. Fixtures are in tests/data/ (small excerpts of real logs
+# with their licences); nothing here reads outside the repository.
 find_package(GTest REQUIRED)
 file(GLOB WAYGUIDE_ESTIMATORS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(wayguide_estimators_tests ${WAYGUIDE_ESTIMATORS_TEST_SOURCES})

@@ -1,4 +1,4 @@
-// Identified model → guidance → flight, on the full 6-DOF simulator (issue 4's closed loop).
+// Identified model → guidance → flight, on the full 6-DOF simulator (the closed loop).
 #include <gtest/gtest.h>
 
 #include <cmath>

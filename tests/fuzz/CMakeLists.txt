@@ -1,4 +1,4 @@
-# libFuzzer harnesses, one per reader (issue 7). Built only with -DWAYGUIDE_FUZZ=ON and clang;
+# libFuzzer harnesses, one per reader. Built only with -DWAYGUIDE_FUZZ=ON and clang;
 # scripts/fuzz.sh configures build-fuzz with the instrumentation flags for the whole tree
 # (-fsanitize=fuzzer-no-link,address,undefined) and runs each target over its corpus/<reader>/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

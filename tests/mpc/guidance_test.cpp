@@ -1,5 +1,5 @@
 // Closed-loop flights of the MPC guidance in the common simulator. Configurations are built from
-// the core structs (paper defaults) with the waypoints of SPEC §4.
+// the core structs (paper defaults) with the waypoints of docs/model.md §4.
 #include <gtest/gtest.h>
 
 #include <cmath>

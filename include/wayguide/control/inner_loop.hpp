@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The stabilising inner loops of the paper (eqs 4–5, SPEC §2): a position law that turns the
+/// The stabilising inner loops of the paper (eqs 4–5, docs/model.md §2): a position law that turns the
 /// guidance's position command into a force command, the desired attitude from that force and the
 /// heading command, and an attitude law that turns the attitude error into a torque command; the
 /// mixer turns thrust and torque into rotor spin commands.
@@ -19,13 +19,13 @@ struct GuidanceCommand {
   double heading = 0.0;                  ///< ψ̄
 };
 
-/// How the total thrust is taken from the force command `f̄` (SPEC §2).
+/// How the total thrust is taken from the force command `f̄` (docs/model.md §2).
 enum class ThrustMode {
   Norm,        ///< T = ‖f̄‖ (default)
   Projection,  ///< T = f̄ · z_b
 };
 
-/// Diagonal gains of eqs 4–5 (SPEC §2 defaults).
+/// Diagonal gains of eqs 4–5 (docs/model.md §2 defaults).
 struct InnerLoopGains {
   Vector3 K1{60.0, 60.0, 3.0};  ///< attitude stiffness, 1/s²
   Vector3 K2{15.0, 15.0, 4.5};  ///< attitude damping, 1/s
@@ -69,7 +69,7 @@ class CascadedInnerLoop final : public InnerLoop {
   Mixer mixer_;
 };
 
-/// Heading ψ = α3(D^{b/g}) and its rate from the 1-2-3 kinematics (SPEC §2).
+/// Heading ψ = α3(D^{b/g}) and its rate from the 1-2-3 kinematics (docs/model.md §2).
 struct HeadingMeasurement {
   double heading = 0.0;       ///< rad, in (−π, π]
   double heading_rate = 0.0;  ///< rad/s

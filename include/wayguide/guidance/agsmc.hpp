@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Adaptive global sliding-mode guidance (the paper's §3, eqs 14–25, SPEC §5).
+/// Adaptive global sliding-mode guidance (the paper's §3, eqs 14–25, docs/model.md §5).
 ///
 /// Errors are actual minus reference: x1 = r_{1:2} − η_{1:2}, x2 = ṙ_{1:2} − η̇_{1:2},
 /// x3 = r3 − η3, x4 = ṙ3 − η̇3, x5 = ψ − η4, x6 = ψ̇ − η̇4. Sliding variables

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// An excitation flight for identification (issue 4): instead of guiding to waypoints, command
+/// An excitation flight for identification: instead of guiding to waypoints, command
 /// the inner loops (eqs 4–5) with a rich setpoint around a hover point, so that the log of the
 /// flight identifies the closed loop (the estimators target fits eqs 6–7 to it). Per channel
 /// (x, y, z, heading) the setpoint is `u_i(t) = centre_i + a_i s_i(t − t0)` after `t0` s of hover,

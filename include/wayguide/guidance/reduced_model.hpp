@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The reduced closed-loop model the guidance is designed on (eqs 6–7, SPEC §3):
+/// The reduced closed-loop model the guidance is designed on (eqs 6–7, docs/model.md §3):
 /// per channel `q̈ = −k q − c q̇ + k (u + d)` with channels x, y, z (stiffness K3,ii, damping
 /// K4,ii) and heading (K1,33, K2,33). The guidance holds its own copy of these gains, nominal or
 /// identified from logs; they need not equal the plant's.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The third-order reference filter of SPEC §4: per channel
+/// The third-order reference filter of docs/model.md §4: per channel
 /// `η''' = p³ (w − η) − 3p² η̇ − 3p η̈` (triple pole at −p), which gives η, η̇ and η̈ exactly.
 
 #include <Eigen/Core>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Adaptive super-twisting guidance: the continuous second-order sliding mode the paper names as
-/// its future work (§5), on the same sliding variables as the AGSMC (eqs 14–16, SPEC §5) and the
+/// its future work (§5), on the same sliding variables as the AGSMC (eqs 14–16, docs/model.md §5) and the
 /// gain adaptation of Shtessel, Taleb and Plestan (Automatica 48, 2012).
 ///
 /// Per channel j ∈ {x, y, z, ψ}, with σ̇_j = C_j x_{2,j} + f_{2,j} + k_j u_j + k_j d_j (the reduced

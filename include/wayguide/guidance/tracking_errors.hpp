@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The guidance errors of SPEC §5, actual minus reference (the paper's `x1 ≜ r̄ − η` is a typo):
+/// The guidance errors of docs/model.md §5, actual minus reference (the paper's `x1 ≜ r̄ − η` is a typo):
 /// per channel (x, y, z, heading) the position error `(x1, x3, x5)` and the rate error
 /// `(x2, x4, x6)`. Shared by every sliding-mode law.
 

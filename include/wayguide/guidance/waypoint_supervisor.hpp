@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Waypoints and the supervisor that makes them active in turn (SPEC §4).
+/// Waypoints and the supervisor that makes them active in turn (docs/model.md §4).
 
 #include <Eigen/Core>
 #include <cstddef>

@@ -68,7 +68,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file);
 /// override goes through the same validation).
 Scenario parse_scenario_node(const YAML::Node& root, const std::string& file);
 
-/// The paper's scenario (SPEC §1–§6), identical to experiments/paper/scenario.yaml.
+/// The paper's scenario (docs/model.md), identical to experiments/paper/scenario.yaml.
 Scenario paper_scenario();
 
 /// Builds the scenario's disturbance (the sum of its `disturbances` list).

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Attitude kinematics in the paper's conventions (SPEC §2, docs/conventions.md).
+/// Attitude kinematics in the paper's conventions (docs/model.md §2, docs/conventions.md).
 ///
 /// `D = D^{b/g}` maps ground coordinates to body coordinates (`r_b = D r_g`). The 1-2-3 angles
 /// `α = (α1, α2, α3)` parameterise `D = R3(α3) R2(α2) R1(α1)` with the elementary *frame*
@@ -18,7 +18,7 @@ using Vector4 = Eigen::Vector4d;
 /// `[v×]`, the skew-symmetric matrix with `[v×] u = v × u`.
 Matrix3 skew(const Vector3& v);
 
-/// Elementary frame rotations about the first, second and third axis (SPEC §2).
+/// Elementary frame rotations about the first, second and third axis (docs/model.md §2).
 Matrix3 frame_rotation1(double angle);
 Matrix3 frame_rotation2(double angle);
 Matrix3 frame_rotation3(double angle);

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The disturbance library (SPEC §6): sinusoids (the paper's default), constants, steps and sums.
+/// The disturbance library (docs/model.md §6): sinusoids (the paper's default), constants, steps and sums.
 /// Forces are in ground coordinates (N), torques in body coordinates (N m).
 
 #include <limits>
@@ -20,11 +20,11 @@ struct SinusoidAxes {
 };
 
 /// The paper's disturbance: f_d = 0.2 sin(t) N on each ground axis, τ_d = 0.01 sin(2t) N m on
-/// each body axis (SPEC §6), with configurable amplitudes, frequencies and phases.
+/// each body axis (docs/model.md §6), with configurable amplitudes, frequencies and phases.
 class SinusoidalDisturbance final : public Disturbance {
  public:
   SinusoidalDisturbance(const SinusoidAxes& force_g, const SinusoidAxes& torque_b);
-  /// SPEC §6 defaults.
+  /// docs/model.md §6 defaults.
   static SinusoidalDisturbance paper();
   Wrench wrench(double t, const PlantState& state) const override;
   const SinusoidAxes& force() const { return force_; }

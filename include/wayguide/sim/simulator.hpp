@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The common simulator: the 6-DOF plant, the paper's inner loops, a disturbance, the reference
-/// filter and waypoint supervisor, and one guidance law, stepped together at T (SPEC §1–§4).
+/// filter and waypoint supervisor, and one guidance law, stepped together at T (docs/model.md §1–§4).
 /// Every guidance law runs against the same configuration, so their results compare.
 
 #include <cstdint>

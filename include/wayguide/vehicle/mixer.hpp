@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Rotor allocation of the x-shaped quadrotor (SPEC §1).
+/// Rotor allocation of the x-shaped quadrotor (docs/model.md §1).
 ///
 /// Rotors sit at body angles `a, π − a, π + a, −a` from body x (a = half frontal angle), numbered
 /// counter-clockwise seen from above; rotors 1 and 3 (one diagonal) have a reaction torque along

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Physical parameters of the x-shaped quadrotor (SPEC §1, the paper's Table 1).
+/// Physical parameters of the x-shaped quadrotor (docs/model.md §1, the paper's Table 1).
 
 #include <string>
 
@@ -8,7 +8,7 @@
 
 namespace wayguide {
 
-/// Rotor and propeller model (not in the paper; SPEC §1 sets the defaults).
+/// Rotor and propeller model (not in the paper; docs/model.md §1 sets the defaults).
 struct RotorParams {
   double thrust_coefficient = 1.0e-5;  ///< k_f, thrust = k_f ω², N s²
   double drag_coefficient = 1.5e-7;    ///< k_τ, reaction torque = ±k_τ ω², N m s²

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The 6-DOF multirotor with first-order rotors (eqs 1–3, SPEC §1).
+/// The 6-DOF multirotor with first-order rotors (eqs 1–3, docs/model.md §1).
 
 #include "wayguide/vehicle/disturbance.hpp"
 #include "wayguide/vehicle/mixer.hpp"
@@ -47,7 +47,7 @@ class MultirotorPlant final : public Plant {
   const VehicleParams& params() const { return params_; }
   const Mixer& mixer() const { return mixer_; }
 
-  /// Level, at rest at `r_g` with heading `heading` (rad), rotors at hover speed (SPEC §1).
+  /// Level, at rest at `r_g` with heading `heading` (rad), rotors at hover speed (docs/model.md §1).
   PlantState hover_state(const Vector3& r_g, double heading) const;
 
  private:

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The state of the 6-DOF plant (SPEC §1).
+/// The state of the 6-DOF plant (docs/model.md §1).
 
 #include <array>
 

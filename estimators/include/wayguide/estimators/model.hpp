@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The model structures the identification fits, per channel (x, y, z, heading), all extensions
-/// of the paper's reduced closed-loop model (eqs 6–7, SPEC §3) `q̈ = −k q − c q̇ + k (u + d)`:
+/// of the paper's reduced closed-loop model (eqs 6–7, docs/model.md §3) `q̈ = −k q − c q̇ + k (u + d)`:
 ///
 ///   commanded acceleration  a_c = k (u_τ − q) − c q̇ + f_v u̇_τ + f_a ü_τ + k_i z,   ż = u_τ − q
 ///   without lag             q̈ = a_c

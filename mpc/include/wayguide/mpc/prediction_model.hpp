@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The MPC's prediction model: the reduced closed-loop model (eqs 6–7, SPEC §3) discretised
+/// The MPC's prediction model: the reduced closed-loop model (eqs 6–7, docs/model.md §3) discretised
 /// exactly with a zero-order hold on the command.
 ///
 /// Per channel c ∈ {x, y, z, ψ}: `q̈ = −k q − c q̇ + k (u + d)` with `k` = stiffness, `c` =

@@ -33,7 +33,7 @@ struct PlanOptions {
   /// Longest step between consecutive waypoints, m, and largest heading change, rad: longer
   /// segments are split evenly (position and heading interpolated, the shorter way round). The
   /// guidance stops at every waypoint and its reference filter takes a step per waypoint, so
-  /// this keeps each step near the paper's 1 m and π/6 (SPEC §4), where the AGSMC's adaptive
+  /// this keeps each step near the paper's 1 m and π/6 (docs/model.md §4), where the AGSMC's adaptive
   /// gains stay tame; 0 disables the split.
   double max_step_length = 1.0;
   double max_heading_step = 0.5;

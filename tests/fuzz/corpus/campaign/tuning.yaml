@@ -1,7 +1,7 @@
 # Where the AGSMC stops working. The paper warns that ε1 must be tuned precisely: too small and
 # the x–y command violates the time-scale separation with the attitude loop (κ1 runs away), too
 # large and the disturbance leaks through. The reference-filter pole sets how fast the commands
-# must be followed; SPEC §6b expects κ1 to run away at p = 2 rad/s. Random phases, 10 seeds.
+# must be followed; docs/model.md §7 expects κ1 to run away at p = 2 rad/s. Random phases, 10 seeds.
 name: tuning
 description: AGSMC boundary layer ε1 and reference-filter pole p, where the AGSMC stops working
 scenarios: [../paper/scenario.yaml]

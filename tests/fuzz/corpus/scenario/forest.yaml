@@ -17,7 +17,7 @@ waypoints:                 # the supervisor's; the list comes from planning
   acceptance_radius: 0.10  # m
   heading_tolerance: 0.05  # rad
 
-disturbances:              # the paper's (SPEC §6)
+disturbances:              # the paper's (docs/model.md §6)
   - type: sinusoid
     force: {amplitude: [0.2, 0.2, 0.2], angular_frequency: [1, 1, 1], phase: [0, 0, 0]}
     torque: {amplitude: [0.01, 0.01, 0.01], angular_frequency: [2, 2, 2], phase: [0, 0, 0]}

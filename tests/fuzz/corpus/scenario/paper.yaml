@@ -1,4 +1,4 @@
-# The paper's scenario (Roéfero, Ricardo Jr, dos Santos, COBEM 2021, §4), made precise by SPEC.md.
+# The paper's scenario (Roéfero, Ricardo Jr, dos Santos, COBEM 2021, §4), made precise in docs/model.md.
 # Also built into `wayguide` as the default scenario; docs/scenarios.md lists every key.
 name: paper
 seed: 1
@@ -14,7 +14,7 @@ divergence:
   max_tracking_error: 3.0  # m, ‖r − η_{1:3}‖
   max_tilt: 1.3            # rad
 
-vehicle:                   # Table 1, plus SPEC §1 rotor defaults
+vehicle:                   # Table 1, plus docs/model.md §1 rotor defaults
   mass: 1.0                # kg
   inertia: [0.015, 0.015, 0.03]   # kg m²
   gravity: 9.81            # m/s²
@@ -47,7 +47,7 @@ waypoints:
     - [1, 0, 1, pi/6]
     - [1, 0, 0, pi/6]
 
-disturbances:              # SPEC §6
+disturbances:              # docs/model.md §6
   - type: sinusoid
     force:                 # ground axes, N
       amplitude: [0.2, 0.2, 0.2]
@@ -63,7 +63,7 @@ disturbances:              # SPEC §6
 
 guidance:
   laws: [agsmc, unsupervised]
-  agsmc:                   # SPEC §5
+  agsmc:                   # docs/model.md §5
     C1: [1, 1]
     C2: 1
     C3: 1
