@@ -109,6 +109,9 @@ void register_mpc_guidance(io::GuidanceRegistry& registry) {
   registry.add("mpc-do",
                "offset-free MPC: the mpc with an input-disturbance Kalman filter (docs/mpc.md)",
                builder(true, "mpc-do"));
+  // Debian's MUMPS is not thread-safe: every Ipopt call holds one process-wide lock.
+  registry.mark_process_serialized("mpc");
+  registry.mark_process_serialized("mpc-do");
 }
 
 }  // namespace wayguide::mpc

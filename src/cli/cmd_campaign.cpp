@@ -1,11 +1,17 @@
-// `wayguide campaign FILE [-j N] [--out DIR] [--quick] [--resume]`: fly every combination of a
-// campaign file's scenarios, settings, guidance laws and seeds; one CSV row per run.
+// `wayguide campaign FILE [-j N] [--out DIR] [--quick] [--resume] [--shard K/N]`: fly every
+// combination of a campaign file's scenarios, settings, guidance laws and seeds; one CSV row per
+// run. `wayguide campaign merge DIR... -o DIR` joins the shards of one campaign.
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
+#include <vector>
 
 #include "commands.hpp"
 #include "wayguide/io/campaign.hpp"
+#include "wayguide/io/campaign_shards.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -19,14 +25,43 @@ struct CampaignArgs {
   bool no_trajectories = false;
   bool dry_run = false;
   std::string progress = "auto";
+  std::string shard;
+  std::string parallel = "auto";
 };
 
+struct MergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+};
+
+// Threads share one process, and with it the MPC's process-wide solver lock: worker processes
+// give each MPC flight its own.
+bool use_processes(const CampaignArgs& args, const io::Campaign& campaign,
+                   const io::GuidanceRegistry& registry, unsigned threads) {
+  if (args.parallel == "threads" || threads <= 1) return false;
+  if (args.parallel == "processes") return true;
+  return std::any_of(campaign.runs.begin(), campaign.runs.end(), [&](const io::CampaignRun& r) {
+    return registry.process_serialized(r.method);
+  });
+}
+
 int run(const CampaignArgs& args) {
+  if (args.file.empty())
+    throw CLI::RequiredError("file (a campaign YAML file, or the command `merge`)");
+  std::optional<io::ShardSpec> shard;
+  if (!args.shard.empty()) shard = io::parse_shard(args.shard);
+  if (shard && args.parallel == "processes")
+    throw std::invalid_argument(
+        "--shard flies one share of the runs in this process: give it -j N threads, or run "
+        "several shards");
   const io::GuidanceRegistry registry = make_registry();
   const io::Campaign campaign = io::load_campaign(args.file, args.quick, registry);
   io::CampaignOptions options;
   options.out_dir = args.out.empty() ? std::filesystem::path("results") /
-                                           (campaign.name + (args.quick ? "-quick" : ""))
+                                           (campaign.name + (args.quick ? "-quick" : "") +
+                                            (shard ? "-shard-" + std::to_string(shard->index) +
+                                                         "-of-" + std::to_string(shard->count)
+                                                   : ""))
                                      : std::filesystem::path(args.out);
   options.threads = args.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : args.jobs;
   options.resume = args.resume;
@@ -35,20 +70,50 @@ int run(const CampaignArgs& args) {
                      : args.progress == "never" ? io::CampaignOptions::Progress::Never
                                                 : io::CampaignOptions::Progress::Auto;
   options.prepare = [](io::Scenario& sc) { prepare_scenario(sc); };
-  std::cerr << "campaign '" << campaign.name << "'" << (args.quick ? " (quick)" : "") << ": "
-            << campaign.runs.size() << " runs (" << campaign.combinations.size()
-            << " scenario/setting combinations), " << options.threads << " thread"
-            << (options.threads == 1 ? "" : "s") << ", writing to " << options.out_dir.string()
-            << "\n";
+  const bool processes = !shard && use_processes(args, campaign, registry, options.threads);
+  std::size_t runs = campaign.runs.size();
+  if (shard)
+    runs = static_cast<std::size_t>(
+        std::count_if(campaign.runs.begin(), campaign.runs.end(),
+                      [&](const io::CampaignRun& r) { return io::in_shard(r.index, *shard); }));
+  std::cerr << "campaign '" << campaign.name << "'" << (args.quick ? " (quick)" : "");
+  if (shard)
+    std::cerr << ", shard " << shard->index << "/" << shard->count << " (hash "
+              << io::campaign_hash(campaign) << "): " << runs << " of " << campaign.runs.size();
+  else std::cerr << ": " << runs;
+  std::cerr << " runs (" << campaign.combinations.size() << " scenario/setting combinations), "
+            << options.threads
+            << (processes ? (options.threads == 1 ? " worker process" : " worker processes")
+                          : (options.threads == 1 ? " thread" : " threads"))
+            << ", writing to " << options.out_dir.string() << "\n";
   if (args.dry_run) {
     for (const auto& c : campaign.combinations)
       std::cout << c.scenario << "\t" << c.setting << "\n";
     return 0;
   }
-  const io::CampaignSummary s = io::run_campaign(campaign, registry, options);
+  io::CampaignSummary s;
+  if (shard) {
+    s = io::run_campaign_shard(campaign, *shard, registry, options);
+  } else if (processes) {
+    std::vector<std::string> selection;
+    if (args.quick) selection.emplace_back("--quick");
+    s = io::run_campaign_in_processes(campaign, std::filesystem::read_symlink("/proc/self/exe"),
+                                      selection, options.threads, options);
+  } else {
+    s = io::run_campaign(campaign, registry, options);
+  }
   std::cerr << "done: " << s.total << " runs (" << s.ran << " flown, " << s.reused
             << " kept from before), " << s.failed << " not completed, " << s.wall_time_s << " s; "
             << (options.out_dir / "runs.csv").string() << "\n";
+  return 0;
+}
+
+int merge(const MergeArgs& args) {
+  std::vector<std::filesystem::path> dirs(args.dirs.begin(), args.dirs.end());
+  const io::MergeSummary s = io::merge_campaign_shards(dirs, args.out);
+  std::cerr << "merged " << s.shards << " shard" << (s.shards == 1 ? "" : "s") << ": " << s.total
+            << " runs, " << s.failed << " not completed; "
+            << (std::filesystem::path(args.out) / "runs.csv").string() << "\n";
   return 0;
 }
 
@@ -63,9 +128,18 @@ void add_campaign_command(CLI::App& app) {
       "pool of threads; write DIR/runs.csv (one row per run, identical for any -j), DIR/timing.csv "
       "and DIR/trajectories/. Tables and figures: tools/campaign_report.py DIR");
   cmd->add_option("file", args->file, "Campaign YAML file (experiments/<name>/campaign.yaml)")
-      ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("-j,--jobs", args->jobs, "Threads (default: the number of cores)");
+  cmd->add_option("-j,--jobs", args->jobs,
+                  "Threads, or worker processes (see --parallel) (default: the number of cores)");
+  cmd->add_option("--shard", args->shard,
+                  "Fly shard K of N (K/N): the runs whose index i has i mod N = K-1; join the "
+                  "shards' folders with `wayguide campaign merge`");
+  cmd->add_option("--parallel", args->parallel,
+                  "How -j N flies: threads, processes (N child processes, each with its own "
+                  "solver libraries, merged at the end), or auto (processes when a law holds a "
+                  "process-wide lock, as the MPC's Ipopt does)")
+      ->check(CLI::IsMember({"auto", "threads", "processes"}))
+      ->capture_default_str();
   cmd->add_option("-o,--out", args->out, "Output folder (default: results/<campaign name>)");
   cmd->add_flag("--quick", args->quick,
                 "Quick mode: the file's quick section (few seeds, short flights)");
@@ -79,7 +153,19 @@ void add_campaign_command(CLI::App& app) {
                   "Progress line on stderr: auto (when a terminal), always, never")
       ->check(CLI::IsMember({"auto", "always", "never"}))
       ->capture_default_str();
-  cmd->callback([args] { run(*args); });
+  auto margs = std::make_shared<MergeArgs>();
+  CLI::App* merge_cmd = cmd->add_subcommand(
+      "merge",
+      "Join the shard folders of one campaign (`wayguide campaign FILE --shard K/N -o DIR`) into "
+      "one: checks that they belong to one campaign and that every run is there (naming those "
+      "missing), and writes OUT/runs.csv byte-identical to a single run's, timing.csv, "
+      "campaign.yaml and trajectories/");
+  merge_cmd->add_option("dirs", margs->dirs, "The shards' folders")->required();
+  merge_cmd->add_option("-o,--out", margs->out, "Output folder")->required();
+  merge_cmd->callback([margs] { merge(*margs); });
+  cmd->callback([args, merge_cmd] {
+    if (!merge_cmd->parsed()) run(*args);
+  });
 }
 
 }  // namespace wayguide::cli

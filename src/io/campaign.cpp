@@ -840,6 +840,9 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   std::vector<double> wall(n, std::nan(""));
   std::vector<char> success(n, 0);
   const std::size_t columns = campaign_columns().size();
+  // A shard's campaign holds some of the runs: rows are found by run index, kept by position.
+  std::map<std::size_t, std::size_t> position;
+  for (std::size_t i = 0; i < n; ++i) position[campaign.runs[i].index] = i;
 
   // What a previous attempt finished: runs.csv (+ timing.csv) and the journal of the last one.
   std::size_t reused = 0;
@@ -856,8 +859,10 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     }
     const auto take = [&](const std::vector<std::string>& f, const std::string& row, double w) {
       if (f.size() != columns || !is_index(f[0])) return;
-      const std::size_t i = std::stoul(f[0]);
-      if (i >= n || f.back() != campaign.runs[i].hash) return;  // another configuration: redo
+      const auto at = position.find(std::stoul(f[0]));
+      if (at == position.end()) return;  // not a run of this campaign (or shard)
+      const std::size_t i = at->second;
+      if (f.back() != campaign.runs[i].hash) return;  // another configuration: redo
       if (!rows[i]) ++reused;
       rows[i] = row;
       wall[i] = w;
@@ -877,7 +882,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
           f.pop_back();
           take(f, row, w);
         } else {
-          const std::size_t i = !f.empty() && is_index(f[0]) ? std::stoul(f[0]) : n;
+          const std::size_t i = !f.empty() && is_index(f[0]) ? std::stoul(f[0]) : SIZE_MAX;
           take(f, line, timing.count(i) ? timing[i] : std::nan(""));
         }
       }
@@ -1018,7 +1023,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   summary.ran = done;
   for (std::size_t i = 0; i < n; ++i) {
     runs_csv += *rows[i] + "\n";
-    timing_csv += std::to_string(i) + "," + number_cell(wall[i]) + "\n";
+    timing_csv += std::to_string(campaign.runs[i].index) + "," + number_cell(wall[i]) + "\n";
     if (!success[i]) ++summary.failed;
   }
   {

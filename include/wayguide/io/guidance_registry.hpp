@@ -4,6 +4,7 @@
 /// scenario's `guidance.<name>` mapping; the MPC, planners' and other targets register theirs
 /// from their own code (`register_mpc_guidance(registry)`), so the core never depends on them.
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <memory>
@@ -40,6 +41,13 @@ class GuidanceRegistry {
 
   void add(const std::string& name, const std::string& description, GuidanceBuilder builder);
   bool contains(const std::string& name) const { return builders_.count(name) > 0; }
+  /// Marks `name` as a law whose flights hold a lock shared by the whole process (the MPC's
+  /// Ipopt/MUMPS), so that threads do not make its campaigns faster but worker processes do.
+  void mark_process_serialized(const std::string& name) { process_serialized_.push_back(name); }
+  bool process_serialized(const std::string& name) const {
+    return std::find(process_serialized_.begin(), process_serialized_.end(), name) !=
+           process_serialized_.end();
+  }
   std::vector<std::string> names() const;
   const std::string& description(const std::string& name) const;
 
@@ -54,6 +62,7 @@ class GuidanceRegistry {
     GuidanceBuilder builder;
   };
   std::map<std::string, Entry> builders_;
+  std::vector<std::string> process_serialized_;
 };
 
 }  // namespace wayguide::io
