@@ -13,6 +13,7 @@ PACKAGES=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   python3-numpy python3-matplotlib
   clang libclang-rt-14-dev clang-format clang-tidy
+  slurm-wlm munge parallel
 )
 
 missing=()

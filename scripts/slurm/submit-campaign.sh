@@ -34,7 +34,10 @@ if [ -z "$wayguide" ]; then
 fi
 [ -x "$wayguide" ] || { echo "submit-campaign: no wayguide executable (set WAYGUIDE)" >&2; exit 2; }
 # Check the campaign file here, before anything is queued.
-"$wayguide" campaign "$campaign" "${args[@]}" --dry-run > /dev/null
+if ! check=$("$wayguide" campaign "$campaign" "${args[@]}" --dry-run 2>&1 > /dev/null); then
+  echo "$check" >&2
+  exit 1
+fi
 
 mkdir -p "$out/shards"
 export WAYGUIDE="$wayguide" WAYGUIDE_CAMPAIGN="$campaign" WAYGUIDE_OUT="$out" WAYGUIDE_SHARDS="$n"

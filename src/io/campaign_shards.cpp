@@ -175,6 +175,7 @@ CampaignSummary run_campaign_shard(const Campaign& campaign, const ShardSpec& sh
 MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::path& out) {
   if (dirs.empty()) throw std::runtime_error("merge: no shard folders given");
   std::vector<ShardFolder> shards;
+  shards.reserve(dirs.size());
   for (const fs::path& d : dirs) shards.push_back(read_shard_folder(d));
 
   const ShardFolder& first = shards.front();

@@ -10,3 +10,17 @@ target_compile_definitions(wayguide_campaign_tests PRIVATE
   WAYGUIDE_BINARY="$<TARGET_FILE:wayguide>")
 add_dependencies(wayguide_campaign_tests wayguide)
 gtest_discover_tests(wayguide_campaign_tests DISCOVERY_TIMEOUT 60)
+
+# A real scheduler and the GNU parallel recipe (scripts/slurm/): a single-node SLURM cluster on
+# localhost flies the quick comparison campaign as a job array of shards and merges it; skipped
+# (exit status 77, with the reason) where SLURM or GNU parallel cannot run.
+add_test(NAME Slurm.JobArrayOfShardsMergesToTheSingleMachineRunsCsv
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh $<TARGET_FILE:wayguide>
+    ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.JobArrayOfShardsMergesToTheSingleMachineRunsCsv PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 240)
+add_test(NAME Slurm.GnuParallelRecipeMergesToTheSingleMachineRunsCsv
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/parallel_recipe_test.sh $<TARGET_FILE:wayguide>
+    ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.GnuParallelRecipeMergesToTheSingleMachineRunsCsv PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 120)
