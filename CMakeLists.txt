@@ -11,6 +11,7 @@ option(WAYGUIDE_WITH_PLANNERS "Build the OMPL waypoint planners (planners/)" ON)
 option(WAYGUIDE_WITH_ESTIMATORS "Build the Ceres closed-loop identification (estimators/)" ON)
 option(WAYGUIDE_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(WAYGUIDE_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+option(WAYGUIDE_WITH_PYTHON "Build the Python bindings (python/, pybind11) when pybind11 is found" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -45,6 +46,26 @@ execute_process(COMMAND ${WAYGUIDE_BUILD_INFO_COMMAND})
 # Re-read the commit at every build; the file changes (and one file recompiles) only when it does.
 add_custom_target(wayguide_build_info COMMAND ${WAYGUIDE_BUILD_INFO_COMMAND}
   BYPRODUCTS ${WAYGUIDE_BUILD_INFO_CPP} VERBATIM)
+
+# ---- Python bindings: decided first, because a Python extension needs every static library
+# compiled position-independent. Not with the sanitizers: an extension under ASan would need the
+# runtime preloaded into the interpreter.
+set(WAYGUIDE_PYTHON OFF)
+if(WAYGUIDE_WITH_PYTHON AND NOT WAYGUIDE_SANITIZE)
+  # Debian's interpreter (the one numpy is installed for), not whichever python3 is first on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(WAYGUIDE_PYTHON ON)
+  else()
+    message(STATUS "wayguide: no Python bindings (install pybind11-dev and python3-dev)")
+  endif()
+endif()
 
 # ---- the core: math → vehicle → control → guidance → sim. Eigen only. -----------------------
 file(GLOB WAYGUIDE_CORE_SOURCES CONFIGURE_DEPENDS
@@ -150,9 +171,22 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/wayguideConfigVersi
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wayguideConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/wayguideConfigVersion.cmake DESTINATION ${WAYGUIDE_CMAKE_DIR})
 
+if(WAYGUIDE_PYTHON)
+  # The extension links the static libraries, so they are compiled position-independent (the
+  # executables are not; the golden test shows that -fPIC leaves the paper's flights bit-identical).
+  foreach(lib IN ITEMS core io app mpc planners estimators)
+    if(TARGET wayguide_${lib})
+      set_target_properties(wayguide_${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    endif()
+  endforeach()
+endif()
+
 if(WAYGUIDE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(WAYGUIDE_PYTHON)
+  add_subdirectory(python)
 endif()
 if(WAYGUIDE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

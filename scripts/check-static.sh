@@ -18,7 +18,7 @@ status=0
 
 mapfile -t cxx_files < <(git ls-files -- 'include/*.hpp' 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' \
   'tests/*.hpp' 'bench/*.cpp' 'bench/*.hpp' 'mpc/*.cpp' 'mpc/*.hpp' 'planners/*.cpp' \
-  'planners/*.hpp' 'estimators/*.cpp' 'estimators/*.hpp')
+  'planners/*.hpp' 'estimators/*.cpp' 'estimators/*.hpp' 'python/*.cpp')
 
 if [[ "${WAYGUIDE_SKIP_FORMAT:-0}" != 1 ]]; then
   echo "check-static: clang-format on ${#cxx_files[@]} files"

@@ -41,7 +41,7 @@ void NoisyDelayedMeasurement::reset(std::uint64_t seed) {
 
 void NoisyDelayedMeasurement::measure(double t, const PlantState& truth, GuidanceInput& out) {
   const HeadingMeasurement h = measure_heading(truth);
-  Sample s{t, truth.r_g, truth.v_g, h.heading, h.heading_rate};
+  Sample s{t, truth.r_g, truth.v_g, h.heading, h.heading_rate, truth.D_bg, truth.w_b};
   // Draw in a fixed order whatever the σ, so that changing one σ leaves the others' noise alone.
   for (int i = 0; i < 3; ++i) s.r_g[i] += params_.position_noise * rng_.normal();
   for (int i = 0; i < 3; ++i) s.v_g[i] += params_.velocity_noise * rng_.normal();
@@ -58,6 +58,8 @@ void NoisyDelayedMeasurement::measure(double t, const PlantState& truth, Guidanc
   out.v_g = seen.v_g;
   out.heading = seen.heading;
   out.heading_rate = seen.heading_rate;
+  out.D_bg = seen.D_bg;
+  out.w_b = seen.w_b;
 }
 
 }  // namespace wayguide

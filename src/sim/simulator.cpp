@@ -48,6 +48,8 @@ PlantState initial_plant_state(const SimulationConfig& config) {
 void PerfectMeasurement::measure(double /*t*/, const PlantState& truth, GuidanceInput& out) {
   out.r_g = truth.r_g;
   out.v_g = truth.v_g;
+  out.D_bg = truth.D_bg;
+  out.w_b = truth.w_b;
   const HeadingMeasurement h = measure_heading(truth);
   out.heading = h.heading;
   out.heading_rate = h.heading_rate;

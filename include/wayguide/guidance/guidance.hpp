@@ -34,6 +34,8 @@ struct GuidanceInput {
   double heading_rate = 0.0;      ///< measured ψ̇, rad/s
   ReferenceSample reference;      ///< η, η̇, η̈ at t
   MissionView mission;
+  Matrix3 D_bg = Matrix3::Identity();  ///< attitude D^{b/g} as measured (no noise is added)
+  Vector3 w_b = Vector3::Zero();       ///< body rates as measured (no noise is added), rad/s
 };
 
 /// Internal signals worth logging; empty for laws without them.

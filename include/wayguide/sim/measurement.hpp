@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// What the guidance sees when it is not the true state: white Gaussian noise on position,
-/// velocity, heading and heading rate, and a pure transport delay (the guidance at t sees the
-/// noisy measurement taken at t − delay; before the first such sample, the initial one).
+/// velocity, heading and heading rate (none on the attitude and body rates), and a pure
+/// transport delay (the guidance at t sees the noisy measurement taken at t − delay; before the
+/// first such sample, the initial one).
 /// The inner loops still use the true state: this models the guidance's own sensing (e.g. a
 /// motion-capture or GNSS position fed to the supervisory loop), not the autopilot's.
 
@@ -39,6 +40,8 @@ class NoisyDelayedMeasurement final : public MeasurementModel {
     double t;
     Vector3 r_g, v_g;
     double heading, heading_rate;
+    Matrix3 D_bg;
+    Vector3 w_b;
   };
   MeasurementParams params_;
   SeededRandom rng_{0};

@@ -1,0 +1,82 @@
+"""wayguide.identify and wayguide.plan give what `wayguide identify` and `wayguide plan` write."""
+
+import numpy as np
+import pytest
+import yaml
+
+import wayguide
+from conftest import DATA, PAPER, run_cli
+
+ULOG = DATA / "px4-ulog" / "sample_log_small.ulg"
+
+
+def normalized(value):
+    """Numbers as floats, whether PyYAML read them as numbers or (like 1e-05) as text."""
+    if isinstance(value, dict):
+        return {k: normalized(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [normalized(v) for v in value]
+    if isinstance(value, bool) or value is None:
+        return value
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return value
+    return "nan" if number != number else number
+
+
+def test_identify_returns_the_model_file_of_the_command(tmp_path):
+    model = wayguide.identify(ULOG, detect_motion=False, out=tmp_path / "py")
+    cli = run_cli("identify", ULOG, "--no-motion-detect", "-q", "--out", tmp_path / "cli")
+    assert cli.returncode == 0, cli.stderr
+    from_cli = yaml.safe_load((tmp_path / "cli" / "model.yaml").read_text())
+    assert normalized(model) == normalized(from_cli)
+    assert (tmp_path / "py" / "model.yaml").read_text() == (tmp_path / "cli" / "model.yaml").read_text()
+    assert model["structure"] == "paper"
+    assert model["channels"]["z"]["stiffness"] > 0
+    feedforward = wayguide.identify(ULOG, model="feedforward", detect_motion=False)
+    assert feedforward["structure"] == "feedforward"
+
+
+def test_a_flight_with_the_identified_model(tmp_path):
+    wayguide.identify(ULOG, detect_motion=False, out=tmp_path)
+    scenario = wayguide.load_scenario(PAPER)
+    scenario.set("simulation.duration", 4.0)
+    scenario.set("guidance_model", {"from_file": str(tmp_path / "model.yaml")})
+    flight = wayguide.run(scenario, "agsmc", timeseries=False)
+    nominal = wayguide.run(PAPER, "agsmc", timeseries=False)
+    assert flight.metrics["steps"] == 400
+    assert flight.metrics["max_tracking_error_m"] != nominal.metrics["max_tracking_error_m"]
+
+
+def test_identify_errors_are_exceptions(tmp_path):
+    with pytest.raises(Exception, match="nothing.csv"):
+        wayguide.identify(tmp_path / "nothing.csv")
+    with pytest.raises(Exception, match="setpoint never moves"):
+        wayguide.identify(ULOG)
+
+
+PLACES = """
+name: places
+simulation: {duration: 5}
+waypoints: {acceptance_radius: 0.1, heading_tolerance: 0.05}
+places:
+  list:
+    - {name: A, position: [2, 0, 1], heading: 0}
+    - {name: B, position: [0, 2, 1], heading: 0}
+    - {name: C, position: [2, 2, 1.5], heading: 0.5}
+environment:
+  bounds: {min: [-1, -1, 0], max: [3, 3, 2.5]}
+"""
+
+
+def test_plan_gives_the_waypoints_of_the_command(tmp_path):
+    path = tmp_path / "places.yaml"
+    path.write_text(PLACES)
+    waypoints = wayguide.plan(path)
+    cli = run_cli("plan", path, "--no-plots", "--reproducible", "-o", tmp_path / "plan")
+    assert cli.returncode == 0, cli.stderr
+    mission = yaml.safe_load((tmp_path / "plan" / "mission.yaml").read_text())
+    listed = np.array([[float(v) for v in w] for w in mission["waypoints"]["list"]])
+    assert waypoints.shape[1] == 4 and waypoints.shape[0] >= 3
+    np.testing.assert_array_equal(waypoints, listed)
