@@ -9,6 +9,28 @@ from conftest import DATA, PAPER, run_cli
 
 ULOG = DATA / "px4-ulog" / "sample_log_small.ulg"
 
+EXCITATION = """
+name: excitation
+simulation: {end: fixed_duration, duration: 30.0}
+waypoints: {list: [[0, 0, 1, 0]]}
+disturbances: []
+guidance:
+  laws: [excitation]
+  excitation: {type: prbs, amplitude: [0.1, 0.1, 0.1, 0.1], prbs_hold: 1.2, seed: 1}
+"""
+
+
+@pytest.fixture(scope="module")
+def excitation_log(tmp_path_factory):
+    """The time series of a calm 30 s excitation flight, flown by the command: a log that
+    determines every channel (the shipped PX4 sample hovers, so its fit is rank-deficient)."""
+    out = tmp_path_factory.mktemp("excitation")
+    (out / "scenario.yaml").write_text(EXCITATION)
+    flown = run_cli("run", out / "scenario.yaml", "-g", "excitation", "--no-plots",
+                    "--reproducible", "--out", out / "run")
+    assert flown.returncode == 0, flown.stderr
+    return out / "run" / "excitation" / "timeseries.csv"
+
 
 def normalized(value):
     """Numbers as floats, whether PyYAML read them as numbers or (like 1e-05) as text."""
@@ -25,21 +47,22 @@ def normalized(value):
     return "nan" if number != number else number
 
 
-def test_identify_returns_the_model_file_of_the_command(tmp_path):
-    model = wayguide.identify(ULOG, detect_motion=False, out=tmp_path / "py")
-    cli = run_cli("identify", ULOG, "--no-motion-detect", "-q", "--out", tmp_path / "cli")
+def test_identify_returns_the_model_file_of_the_command(tmp_path, excitation_log):
+    model = wayguide.identify(excitation_log, format="wayguide", out=tmp_path / "py")
+    cli = run_cli("identify", excitation_log, "--format", "wayguide", "-q", "--out",
+                  tmp_path / "cli")
     assert cli.returncode == 0, cli.stderr
     from_cli = yaml.safe_load((tmp_path / "cli" / "model.yaml").read_text())
     assert normalized(model) == normalized(from_cli)
     assert (tmp_path / "py" / "model.yaml").read_text() == (tmp_path / "cli" / "model.yaml").read_text()
     assert model["structure"] == "paper"
     assert model["channels"]["z"]["stiffness"] > 0
-    feedforward = wayguide.identify(ULOG, model="feedforward", detect_motion=False)
+    feedforward = wayguide.identify(excitation_log, format="wayguide", model="feedforward")
     assert feedforward["structure"] == "feedforward"
 
 
-def test_a_flight_with_the_identified_model(tmp_path):
-    wayguide.identify(ULOG, detect_motion=False, out=tmp_path)
+def test_a_flight_with_the_identified_model(tmp_path, excitation_log):
+    wayguide.identify(excitation_log, format="wayguide", out=tmp_path)
     scenario = wayguide.load_scenario(PAPER)
     scenario.set("simulation.duration", 4.0)
     scenario.set("guidance_model", {"from_file": str(tmp_path / "model.yaml")})
