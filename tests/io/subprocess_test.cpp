@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "test_files.hpp"
+
 namespace wayguide::io {
 namespace {
 
@@ -23,31 +25,8 @@ const std::vector<std::string> kHostile = {
     "new\nline; touch PWNED_newline", "tab\there & touch PWNED_amp |",
 };
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag)
-      : path_(fs::temp_directory_path() / ("wayguide-" + tag + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using wayguide::testing::read_file;
+using wayguide::testing::TempDir;
 
 // No file named PWNED_* anywhere a shell could have created one: this process's working folder
 // (which a child inherits) and the temporary folder.
@@ -70,7 +49,7 @@ TEST(RunProgram, PassesEveryArgumentVerbatim) {
 
   std::string expected;
   for (const std::string& s : kHostile) expected += s + '\0';
-  EXPECT_EQ(slurp(dir.path() / "out.bin"), expected);
+  EXPECT_EQ(read_file(dir.path() / "out.bin"), expected);
   expect_nothing_ran(dir.path());
 }
 
@@ -104,7 +83,7 @@ TEST(HostilePaths, RunWritesIntoTheNamedFolderAndRunsNoShell) {
         run_program({WAYGUIDE_BINARY, "run", "--guidance", "unsupervised", "--out", out.string()},
                     quiet),
         0)
-        << slurp(dir.path() / "log.txt");
+        << read_file(dir.path() / "log.txt");
     EXPECT_TRUE(fs::exists(out / "summary.md")) << out;
     if (can_plot) EXPECT_TRUE(fs::exists(out / "figures" / "fig4_paths.png")) << out;
   }
@@ -126,7 +105,7 @@ TEST(HostilePaths, PlanWritesIntoTheNamedFolderAndRunsNoShell) {
         run_program({WAYGUIDE_BINARY, "plan", scenario, "--reproducible", "--out", out.string()},
                     quiet),
         0)
-        << slurp(dir.path() / "log.txt");
+        << read_file(dir.path() / "log.txt");
     EXPECT_TRUE(fs::exists(out / "plan.json")) << out;
     if (can_plot) EXPECT_FALSE(fs::is_empty(out / "figures")) << out;
   }
