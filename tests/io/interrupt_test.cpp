@@ -570,6 +570,10 @@ TEST(CampaignResume, RemovesTheTemporariesOfAKilledCampaign) {
 // Threads that cannot be created (here: each would need a 1 GiB stack in a 1.5 GiB address
 // space) are a warning, and the campaign goes on with the threads it has, to the same rows.
 TEST(CampaignThreads, ThreadsThatCannotStartLeaveTheCampaignToFewer) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves terabytes of shadow memory: it cannot start under "
+                  "an address-space limit";
+#endif
   TempDir tmp("campaign-threads");
   const fs::path file = tiny_campaign(tmp.path(), 6);
   ASSERT_EQ(run_to_end(campaign_args(file, tmp.path() / "ref", "1"), tmp.path() / "ref.log"), 0);
