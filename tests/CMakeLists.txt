@@ -28,3 +28,14 @@ add_test(NAME Install.ConsumerBuildsAgainstInstalledWayguide
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Install.ConsumerBuildsAgainstInstalledWayguide PROPERTIES TIMEOUT 300)
 endif()
+
+# report.html in headless Chromium: no console error, every plot drawn (a screenshot's pixels).
+# Skipped (exit 77, saying why) only where /usr/bin/chromium is absent; scripts/setup.sh
+# installs it.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME Report.HtmlDrawsEveryPlotInHeadlessChromium
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_html_test.py
+      $<TARGET_FILE:wayguide> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_html_test)
+  set_tests_properties(Report.HtmlDrawsEveryPlotInHeadlessChromium PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

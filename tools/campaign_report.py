@@ -1,14 +1,21 @@
 #!/usr/bin/python3
 """Tables and figures from a campaign folder (the output of `wayguide campaign`).
 
-    tools/campaign_report.py DIR [--out DIR/report] [--no-figures]
+    tools/campaign_report.py DIR [--out DIR/report] [--no-figures] [--no-html] [--formats png,pdf]
 
-Reads DIR/runs.csv and writes, per (scenario, setting) group and method:
+Reads DIR/runs.csv (and DIR/trajectories/) and writes, per (scenario, setting) group and method:
   DIR/report/tables.md    Markdown (for the docs): success rate, mean ± std and worst case of each
-                          metric, and a rank
+                          metric, the methods in rank order
   DIR/report/tables.tex   the same as LaTeX booktabs tables (for a paper)
   DIR/report/summary.csv  the same numbers, one row per (scenario, setting, method), full precision
-  DIR/report/box_<metric>.png, sweep_<parameter>.png, trajectories_<setting>.png  (matplotlib)
+  DIR/report/box_<metric>.*, sweep_<parameter>.*, trajectories_<setting>.*  (matplotlib, in each of
+                          --formats: default $WAYGUIDE_FIGURE_FORMATS, else png,pdf)
+  DIR/report.html         all of it, interactive, in one file that needs no network
+
+The tables' numbers have no exponent: each column of a table shows its smallest non-zero mean
+with three significant digits, and its standard deviations and worst cases with the same decimal
+places; "± std" is left out where the runs agree (one run, or identical values). Every method has
+the colour, line style and marker it has in every other figure (tools/wayguide_style.py).
 
 Success is the share of runs whose status is `completed`; `degraded` runs (the guidance's solver
 fell back on most steps) are counted in the success cell and in summary.csv's degraded_runs.
@@ -22,6 +29,9 @@ import math
 import os
 import sys
 from collections import OrderedDict
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import wayguide_style as style  # noqa: E402
 
 # (column, label, unit) of the metrics the tables show, lower is better for all.
 METRICS = [
@@ -97,44 +107,77 @@ def aggregate(runs, rank_metric="rms_tracking_error_m"):
     return out
 
 
-def fmt(x, digits=3):
-    if not math.isfinite(x):
-        return "–"
-    if x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e4):
-        return f"{x:.{digits - 1}e}"
-    return f"{x:.{digits}g}" if abs(x) >= 1 else f"{x:.{digits}f}".rstrip("0").rstrip(".") if x else "0"
+def ranked(summary):
+    """The summary rows in rank order within each (scenario, setting) group, the groups in the
+    campaign's order."""
+    order = OrderedDict()
+    for row in summary:
+        order.setdefault((row["scenario"], row["setting"]), []).append(row)
+    return [row for rows in order.values() for row in sorted(rows, key=lambda r: r["rank"])]
 
 
-def cell(row, col):
-    m, s, w = row[col + "_mean"], row[col + "_std"], row[col + "_worst"]
+def column_decimals(summary):
+    """{(scenario, setting, column): decimal places}: one per column of each table."""
+    values = OrderedDict()
+    for row in summary:
+        for col, _, _ in METRICS:
+            values.setdefault((row["scenario"], row["setting"], col), []).append(row[col + "_mean"])
+    return {k: style.decimals_for(v) for k, v in values.items()}
+
+
+def cell(row, col, decimals):
+    """"mean ± std (worst)", with the column's decimal places; no "± std" where the runs agree."""
+    m, s, w, n = row[col + "_mean"], row[col + "_std"], row[col + "_worst"], row[col + "_n"]
     if not math.isfinite(m):
         return "–"
-    return f"{fmt(m)} ± {fmt(s)} ({fmt(w)})"
+    d = decimals[(row["scenario"], row["setting"], col)]
+    text = f"{m:.{d}f}"
+    if n > 1 and s > 0:
+        spread = f"{s:.{d}f}"
+        text += f" ± {spread}" if float(spread) != 0 else f" ± <{10.0 ** -d:.{d}f}"
+    if n > 1 and w != m:
+        text += f" ({w:.{d}f})"
+    return text
 
 
-GAIN_SYMBOL = {"kappa": "κ", "alpha": "α"}
-
-
-def gain_cell(row):
+def gain_cell(row, symbols=style.GAIN_SYMBOL):
     """Runs whose adaptive gain ends at its ceiling, e.g. "50/50 (α)"; "–" without a gain."""
     if not row["adaptive_gain"]:
         return "–"
-    symbol = GAIN_SYMBOL.get(row["adaptive_gain"], row["adaptive_gain"])
+    symbol = symbols.get(row["adaptive_gain"], row["adaptive_gain"])
     return f"{row['runs_gain_at_cap']}/{row['runs']} ({symbol})"
+
+
+def success_cell(row):
+    text = f"{100 * row['success_rate']:.0f} %"
+    if row["degraded_runs"]:
+        text += f" ({row['degraded_runs']} degraded)"
+    return text
+
+
+def table_cells(row, decimals):
+    """The cells of one summary row, as the Markdown table and report.html show them."""
+    return ([str(row["rank"]), row["method"], str(row["runs"]), success_cell(row)] +
+            [cell(row, col, decimals) for col, _, _ in METRICS] + [gain_cell(row)])
+
+
+NOTE = ("Each cell: mean ± standard deviation (worst) over the runs where the metric is defined; "
+        "no ± (worst) where the runs agree. Methods in rank order: success rate, then the mean of "
+        "the ranking metric. Success: status completed (every waypoint reached, without "
+        "divergence, collision, or a guidance that fell back on most steps: degraded). TV: "
+        "total variation Σ|Δu| of each command (chattering). Gain at cap: runs whose "
+        "adaptive gain (κ, or super-twisting's α) ends at its ceiling.")
 
 
 def markdown(summary, title=None):
     lines = []
     if title:
         lines += [f"## {title}", ""]
-    lines.append("Each cell: mean ± standard deviation (worst) over the runs where the metric is "
-                 "defined. Success: status completed (every waypoint reached, without "
-                 "divergence, collision, or a guidance that fell back on most steps: degraded). TV: "
-                 "total variation Σ|Δu| of each command (chattering). Gain at cap: runs whose "
-                 "adaptive gain (κ, or super-twisting's α) ends at its ceiling.")
+    lines.append(NOTE)
     lines.append("")
+    decimals = column_decimals(summary)
     group = None
-    for row in summary:
+    for row in ranked(summary):
         g = (row["scenario"], row["setting"])
         if g != group:
             group = g
@@ -143,43 +186,51 @@ def markdown(summary, title=None):
             header.append("gain at cap")
             lines.append("| " + " | ".join(header) + " |")
             lines.append("|" + "|".join(["---:", ":---", "---:", "---:"] + ["---:"] * (len(METRICS) + 1)) + "|")
-        success = f"{100 * row['success_rate']:.0f} %"
-        if row["degraded_runs"]:
-            success += f" ({row['degraded_runs']} degraded)"
-        cells = [str(row["rank"]), f"`{row['method']}`", str(row["runs"]), success]
-        cells += [cell(row, col) for col, _, _ in METRICS]
-        cells.append(gain_cell(row))
+        cells = table_cells(row, decimals)
+        cells[1] = f"`{cells[1]}`"
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
 def latex_escape(text):
-    return str(text).replace("\\", "\\textbackslash{}").replace("_", "\\_").replace("%", "\\%").replace("&", "\\&").replace("#", "\\#")
+    return (str(text).replace("\\", "\\textbackslash{}").replace("_", "\\_").replace("%", "\\%")
+            .replace("&", "\\&").replace("#", "\\#"))
 
 
 def latex(summary):
-    out = ["% Generated by tools/campaign_report.py; needs \\usepackage{booktabs}", ""]
+    out = ["% Generated by tools/campaign_report.py; needs \\usepackage{booktabs}.",
+           "% Methods in rank order; each cell: mean $\\pm$ std (worst), no $\\pm$ where the runs agree.",
+           ""]
+    decimals = column_decimals(summary)
     group = None
     cols = "rlrr" + "r" * (len(METRICS) + 1)
+
     def close():
         out.extend(["\\bottomrule", "\\end{tabular}", "\\end{table}", ""])
-    for row in summary:
+
+    for row in ranked(summary):
         g = (row["scenario"], row["setting"])
         if g != group:
             if group is not None:
                 close()
             group = g
             out += ["\\begin{table}", "\\centering",
-                    f"\\caption{{{latex_escape(row['scenario'])}, {latex_escape(row['setting'])}: mean $\\pm$ std (worst)}}",
+                    f"\\caption{{{latex_escape(row['scenario'])}, {latex_escape(row['setting'])}: "
+                    "mean $\\pm$ std (worst)}",
                     f"\\begin{{tabular}}{{{cols}}}", "\\toprule",
                     " & ".join(["Rank", "Method", "Runs", "Success"] +
                                [f"{latex_escape(label)} [{unit}]" for _, label, unit in METRICS] +
                                ["Gain at cap"]) + " \\\\",
                     "\\midrule"]
-        cells = [str(row["rank"]), f"\\texttt{{{latex_escape(row['method'])}}}", str(row["runs"]),
-                 f"{100 * row['success_rate']:.0f}\\,\\%"]
-        cells += [latex_escape(cell(row, col)).replace("±", "$\\pm$").replace("–", "--") for col, _, _ in METRICS]
-        cells.append(latex_escape(gain_cell(row)).replace("κ", "$\\kappa$").replace("α", "$\\alpha$").replace("–", "--"))
+        success = f"{100 * row['success_rate']:.0f}\\,\\%"
+        if row["degraded_runs"]:
+            success += f" ({row['degraded_runs']} degraded)"
+        cells = [str(row["rank"]), f"\\texttt{{{latex_escape(row['method'])}}}", str(row["runs"]), success]
+        for col, _, _ in METRICS:
+            c = cell(row, col, decimals)
+            cells.append("--" if c == "–" else "$" + c.replace(" ± ", " \\pm ").replace("<", "{<}") + "$")
+        cells.append(latex_escape(gain_cell(row, style.GAIN_LATEX)).replace("–", "--")
+                     .replace("\\textbackslash{}", "\\"))
         out.append(" & ".join(cells) + " \\\\")
     if group is not None:
         close()
@@ -199,107 +250,161 @@ def write_summary_csv(summary, path):
                         repr(row[k]) if isinstance(row[k], float) else row[k] for k in keys])
 
 
-def figures(runs, summary, folder, out):
+def campaign_name(folder):
+    """The `name:` of the campaign file saved in the folder, or None."""
     try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("campaign_report: matplotlib missing, no figures", file=sys.stderr)
-        return []
-    made = []
-    methods = list(OrderedDict.fromkeys(r["method"] for r in runs))
+        with open(os.path.join(folder, "campaign.yaml"), encoding="utf-8") as f:
+            for line in f:
+                if line.startswith("name:"):
+                    return line[5:].split("#")[0].strip().strip("'\"") or None
+    except OSError:
+        pass
+    return None
+
+
+def read_trajectories(folder):
+    """{(scenario, setting, seed): [(method, {column without unit: list of floats})]} from
+    DIR/trajectories/, the methods in the style table's order."""
+    tdir = os.path.join(folder, "trajectories")
+    by_setting = OrderedDict()
+    if not os.path.isdir(tdir):
+        return by_setting
+    for f in sorted(os.listdir(tdir)):
+        if f.endswith(".csv") and f.count("__") == 3:
+            scenario, setting, method, seed = f[:-4].split("__")
+            with open(os.path.join(tdir, f), newline="", encoding="utf-8-sig") as fh:
+                rows = csv.reader(fh)
+                header = [h.split("[")[0].strip() for h in next(rows, [])]
+                body = [r for r in rows if r and _is_number(r[0])]
+            columns = {h: [number(r[i]) if i < len(r) else math.nan for r in body]
+                       for i, h in enumerate(header)}
+            by_setting.setdefault((scenario, setting, seed), []).append((method, columns))
+    for items in by_setting.values():
+        items.sort(key=lambda x: (style.law_rank(x[0]), x[0]))
+    return by_setting
+
+
+def _is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def figure_steps(runs, summary, trajectories, out, formats, plt):
+    """[(name, function that draws and saves one figure and returns the file names)]."""
+    methods = style.sorted_laws(OrderedDict.fromkeys(r["method"] for r in runs))
     settings = list(OrderedDict.fromkeys(r["setting"] for r in runs))
     non_sweep = [s for s in settings if not any(r["parameter"] for r in runs if r["setting"] == s)]
-    # Box plots of the main metrics, one panel per non-swept setting (a sweep gets its own plot).
-    for metric in BOX_METRICS:
+    label_of = {col: f"{label} [{unit}]" for col, label, unit in METRICS}
+    steps = []
+
+    def box(metric):
         shown = non_sweep if non_sweep else settings[:1]
-        if not shown:
-            continue
-        fig, axes = plt.subplots(1, len(shown), figsize=(max(5, 3.2 * len(shown)), 3.6), squeeze=False)
+        fig, axes = plt.subplots(1, len(shown), figsize=(max(4.5, 0.45 * len(methods) * len(shown) + 1.5), 3.6),
+                                 squeeze=False)
         for ax, setting in zip(axes[0], shown):
-            data = [[number(r[metric]) for r in runs if r["setting"] == setting and r["method"] == m] for m in methods]
+            data = [[number(r[metric]) for r in runs if r["setting"] == setting and r["method"] == m]
+                    for m in methods]
             data = [[x for x in d if math.isfinite(x)] or [math.nan] for d in data]
-            ax.boxplot(data, labels=methods, showfliers=True)
+            parts = ax.boxplot(data, labels=methods, showfliers=True, patch_artist=True, widths=0.6)
+            for patch, m in zip(parts["boxes"], methods):
+                colour, ls, marker, _ = style.law_style(m)
+                patch.set(facecolor=colour, alpha=0.35, edgecolor=colour, linestyle=ls)
+            for flier, m in zip(parts["fliers"], methods):
+                colour, _, marker, _ = style.law_style(m)
+                flier.set(marker=marker, markeredgecolor=colour, markersize=4)
+            for median in parts["medians"]:
+                median.set(color="black", lw=1.2)
             ax.set_title(setting, fontsize=9)
             ax.tick_params(axis="x", rotation=60, labelsize=7)
-            ax.set_yscale("log") if all(x > 0 for d in data for x in d if math.isfinite(x)) else None
-            ax.grid(alpha=0.3)
-        axes[0][0].set_ylabel(metric)
+            if all(x > 0 for d in data for x in d if math.isfinite(x)):
+                ax.set_yscale("log")
+        axes[0][0].set_ylabel(label_of.get(metric, metric))
         fig.tight_layout()
-        name = f"box_{metric}.png"
-        fig.savefig(os.path.join(out, name), dpi=110)
+        names = style.save(fig, out, f"box_{metric}", formats)
         plt.close(fig)
-        made.append(name)
-    # Sweeps: the ranking metric and the success rate against the swept value.
-    params = OrderedDict.fromkeys(r["parameter"] for r in runs if r["parameter"])
-    for p in params:
+        return names
+
+    def sweep(p):
         rows = [s for s in summary if s["parameter"] == p]
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.4))
         for m in methods:
-            pts = sorted((number(s["value"]), s["rms_tracking_error_m_mean"], s["success_rate"]) for s in rows if s["method"] == m)
+            pts = sorted((number(s["value"]), s["rms_tracking_error_m_mean"], s["success_rate"])
+                         for s in rows if s["method"] == m)
             if not pts:
                 continue
-            a1.plot([x for x, _, _ in pts], [y for _, y, _ in pts], marker="o", label=m)
-            a2.plot([x for x, _, _ in pts], [100 * z for _, _, z in pts], marker="o", label=m)
-        a1.set_xlabel(p); a1.set_ylabel("mean RMS error [m]"); a1.set_yscale("log"); a1.grid(alpha=0.3)
-        a2.set_xlabel(p); a2.set_ylabel("success [%]"); a2.set_ylim(-5, 105); a2.grid(alpha=0.3)
+            kw = style.line_kwargs(m, len(pts), markers=len(pts))
+            a1.plot([x for x, _, _ in pts], [y for _, y, _ in pts], **kw)
+            a2.plot([x for x, _, _ in pts], [100 * z for _, _, z in pts], **kw)
+        a1.set_xlabel(p)
+        a1.set_ylabel("mean RMS error [m]")
+        a1.set_yscale("log")
+        a2.set_xlabel(p)
+        a2.set_ylabel("success [%]")
+        a2.set_ylim(-5, 105)
         if all(number(s["value"]) > 0 for s in rows):
-            a1.set_xscale("log"); a2.set_xscale("log")
+            a1.set_xscale("log")
+            a2.set_xscale("log")
         a1.legend(fontsize=7)
         fig.tight_layout()
-        name = f"sweep_{p}.png"
-        fig.savefig(os.path.join(out, name), dpi=110)
+        names = style.save(fig, out, f"sweep_{p}", formats)
         plt.close(fig)
-        made.append(name)
-    # Overlaid trajectories of one seed, per setting that recorded them.
-    tdir = os.path.join(folder, "trajectories")
-    if os.path.isdir(tdir):
-        by_setting = OrderedDict()
-        for f in sorted(os.listdir(tdir)):
-            if f.endswith(".csv") and f.count("__") == 3:
-                scenario, setting, method, seed = f[:-4].split("__")
-                by_setting.setdefault((scenario, setting, seed), []).append((method, os.path.join(tdir, f)))
-        for (scenario, setting, seed), files in by_setting.items():
-            fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
-            ref_drawn = False
-            order = {m: i for i, m in enumerate(methods)}
-            for method, path in sorted(files, key=lambda x: order.get(x[0], 99)):
-                with open(path, newline="") as fh:
-                    rows = list(csv.DictReader(fh))
-                t = [float(r["t[s]"]) for r in rows]
-                x = [float(r["r_x[m]"]) for r in rows]
-                y = [float(r["r_y[m]"]) for r in rows]
-                z = [float(r["r_z[m]"]) for r in rows]
-                if not ref_drawn:
-                    a1.plot([float(r["eta_x[m]"]) for r in rows], [float(r["eta_y[m]"]) for r in rows], "k--", lw=1, label="reference η")
-                    a2.plot(t, [float(r["eta_z[m]"]) for r in rows], "k--", lw=1, label="reference η")
-                    ref_drawn = True
-                a1.plot(x, y, lw=1, label=method)
-                a2.plot(t, z, lw=1, label=method)
-            a1.set_xlabel("x [m]"); a1.set_ylabel("y [m]"); a1.axis("equal"); a1.grid(alpha=0.3)
-            a2.set_xlabel("t [s]"); a2.set_ylabel("z [m]"); a2.grid(alpha=0.3)
-            a1.legend(fontsize=7)
-            fig.suptitle(f"{scenario}, {setting}, {seed}", fontsize=9)
-            fig.tight_layout()
-            name = f"trajectories_{setting.replace('=', '_')}.png"
-            fig.savefig(os.path.join(out, name), dpi=110)
-            plt.close(fig)
-            made.append(name)
-    return made
+        return names
+
+    def trajectory(key, items):
+        scenario, setting, seed = key
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+        ref = items[0][1]
+        a1.plot(ref["eta_x"], ref["eta_y"], label="reference η", **style.REFERENCE)
+        a2.plot(ref["t"], ref["eta_z"], label="reference η", **style.REFERENCE)
+        for method, d in items:
+            kw = style.line_kwargs(method, len(d["t"]), lw=1.0)
+            a1.plot(d["r_x"], d["r_y"], **kw)
+            a2.plot(d["t"], d["r_z"], **kw)
+        a1.set_xlabel("x [m]")
+        a1.set_ylabel("y [m]")
+        a1.axis("equal")
+        a2.set_xlabel("t [s]")
+        a2.set_ylabel("z [m]")
+        a1.legend(fontsize=7)
+        fig.suptitle(f"{scenario}, {setting}, {seed}", fontsize=9)
+        fig.tight_layout()
+        names = style.save(fig, out, f"trajectories_{setting.replace('=', '_')}", formats)
+        plt.close(fig)
+        return names
+
+    if settings:
+        for metric in BOX_METRICS:
+            steps.append((f"box_{metric}", lambda m=metric: box(m)))
+    for p in OrderedDict.fromkeys(r["parameter"] for r in runs if r["parameter"]):
+        steps.append((f"sweep_{p}", lambda p=p: sweep(p)))
+    for key, items in trajectories.items():
+        steps.append((f"trajectories_{key[1].replace('=', '_')}", lambda k=key, i=items: trajectory(k, i)))
+    return steps
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("folder", help="campaign output folder (holds runs.csv)")
-    ap.add_argument("--out", help="where to write (default FOLDER/report)")
+    ap.add_argument("--out", help="where to write the tables and figures (default FOLDER/report)")
     ap.add_argument("--rank-by", default="rms_tracking_error_m", help="metric that ranks methods")
     ap.add_argument("--title", help="heading of the Markdown tables")
-    ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--formats", help="figure formats, comma-separated: png, pdf, svg")
+    ap.add_argument("--no-figures", action="store_true", help="no matplotlib figures")
+    ap.add_argument("--no-html", action="store_true", help="no FOLDER/report.html")
+    ap.add_argument("--shown-as", help="the folder's name in messages (default: FOLDER)")
     args = ap.parse_args(argv)
+    shown = args.shown_as or args.folder
     runs_path = os.path.join(args.folder, "runs.csv")
     if not os.path.exists(runs_path):
         print(f"campaign_report: {runs_path} does not exist (run `wayguide campaign` first)", file=sys.stderr)
+        return 2
+    try:
+        formats = style.figure_formats(args.formats)
+    except ValueError as e:
+        print(f"campaign_report: {e}", file=sys.stderr)
         return 2
     runs = read_runs(runs_path)
     if not runs:
@@ -311,13 +416,44 @@ def main(argv=None):
     out = args.out or os.path.join(args.folder, "report")
     os.makedirs(out, exist_ok=True)
     summary = aggregate(runs, args.rank_by)
-    with open(os.path.join(out, "tables.md"), "w") as f:
+    with open(os.path.join(out, "tables.md"), "w", encoding="utf-8") as f:
         f.write(markdown(summary, args.title))
-    with open(os.path.join(out, "tables.tex"), "w") as f:
+    with open(os.path.join(out, "tables.tex"), "w", encoding="utf-8") as f:
         f.write(latex(summary))
     write_summary_csv(summary, os.path.join(out, "summary.csv"))
-    made = [] if args.no_figures else figures(runs, summary, args.folder, out)
-    print(f"campaign_report: {len(runs)} runs, {len(summary)} rows -> {out} ({len(made)} figures)", file=sys.stderr)
+    trajectories = read_trajectories(args.folder)
+    steps = []
+    if not args.no_figures:
+        try:
+            import matplotlib
+
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+        except ImportError:
+            print("campaign_report: matplotlib missing, no figures", file=sys.stderr)
+        else:
+            style.apply_matplotlib_style(plt)
+            steps += figure_steps(runs, summary, trajectories, out, formats, plt)
+    if not args.no_html:
+        def html():
+            import report_html
+
+            decimals = column_decimals(summary)
+            name = campaign_name(args.folder) or os.path.basename(os.path.normpath(shown))
+            report_html.write_campaign_report(os.path.join(args.folder, "report.html"), name, runs,
+                                              summary, METRICS, BOX_METRICS, trajectories,
+                                              lambda row: table_cells(row, decimals))
+            return ["report.html"]
+        steps.append(("report.html", html))
+    progress = style.Progress("campaign_report", len(steps))
+    made = []
+    for what, make in steps:
+        progress.step(what)
+        made += make()
+    progress.finish()
+    n_fig = sum(1 for m in made if m != "report.html")
+    print(f"campaign_report: {len(runs)} runs, {len(summary)} rows -> {os.path.join(shown, os.path.relpath(out, args.folder)) if not args.out else out} "
+          f"({n_fig} figure files{', report.html' if 'report.html' in made else ''})", file=sys.stderr)
     return 0
 
 

@@ -1,14 +1,24 @@
 #!/usr/bin/python3
-"""Figures of a `wayguide run` results folder, like the paper's Figs. 2-4.
+"""Figures and the interactive report of a `wayguide run` results folder, like the paper's
+Figs. 2-4.
 
-    /usr/bin/python3 tools/plot_run.py results/paper
+    /usr/bin/python3 tools/plot_run.py DIR [--formats png,pdf,svg] [--no-html] [--shown-as NAME]
 
-reads DIR/<guidance>/timeseries.csv for every guidance folder and writes DIR/figures/:
-  fig2_<guidance>.png   position and heading, command and reference against time (Fig. 2)
-  fig3_<guidance>.png   sliding variables and switching gains (Fig. 3; laws that have them)
-  fig4_paths.png        the 3-D path of every law with the waypoints (Fig. 4)
-  tracking_error.png    ‖r − η‖ against time for every law
+reads DIR/<guidance>/timeseries.csv for every guidance folder (with DIR/waypoints.csv,
+DIR/obstacles.json and DIR/summary.csv where present) and writes
+  DIR/figures/fig2_<guidance>.*   position and heading, command and reference against time (Fig. 2)
+  DIR/figures/fig3_<guidance>.*   sliding variables and adaptive gains: switching gains κ, or the
+                                  super-twisting's α (Fig. 3; laws that have them)
+  DIR/figures/fig4_paths.*        3-D and top view of every law's path, the waypoints and the
+                                  obstacles (Fig. 4)
+  DIR/figures/tracking_error.*    ‖r − η‖ against time for every law
+  DIR/report.html                 all of it, interactive, in one file that needs no network
+in each of --formats (default $WAYGUIDE_FIGURE_FORMATS, else png,pdf). Every law has the same
+colour, line style and marker in every figure (tools/wayguide_style.py). --shown-as names the
+folder in the messages (the run writes into a temporary folder renamed to DIR at the end).
 """
+import argparse
+import csv
 import json
 import os
 import sys
@@ -19,157 +29,289 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import wayguide_style as style  # noqa: E402
+
 
 def load(path):
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-    data = np.genfromtxt(path, delimiter=",", skip_header=1, missing_values="", filling_values=np.nan)
-    if data.ndim == 1:
-        data = data.reshape(1, -1)
-    names = [h.split("[")[0] for h in header]
-    return {n: data[:, i] for i, n in enumerate(names)}
+    """{column name without its unit: numpy array}; an empty cell is NaN. A second header row of
+    units (a row that is not numbers) is skipped."""
+    import pandas as pd
+
+    with open(path, newline="", encoding="utf-8-sig") as f:
+        f.readline()
+        second = f.readline().split(",")[0].strip().strip('"')
+    skip = [1] if second and not _is_number(second) else None
+    frame = pd.read_csv(path, skiprows=skip, encoding="utf-8-sig", na_values=["–"])
+    frame = frame.apply(pd.to_numeric, errors="coerce")
+    return {str(c).split("[")[0].strip(): frame[c].to_numpy(dtype=float) for c in frame.columns}
 
 
-def waypoints_of(run_dir):
-    """Waypoints are where the active index changes; the metrics list how many there are."""
+def _is_number(text):
     try:
-        with open(os.path.join(run_dir, "metrics.json")) as f:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def column(d, name):
+    return d[name] if name in d else np.full(len(d["t"]), np.nan)
+
+
+def defined(a):
+    return a.size and not np.all(np.isnan(a))
+
+
+def read_waypoints(root, runs):
+    wp_file = os.path.join(root, "waypoints.csv")
+    if os.path.isfile(wp_file):
+        w = load(wp_file)
+        if w and "x" in w:
+            return np.column_stack([w["x"], w["y"], w["z"]])
+    # An older folder: the reference at the end of each active-waypoint interval marks it.
+    d = max(runs.values(), key=lambda d: np.nanmax(column(d, "waypoint")))
+    wi = column(d, "waypoint")
+    idx = [i for i in range(1, len(wi)) if wi[i] != wi[i - 1]] + [len(wi) - 1]
+    return np.array([[d["eta_x"][i], d["eta_y"][i], d["eta_z"][i]] for i in idx])
+
+
+def read_obstacles(root):
+    """DIR/obstacles.json (the scenario's environment), or an empty one."""
+    path = os.path.join(root, "obstacles.json")
+    try:
+        with open(path, encoding="utf-8") as f:
             return json.load(f)
     except (OSError, ValueError):
-        return {}
+        return {"obstacles": []}
 
 
-def fig2(name, d, out):
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+def read_summary(root):
+    path = os.path.join(root, "summary.csv")
+    if not os.path.isfile(path):
+        return [], []
+    with open(path, newline="", encoding="utf-8-sig") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        return [], []
+    header, body = rows[0], rows[1:]
+    if body and body[0] and body[0][0].startswith("["):  # a units row
+        body = body[1:]
+    return header, body
+
+
+def gain_kind(d):
+    """'kappa' (switching gains κ), 'alpha' (super-twisting's α) or None."""
+    if defined(column(d, "kappa1")):
+        return "kappa"
+    if defined(column(d, "alpha_xy")):
+        return "alpha"
+    return None
+
+
+GAIN_COLUMNS = {
+    "kappa": [("kappa1", "κ1 (x–y)", "m/s²"), ("kappa2", "κ2 (z)", "m/s²"),
+              ("kappa3", "κ3 (ψ)", "rad/s²")],
+    "alpha": [("alpha_xy", "α (x–y)", "m^(1/2)/s^(3/2)"), ("alpha_z", "α (z)", "m^(1/2)/s^(3/2)"),
+              ("alpha_psi", "α (ψ)", "rad^(1/2)/s^(3/2)")],
+}
+
+
+def fig2(name, d, figures, formats):
+    colour = style.law_style(name)[0]
+    fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
     labels = [("r_x", "cmd_x", "eta_x", "x [m]"), ("r_y", "cmd_y", "eta_y", "y [m]"),
               ("r_z", "cmd_z", "eta_z", "z [m]"), ("alpha3", "cmd_psi", "eta_psi", "ψ [rad]")]
     t = d["t"]
     for ax, (actual, cmd, ref, label) in zip(axes, labels):
-        ax.plot(t, d[cmd], color="tab:orange", lw=0.6, alpha=0.8, label="command (r̄, ψ̄)")
-        ax.plot(t, d[ref], color="k", lw=1.0, ls="--", label="reference η")
-        ax.plot(t, d[actual], color="tab:blue", lw=1.4, label="vehicle")
+        ax.plot(t, d[cmd], color="#ff9f40", lw=0.6, alpha=0.9, label="command (r̄, ψ̄)")
+        ax.plot(t, d[ref], label="reference η", **style.REFERENCE)
+        ax.plot(t, d[actual], color=colour, lw=1.4, label=f"vehicle ({name})")
         ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), fontsize=8, ncol=3, frameon=False)
+    axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, frameon=False)
     axes[-1].set_xlabel("t [s]")
-    fig.suptitle(f"{name}: position and heading, commands and reference (cf. paper Fig. 2)", y=0.995)
+    fig.suptitle(f"{name}: position and heading, commands and reference", y=0.995)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    names = style.save(fig, figures, f"fig2_{name}", formats)
     plt.close(fig)
+    return names
 
 
-def fig3(name, d, out):
-    if np.all(np.isnan(d["s2"])):
-        return False
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+def fig3(name, d, figures, formats):
+    kind = gain_kind(d)
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
     t = d["t"]
-    for key, label in [("s1_x", "s1,x"), ("s1_y", "s1,y"), ("s2", "s2"), ("s3", "s3")]:
-        axes[0].plot(t, d[key], lw=0.8, label=label)
+    for key, label, ls in [("s1_x", "s1,x", "-"), ("s1_y", "s1,y", "--"), ("s2", "s2", "-."),
+                           ("s3", "s3", ":")]:
+        axes[0].plot(t, d[key], lw=0.9, ls=ls, label=label)
     axes[0].set_ylabel("sliding variables")
-    axes[0].legend(fontsize=8, ncol=4)
-    axes[0].grid(alpha=0.3)
-    # κ of the AGSMC family, or the super-twisting's α (its own columns: other units).
-    gains = [("kappa1", "κ1"), ("kappa2", "κ2"), ("kappa3", "κ3")]
-    ylabel = "switching gains κ"
-    if np.all(np.isnan(d["kappa1"])) and "alpha_xy" in d and not np.all(np.isnan(d["alpha_xy"])):
-        gains = [("alpha_xy", "α (x–y)"), ("alpha_z", "α (z)"), ("alpha_psi", "α (ψ)")]
-        ylabel = "super-twisting gains α"
-    for key, label in gains:
-        axes[1].plot(t, d[key], lw=1.4, label=label)
-    axes[1].set_ylabel(ylabel)
+    axes[0].legend(ncol=4)
+    symbol = style.GAIN_SYMBOL[kind]
+    for (key, label, unit), ls in zip(GAIN_COLUMNS[kind], ["-", "--", "-."]):
+        axes[1].plot(t, d[key], lw=1.4, ls=ls, label=f"{label} [{unit}]")
+    axes[1].set_ylabel("switching gains κ" if kind == "kappa" else "super-twisting gains α")
     axes[1].set_xlabel("t [s]")
-    axes[1].legend(fontsize=8)
-    axes[1].grid(alpha=0.3)
-    fig.suptitle(f"{name}: sliding variables and switching gains (cf. paper Fig. 3)")
+    axes[1].legend()
+    fig.suptitle(f"{name}: sliding variables and adaptive gains {symbol}")
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    names = style.save(fig, figures, f"fig3_{name}", formats)
     plt.close(fig)
-    return True
+    return names
 
 
-def waypoint_positions(d):
-    """The waypoint list is not in the CSV; the reference converges to it. Use the reference at
-    the end of each active-waypoint interval as the marker position (exact once it settles)."""
-    w = d["waypoint"]
-    idx = [i for i in range(1, len(w)) if w[i] != w[i - 1]] + [len(w) - 1]
-    return np.array([[d["eta_x"][i], d["eta_y"][i], d["eta_z"][i]] for i in idx])
+def draw_obstacles_2d(ax, env):
+    from matplotlib.patches import Circle, Rectangle
+
+    for o in env.get("obstacles", []):
+        colour = style.OBSTACLE_COLOURS.get(o["type"], "0.5")
+        if o["type"] == "box":
+            (x0, y0, _), (x1, y1, _) = o["min"], o["max"]
+            ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, color=colour, alpha=0.55, lw=0))
+        else:
+            ax.add_patch(Circle(o["center"][:2], o["radius"], color=colour, alpha=0.55, lw=0))
 
 
-def fig4(runs, out, waypoints=None):
-    fig = plt.figure(figsize=(12, 5.5))
+def draw_obstacles_3d(ax, env):
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    for o in env.get("obstacles", []):
+        colour = style.OBSTACLE_COLOURS.get(o["type"], "0.5")
+        if o["type"] == "box":
+            (x0, y0, z0), (x1, y1, z1) = o["min"], o["max"]
+            c = [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0),
+                 (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)]
+            faces = [(0, 1, 2, 3), (4, 5, 6, 7), (0, 1, 5, 4), (2, 3, 7, 6), (1, 2, 6, 5), (0, 3, 7, 4)]
+            ax.add_collection3d(Poly3DCollection([[c[i] for i in f] for f in faces], facecolor=colour,
+                                                 edgecolor="0.35", alpha=0.25, lw=0.3))
+        elif o["type"] == "cylinder":
+            a, z = np.meshgrid(np.linspace(0, 2 * np.pi, 20), [o["z_min"], o["z_max"]])
+            ax.plot_surface(o["center"][0] + o["radius"] * np.cos(a),
+                            o["center"][1] + o["radius"] * np.sin(a), z, color=colour, alpha=0.3,
+                            lw=0)
+        else:
+            u, v = np.mgrid[0:2 * np.pi:16j, 0:np.pi:8j]
+            c, r = o["center"], o["radius"]
+            ax.plot_surface(c[0] + r * np.cos(u) * np.sin(v), c[1] + r * np.sin(u) * np.sin(v),
+                            c[2] + r * np.cos(v), color=colour, alpha=0.3, lw=0)
+
+
+def fig4(runs, waypoints, env, figures, formats):
+    fig = plt.figure(figsize=(11, 5.2))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
+    draw_obstacles_3d(ax3, env)
+    draw_obstacles_2d(ax2, env)
     first = next(iter(runs.values()))
-    ax3.plot(first["eta_x"], first["eta_y"], first["eta_z"], "k--", lw=1.0, label="reference η")
-    ax2.plot(first["eta_x"], first["eta_y"], "k--", lw=1.0, label="reference η")
-    for name, d in runs.items():
-        ax3.plot(d["r_x"], d["r_y"], d["r_z"], lw=1.4, label=name)
-        ax2.plot(d["r_x"], d["r_y"], lw=1.4, label=name)
+    ax3.plot(first["eta_x"], first["eta_y"], first["eta_z"], label="reference η", **style.REFERENCE)
+    ax2.plot(first["eta_x"], first["eta_y"], **style.REFERENCE)
+    for name in style.sorted_laws(runs):
+        d = runs[name]
+        kw = style.line_kwargs(name, len(d["t"]))
+        ax3.plot(d["r_x"], d["r_y"], d["r_z"], **kw)
+        ax2.plot(d["r_x"], d["r_y"], **kw)
     if waypoints is not None and len(waypoints):
-        ax3.scatter(waypoints[:, 0], waypoints[:, 1], waypoints[:, 2], color="red", s=30, label="waypoints")
-        ax2.scatter(waypoints[:, 0], waypoints[:, 1], color="red", s=30, zorder=5)
+        ax3.scatter(waypoints[:, 0], waypoints[:, 1], waypoints[:, 2], label="waypoints",
+                    depthshade=False, zorder=10, **style.WAYPOINT)
+        ax2.scatter(waypoints[:, 0], waypoints[:, 1], zorder=10, **style.WAYPOINT)
+    if env.get("obstacles"):
+        from matplotlib.patches import Patch
+
+        kinds = sorted({o["type"] for o in env["obstacles"]})
+        proxies = [Patch(color=style.OBSTACLE_COLOURS.get(k, "0.5"), alpha=0.55,
+                         label=f"obstacle ({k})") for k in kinds]
+    else:
+        proxies = []
     ax3.set_xlabel("x [m]")
     ax3.set_ylabel("y [m]")
     ax3.set_zlabel("z [m]")
-    # One legend for both panels, below them, so that it hides no path.
     handles, labels = ax3.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 5), fontsize=8, frameon=False)
+    handles += proxies
+    labels += [p.get_label() for p in proxies]
+    ncol = min(len(labels), 6)
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, frameon=False)
     ax2.set_xlabel("x [m]")
     ax2.set_ylabel("y [m]")
     ax2.set_aspect("equal", adjustable="datalim")
-    ax2.grid(alpha=0.3)
     ax2.set_title("top view")
-    fig.suptitle("paths of every guidance law (cf. paper Fig. 4)")
-    rows = (len(labels) + 4) // 5
-    fig.tight_layout(rect=(0, 0.035 * rows + 0.02, 1, 1))
-    fig.savefig(out, dpi=130)
+    fig.suptitle("paths of every guidance law")
+    rows = (len(labels) + ncol - 1) // ncol
+    fig.tight_layout(rect=(0, 0.045 * rows + 0.01, 1, 1))
+    names = style.save(fig, figures, "fig4_paths", formats)
     plt.close(fig)
+    return names
 
 
-def tracking_error(runs, out):
-    fig, ax = plt.subplots(figsize=(8, 3.5))
-    for name, d in runs.items():
-        e = np.sqrt((d["r_x"] - d["eta_x"]) ** 2 + (d["r_y"] - d["eta_y"]) ** 2 + (d["r_z"] - d["eta_z"]) ** 2)
-        ax.plot(d["t"], e, lw=1.0, label=name)
+def tracking_error(runs, figures, formats):
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    for name in style.sorted_laws(runs):
+        d = runs[name]
+        e = np.sqrt((d["r_x"] - d["eta_x"]) ** 2 + (d["r_y"] - d["eta_y"]) ** 2 +
+                    (d["r_z"] - d["eta_z"]) ** 2)
+        ax.plot(d["t"], e, **style.line_kwargs(name, len(e), lw=1.0))
     ax.set_xlabel("t [s]")
     ax.set_ylabel("‖r − η‖ [m]")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(ncol=2)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    names = style.save(fig, figures, "tracking_error", formats)
     plt.close(fig)
+    return names
 
 
 def main(argv):
-    if len(argv) != 2:
-        print(__doc__)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("folder", help="a `wayguide run` results folder")
+    ap.add_argument("--formats", help="figure formats, comma-separated: png, pdf, svg")
+    ap.add_argument("--no-html", action="store_true", help="no report.html")
+    ap.add_argument("--no-figures", action="store_true", help="only report.html")
+    ap.add_argument("--shown-as", help="the folder's name in messages (default: FOLDER)")
+    args = ap.parse_args(argv[1:])
+    root = args.folder
+    shown = args.shown_as or root
+    try:
+        formats = style.figure_formats(args.formats)
+    except ValueError as e:
+        print(f"plot_run.py: {e}", file=sys.stderr)
         return 2
-    root = argv[1]
+    style.apply_matplotlib_style(plt)
     runs = {}
     for name in sorted(os.listdir(root)):
         path = os.path.join(root, name, "timeseries.csv")
         if os.path.isfile(path):
             runs[name] = load(path)
     if not runs:
-        print(f"plot_run.py: no <guidance>/timeseries.csv under {root}", file=sys.stderr)
+        print(f"plot_run.py: no <guidance>/timeseries.csv under {shown}", file=sys.stderr)
         return 1
+    waypoints = read_waypoints(root, runs)
+    env = read_obstacles(root)
     figures = os.path.join(root, "figures")
     os.makedirs(figures, exist_ok=True)
+    steps = []
+    if not args.no_figures:
+        for name, d in runs.items():
+            steps.append((f"fig2_{name}", lambda n=name, d=d: fig2(n, d, figures, formats)))
+            if gain_kind(d) and defined(column(d, "s2")):
+                steps.append((f"fig3_{name}", lambda n=name, d=d: fig3(n, d, figures, formats)))
+        steps.append(("fig4_paths", lambda: fig4(runs, waypoints, env, figures, formats)))
+        steps.append(("tracking_error", lambda: tracking_error(runs, figures, formats)))
+    if not args.no_html:
+        def html():
+            import report_html
+
+            header, rows = read_summary(root)
+            report_html.write_run_report(os.path.join(root, "report.html"), runs, waypoints, env,
+                                         header, rows, title=os.path.basename(os.path.normpath(shown)))
+            return ["report.html"]
+        steps.append(("report.html", html))
+    progress = style.Progress("plot_run.py", len(steps))
     written = []
-    for name, d in runs.items():
-        fig2(name, d, os.path.join(figures, f"fig2_{name}.png"))
-        written.append(f"fig2_{name}.png")
-        if fig3(name, d, os.path.join(figures, f"fig3_{name}.png")):
-            written.append(f"fig3_{name}.png")
-    wp_file = os.path.join(root, "waypoints.csv")
-    if os.path.isfile(wp_file):
-        waypoints = np.atleast_2d(np.genfromtxt(wp_file, delimiter=",", skip_header=1))[:, :3]
-    else:  # an older folder: the reference at each switch marks the waypoint
-        waypoints = waypoint_positions(max(runs.values(), key=lambda d: np.nanmax(d["waypoint"])))
-    fig4(runs, os.path.join(figures, "fig4_paths.png"), waypoints)
-    tracking_error(runs, os.path.join(figures, "tracking_error.png"))
-    written += ["fig4_paths.png", "tracking_error.png"]
-    print(f"plot_run.py: wrote {len(written)} figures to {figures}", file=sys.stderr)
+    for what, make in steps:
+        progress.step(what)
+        written += make()
+    progress.finish()
+    n_fig = sum(1 for w in written if w != "report.html")
+    where = os.path.join(shown, "figures")
+    print(f"plot_run.py: wrote {n_fig} figure files ({', '.join(formats)}) to {where}" +
+          (f" and {os.path.join(shown, 'report.html')}" if "report.html" in written else ""),
+          file=sys.stderr)
     return 0
 
 

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "wayguide/io/campaign.hpp"
 #include "wayguide/io/campaign_shards.hpp"
+#include "wayguide/io/run.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -24,6 +25,7 @@ struct CampaignArgs {
   bool resume = false;
   bool no_trajectories = false;
   bool dry_run = false;
+  bool no_plots = false;
   std::string progress = "auto";
   std::string shard;
   std::string parallel = "auto";
@@ -32,6 +34,7 @@ struct CampaignArgs {
 struct MergeArgs {
   std::vector<std::string> dirs;
   std::string out;
+  bool no_plots = false;
 };
 
 // Threads share one process, and with it the MPC's process-wide solver lock: worker processes
@@ -105,6 +108,8 @@ int run(const CampaignArgs& args) {
   std::cerr << "done: " << s.total << " runs (" << s.ran << " flown, " << s.reused
             << " kept from before), " << s.failed << " not completed, " << s.wall_time_s << " s; "
             << (options.out_dir / "runs.csv").string() << "\n";
+  // A shard holds a share of the runs: its tables would mislead; the merged folder gets them.
+  if (!shard && !args.no_plots) io::make_campaign_report(options.out_dir);
   return 0;
 }
 
@@ -114,6 +119,7 @@ int merge(const MergeArgs& args) {
   std::cerr << "merged " << s.shards << " shard" << (s.shards == 1 ? "" : "s") << ": " << s.total
             << " runs, " << s.failed << " not completed; "
             << (std::filesystem::path(args.out) / "runs.csv").string() << "\n";
+  if (!args.no_plots) io::make_campaign_report(args.out);
   return 0;
 }
 
@@ -126,7 +132,8 @@ void add_campaign_command(CLI::App& app) {
       "Fly every combination of a campaign file's scenarios, settings, guidance laws and seeds on "
       "a "
       "pool of threads; write DIR/runs.csv (one row per run, identical for any -j), DIR/timing.csv "
-      "and DIR/trajectories/. Tables and figures: tools/campaign_report.py DIR");
+      "and DIR/trajectories/, then the tables, figures (DIR/report/) and DIR/report.html of "
+      "tools/campaign_report.py (not for a shard)");
   cmd->add_option("file", args->file, "Campaign YAML file (experiments/<name>/campaign.yaml)")
       ->check(CLI::ExistingFile);
   cmd->add_option("-j,--jobs", args->jobs,
@@ -147,6 +154,9 @@ void add_campaign_command(CLI::App& app) {
       "--resume", args->resume,
       "Keep the finished runs already in the output folder whose configuration is unchanged");
   cmd->add_flag("--no-trajectories", args->no_trajectories, "Do not write DIR/trajectories/");
+  cmd->add_flag("--no-plots", args->no_plots,
+                "Write no tables, figures or report.html (tools/campaign_report.py DIR draws them "
+                "later)");
   cmd->add_flag("--dry-run", args->dry_run,
                 "Check the file and list its combinations; fly nothing");
   cmd->add_option("--progress", args->progress,
@@ -162,6 +172,7 @@ void add_campaign_command(CLI::App& app) {
       "campaign.yaml and trajectories/");
   merge_cmd->add_option("dirs", margs->dirs, "The shards' folders")->required();
   merge_cmd->add_option("-o,--out", margs->out, "Output folder")->required();
+  merge_cmd->add_flag("--no-plots", margs->no_plots, "Write no tables, figures or report.html");
   merge_cmd->callback([margs] { merge(*margs); });
   cmd->callback([args, merge_cmd] {
     if (!merge_cmd->parsed()) run(*args);

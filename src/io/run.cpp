@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <initializer_list>
 #include <iostream>
+#include <variant>
 
 #include "wayguide/io/atomic_file.hpp"
 #include "wayguide/io/result_folder.hpp"
@@ -46,6 +47,31 @@ bool is_run_file(const std::filesystem::directory_entry& entry,
 
 }  // namespace
 
+nlohmann::json environment_json(const Environment& env) {
+  const auto vec = [](const Vector3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  nlohmann::json j;
+  if (env.bounds) j["bounds"] = {{"min", vec(env.bounds->first)}, {"max", vec(env.bounds->second)}};
+  j["vehicle_radius"] = env.vehicle_radius;
+  j["safety_clearance"] = env.safety_clearance;
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const Obstacle& o : env.obstacles) {
+    if (const auto* b = std::get_if<BoxObstacle>(&o)) {
+      obstacles.push_back(
+          {{"type", "box"}, {"min", vec(b->min_corner)}, {"max", vec(b->max_corner)}});
+    } else if (const auto* c = std::get_if<CylinderObstacle>(&o)) {
+      obstacles.push_back({{"type", "cylinder"},
+                           {"center", {c->center_xy.x(), c->center_xy.y()}},
+                           {"radius", c->radius},
+                           {"z_min", c->z_min},
+                           {"z_max", c->z_max}});
+    } else if (const auto* s = std::get_if<SphereObstacle>(&o)) {
+      obstacles.push_back({{"type", "sphere"}, {"center", vec(s->center)}, {"radius", s->radius}});
+    }
+  }
+  j["obstacles"] = obstacles;
+  return j;
+}
+
 std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
@@ -60,7 +86,9 @@ std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir) {
       }
       continue;
     }
-    if (!is_run_file(entry, {"summary.md", "summary.csv", "waypoints.csv"})) return name;
+    if (!is_run_file(
+            entry, {"summary.md", "summary.csv", "waypoints.csv", "obstacles.json", "report.html"}))
+      return name;
   }
   return {};
 }
@@ -122,9 +150,12 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
       waypoints += fmt::format("{},{},{},{}\n", w.position_g.x(), w.position_g.y(),
                                w.position_g.z(), w.heading);
     write_file_atomically(out / "waypoints.csv", waypoints);
+    if (!scenario.sim.environment.empty())
+      write_file_atomically(out / "obstacles.json",
+                            environment_json(scenario.sim.environment).dump(2) + "\n");
     write_file_atomically(out / "summary.md", summary_markdown(scenario.name, rows));
     write_file_atomically(out / "summary.csv", summary_csv(rows));
-    if (options.plots) make_figures(out);
+    if (options.plots) make_figures(out, options.out_dir);
     folder.commit();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());
@@ -132,16 +163,22 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
   return rows;
 }
 
-bool make_figures(const std::filesystem::path& results_dir) {
-  const std::filesystem::path script = helper_script("plot_run.py");
+namespace {
+
+// Runs tools/<script> FOLDER [--shown-as SHOWN]; false, with a warning, when it cannot.
+bool run_plotting_script(const std::string& name, const std::filesystem::path& folder,
+                         const std::filesystem::path& shown_as) {
+  const std::filesystem::path script = helper_script(name);
   if (!std::filesystem::exists("/usr/bin/python3") || script.empty()) {
-    std::cerr << "warning: no figures: /usr/bin/python3 or tools/plot_run.py is missing\n";
+    std::cerr << "warning: no figures: /usr/bin/python3 or tools/" << name << " is missing\n";
     return false;
   }
   // An argument vector, never a shell command line: no path can be read as shell syntax.
+  std::vector<std::string> argv = {"/usr/bin/python3", script.string(), folder.string()};
+  if (!shown_as.empty()) argv.insert(argv.end(), {"--shown-as", shown_as.string()});
   int rc = 0;
   try {
-    rc = run_program({"/usr/bin/python3", script.string(), results_dir.string()});
+    rc = run_program(argv);
   } catch (const std::exception& e) {
     std::cerr << "warning: no figures: " << e.what() << "\n";
     return false;
@@ -152,6 +189,16 @@ bool make_figures(const std::filesystem::path& results_dir) {
     return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool make_figures(const std::filesystem::path& results_dir, const std::filesystem::path& shown_as) {
+  return run_plotting_script("plot_run.py", results_dir, shown_as);
+}
+
+bool make_campaign_report(const std::filesystem::path& campaign_dir) {
+  return run_plotting_script("campaign_report.py", campaign_dir, {});
 }
 
 }  // namespace wayguide::io

@@ -216,14 +216,15 @@ TEST(CampaignProcesses, WorkerProcessesGiveTheBytesOfThreads) {
   const std::string exe = WAYGUIDE_BINARY;
   io::SpawnOptions quiet_stderr;
   quiet_stderr.stderr_file = dir / "log.txt";
-  ASSERT_EQ(io::run_program({exe, "campaign", file.string(), "-j", "1", "--progress", "never", "-o",
-                             (dir / "threads").string()},
+  ASSERT_EQ(io::run_program({exe, "campaign", file.string(), "-j", "1", "--progress", "never",
+                             "--no-plots", "-o", (dir / "threads").string()},
                             quiet_stderr),
             0);
-  ASSERT_EQ(io::run_program({exe, "campaign", file.string(), "-j", "3", "--parallel", "processes",
-                             "--progress", "never", "-o", (dir / "processes").string()},
-                            quiet_stderr),
-            0)
+  ASSERT_EQ(
+      io::run_program({exe, "campaign", file.string(), "-j", "3", "--parallel", "processes",
+                       "--progress", "never", "--no-plots", "-o", (dir / "processes").string()},
+                      quiet_stderr),
+      0)
       << read(dir / "log.txt");
   EXPECT_NE(read(dir / "log.txt").find("3 worker processes"), std::string::npos);
   EXPECT_EQ(read(dir / "processes" / "runs.csv"), read(dir / "threads" / "runs.csv"));
@@ -243,8 +244,8 @@ TEST(CampaignProcesses, WorkerProcessesGiveTheBytesOfThreads) {
                       quiet_stderr),
       1);
   EXPECT_NE(read(dir / "log.txt").find("no folder for shard 2/2"), std::string::npos);
-  ASSERT_EQ(io::run_program({exe, "campaign", "merge", (dir / "s1").string(), (dir / "s2").string(),
-                             "-o", (dir / "m").string()},
+  ASSERT_EQ(io::run_program({exe, "campaign", "merge", "--no-plots", (dir / "s1").string(),
+                             (dir / "s2").string(), "-o", (dir / "m").string()},
                             quiet_stderr),
             0);
   EXPECT_EQ(read(dir / "m" / "runs.csv"), read(dir / "threads" / "runs.csv"));

@@ -507,7 +507,8 @@ fs::path tiny_campaign(const fs::path& dir, int seeds) {
 
 std::vector<std::string> campaign_args(const fs::path& file, const fs::path& out,
                                        const std::string& jobs) {
-  return {"campaign", file.string(), "-j", jobs, "--progress", "never", "--out", out.string()};
+  return {"campaign", file.string(), "-j",    jobs,        "--progress",
+          "never",    "--no-plots",  "--out", out.string()};
 }
 
 std::size_t lines_in(const fs::path& file) {

@@ -3,6 +3,7 @@
 /// Running a scenario with one or more guidance laws and writing the results (`wayguide run`).
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,8 @@ struct RunOptions {
 };
 
 /// Runs every named law on the scenario and writes DIR/<law>/{timeseries.csv,metrics.json},
-/// DIR/waypoints.csv, DIR/summary.{md,csv} and, with plots, DIR/figures/, as one unit
+/// DIR/waypoints.csv, DIR/obstacles.json (a scenario with an environment), DIR/summary.{md,csv}
+/// and, with plots, DIR/figures/ and DIR/report.html, as one unit
 /// (io/result_folder.hpp): into a fresh folder beside DIR that takes DIR's place when every file
 /// is written. Throws for bad input before anything runs, ConfigError when DIR holds files that
 /// are not a run's results, and std::runtime_error (saying that DIR is as it was) when a file
@@ -39,11 +41,24 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
 
 /// The first entry of `dir` that `wayguide run` does not write, or an empty path when `dir`
 /// holds only a run's results (DIR/<law>/{metrics.json,timeseries.csv}, DIR/summary.{md,csv},
-/// DIR/waypoints.csv, DIR/figures/, and temporaries of a killed writer).
+/// DIR/waypoints.csv, DIR/obstacles.json, DIR/report.html, DIR/figures/, and temporaries of a killed writer).
 std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir);
 
-/// Runs the plotting script on a results folder; returns false (with a warning on stderr) when
+/// Runs the plotting script (tools/plot_run.py) on a results folder: the figures and
+/// report.html. `shown_as` is the folder's name in the script's messages (the run writes into a
+/// temporary folder renamed at the end). Returns false (with a warning on stderr) when
 /// /usr/bin/python3 or matplotlib is missing or the script fails.
-bool make_figures(const std::filesystem::path& results_dir);
+bool make_figures(const std::filesystem::path& results_dir,
+                  const std::filesystem::path& shown_as = {});
+
+/// Runs tools/campaign_report.py on a campaign folder: DIR/report/ (tables.md, tables.tex,
+/// summary.csv, the figures) and DIR/report.html. Returns false (with a warning on stderr) when
+/// /usr/bin/python3 is missing or the script fails.
+bool make_campaign_report(const std::filesystem::path& campaign_dir);
+
+/// The environment as DIR/obstacles.json holds it: bounds, vehicle_radius, safety_clearance and
+/// the obstacles ({"type": "box", "min", "max"}, {"type": "cylinder", "center", "radius",
+/// "z_min", "z_max"}, {"type": "sphere", "center", "radius"}; metres).
+nlohmann::json environment_json(const Environment& env);
 
 }  // namespace wayguide::io
