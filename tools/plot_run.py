@@ -123,7 +123,7 @@ def fig2(name, d, figures, formats):
               ("r_z", "cmd_z", "eta_z", "z [m]"), ("alpha3", "cmd_psi", "eta_psi", "ψ [rad]")]
     t = d["t"]
     for ax, (actual, cmd, ref, label) in zip(axes, labels):
-        ax.plot(t, d[cmd], color="#ff9f40", lw=0.6, alpha=0.9, label="command (r̄, ψ̄)")
+        ax.plot(t, d[cmd], color=style.COMMAND, lw=0.7, alpha=0.9, label="command (r̄, ψ̄)")
         ax.plot(t, d[ref], label="reference η", **style.REFERENCE)
         ax.plot(t, d[actual], color=colour, lw=1.4, label=f"vehicle ({name})")
         ax.set_ylabel(label)
@@ -209,9 +209,12 @@ def fig4(runs, waypoints, env, figures, formats):
         ax3.plot(d["r_x"], d["r_y"], d["r_z"], **kw)
         ax2.plot(d["r_x"], d["r_y"], **kw)
     if waypoints is not None and len(waypoints):
+        marker = dict(style.WAYPOINT)
+        if len(waypoints) > 12:  # a planned mission: many, close together; the paths stay visible
+            marker.update(s=28, linewidths=0.4)
         ax3.scatter(waypoints[:, 0], waypoints[:, 1], waypoints[:, 2], label="waypoints",
-                    depthshade=False, zorder=10, **style.WAYPOINT)
-        ax2.scatter(waypoints[:, 0], waypoints[:, 1], zorder=10, **style.WAYPOINT)
+                    depthshade=False, zorder=10, **marker)
+        ax2.scatter(waypoints[:, 0], waypoints[:, 1], zorder=10, **marker)
     if env.get("obstacles"):
         from matplotlib.patches import Patch
 

@@ -24,10 +24,11 @@ LAWS = {
 }
 # Laws not in the table (a Python guidance, a new plug-in): a colour from the name, the same in
 # every figure.
-EXTRA_COLOURS = ["#bcbd22", "#17becf", "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173"]
+EXTRA_COLOURS = ["#17becf", "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173"]
 EXTRA_MARKERS = ["h", "<", ">", "p", "d", "8", "H"]
 ORDER = list(LAWS)
 
+COMMAND = "#bcbd22"  # a law's commands r̄, ψ̄ beside its flown path (fig2)
 REFERENCE = {"color": "black", "ls": (0, (4, 3)), "lw": 1.0}
 WAYPOINT = {"marker": "*", "s": 90, "facecolor": "gold", "edgecolor": "black", "linewidths": 0.6}
 OBSTACLE_COLOURS = {"box": "#9e9e9e", "cylinder": "#4a7c3a", "sphere": "#a0522d"}

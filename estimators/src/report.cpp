@@ -32,68 +32,6 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
-struct Series {
-  std::string label;
-  const Eigen::VectorXd* x;
-  Eigen::VectorXd y;
-  const char* colour;
-};
-
-/// A line plot as SVG: enough to look at a fit without a plotting tool.
-std::string svg_plot(const std::string& title, const std::string& y_label,
-                     const std::vector<Series>& series) {
-  const double W = 800, H = 300, L = 70, R = 20, T = 30, B = 40;
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (const auto& s : series) {
-    if (s.x->size() == 0) continue;
-    x0 = std::min(x0, s.x->minCoeff());
-    x1 = std::max(x1, s.x->maxCoeff());
-    y0 = std::min(y0, s.y.minCoeff());
-    y1 = std::max(y1, s.y.maxCoeff());
-  }
-  if (!(x1 > x0)) x1 = x0 + 1;
-  if (!(y1 > y0)) {
-    y0 -= 0.5;
-    y1 += 0.5;
-  }
-  const double pad = 0.05 * (y1 - y0);
-  y0 -= pad;
-  y1 += pad;
-  auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
-  auto py = [&](double y) { return T + (y1 - y) / (y1 - y0) * (H - T - B); };
-  std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
-    << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
-    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << W / 2 << "\" y=\"18\" text-anchor=\"middle\">" << title << "</text>\n"
-    << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\""
-    << H - T - B << "\" fill=\"none\" stroke=\"#888\"/>\n";
-  for (int i = 0; i <= 4; ++i) {
-    const double xv = x0 + (x1 - x0) * i / 4.0, yv = y0 + (y1 - y0) * i / 4.0;
-    o << "<text x=\"" << px(xv) << "\" y=\"" << H - B + 15 << "\" text-anchor=\"middle\">"
-      << num(std::round((xv - x0) * 10) / 10) << "</text>\n";
-    o << "<text x=\"" << L - 5 << "\" y=\"" << py(yv) + 4 << "\" text-anchor=\"end\">"
-      << num(std::round(yv * 1000) / 1000) << "</text>\n";
-  }
-  o << "<text x=\"" << W / 2 << "\" y=\"" << H - 5 << "\" text-anchor=\"middle\">t - " << num(x0)
-    << " [s]</text>\n"
-    << "<text x=\"14\" y=\"" << H / 2 << "\" transform=\"rotate(-90 14 " << H / 2
-    << ")\" text-anchor=\"middle\">" << y_label << "</text>\n";
-  int legend = 0;
-  for (const auto& s : series) {
-    o << "<polyline fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"1.2\" points=\"";
-    const Eigen::Index stride = std::max<Eigen::Index>(1, s.x->size() / 2000);
-    for (Eigen::Index k = 0; k < s.x->size(); k += stride) {
-      o << px((*s.x)(k)) << "," << py(s.y(k)) << " ";
-    }
-    o << "\"/>\n<text x=\"" << L + 10 + 150 * legend << "\" y=\"" << T + 15 << "\" fill=\""
-      << s.colour << "\">" << s.label << "</text>\n";
-    ++legend;
-  }
-  o << "</svg>\n";
-  return o.str();
-}
-
 std::string prediction_csv(const Prediction& p) {
   std::ostringstream o;
   o << "t[s]";
@@ -273,31 +211,6 @@ std::map<std::string, std::string> render_outputs(const Identification& fit,
     }
     out["disturbance.csv"] = o.str();
   }
-  const Prediction& p = fit.validation_prediction;
-  for (int c = 0; c < 4; ++c) {
-    const std::string n = kChannelNames[c], u = kUnits[c];
-    out["figures/position_" + n + ".svg"] =
-        svg_plot(n + ": measured and predicted (validation, NRMSE " +
-                     num(std::round(fit.channels[c].validation.nrmse_position * 1000) / 1000) + ")",
-                 n + " [" + u + "]",
-                 {{"setpoint", &p.t, p.setpoint.col(c), "#999999"},
-                  {"measured", &p.t, p.measured.col(c), "#1f77b4"},
-                  {"predicted", &p.t, p.predicted.col(c), "#d62728"}});
-    out["figures/tracking_error_" + n + ".svg"] = svg_plot(
-        n + ": tracking error e = q - u, measured and predicted (NRMSE " +
-            num(std::round(fit.channels[c].validation.nrmse_tracking_error * 1000) / 1000) + ")",
-        "e [" + u + "]",
-        {{"measured", &p.t, p.measured.col(c) - p.setpoint.col(c), "#1f77b4"},
-         {"predicted", &p.t, p.predicted.col(c) - p.setpoint.col(c), "#d62728"}});
-  }
-  const auto& d = fit.disturbance;
-  out["figures/disturbance.svg"] =
-      svg_plot("input-referred disturbance d^(t), rho^ = " + num(std::round(d.rho * 1000) / 1000),
-               "d^ [m, rad]",
-               {{"gamma_x", &d.t, d.d_hat.col(0), "#1f77b4"},
-                {"gamma_y", &d.t, d.d_hat.col(1), "#2ca02c"},
-                {"gamma_z", &d.t, d.d_hat.col(2), "#ff7f0e"},
-                {"beta", &d.t, d.d_hat.col(3), "#9467bd"}});
   return out;
 }
 

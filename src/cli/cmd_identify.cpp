@@ -3,6 +3,7 @@
 // and write DIR/model.yaml, which a scenario can take as `guidance_model: {from_file: ...}`.
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "wayguide/estimators/preprocess.hpp"
 #include "wayguide/estimators/report.hpp"
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/subprocess.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -44,6 +46,7 @@ struct IdentifyArgs {
   double disturbance_cutoff = 1.0;
   bool sinusoid = false;
   bool quiet = false;
+  bool no_plots = false;
   double max_log_mb = static_cast<double>(est::kDefaultMaxLogBytes) / (1024.0 * 1024.0);
 };
 
@@ -73,6 +76,28 @@ est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std
     throw std::invalid_argument("--max-log-mb must be between 0 and 1e12");
   return est::read_flight_log(file, format, mapping,
                               static_cast<std::uintmax_t>(a.max_log_mb * 1024.0 * 1024.0));
+}
+
+// DIR/figures/ from the files just written (tools/plot_identify.py); a warning when it cannot.
+void plot(const std::string& out, bool quiet) {
+  const std::filesystem::path script = io::helper_script("plot_identify.py");
+  if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) {
+    std::cerr << "wayguide: warning: no figures: /usr/bin/python3 or tools/plot_identify.py is "
+                 "missing\n";
+    return;
+  }
+  int rc = 0;
+  try {
+    io::SpawnOptions options;
+    if (quiet) options.stderr_file = "/dev/null";
+    rc = io::run_program({"/usr/bin/python3", script.string(), out}, options);
+  } catch (const std::exception& e) {
+    std::cerr << "wayguide: warning: the figures were not drawn: " << e.what() << "\n";
+    return;
+  }
+  if (rc != 0)
+    std::cerr << "wayguide: warning: the figures were not drawn (" << script << " exited with "
+              << rc << "); model.yaml and the CSV files are complete\n";
 }
 
 int identify(const IdentifyArgs& a, bool& writing) {
@@ -148,6 +173,7 @@ int identify(const IdentifyArgs& a, bool& writing) {
     std::cerr << "; " << d.quantile_level << "-quantile bounds at confidence " << d.confidence
               << "; raw max |d^| " << d.rho_max << ")\nwrote " << a.out << "/model.yaml\n";
   }
+  if (!a.no_plots) plot(a.out, a.quiet);
   return 0;
 }
 
@@ -209,6 +235,8 @@ void add_identify_command(CLI::App& app) {
                   "Largest log file to read, MiB (a larger one is refused before it is read)")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  cmd->add_flag("--no-plots", a->no_plots,
+                "Draw no figures (tools/plot_identify.py DIR draws DIR/figures/ later)");
   cmd->callback([a] {
     bool writing = false;
     try {

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <sys/resource.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -41,7 +42,13 @@ TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
   EXPECT_EQ(rc, 0);
   EXPECT_TRUE(fs::exists(dir / "out" / "model.yaml"));
   EXPECT_TRUE(fs::exists(dir / "out" / "validation.csv"));
-  EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "tracking_error_z.svg"));
+  // tools/plot_identify.py's figures, where matplotlib is there to draw them.
+  if (fs::exists("/usr/bin/python3") &&
+      std::system("/usr/bin/python3 -c 'import matplotlib' 2> /dev/null") == 0) {
+    EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "tracking_error.png"));
+    EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "position.pdf"));
+    EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "disturbance.png"));
+  }
   fs::remove_all(dir);
 }
 

@@ -94,8 +94,10 @@ TEST(ModelFile, WrittenModelReadsBackThroughTheScenarioReader) {
     EXPECT_NEAR(m.gains.damping[c], fit.channels[c].value[kDamping], 1e-8);
   }
   EXPECT_NEAR(m.rho, fit.disturbance.rho, 1e-8);
-  EXPECT_TRUE(std::filesystem::exists(dir / "figures" / "position_x.svg"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "figures" / "disturbance.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "validation.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "disturbance.csv"));
+  // The figures are the command's plotting script's, not the library's.
+  EXPECT_FALSE(std::filesystem::exists(dir / "figures"));
   // The input-referred sinusoid 0.05 sin(t) on every channel is what d̂ finds.
   const auto& sx = fit.channels[0].disturbance_sinusoid;
   ASSERT_TRUE(sx.has_value());

@@ -2,9 +2,9 @@
 /// @file
 /// What `wayguide identify` writes: DIR/model.yaml (read back by a scenario's
 /// `guidance_model: {from_file: ...}`, io/model_file.hpp), DIR/validation.csv and
-/// DIR/disturbance.csv, and DIR/figures/*.svg (measured against predicted position and tracking
-/// error per channel, and d̂(t)). Everything is rendered in memory first, so that a failed fit
-/// writes nothing.
+/// DIR/disturbance.csv (and DIR/other_flight.csv). Everything is rendered in memory first, so
+/// that a failed fit writes nothing. The figures are drawn from these files by the command's
+/// plotting script (tools/plot_identify.py), not here.
 
 #include <map>
 #include <string>
@@ -25,7 +25,7 @@ struct ReportContext {
 /// and `rho`, `rho_quantile`, `rho_quantile_level`.
 std::string model_yaml(const Identification& fit, const ReportContext& context);
 
-/// File name → contents of every output (model.yaml, CSVs, figures/*.svg).
+/// File name → contents of every output (model.yaml and the CSVs).
 std::map<std::string, std::string> render_outputs(const Identification& fit,
                                                   const ReportContext& context);
 

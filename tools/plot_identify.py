@@ -1,0 +1,155 @@
+#!/usr/bin/python3
+"""Figures of a `wayguide identify` folder (matplotlib).
+
+    /usr/bin/python3 tools/plot_identify.py DIR [--formats png,pdf,svg]
+
+reads DIR/validation.csv (measured, predicted and setpoint of each channel on the validation
+part), DIR/other_flight.csv (the same on another flight, where identify had one),
+DIR/disturbance.csv (the input-referred disturbance d̂) and DIR/model.yaml (the NRMSEs and ρ̂), and
+writes in each of --formats (default $WAYGUIDE_FIGURE_FORMATS, else png,pdf):
+  DIR/figures/position.*        measured and predicted position and heading, with the setpoint
+  DIR/figures/tracking_error.*  tracking error e = q − u, measured and predicted
+  DIR/figures/other_flight.*    the position on the other flight (with --validate)
+  DIR/figures/disturbance.*     d̂(t) of every channel and the bound ρ̂
+"""
+import argparse
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import wayguide_style as style  # noqa: E402
+from plot_run import load  # noqa: E402
+
+CHANNELS = [("x", "m"), ("y", "m"), ("z", "m"), ("heading", "rad")]
+MEASURED = {"color": "#1f77b4", "lw": 1.3, "label": "measured"}
+PREDICTED = {"color": "#d62728", "lw": 1.1, "ls": "--", "label": "predicted"}
+SETPOINT = {"color": "0.55", "lw": 0.9, "ls": ":", "label": "setpoint u"}
+
+
+def read_model(folder):
+    """model.yaml as a dict (PyYAML), or {} where it cannot be read."""
+    try:
+        import yaml
+
+        with open(os.path.join(folder, "model.yaml"), encoding="utf-8") as f:
+            return yaml.safe_load(f) or {}
+    except Exception:  # noqa: BLE001 - the figures do without the numbers
+        return {}
+
+
+def nrmse(model, channel, key):
+    try:
+        v = float(model["channels"][channel][key])
+        return f", NRMSE {style.plain_number(v, 3)}"
+    except (KeyError, TypeError, ValueError):
+        return ""
+
+
+def positions(d, model, title, key, folder, stem, formats):
+    fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
+    for ax, (c, unit) in zip(axes, CHANNELS):
+        ax.plot(d["t"], d[f"{c}_setpoint"], **SETPOINT)
+        ax.plot(d["t"], d[f"{c}_measured"], **MEASURED)
+        ax.plot(d["t"], d[f"{c}_predicted"], **PREDICTED)
+        ax.set_ylabel(f"{c} [{unit}]")
+        ax.set_title(f"{c}{nrmse(model, c, key)}", fontsize=9, loc="left")
+    axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.15), ncol=3, frameon=False)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    names = style.save(fig, folder, stem, formats)
+    plt.close(fig)
+    return names
+
+
+def tracking_errors(d, model, folder, formats):
+    fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
+    for ax, (c, unit) in zip(axes, CHANNELS):
+        u = d[f"{c}_setpoint"]
+        ax.plot(d["t"], d[f"{c}_measured"] - u, **MEASURED)
+        ax.plot(d["t"], d[f"{c}_predicted"] - u, **PREDICTED)
+        ax.set_ylabel(f"e {c} [{unit}]")
+        ax.set_title(f"{c}{nrmse(model, c, 'nrmse_tracking_error')}", fontsize=9, loc="left")
+    axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.15), ncol=2, frameon=False)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle("tracking error e = q − u on the validation part: measured and predicted")
+    fig.tight_layout()
+    names = style.save(fig, folder, "tracking_error", formats)
+    plt.close(fig)
+    return names
+
+
+def disturbance(d, model, folder, formats):
+    fig, ax = plt.subplots(figsize=(7, 3.4))
+    lines = [("gamma_x", "γx [m]", "-"), ("gamma_y", "γy [m]", "--"), ("gamma_z", "γz [m]", "-."),
+             ("beta", "β [rad]", ":")]
+    for key, label, ls in lines:
+        if key in d:
+            ax.plot(d["t"], d[key], ls=ls, lw=1.0, label=label)
+    rho = model.get("rho") if isinstance(model, dict) else None
+    try:
+        rho = float(rho)
+        ax.axhline(rho, color="black", lw=0.9, ls=(0, (5, 3)), label=f"ρ̂ = {style.plain_number(rho, 3)}")
+        ax.axhline(-rho, color="black", lw=0.9, ls=(0, (5, 3)))
+    except (TypeError, ValueError):
+        pass
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("d̂ [m, rad]")
+    ax.legend(ncol=5, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.18), frameon=False)
+    fig.suptitle("input-referred disturbance d̂(t)", y=0.99)
+    fig.tight_layout()
+    names = style.save(fig, folder, "disturbance", formats)
+    plt.close(fig)
+    return names
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("folder", help="a `wayguide identify` output folder")
+    ap.add_argument("--formats", help="figure formats, comma-separated: png, pdf, svg")
+    args = ap.parse_args(argv[1:])
+    try:
+        formats = style.figure_formats(args.formats)
+    except ValueError as e:
+        print(f"plot_identify.py: {e}", file=sys.stderr)
+        return 2
+    folder = args.folder
+    validation = os.path.join(folder, "validation.csv")
+    if not os.path.isfile(validation):
+        print(f"plot_identify.py: no validation.csv in {folder}", file=sys.stderr)
+        return 1
+    style.apply_matplotlib_style(plt)
+    model = read_model(folder)
+    figures = os.path.join(folder, "figures")
+    os.makedirs(figures, exist_ok=True)
+    v = load(validation)
+    steps = [("position", lambda: positions(v, model, "validation part: measured and predicted",
+                                            "nrmse_position", figures, "position", formats)),
+             ("tracking_error", lambda: tracking_errors(v, model, figures, formats))]
+    other = os.path.join(folder, "other_flight.csv")
+    if os.path.isfile(other):
+        o = load(other)
+        steps.append(("other_flight", lambda: positions(
+            o, model, "other flight: measured and predicted", "nrmse_position_other_flight",
+            figures, "other_flight", formats)))
+    dist = os.path.join(folder, "disturbance.csv")
+    if os.path.isfile(dist):
+        dd = load(dist)
+        steps.append(("disturbance", lambda: disturbance(dd, model, figures, formats)))
+    progress = style.Progress("plot_identify.py", len(steps))
+    written = []
+    for what, make in steps:
+        progress.step(what)
+        written += make()
+    progress.finish()
+    print(f"plot_identify.py: wrote {len(written)} figure files to {figures}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
