@@ -10,7 +10,7 @@ writes in each of --formats (default $WAYGUIDE_FIGURE_FORMATS, else png,pdf):
   DIR/figures/position.*        measured and predicted position and heading, with the setpoint
   DIR/figures/tracking_error.*  tracking error e = q − u, measured and predicted
   DIR/figures/other_flight.*    the position on the other flight (with --validate)
-  DIR/figures/disturbance.*     d̂(t) of every channel and the bound ρ̂
+  DIR/figures/disturbance.*     d̂(t) of every channel, its norm and the bound ρ̂ on the norm
 """
 import argparse
 import os
@@ -91,16 +91,17 @@ def disturbance(d, model, folder, formats):
     for key, label, ls in lines:
         if key in d:
             ax.plot(d["t"], d[key], ls=ls, lw=1.0, label=label)
+    if "norm" in d:
+        ax.plot(d["t"], d["norm"], color="0.6", lw=0.8, label="‖d̂‖")
     rho = model.get("rho") if isinstance(model, dict) else None
     try:
         rho = float(rho)
         ax.axhline(rho, color="black", lw=0.9, ls=(0, (5, 3)), label=f"ρ̂ = {style.plain_number(rho, 3)}")
-        ax.axhline(-rho, color="black", lw=0.9, ls=(0, (5, 3)))
     except (TypeError, ValueError):
         pass
     ax.set_xlabel("t [s]")
     ax.set_ylabel("d̂ [m, rad]")
-    ax.legend(ncol=5, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.18), frameon=False)
+    ax.legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.16), frameon=False)
     fig.suptitle("input-referred disturbance d̂(t)", y=0.99)
     fig.tight_layout()
     names = style.save(fig, folder, "disturbance", formats)
