@@ -3,7 +3,11 @@
 obstacles, the places, the planned path and its waypoints; optionally the flown path of one or
 more runs (timeseries.csv from `wayguide run`) laid over them.
 
-usage: plot_plan.py PLAN.json [--flown LABEL=TIMESERIES.csv ...] --out DIR
+usage: plot_plan.py PLAN.json [--flown LABEL=TIMESERIES.csv ...] [--formats png,pdf,svg] --out DIR
+
+writes DIR/plan_top.* and DIR/plan_3d.* in each of --formats (default $WAYGUIDE_FIGURE_FORMATS,
+else png,pdf); a flown path labelled with a guidance law's name has that law's style
+(tools/wayguide_style.py).
 """
 import argparse
 import csv
@@ -17,6 +21,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
+
+import wayguide_style as style  # noqa: E402
+
+
+def flown_kwargs(label, n):
+    kw = style.line_kwargs(label, n, lw=1.0)
+    kw["label"] = f"flown: {label}"
+    return kw
 
 
 def read_flown(path):
@@ -37,7 +49,7 @@ def planned_path(plan):
     return [p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts]
 
 
-def top_view(plan, flown, out):
+def top_view(plan, flown, out, formats):
     fig, ax = plt.subplots(figsize=(7, 7))
     for o in plan["obstacles"]:
         if o["type"] == "box":
@@ -49,12 +61,12 @@ def top_view(plan, flown, out):
         else:
             ax.add_patch(Circle(o["center"][:2], o["radius"], color="tab:brown", alpha=0.6))
     x, y, _ = planned_path(plan)
-    ax.plot(x, y, "-", color="tab:blue", lw=1.5, label=f"planned ({plan['total_length_m']:.1f} m)")
+    ax.plot(x, y, "--", color="black", lw=1.2, label=f"planned ({plan['total_length_m']:.1f} m)")
     wx = [w["position"][0] for w in plan["waypoints"] if w["place"] is None]
     wy = [w["position"][1] for w in plan["waypoints"] if w["place"] is None]
-    ax.plot(wx, wy, ".", color="tab:blue", ms=4, label="intermediate waypoints")
+    ax.plot(wx, wy, ".", color="black", ms=4, label="intermediate waypoints")
     for label, (fx, fy, _) in flown:
-        ax.plot(fx, fy, "-", lw=1.0, label=f"flown: {label}")
+        ax.plot(fx, fy, **flown_kwargs(label, len(fx)))
     s = plan["start"]["position"]
     ax.plot(s[0], s[1], "k^", ms=9, label="start")
     order = {place: k + 1 for k, place in enumerate(plan["order"])}
@@ -76,8 +88,9 @@ def top_view(plan, flown, out):
     ax.set_title(f"Planned mission, top view ({plan['planner']}, {kind} order, seed {plan['seed']})")
     ax.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "plan_top.png"), dpi=130)
+    names = style.save(fig, out, "plan_top", formats)
     plt.close(fig)
+    return names
 
 
 def cylinder_mesh(cx, cy, r, z0, z1):
@@ -98,7 +111,7 @@ def box_faces(lo, hi):
     return [[c[i] for i in f] for f in idx]
 
 
-def view_3d(plan, flown, out):
+def view_3d(plan, flown, out, formats):
     import numpy as np
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
@@ -117,9 +130,9 @@ def view_3d(plan, flown, out):
             ax.plot_surface(c[0] + r * np.cos(u) * np.sin(v), c[1] + r * np.sin(u) * np.sin(v),
                             c[2] + r * np.cos(v), color="tab:brown", alpha=0.4, lw=0)
     x, y, z = planned_path(plan)
-    ax.plot(x, y, z, "-", color="tab:blue", lw=1.5, label="planned")
+    ax.plot(x, y, z, "--", color="black", lw=1.2, label="planned")
     for label, (fx, fy, fz) in flown:
-        ax.plot(fx, fy, fz, "-", lw=1.0, label=f"flown: {label}")
+        ax.plot(fx, fy, fz, **flown_kwargs(label, len(fx)))
     for p in plan["places"]:
         ax.scatter(*p["position"], color="tab:red", s=30)
         ax.text(*p["position"], " " + p["name"], fontsize=8)
@@ -136,8 +149,9 @@ def view_3d(plan, flown, out):
     ax.set_title("Planned mission, 3-D")
     ax.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "plan_3d.png"), dpi=130)
+    names = style.save(fig, out, "plan_3d", formats)
     plt.close(fig)
+    return names
 
 
 def main():
@@ -145,8 +159,15 @@ def main():
     ap.add_argument("plan")
     ap.add_argument("--flown", action="append", default=[],
                     help="LABEL=timeseries.csv of a run to overlay (repeatable)")
+    ap.add_argument("--formats", help="figure formats, comma-separated: png, pdf, svg")
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
+    try:
+        formats = style.figure_formats(args.formats)
+    except ValueError as e:
+        print(f"plot_plan.py: {e}", file=sys.stderr)
+        return 2
+    style.apply_matplotlib_style(plt)
     with open(args.plan) as f:
         plan = json.load(f)
     flown = []
@@ -156,9 +177,13 @@ def main():
             label, path = os.path.basename(os.path.dirname(item)) or item, item
         flown.append((label, read_flown(path)))
     os.makedirs(args.out, exist_ok=True)
-    top_view(plan, flown, args.out)
-    view_3d(plan, flown, args.out)
-    print(f"wrote {args.out}/plan_top.png and plan_3d.png")
+    progress = style.Progress("plot_plan.py", 2)
+    progress.step("plan_top")
+    written = top_view(plan, flown, args.out, formats)
+    progress.step("plan_3d")
+    written += view_3d(plan, flown, args.out, formats)
+    progress.finish()
+    print(f"plot_plan.py: wrote {', '.join(written)} to {args.out}", file=sys.stderr)
     return 0
 
 
