@@ -386,7 +386,7 @@ def figure_steps(runs, summary, trajectories, out, formats, plt):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
     ap.add_argument("folder", help="campaign output folder (holds runs.csv)")
     ap.add_argument("--out", help="where to write the tables and figures (default FOLDER/report)")
     ap.add_argument("--rank-by", default="rms_tracking_error_m", help="metric that ranks methods")

@@ -109,7 +109,7 @@ def disturbance(d, model, folder, formats):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
     ap.add_argument("folder", help="a `wayguide identify` output folder")
     ap.add_argument("--formats", help="figure formats, comma-separated: png, pdf, svg")
     args = ap.parse_args(argv[1:])

@@ -260,7 +260,7 @@ def tracking_error(runs, figures, formats):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
     ap.add_argument("folder", help="a `wayguide run` results folder")
     ap.add_argument("--formats", help="figure formats, comma-separated: png, pdf, svg")
     ap.add_argument("--no-html", action="store_true", help="no report.html")

@@ -77,6 +77,7 @@ Outcome identify_csv(const std::string& name, const std::string& csv, bool windo
                                    (dir / "timeseries.csv").string(),
                                    "--no-motion-detect",
                                    "-q",
+                                   "--no-plots",
                                    "--out",
                                    (dir / "out").string()};
   if (window) args.insert(args.end(), {"--window", "3,30"});
