@@ -85,6 +85,17 @@ def read_obstacles(root):
         return {"obstacles": []}
 
 
+def scenario_name(root, runs):
+    """The scenario's name, as the first law's metrics.json gives it, or None."""
+    for name in runs:
+        try:
+            with open(os.path.join(root, name, "metrics.json"), encoding="utf-8") as f:
+                return json.load(f).get("scenario")
+        except (OSError, ValueError):
+            continue
+    return None
+
+
 def read_summary(root):
     path = os.path.join(root, "summary.csv")
     if not os.path.isfile(path):
@@ -300,8 +311,11 @@ def main(argv):
             import report_html
 
             header, rows = read_summary(root)
+            folder = os.path.basename(os.path.normpath(shown))
+            scenario = scenario_name(root, runs)
+            title = f"{scenario} ({folder})" if scenario and scenario != folder else folder
             report_html.write_run_report(os.path.join(root, "report.html"), runs, waypoints, env,
-                                         header, rows, title=os.path.basename(os.path.normpath(shown)))
+                                         header, rows, title=title)
             return ["report.html"]
         steps.append(("report.html", html))
     progress = style.Progress("plot_run.py", len(steps))
@@ -311,10 +325,12 @@ def main(argv):
         written += make()
     progress.finish()
     n_fig = sum(1 for w in written if w != "report.html")
-    where = os.path.join(shown, "figures")
-    print(f"plot_run.py: wrote {n_fig} figure files ({', '.join(formats)}) to {where}" +
-          (f" and {os.path.join(shown, 'report.html')}" if "report.html" in written else ""),
-          file=sys.stderr)
+    parts = []
+    if n_fig:
+        parts.append(f"{n_fig} figure files ({', '.join(formats)}) to {os.path.join(shown, 'figures')}")
+    if "report.html" in written:
+        parts.append(os.path.join(shown, "report.html"))
+    print(f"plot_run.py: wrote {' and '.join(parts) or 'nothing'}", file=sys.stderr)
     return 0
 
 
