@@ -1,6 +1,7 @@
 #include "wayguide/estimators/identify.hpp"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <memory>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 namespace wayguide::estimators {
 namespace {
@@ -369,6 +371,70 @@ void check_uniform(const FlightRecord& r) {
   }
 }
 
+std::string format_bound(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+/// Autocorrelation of the output error at lags 1..25 (within segments: each starts afresh),
+/// against the 99 % band of white noise, 2.576/√N.
+template <typename Eval, typename Get>
+ResidualWhiteness residual_whiteness(const std::vector<Eval>& evals, Get residuals) {
+  ResidualWhiteness w;
+  w.level = 0.99;
+  double r0 = 0.0;
+  Eigen::Index n = 0, shortest = std::numeric_limits<Eigen::Index>::max();
+  for (const auto& ev : evals) {
+    const Eigen::VectorXd& r = *residuals(ev);
+    r0 += r.squaredNorm();
+    n += r.size();
+    shortest = std::min(shortest, r.size());
+  }
+  w.lags = static_cast<int>(std::min<Eigen::Index>(25, shortest / 4));
+  if (n == 0 || !(r0 > 0.0) || w.lags < 1) return w;
+  w.band = 2.576 / std::sqrt(static_cast<double>(n));
+  for (int l = 1; l <= w.lags; ++l) {
+    double acc = 0.0;
+    for (const auto& ev : evals) {
+      const Eigen::VectorXd& r = *residuals(ev);
+      for (Eigen::Index k = l; k < r.size(); ++k) acc += r(k) * r(k - l);
+    }
+    const double rho = acc / r0;
+    if (l == 1) w.lag1 = rho;
+    w.max_abs = std::max(w.max_abs, std::abs(rho));
+    if (std::abs(rho) > w.band) ++w.outside;
+  }
+  return w;
+}
+
+/// Bandwidth of the Newey–West estimator, Andrews' AR(1) plug-in for the Bartlett kernel from
+/// the residuals' lag-1 autocorrelation, at most one shooting segment.
+int newey_west_bandwidth(double lag1, Eigen::Index n, Eigen::Index segment_samples) {
+  const double rho = std::clamp(lag1, -0.999, 0.999);
+  const double alpha = 4.0 * rho * rho / (std::pow(1.0 - rho, 2) * std::pow(1.0 + rho, 2));
+  const double l = std::ceil(1.1447 * std::cbrt(alpha * static_cast<double>(n)));
+  return static_cast<int>(std::clamp<double>(l, 0.0, static_cast<double>(segment_samples)));
+}
+
+/// Σ_{|l| ≤ L} (1 − |l|/(L + 1)) Σ_t w_t w_{t−l}ᵀ.
+Eigen::Matrix<double, kParameterCount, kParameterCount> newey_west(
+    const std::vector<Eigen::Matrix<double, kParameterCount, 1>>& w, int bandwidth) {
+  Eigen::Matrix<double, kParameterCount, kParameterCount> s =
+      Eigen::Matrix<double, kParameterCount, kParameterCount>::Zero();
+  const auto n = w.size();
+  for (std::size_t t = 0; t < n; ++t) s += w[t] * w[t].transpose();
+  for (int l = 1; l <= bandwidth; ++l) {
+    const double weight = 1.0 - static_cast<double>(l) / (bandwidth + 1.0);
+    Eigen::Matrix<double, kParameterCount, kParameterCount> g =
+        Eigen::Matrix<double, kParameterCount, kParameterCount>::Zero();
+    for (std::size_t t = static_cast<std::size_t>(l); t < n; ++t)
+      g += w[t] * w[t - static_cast<std::size_t>(l)].transpose();
+    s += weight * (g + g.transpose());
+  }
+  return s;
+}
+
 ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
                        std::vector<std::string>& warnings, double& z0_out) {
   ChannelFit fit;
@@ -419,6 +485,7 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
   for (int i = 0; i < kStateCount; ++i) {
     if (!used[static_cast<std::size_t>(i)]) constant_x.push_back(i);
   }
+  std::vector<ceres::CostFunction*> costs;  // owned by `problem`
   for (std::size_t j = 0; j < segments.size(); ++j) {
     const auto [b, e] = segments[j];
     x0[j] = {d.q(b), d.qd_f(b), z0 + z_path(b), d.qdd_f(b)};
@@ -431,6 +498,7 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     cost->SetNumResiduals(static_cast<int>(e - b));
     const double a = o.robust_loss_scale * std::sqrt(static_cast<double>(e - b));
     problem.AddResidualBlock(cost, new ceres::HuberLoss(a), theta.data(), x0[j].data());
+    costs.push_back(cost);
     if (!constant_x.empty()) {
       problem.SetManifold(x0[j].data(), new ceres::SubsetManifold(kStateCount, constant_x));
     }
@@ -448,51 +516,77 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   fit.iterations = static_cast<int>(summary.iterations.size());
-  fit.solver_report = summary.BriefReport();
+  fit.solver_report = o.verbose ? summary.FullReport() : summary.BriefReport();
+  fit.value = theta;
   bool finite = true;
   for (double v : theta) finite = finite && std::isfinite(v);
   if (!summary.IsSolutionUsable() || !finite) {
-    throw IdentificationError(std::string("channel ") + fit.name +
-                              ": the output-error fit failed: " + summary.BriefReport());
+    throw IdentificationError("the output-error fit failed: " + summary.BriefReport());
   }
-  fit.value = theta;
-  // A stiffness on its lower bound means the data did not determine the channel's input gain:
-  // d̂ = (...)/k would be meaningless, so this is a failed fit, not a model.
-  if (theta[kStiffness] <= 1.01 * parameter_bounds(kStiffness, o).lower) {
-    throw IdentificationError(std::string("channel ") + fit.name +
-                              ": the stiffness ran to its lower bound (" +
-                              std::to_string(theta[kStiffness]) +
-                              "): the log does not determine this channel; choose a time window "
-                              "where its setpoint moves, or another model structure");
-  }
+  // Every free parameter at (or within 1 % of) a bound is flagged. A stiffness at either bound
+  // means the log did not determine the channel's input gain (d̂ = (...)/k would be meaningless),
+  // a damping at its upper bound that the fit ran away: no model for this channel.
   for (int i = 0; i < kParameterCount; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
     const Bounds b = parameter_bounds(i, o);
-    if (free[static_cast<std::size_t>(i)] && i != kStiffness && i != kDelay &&
-        theta[i] <= 1.01 * b.lower + 1e-9) {
-      warnings.push_back(std::string("channel ") + fit.name + ": " + parameter_name(i) +
-                         " is at its lower bound (" + std::to_string(theta[i]) + ")");
+    // Within 1 % of a non-zero bound, or 1e-6 of a zero one. A delay of zero is no delay, not
+    // a bound the fit pressed against.
+    const auto near = [](double v, double bound) {
+      return std::abs(v - bound) <= std::max(0.01 * std::abs(bound), 1e-6);
+    };
+    if (i != kDelay && near(theta[i], b.lower)) fit.at_bound.push_back({i, false, b.lower});
+    else if (near(theta[i], b.upper)) fit.at_bound.push_back({i, true, b.upper});
+  }
+  for (const BoundHit& h : fit.at_bound) {
+    const std::string what =
+        std::string(parameter_name(h.parameter)) + " ran to its " + (h.upper ? "upper" : "lower") +
+        " bound (" + std::to_string(theta[h.parameter]) + ", bound " + format_bound(h.bound) + ")";
+    if (h.parameter == kStiffness || (h.parameter == kDamping && h.upper)) {
+      throw IdentificationError(what +
+                                ": the log does not determine this channel; choose a time window "
+                                "where its setpoint moves, or another model structure");
     }
+    warnings.push_back(std::string("channel ") + fit.name + ": " + what);
   }
 
-  // The raw residual variance scales the covariance (Ceres assumes unit-variance residuals).
+  // Residuals and their Jacobians per segment, at the solution.
+  struct SegmentEval {
+    Eigen::VectorXd r;
+    Eigen::Matrix<double, Eigen::Dynamic, kParameterCount, Eigen::RowMajor> j_theta;
+    Eigen::Matrix<double, Eigen::Dynamic, kStateCount, Eigen::RowMajor> j_x;
+  };
+  std::vector<SegmentEval> evals(segments.size());
   double ssr = 0.0;
   Eigen::Index count = 0;
   for (std::size_t j = 0; j < segments.size(); ++j) {
     const auto [b, e] = segments[j];
-    std::vector<double> q(static_cast<std::size_t>(e - b));
-    simulate_segment(theta.data(), x0[j].data(), d, b, e, m.lag, q.data());
-    for (Eigen::Index k = b; k < e; ++k) {
-      const double r = q[static_cast<std::size_t>(k - b)] - d.q(k);
-      ssr += r * r;
-    }
+    SegmentEval& ev = evals[j];
+    ev.r.resize(e - b);
+    ev.j_theta.resize(e - b, kParameterCount);
+    ev.j_x.resize(e - b, kStateCount);
+    const double* params[2] = {theta.data(), x0[j].data()};
+    double* jac[2] = {ev.j_theta.data(), ev.j_x.data()};
+    costs[j]->Evaluate(params, ev.r.data(), jac);
+    ssr += ev.r.squaredNorm();
     count += e - b;
   }
   fit.rms_residual = std::sqrt(ssr / static_cast<double>(count));
+  fit.whiteness = residual_whiteness(evals, [](const SegmentEval& ev) { return &ev.r; });
+  if (!fit.whiteness.white()) {
+    warnings.push_back(std::string("channel ") + fit.name +
+                       ": the output error is not white (autocorrelation at lag 1 " +
+                       std::to_string(fit.whiteness.lag1) + ", " +
+                       std::to_string(fit.whiteness.outside) + " of " +
+                       std::to_string(fit.whiteness.lags) +
+                       " lags outside the 99 % band): the standard errors allow for it "
+                       "(Newey-West), the white-noise ones (*_std_white) are optimistic");
+  }
   const auto n_free = static_cast<Eigen::Index>(std::count(free.begin(), free.end(), true) +
                                                 static_cast<long>(segments.size()) *
                                                     std::count(used.begin(), used.end(), true));
   const double sigma2 = ssr / static_cast<double>(std::max<Eigen::Index>(count - n_free, 1));
   fit.standard_error.fill(kNaN);
+  fit.standard_error_white.fill(kNaN);
   if (o.compute_covariance) {
     ceres::Covariance::Options co;
     // Sparse QR: the Jacobian is block-sparse (one initial state per segment), so its cost
@@ -501,21 +595,39 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     co.num_threads = 1;
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks = {{theta.data(), theta.data()}};
+    for (const auto& x : x0) blocks.emplace_back(theta.data(), x.data());
     if (covariance.Compute(blocks, &problem)) {
-      double cov[kParameterCount * kParameterCount];
-      covariance.GetCovarianceBlock(theta.data(), theta.data(), cov);
-      for (int i = 0; i < kParameterCount; ++i) {
-        if (free[static_cast<std::size_t>(i)]) {
-          fit.standard_error[i] = std::sqrt(std::max(0.0, cov[i * kParameterCount + i]) * sigma2);
+      Eigen::Matrix<double, kParameterCount, kParameterCount, Eigen::RowMajor> c_tt;
+      covariance.GetCovarianceBlock(theta.data(), theta.data(), c_tt.data());
+      // The influence of each sample on θ̂ (unit-variance covariance C of Ceres):
+      // w_t = C_θθ J_θ,tᵀ r_t + C_θx J_x,tᵀ r_t. Newey–West with a Bartlett kernel over w_t
+      // gives a covariance that holds for correlated residuals; for white ones it is σ² C_θθ.
+      std::vector<Eigen::Matrix<double, kParameterCount, 1>> w;
+      w.reserve(static_cast<std::size_t>(count));
+      for (std::size_t j = 0; j < segments.size(); ++j) {
+        Eigen::Matrix<double, kParameterCount, kStateCount, Eigen::RowMajor> c_tx;
+        covariance.GetCovarianceBlock(theta.data(), x0[j].data(), c_tx.data());
+        const SegmentEval& ev = evals[j];
+        for (Eigen::Index k = 0; k < ev.r.size(); ++k) {
+          w.emplace_back(ev.r(k) *
+                         (c_tt * ev.j_theta.row(k).transpose() + c_tx * ev.j_x.row(k).transpose()));
         }
+      }
+      const auto segment_samples = segments.front().second - segments.front().first;
+      fit.hac_bandwidth = newey_west_bandwidth(fit.whiteness.lag1, count, segment_samples);
+      const Eigen::Matrix<double, kParameterCount, kParameterCount> hac =
+          newey_west(w, fit.hac_bandwidth);
+      for (int i = 0; i < kParameterCount; ++i) {
+        if (!free[static_cast<std::size_t>(i)]) continue;
+        fit.standard_error_white[i] = std::sqrt(std::max(0.0, c_tt(i, i)) * sigma2);
+        fit.standard_error[i] = std::sqrt(std::max(0.0, hac(i, i)));
       }
     }
     // A model whose uncertainty is unknown or infinite is not a result: fail, naming why.
     for (int i = 0; i < kParameterCount; ++i) {
       if (!free[static_cast<std::size_t>(i)] || std::isfinite(fit.standard_error[i])) continue;
       throw IdentificationError(
-          std::string("channel ") + fit.name + ": the standard error of " + parameter_name(i) +
-          " is not finite (" +
+          std::string("the standard error of ") + parameter_name(i) + " is not finite (" +
           (std::isnan(fit.standard_error[i])
                ? "the covariance could not be computed: the fit is rank-deficient"
                : "the residuals are not finite") +
@@ -524,7 +636,16 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     }
   }
   z0_out = x0.front()[kZ];
-  for (int i = 0; i < 2; ++i) {
+  // A stiffness the log leaves this uncertain (its 95 % interval reaches zero) is no input gain
+  // to design on, nor to divide d̂ by.
+  if (std::isfinite(fit.standard_error[kStiffness]) &&
+      fit.standard_error[kStiffness] > 0.5 * fit.value[kStiffness]) {
+    throw IdentificationError("the stiffness is not determined by the log (" +
+                              std::to_string(fit.value[kStiffness]) + " ± " +
+                              std::to_string(fit.standard_error[kStiffness]) +
+                              "); choose a time window where its setpoint moves");
+  }
+  for (int i = 1; i < 2; ++i) {
     if (std::isfinite(fit.standard_error[i]) && fit.standard_error[i] > 0.5 * fit.value[i]) {
       warnings.push_back(std::string("channel ") + fit.name + ": " + parameter_name(i) +
                          " is poorly determined (standard error " +
@@ -557,7 +678,36 @@ Eigen::VectorXd disturbance_channel(const ChannelData& d, const ParameterVector&
   return out;
 }
 
+ChannelFit unidentified_channel(int c, const std::string& reason) {
+  ChannelFit fit;
+  fit.name = kChannelNames[c];
+  fit.identified = false;
+  fit.reason = reason;
+  fit.value.fill(kNaN);
+  fit.standard_error.fill(kNaN);
+  fit.standard_error_white.fill(kNaN);
+  fit.initial_guess.fill(kNaN);
+  fit.rms_residual = kNaN;
+  fit.disturbance_max = fit.disturbance_quantile = fit.disturbance_noise = kNaN;
+  fit.disturbance_bound = kNaN;
+  return fit;
+}
+
 }  // namespace
+
+std::pair<double, double> parameter_range(int parameter, double max_delay_s) {
+  IdentifyOptions o;
+  o.max_delay_s = max_delay_s;
+  const Bounds b = parameter_bounds(parameter, o);
+  return {b.lower, b.upper};
+}
+
+void set_solver_logging(bool verbose) {
+  // glog, which Ceres logs through, writes to stderr until InitGoogleLogging; its level decides.
+  FLAGS_minloglevel = verbose ? google::GLOG_INFO : google::GLOG_FATAL;
+  FLAGS_stderrthreshold = verbose ? google::GLOG_INFO : google::GLOG_FATAL;
+  if (verbose) FLAGS_v = 1;
+}
 
 void IdentifyOptions::validate() const {
   auto positive = [](double v, const char* name) {
@@ -651,6 +801,10 @@ Prediction predict(const Identification& fit, const FlightRecord& record) {
   p.setpoint = record.setpoint;
   p.predicted = ChannelMatrix::Zero(record.size(), 4);
   for (int c = 0; c < 4; ++c) {
+    if (!fit.channels[c].identified) {
+      p.predicted.col(c).setConstant(kNaN);
+      continue;
+    }
     const ChannelData d = channel_data(record, c, cutoff_hz);
     const ParameterVector& theta = fit.channels[c].value;
     const auto x0 = estimate_initial_state(d, theta, fit.model, 0.0);
@@ -664,7 +818,9 @@ Prediction predict(const Identification& fit, const FlightRecord& record) {
 void evaluate_other_flight(Identification& fit, const FlightRecord& other) {
   fit.other_flight_prediction = predict(fit, other);
   const auto q = fit_quality(*fit.other_flight_prediction);
-  for (int c = 0; c < 4; ++c) fit.channels[c].other_flight = q[c];
+  for (int c = 0; c < 4; ++c) {
+    if (fit.channels[c].identified) fit.channels[c].other_flight = q[c];
+  }
 }
 
 namespace {
@@ -735,6 +891,7 @@ void summarise_disturbance(Identification& out, const FlightRecord& record, doub
   const double step = (t(n - 1) - t(0)) / static_cast<double>(n - 1);
   const Eigen::Index trim = std::min<Eigen::Index>(n / 10, static_cast<Eigen::Index>(0.5 / step));
   std::vector<double> norms;
+  // d̂ of an unidentified channel is unknown (zero in d_hat): ρ̂ is the bound of the others.
   for (Eigen::Index k = trim; k < n - trim; ++k)
     norms.push_back(out.disturbance.d_hat.row(k).norm());
   DisturbanceEstimate& est = out.disturbance;
@@ -772,6 +929,7 @@ void summarise_disturbance(Identification& out, const FlightRecord& record, doub
   Eigen::Vector4d bound = Eigen::Vector4d::Zero();
   for (int c = 0; c < 4; ++c) {
     ChannelFit& ch = out.channels[c];
+    if (!ch.identified) continue;
     std::vector<double> a;
     for (Eigen::Index k = trim; k < n - trim; ++k) a.push_back(std::abs(est.d_hat(k, c)));
     ch.disturbance_max = a.empty() ? 0.0 : *std::max_element(a.begin(), a.end());
@@ -803,6 +961,7 @@ void estimate_disturbance(Identification& fit, const FlightRecord& record, doubl
   fit.disturbance.t = record.t;
   fit.disturbance.d_hat = ChannelMatrix::Zero(record.size(), 4);
   for (int c = 0; c < 4; ++c) {
+    if (!fit.channels[c].identified) continue;
     const ChannelData d = channel_data(record, c, fit.smoothing_cutoff_hz);
     // The integral state is not known on another record: start it from the one that explains
     // the first second of the record best, i.e. the free run's.
@@ -843,23 +1002,46 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
   for (int c = 0; c < 4; ++c) {
     const ChannelData d = channel_data(identification, c, options.smoothing_cutoff_hz);
     const double excitation = rms(Eigen::VectorXd(d.u.array() - d.u.mean()));
-    if (excitation < 1e-3) {
-      out.warnings.push_back(std::string("channel ") + kChannelNames[c] +
-                             ": the setpoint hardly moves (RMS " + std::to_string(excitation) +
-                             "); its gains rest on the regulation response alone");
-    }
     double z0 = 0.0;
-    out.channels[c] = fit_channel(d, c, options, out.warnings, z0);
+    const std::size_t warnings_before = out.warnings.size();
+    try {
+      // A setpoint that does not move leaves the input gain to the regulation response alone,
+      // which cannot tell it from the disturbance.
+      if (excitation < 1e-3) {
+        throw IdentificationError("its setpoint does not move (RMS " + std::to_string(excitation) +
+                                  "): nothing in the log determines its gains");
+      }
+      out.channels[c] = fit_channel(d, c, options, out.warnings, z0);
+    } catch (const IdentificationError& e) {
+      // This channel only: its warnings give way to the reason, the others stand.
+      out.warnings.resize(warnings_before);
+      out.channels[c] = unidentified_channel(c, e.what());
+      out.warnings.push_back(std::string("channel ") + kChannelNames[c] +
+                             " not identified: " + e.what() +
+                             "; a guidance designed on this model uses its nominal gains there");
+      continue;
+    }
     const ChannelData dd = channel_data(identification, c, options.disturbance_cutoff_hz);
     out.disturbance.d_hat.col(c) = disturbance_channel(dd, out.channels[c].value, options.model, z0,
                                                        options.disturbance_cutoff_hz);
   }
+  std::string failures;
+  for (const ChannelFit& ch : out.channels) {
+    if (ch.identified) {
+      failures.clear();
+      break;
+    }
+    failures += std::string(failures.empty() ? "" : "; ") + "channel " + ch.name + ": " + ch.reason;
+  }
+  if (!failures.empty()) throw IdentificationError("no channel could be identified: " + failures);
   summarise_disturbance(out, identification, options.rho_quantile_level,
                         options.fit_disturbance_sinusoid, options.rho_confidence,
                         options.disturbance_cutoff_hz);
   out.validation_prediction = predict(out, validation);
   const auto q = fit_quality(out.validation_prediction);
-  for (int c = 0; c < 4; ++c) out.channels[c].validation = q[c];
+  for (int c = 0; c < 4; ++c) {
+    if (out.channels[c].identified) out.channels[c].validation = q[c];
+  }
   return out;
 }
 

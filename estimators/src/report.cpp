@@ -1,6 +1,7 @@
 #include "wayguide/estimators/report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,6 +24,9 @@ std::string num(double v) {
   return buf;
 }
 
+/// A CSV cell: empty where the value is unknown (an unidentified channel's prediction).
+std::string cell(double v) { return std::isfinite(v) ? num(v) : ""; }
+
 std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -44,8 +48,8 @@ std::string prediction_csv(const Prediction& p) {
   for (Eigen::Index k = 0; k < p.t.size(); ++k) {
     o << num(p.t(k));
     for (int c = 0; c < 4; ++c) {
-      o << "," << num(p.measured(k, c)) << "," << num(p.predicted(k, c)) << ","
-        << num(p.setpoint(k, c));
+      o << "," << cell(p.measured(k, c)) << "," << cell(p.predicted(k, c)) << ","
+        << cell(p.setpoint(k, c));
     }
     o << "\n";
   }
@@ -69,8 +73,10 @@ class FiniteCheck {
       return;
     }
   }
-  void prediction(const Prediction& p, const std::string& part) {
+  void prediction(const Prediction& p, const std::string& part,
+                  const std::array<ChannelFit, 4>& channels) {
     for (int c = 0; c < 4; ++c) {
+      if (!channels[c].identified) continue;
       series(kChannelNames[c], "measured " + part, p.t, p.measured.col(c));
       series(kChannelNames[c], "predicted " + part, p.t, p.predicted.col(c));
       series(kChannelNames[c], "setpoint " + part, p.t, p.setpoint.col(c));
@@ -93,6 +99,7 @@ void require_finite(const Identification& fit) {
   FiniteCheck check;
   for (int c = 0; c < 4; ++c) {
     const ChannelFit& ch = fit.channels[c];
+    if (!ch.identified) continue;
     const std::string channel = std::string("channel ") + kChannelNames[c];
     for (int i = 0; i < kParameterCount; ++i) {
       if (!ch.estimated[i]) continue;
@@ -123,8 +130,9 @@ void require_finite(const Identification& fit) {
   check.value("model", "rho_quantile", fit.disturbance.rho_quantile);
   check.value("model", "rho_max", fit.disturbance.rho_max);
   check.value("model", "step_s", fit.step);
-  check.prediction(fit.validation_prediction, "(validation)");
-  if (fit.other_flight_prediction) check.prediction(*fit.other_flight_prediction, "(other flight)");
+  check.prediction(fit.validation_prediction, "(validation)", fit.channels);
+  if (fit.other_flight_prediction)
+    check.prediction(*fit.other_flight_prediction, "(other flight)", fit.channels);
   check.throw_if_any();
 }
 
@@ -152,12 +160,36 @@ std::string model_yaml(const Identification& fit, const ReportContext& ctx) {
   for (int c = 0; c < 4; ++c) {
     const ChannelFit& ch = fit.channels[c];
     o << "  " << kChannelNames[c] << ":\n";
+    if (!ch.identified) {
+      // No gains: a guidance reading this model falls back to its nominal gains here.
+      o << "    identified: false\n"
+        << "    reason: " << quoted(ch.reason) << "\n";
+      continue;
+    }
+    o << "    identified: true\n";
     for (int i = 0; i < kParameterCount; ++i) {
       if (!ch.estimated[i]) continue;
       o << "    " << parameter_name(i) << ": " << num(ch.value[i]) << "\n";
-      if (fit.has_standard_errors)
-        o << "    " << parameter_name(i) << "_std: " << num(ch.standard_error[i]) << "\n";
+      if (fit.has_standard_errors) {
+        o << "    " << parameter_name(i) << "_std: " << num(ch.standard_error[i]) << "\n"
+          << "    " << parameter_name(i) << "_std_white: " << num(ch.standard_error_white[i])
+          << "\n";
+      }
     }
+    if (!ch.at_bound.empty()) {
+      o << "    at_bound: [";
+      for (std::size_t j = 0; j < ch.at_bound.size(); ++j) {
+        const BoundHit& h = ch.at_bound[j];
+        o << (j ? ", " : "") << "{parameter: " << parameter_name(h.parameter)
+          << ", bound: " << (h.upper ? "upper" : "lower") << ", value: " << num(h.bound) << "}";
+      }
+      o << "]\n";
+    }
+    const ResidualWhiteness& w = ch.whiteness;
+    o << "    residual_whiteness: {white: " << (w.white() ? "true" : "false")
+      << ", lag1: " << num(w.lag1) << ", max_abs: " << num(w.max_abs) << ", band: " << num(w.band)
+      << ", lags: " << w.lags << ", outside: " << w.outside << ", level: " << num(w.level) << "}\n";
+    if (fit.has_standard_errors) o << "    hac_bandwidth_samples: " << ch.hac_bandwidth << "\n";
     o << "    nrmse_position: " << num(ch.validation.nrmse_position) << "\n"
       << "    nrmse_tracking_error: " << num(ch.validation.nrmse_tracking_error) << "\n";
     if (ch.other_flight) {
@@ -179,6 +211,14 @@ std::string model_yaml(const Identification& fit, const ReportContext& ctx) {
     }
   }
   const DisturbanceEstimate& d = fit.disturbance;
+  o << "identified_channels: [";
+  bool first = true;
+  for (const ChannelFit& ch : fit.channels) {
+    if (!ch.identified) continue;
+    o << (first ? "" : ", ") << ch.name;
+    first = false;
+  }
+  o << "]  # rho bounds these\n";
   o << "rho: " << num(d.rho) << "\n"
     << "rho_max: " << num(d.rho_max) << "\n"
     << "rho_quantile: " << num(d.rho_quantile) << "\n"
@@ -206,7 +246,8 @@ std::map<std::string, std::string> render_outputs(const Identification& fit,
     const auto& d = fit.disturbance;
     for (Eigen::Index k = 0; k < d.t.size(); ++k) {
       o << num(d.t(k));
-      for (int c = 0; c < 4; ++c) o << "," << num(d.d_hat(k, c));
+      for (int c = 0; c < 4; ++c)
+        o << "," << (fit.channels[c].identified ? num(d.d_hat(k, c)) : std::string());
       o << "," << num(d.d_hat.row(k).norm()) << "\n";
     }
     out["disturbance.csv"] = o.str();

@@ -17,6 +17,9 @@ struct SyntheticFlight {
   double step = 0.01;
   double position_noise = 0.01;  ///< m (rad for heading), white
   double velocity_noise = 0.02;  ///< m/s, white
+  /// AR(1) coefficient of the position noise per sample: 0 white, near 1 strongly coloured
+  /// (the variance stays position_noise²).
+  double position_noise_ar1 = 0.0;
   std::uint64_t seed = 7;
   ExcitationType excitation = ExcitationType::Prbs;
   /// Adds `amplitude sin(ω t)` to the input of each channel (the input-referred d of eqs 6–7).
@@ -66,10 +69,13 @@ inline FlightRecord make_synthetic_flight(const SyntheticFlight& s) {
     const std::array<double, kStateCount> x0{centre[c], 0.0, 0.0, 0.0};
     const Eigen::VectorXd qf = simulate_channel(s.truth[c], s.model, x0, tf, uf, zero, zero);
     const Eigen::VectorXd vf = differentiate(tf, qf);
+    const double phi = s.position_noise_ar1;
+    double noise = s.position_noise * gauss(rng);
     for (Eigen::Index k = 0; k < n; ++k) {
       const Eigen::Index j = k * sub;
       r.t(k) = static_cast<double>(k) * s.step;
-      r.position(k, c) = qf(j) + s.position_noise * gauss(rng);
+      if (k > 0) noise = phi * noise + std::sqrt(1.0 - phi * phi) * s.position_noise * gauss(rng);
+      r.position(k, c) = qf(j) + noise;
       r.velocity(k, c) = vf(j) + s.velocity_noise * gauss(rng);
       r.setpoint(k, c) =
           centre[c] + ex.amplitude[c] * excitation_signal(ex, c, r.t(k) - ex.start_time);

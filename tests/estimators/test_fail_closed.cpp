@@ -67,6 +67,7 @@ struct Outcome {
   int rc = 0;
   bool model_written = false;
   std::string non_finite;  // the first output file holding nan or inf, if any
+  std::string model;       // model.yaml, when written
 };
 
 Outcome identify_csv(const std::string& name, const std::string& csv, bool window = true) {
@@ -83,6 +84,7 @@ Outcome identify_csv(const std::string& name, const std::string& csv, bool windo
   if (window) args.insert(args.end(), {"--window", "3,30"});
   o.rc = run_cli(args);
   o.model_written = fs::exists(dir / "out" / "model.yaml");
+  if (o.model_written) o.model = read(dir / "out" / "model.yaml");
   if (fs::exists(dir / "out")) {
     const std::regex non_finite(R"((^|[^a-z])(nan|inf)([^a-z]|$))", std::regex::icase);
     for (const auto& entry : fs::recursive_directory_iterator(dir / "out")) {
@@ -145,25 +147,34 @@ TEST(IdentifyFailClosed, FlippedBytesFailOrStayFinite) {
   }
 }
 
-TEST(IdentifyFailClosed, ALogWhereOnlyOneAxisMovesIsAFailureNamingAChannel) {
+// Only x moves: x is identified, the other channels are marked unidentified with the reason
+// (a guidance on this model keeps its nominal gains there), and no output holds a NaN.
+TEST(IdentifyFailClosed, ALogWhereOnlyOneAxisMovesIdentifiesThatAxisAlone) {
   testing::ExcitationFlight f;
   f.duration = 30.0;
   f.paper_disturbance = false;
   f.amplitude = Eigen::Vector4d(0.1, 0.0, 0.0, 0.0);
   const Outcome o = identify_csv("one_axis", testing::excitation_flight_csv(f));
-  EXPECT_NE(o.rc, 0);
+  ASSERT_EQ(o.rc, 0);
   expect_fail_closed(o);
+  EXPECT_NE(o.model.find("identified_channels: [x]"), std::string::npos) << o.model;
+  for (const char* c :
+       {"  y:\n    identified: false\n    reason: ", "  z:\n    identified: false\n    reason: ",
+        "  heading:\n    identified: false\n    reason: "})
+    EXPECT_NE(o.model.find(c), std::string::npos) << c << o.model;
 }
 
 // The hostile ULog where only x moves (tests/data/hostile/): its other channels once came out
-// with NaN standard errors and exit 0.
-TEST(IdentifyFailClosed, TheXOnlyUlogIsAFailureWithoutAModel) {
+// with NaN standard errors and exit 0. Now x alone is identified, without a NaN anywhere.
+TEST(IdentifyFailClosed, TheXOnlyUlogGivesAModelOfXAloneWithoutANaN) {
   const fs::path dir = temp_dir("x_only");
   const int rc = run_cli(
       {"identify", std::string(WAYGUIDE_TEST_DATA_DIR) + "/hostile/ulog-x-only-nan-model.ulg", "-q",
        "--out", (dir / "out").string()});
-  EXPECT_NE(rc, 0);
-  EXPECT_FALSE(fs::exists(dir / "out" / "model.yaml"));
+  ASSERT_EQ(rc, 0);
+  const std::string model = read(dir / "out" / "model.yaml");
+  EXPECT_NE(model.find("identified_channels: [x]"), std::string::npos) << model;
+  EXPECT_EQ(model.find(".nan"), std::string::npos) << model;
   fs::remove_all(dir);
 }
 

@@ -27,6 +27,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wayguide/estimators/flight_record.hpp"
@@ -54,6 +55,9 @@ struct IdentifyOptions {
   bool fit_disturbance_sinusoid = false;  ///< fit a + A sin(ω t + φ) to each d̂_i
   double max_delay_s = 0.3;               ///< upper bound of τ_d, s
   bool compute_covariance = true;
+  /// Keep Ceres' full report per channel (ChannelFit::solver_report) and let its log through
+  /// (set_solver_logging); otherwise only the brief report is kept.
+  bool verbose = false;
 
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
@@ -73,17 +77,47 @@ struct FitQuality {
   double nrmse_tracking_error = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// Whether the residuals of a channel are white: their autocorrelation at lags 1..`lags`
+/// against the band ±z/√N of white noise at `level` (as MATLAB's `resid`).
+struct ResidualWhiteness {
+  int lags = 0;          ///< lags tested
+  int outside = 0;       ///< lags whose autocorrelation is outside the band
+  double band = 0.0;     ///< z/√N
+  double level = 0.99;   ///< confidence of the band
+  double max_abs = 0.0;  ///< largest |autocorrelation| over the lags tested
+  double lag1 = 0.0;     ///< autocorrelation at lag 1
+  /// White when no more lags than chance allows fall outside (at most 1 + 2 % of them).
+  bool white() const { return outside <= 1 + lags / 50; }
+};
+
+/// One parameter at (or within 1 % of) one of its bounds.
+struct BoundHit {
+  int parameter = 0;   ///< ParameterIndex
+  bool upper = false;  ///< the upper bound (else the lower)
+  double bound = 0.0;
+};
+
 struct ChannelFit {
-  std::string name;                  ///< x, y, z, heading
-  ParameterVector value{};           ///< see ParameterIndex
-  ParameterVector standard_error{};  ///< NaN where not estimated
-  ParameterVector initial_guess{};   ///< from the equation-error fit
+  std::string name;  ///< x, y, z, heading
+  /// Whether the channel was identified. When not, `reason` says why, and `value` holds
+  /// nothing to use: the guidance falls back to its nominal gains for this channel.
+  bool identified = true;
+  std::string reason;       ///< why the channel was not identified
+  ParameterVector value{};  ///< see ParameterIndex
+  /// Standard errors that allow for correlated residuals (Newey–West, Bartlett kernel, over
+  /// the influence of each sample on the estimate); NaN where not estimated.
+  ParameterVector standard_error{};
+  ParameterVector standard_error_white{};  ///< the same assuming white residuals
+  int hac_bandwidth = 0;                   ///< Newey–West bandwidth, samples
+  std::vector<BoundHit> at_bound;          ///< free parameters at or near a bound
+  ResidualWhiteness whiteness;             ///< of the output error on the identification part
+  ParameterVector initial_guess{};         ///< from the equation-error fit
   std::array<bool, kParameterCount> estimated{};
   FitQuality validation;                   ///< on the validation part
   std::optional<FitQuality> other_flight;  ///< on another flight, when given
   double rms_residual = 0.0;  ///< RMS output error on the identification part, m or rad
   int iterations = 0;
-  std::string solver_report;          ///< Ceres' brief report
+  std::string solver_report;          ///< Ceres' brief report (full with `verbose`)
   double disturbance_max = 0.0;       ///< max |d̂_i|, m or rad
   double disturbance_quantile = 0.0;  ///< the p-quantile of |d̂_i|
   /// σ of the sensor noise's share of d̂_i, propagated from the noise estimated in the log
@@ -130,10 +164,11 @@ struct Identification {
   double validation_duration_s = 0.0;
 };
 
-/// Identifies all four channels from `identification` and scores them on `validation`. Throws
-/// LogError for a record that is not uniformly sampled or too short for one shooting segment,
-/// IdentificationError when a channel's fit fails (non-finite gains or standard errors, solver
-/// failure), naming the channel and the reason.
+/// Identifies each of the four channels from `identification` and scores it on `validation`.
+/// A channel whose fit fails (solver failure, non-finite gains or standard errors, a stiffness or
+/// damping at a bound) is marked unidentified with the reason; the others stand. Throws LogError
+/// for a record that is not uniformly sampled or too short for one shooting segment, and
+/// IdentificationError when no channel at all could be identified, naming each and why.
 Identification identify(const FlightRecord& identification, const FlightRecord& validation,
                         const IdentifyOptions& options);
 
@@ -159,6 +194,14 @@ Eigen::VectorXd simulate_channel(const ParameterVector& parameters, const ModelO
                                  const std::array<double, kStateCount>& x0,
                                  const Eigen::VectorXd& t, const Eigen::VectorXd& u,
                                  const Eigen::VectorXd& u_dot, const Eigen::VectorXd& u_ddot);
+
+/// Lets Ceres' and glog's log messages through to stderr (`verbose`), or keeps them quiet (the
+/// default: the fit's outcome is in the Identification). A process-wide setting of glog.
+void set_solver_logging(bool verbose);
+
+/// The range a parameter is fitted in (model.hpp's ParameterIndex): gains positive, τ_d in
+/// [0, max_delay_s], τ_l in [0.005, 1] s.
+std::pair<double, double> parameter_range(int parameter, double max_delay_s);
 
 /// Zero-phase second-order Butterworth low-pass (forward and backward), cutoff in Hz.
 Eigen::VectorXd zero_phase_lowpass(const Eigen::VectorXd& y, double step, double cutoff_hz);
