@@ -29,6 +29,7 @@ void run(const RunArgs& args) {
   io::Scenario scenario =
       args.scenario.empty() ? io::paper_scenario() : io::load_scenario(args.scenario);
   prepare_scenario(scenario);
+  for (const auto& w : scenario.warnings) std::cerr << "warning: " << w << "\n";
   const std::vector<std::string> names =
       args.guidance.empty() ? scenario.guidance_names : args.guidance;
   io::RunOptions options;

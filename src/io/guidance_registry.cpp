@@ -52,9 +52,16 @@ Eigen::Vector3d kappa0_from_rho(YamlMap& p, const GuidanceContext& ctx) {
   const Eigen::Vector4d& b = ctx.channel_rho_hat;
   Eigen::Vector3d kappa = Eigen::Vector3d::Zero();
   std::string source;
-  if (!given && (b.array() >= 0.0).all()) {
-    kappa << Eigen::Vector2d(K[0] * b[0], K[1] * b[1]).norm(), K[2] * b[2], K[3] * b[3];
-    source = fmt::format("the per-channel bounds ({}, {}, {}, {})", b[0], b[1], b[2], b[3]);
+  if (!given && (b.array() >= 0.0).any()) {
+    // A channel the model file could not identify has no bound: its κ(0) stays at zero, the
+    // adaptive law alone, as in the nominal design.
+    if (b[0] >= 0.0 && b[1] >= 0.0) kappa[0] = Eigen::Vector2d(K[0] * b[0], K[1] * b[1]).norm();
+    if (b[2] >= 0.0) kappa[1] = K[2] * b[2];
+    if (b[3] >= 0.0) kappa[2] = K[3] * b[3];
+    source = fmt::format(
+        "the per-channel bounds ({}, {}, {}, {}; negative: not identified, "
+        "kappa(0) = 0 there)",
+        b[0], b[1], b[2], b[3]);
   } else if (rho >= 0.0) {
     kappa << K.head<2>().maxCoeff() * rho, K[2] * rho, K[3] * rho;
     source = fmt::format("rho = {}", rho);

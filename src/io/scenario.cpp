@@ -288,8 +288,9 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
       std::filesystem::path model = gm.string("from_file", "");
       if (model.is_relative()) model = std::filesystem::path(sc.directory) / model;
       try {
-        const IdentifiedModel m = load_model_file(model.string());
+        const IdentifiedModel m = load_model_file(model.string(), sc.guidance_model);
         sc.guidance_model = m.gains;
+        sc.warnings.insert(sc.warnings.end(), m.warnings.begin(), m.warnings.end());
         sc.rho_hat = m.rho;
         sc.channel_rho_hat = m.channel_rho;
       } catch (const ConfigError& e) {

@@ -49,6 +49,9 @@ struct Scenario {
   /// What the guidance sees (`measurement:`); ideal (the true state) by default.
   MeasurementParams measurement;
   ScenarioLimits limits;
+  /// What loading noted without refusing (a model file's channel left at its nominal gains);
+  /// `wayguide run` prints them.
+  std::vector<std::string> warnings;
 };
 
 /// Reads a `measurement:` mapping (position_noise, velocity_noise, heading_noise,
