@@ -640,19 +640,46 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
   if (lp == nullptr || lp->empty()) {
     throw LogError(name + ": no samples of 'vehicle_local_position' in the ULog file");
   }
-  // The setpoint topic and its field names, in order of preference.
+  // The setpoint topic and its field names, in order of preference; the velocity and
+  // acceleration of the setpoint where the topic has them (the feed-forward structures use them).
   struct SetpointSource {
     const char* topic;
     const char* x;
     const char* y;
     const char* z;
     const char* yaw;
+    const char* velocity[3];
+    const char* acceleration[3];
   };
   static const SetpointSource sources[] = {
-      {"vehicle_local_position_setpoint", "x", "y", "z", "yaw"},
-      {"trajectory_setpoint", "position[0]", "position[1]", "position[2]", "yaw"},
-      {"trajectory_setpoint", "x", "y", "z", "yaw"},
-      {"position_setpoint_triplet", "current.x", "current.y", "current.z", "current.yaw"},
+      {"vehicle_local_position_setpoint",
+       "x",
+       "y",
+       "z",
+       "yaw",
+       {"vx", "vy", "vz"},
+       {"acceleration[0]", "acceleration[1]", "acceleration[2]"}},
+      {"trajectory_setpoint",
+       "position[0]",
+       "position[1]",
+       "position[2]",
+       "yaw",
+       {"velocity[0]", "velocity[1]", "velocity[2]"},
+       {"acceleration[0]", "acceleration[1]", "acceleration[2]"}},
+      {"trajectory_setpoint",
+       "x",
+       "y",
+       "z",
+       "yaw",
+       {"vx", "vy", "vz"},
+       {"acceleration[0]", "acceleration[1]", "acceleration[2]"}},
+      {"position_setpoint_triplet",
+       "current.x",
+       "current.y",
+       "current.z",
+       "current.yaw",
+       {"current.vx", "current.vy", "current.vz"},
+       {"", "", ""}},
   };
   const UlogTopic* sp = nullptr;
   const SetpointSource* src = nullptr;
@@ -686,6 +713,22 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
                                           sp->column(src->z)};
   const bool sp_has_yaw = sp->has_field(src->yaw);
   if (sp_has_yaw) set.push_back(sp->column(src->yaw));
+  const auto has_all = [&](const char* const(&fields)[3]) {
+    for (const char* f : fields)
+      if (*f == '\0' || !sp->has_field(f)) return false;
+    return true;
+  };
+  // The setpoint's velocity and acceleration, held as the position is; PX4 marks an axis it does
+  // not feed forward NaN: zero there.
+  const bool sp_has_velocity = has_all(src->velocity);
+  const bool sp_has_acceleration = has_all(src->acceleration);
+  std::vector<std::vector<double>> derivs;
+  if (sp_has_velocity)
+    for (const char* f : src->velocity) derivs.push_back(sp->column(f));
+  if (sp_has_acceleration)
+    for (const char* f : src->acceleration) derivs.push_back(sp->column(f));
+  std::vector<double> last_deriv(derivs.size(), 0.0);
+  std::vector<std::array<double, 6>> deriv_rows;
 
   std::size_t j = 0;
   std::size_t before_setpoint = 0, non_finite = 0;
@@ -699,6 +742,10 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
       for (std::size_t c = 0; c < set.size(); ++c) {
         const double v = set[c][keep_sp[j]];
         if (std::isfinite(v)) last[c] = v;
+      }
+      for (std::size_t c = 0; c < derivs.size(); ++c) {
+        const double v = derivs[c][keep_sp[j]];
+        last_deriv[c] = std::isfinite(v) ? v : 0.0;
       }
       ++j;
     }
@@ -718,6 +765,9 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
       continue;
     }
     rows.push_back(row);
+    std::array<double, 6> d{};
+    for (std::size_t c = 0; c < derivs.size(); ++c) d[c] = last_deriv[c];
+    deriv_rows.push_back(d);
   }
   if (before_setpoint > 0) {
     rec.warnings.push_back(std::to_string(before_setpoint) +
@@ -741,6 +791,18 @@ FlightRecord flight_record_from_ulog(const UlogFile& ulog, const std::string& na
     rec.position.row(k) << r[1], r[2], -r[3], -r[4];
     rec.velocity.row(k) << r[5], r[6], -r[7], 0.0;
     rec.setpoint.row(k) << r[8], r[9], -r[10], -r[11];
+    const auto& d = deriv_rows[static_cast<std::size_t>(k)];
+    if (sp_has_velocity) rec.setpoint_velocity.row(k) << d[0], d[1], -d[2], 0.0;
+    const std::size_t a = sp_has_velocity ? 3 : 0;
+    if (sp_has_acceleration) rec.setpoint_acceleration.row(k) << d[a], d[a + 1], -d[a + 2], 0.0;
+  }
+  rec.has_setpoint_velocity = sp_has_velocity;
+  rec.has_setpoint_acceleration = sp_has_acceleration;
+  if (sp_has_velocity || sp_has_acceleration) {
+    rec.warnings.push_back(std::string("setpoint ") + (sp_has_velocity ? "velocity" : "") +
+                           (sp_has_velocity && sp_has_acceleration ? " and " : "") +
+                           (sp_has_acceleration ? "acceleration" : "") + " read from " + sp->name +
+                           " (heading: none)");
   }
   unwrap_angle(rec.position.col(3));
   rec.velocity.col(3) = differentiate(rec.t, rec.position.col(3));

@@ -4,6 +4,7 @@
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "wayguide/estimators/log_readers.hpp"
 #include "wayguide/estimators/preprocess.hpp"
 #include "wayguide/estimators/report.hpp"
+#include "wayguide/estimators/ulog.hpp"
 #include "wayguide/io/atomic_file.hpp"
 #include "wayguide/io/subprocess.hpp"
 
@@ -47,6 +49,9 @@ struct IdentifyArgs {
   bool sinusoid = false;
   bool quiet = false;
   bool no_plots = false;
+  bool verbose = false;
+  bool list_topics = false;
+  std::vector<double> validate_window;
   double max_log_mb = static_cast<double>(est::kDefaultMaxLogBytes) / (1024.0 * 1024.0);
 };
 
@@ -100,7 +105,65 @@ void plot(const std::string& out, bool quiet) {
               << rc << "); model.yaml and the CSV files are complete\n";
 }
 
+/// "3.1 ± 0.2", or "3.1 (no standard error)" where none was computed.
+std::string with_error(double value, double error) {
+  std::ostringstream o;
+  o << value;
+  if (std::isfinite(error)) o << " ± " << error;
+  return o.str();
+}
+
+void print_channel(std::ostream& out, const est::ChannelFit& ch, bool has_errors) {
+  if (!ch.identified) {
+    out << "  " << ch.name << ": not identified (nominal gains in the guidance): " << ch.reason
+        << "\n";
+    return;
+  }
+  out << "  " << ch.name << ":";
+  const char* sep = " ";
+  for (int i = 0; i < est::kParameterCount; ++i) {
+    if (!ch.estimated[static_cast<std::size_t>(i)]) continue;
+    out << sep << est::parameter_name(i) << " "
+        << (has_errors ? with_error(ch.value[i], ch.standard_error[i])
+                       : with_error(ch.value[i], std::nan("")));
+    for (const auto& h : ch.at_bound)
+      if (h.parameter == i) out << " (at its " << (h.upper ? "upper" : "lower") << " bound)";
+    sep = ", ";
+  }
+  out << "; NRMSE position " << ch.validation.nrmse_position << ", tracking error "
+      << ch.validation.nrmse_tracking_error;
+  if (!ch.whiteness.white()) out << "; residuals not white (lag-1 " << ch.whiteness.lag1 << ")";
+  out << "\n";
+}
+
+/// `--list-topics`: what a ULog holds, one topic a line (name, instance, samples, rate, fields).
+int list_topics(const IdentifyArgs& a) {
+  const est::UlogFile ulog = est::read_ulog(a.log);
+  std::cout << a.log << ": " << ulog.topics.size() << " subscriptions\n";
+  for (const est::UlogTopic& topic : ulog.topics) {
+    std::cout << topic.name;
+    if (topic.multi_id != 0) std::cout << "[" << topic.multi_id << "]";
+    std::cout << "  " << topic.size() << " samples";
+    if (topic.size() > 1) {
+      const std::vector<double> t = topic.column("timestamp");
+      const double span = (t.back() - t.front()) * 1e-6;
+      if (span > 0.0) std::cout << ", " << static_cast<double>(t.size() - 1) / span << " Hz";
+    }
+    const std::vector<std::string> fields = topic.field_names();
+    std::cout << ", " << fields.size() << " fields:";
+    for (const auto& f : fields) std::cout << " " << f;
+    std::cout << "\n";
+  }
+  const bool usable = ulog.topic("vehicle_local_position") != nullptr;
+  std::cout << (usable ? "identify reads vehicle_local_position and the first of "
+                         "vehicle_local_position_setpoint, trajectory_setpoint, "
+                         "position_setpoint_triplet\n"
+                       : "no vehicle_local_position: identify cannot read this log\n");
+  return 0;
+}
+
 int identify(const IdentifyArgs& a, bool& writing) {
+  if (a.list_topics) return list_topics(a);
   const std::string format = a.format.empty() ? guess_format(a.log) : a.format;
   est::PreprocessOptions pre;
   pre.step = a.step;
@@ -122,15 +185,25 @@ int identify(const IdentifyArgs& a, bool& writing) {
   opt.rho_confidence = a.confidence;
   opt.disturbance_cutoff_hz = a.disturbance_cutoff;
   opt.fit_disturbance_sinusoid = a.sinusoid;
+  opt.verbose = a.verbose;
+  est::set_solver_logging(a.verbose);
 
   const est::FlightRecord raw = read(a.log, a, format);
   const auto [id_part, val_part] = est::preprocess(raw, pre);
   est::Identification fit = est::identify(id_part, val_part, opt);
   if (!a.validate.empty()) {
     const est::FlightRecord other = read(a.validate, a, format);
+    // The other flight is trimmed as the log was: its own window, then (with motion detection)
+    // the part where its setpoint moves, so take-off and landing are not scored.
     est::PreprocessOptions whole = pre;
     whole.t_begin = -std::numeric_limits<double>::infinity();
     whole.t_end = std::numeric_limits<double>::infinity();
+    if (!a.validate_window.empty()) {
+      if (a.validate_window.size() != 2)
+        throw std::invalid_argument("--validate-window takes T0,T1");
+      whole.t_begin = a.validate_window[0];
+      whole.t_end = a.validate_window[1];
+    }
     whole.step = fit.step;
     est::evaluate_other_flight(fit, est::preprocess_whole(other, whole));
   }
@@ -158,18 +231,18 @@ int identify(const IdentifyArgs& a, bool& writing) {
     std::cerr << "identified " << to_string(opt.model.structure) << " model from " << a.log << " ("
               << fit.identification_duration_s << " s, validation " << fit.validation_duration_s
               << " s)\n";
-    for (const auto& ch : fit.channels) {
-      std::cerr << "  " << ch.name << ": stiffness " << ch.value[est::kStiffness] << " ± "
-                << ch.standard_error[est::kStiffness] << ", damping " << ch.value[est::kDamping]
-                << " ± " << ch.standard_error[est::kDamping] << ", NRMSE position "
-                << ch.validation.nrmse_position << ", tracking error "
-                << ch.validation.nrmse_tracking_error << "\n";
+    for (const auto& ch : fit.channels) print_channel(std::cerr, ch, fit.has_standard_errors);
+    if (a.verbose) {
+      for (const auto& ch : fit.channels)
+        if (ch.identified) std::cerr << "solver, channel " << ch.name << ":\n" << ch.solver_report;
     }
     const est::DisturbanceEstimate& d = fit.disturbance;
     std::cerr << "  rho " << d.rho << " (per channel:";
-    for (const auto& ch : fit.channels)
+    for (const auto& ch : fit.channels) {
+      if (!ch.identified) continue;
       std::cerr << " " << ch.name << " " << ch.disturbance_bound << " (noise sigma "
                 << ch.disturbance_noise << ")";
+    }
     std::cerr << "; " << d.quantile_level << "-quantile bounds at confidence " << d.confidence
               << "; raw max |d^| " << d.rho_max << ")\nwrote " << a.out << "/model.yaml\n";
   }
@@ -208,7 +281,13 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--rho-from", a->rho_from,
                   "Measure d^ and rho on this (disturbed) flight with the gains fitted on LOG")
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--out", a->out, "Output folder")->required();
+  cmd->add_option("--validate-window", a->validate_window,
+                  "Time window T0,T1 of the --validate flight, s (default: all of it, trimmed to "
+                  "where its setpoint moves unless --no-motion-detect)")
+      ->delimiter(',');
+  auto* out = cmd->add_option("-o,--out", a->out, "Output folder");
+  cmd->add_flag("--list-topics", a->list_topics,
+                "List the topics of a ULog (samples, rate, fields) and exit; no --out needed");
   cmd->add_option("--window", a->window, "Time window T0,T1 of the log to use, s")->delimiter(',');
   cmd->add_flag("--no-motion-detect", a->no_motion_detect,
                 "Keep the whole log, not only the part where the setpoint moves");
@@ -237,7 +316,12 @@ void add_identify_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   cmd->add_flag("--no-plots", a->no_plots,
                 "Draw no figures (tools/plot_identify.py DIR draws DIR/figures/ later)");
-  cmd->callback([a] {
+  cmd->add_flag("-v,--verbose", a->verbose, "Print the solver's reports and its log (Ceres, glog)");
+  cmd->callback([a, out] {
+    if (!a->list_topics && out->count() == 0) {
+      std::cerr << "identify: --out is required\n";
+      throw CLI::RuntimeError(2);
+    }
     bool writing = false;
     try {
       identify(*a, writing);
