@@ -3,8 +3,8 @@
 // and write DIR/model.yaml, which a scenario can take as `guidance_model: {from_file: ...}`.
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>

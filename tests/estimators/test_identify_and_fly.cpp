@@ -76,10 +76,11 @@ TEST(IdentifyAndFly, TheMissionsOwnNoisyLogGivesAModelWithTheHeadingAtNominalGai
             0);
 
   std::string err;
-  ASSERT_EQ(run_cli({"identify", (dir / "run" / "agsmc" / "timeseries.csv").string(),
-                     "--disturbance-cutoff", "0.5", "--out", (dir / "ident").string()},
-                    &err),
-            0)
+  ASSERT_EQ(
+      run_cli({"identify", (dir / "run" / "agsmc" / "timeseries.csv").string(),
+               "--disturbance-cutoff", "0.5", "--no-plots", "--out", (dir / "ident").string()},
+              &err),
+      0)
       << err;
   const std::string model = read(dir / "ident" / "model.yaml");
   // The heading setpoint holds π/6 (the AGSMC's ψ̄ barely moves): not identified, said why.

@@ -178,8 +178,8 @@ TEST(RealLogs, Px4UlogListsItsTopicsAndIsIdentifiedEndToEnd) {
   EXPECT_NE(topics.out.find("trajectory_setpoint"), std::string::npos) << topics.out;
 
   const fs::path dir = temp_dir("px4");
-  const Cli r =
-      run_cli({"identify", log, "--model", "feedforward", "--out", (dir / "out").string()});
+  const Cli r = run_cli(
+      {"identify", log, "--model", "feedforward", "--no-plots", "--out", (dir / "out").string()});
   ASSERT_EQ(r.rc, 0) << r.err;
   const std::string model = read(dir / "out" / "model.yaml");
   EXPECT_EQ(model.find(".nan"), std::string::npos) << model;
@@ -195,7 +195,7 @@ TEST(RealLogs, Px4UlogListsItsTopicsAndIsIdentifiedEndToEnd) {
 TEST(RealLogs, NoMotionDetectOnTheUlogPrintsNoNan) {
   const fs::path dir = temp_dir("px4_nomotion");
   const Cli r = run_cli({"identify", kData + "/px4-ulog/sample_px4_events_position.ulg",
-                         "--no-motion-detect", "--out", (dir / "out").string()});
+                         "--no-motion-detect", "--no-plots", "--out", (dir / "out").string()});
   EXPECT_EQ(r.err.find("nan"), std::string::npos) << r.err;
   if (r.rc == 0) EXPECT_EQ(read(dir / "out" / "model.yaml").find(".nan"), std::string::npos);
   fs::remove_all(dir);
