@@ -15,6 +15,7 @@ PACKAGES=(
   pybind11-dev python3-dev python3-pytest python3-pandas python3-yaml
   clang libclang-rt-14-dev clang-format clang-tidy
   slurm-wlm munge parallel
+  libmujoco-dev
 )
 
 missing=()
