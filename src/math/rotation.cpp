@@ -72,7 +72,11 @@ Vector3 angle123_rates(const Vector3& alpha, const Vector3& w_b) {
 double wrap_angle(double angle) {
   constexpr double kPi = 3.14159265358979323846;
   constexpr double kTwoPi = 2.0 * kPi;
-  double a = std::fmod(angle + kPi, kTwoPi);
+  double a = angle + kPi;
+  // fmod is exact and returns its argument unchanged inside (0, 2π), and 2π maps to 0 and back to
+  // 2π below: an angle already in range (nearly every call) skips it, with the same result.
+  if (a > 0.0 && a <= kTwoPi) return a - kPi;
+  a = std::fmod(a, kTwoPi);
   if (a <= 0.0) a += kTwoPi;  // fmod keeps the sign of the dividend; map to (0, 2π]
   return a - kPi;
 }

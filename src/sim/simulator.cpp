@@ -157,7 +157,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
   GuidanceInput input;
   input.mission.waypoints = &supervisor.waypoints();
   input.mission.reference_filter = &reference;
-  input.mission.supervisor = config.supervisor;
+  input.mission.supervisor = &supervisor;
   StepRecord record;
   double last_reach_time = 0.0;
   bool finished = false;
@@ -197,8 +197,10 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     const InnerLoopOutput inner = inner_loop.compute(state, command);
     bool saturated = false;
     for (bool s : inner.rotors.saturated) saturated = saturated || s;
-    metrics.add_step(t, state.r_g, std::atan2(-state.D_bg(1, 0), state.D_bg(0, 0)),
-                     state.D_bg(2, 2), input.reference, command, saturated,
+    // The true heading; the ideal measurement has just computed it (the same atan2).
+    const double heading =
+        measurement ? std::atan2(-state.D_bg(1, 0), state.D_bg(0, 0)) : input.heading;
+    metrics.add_step(t, state.r_g, heading, state.D_bg(2, 2), input.reference, command, saturated,
                      supervisor.reached_count() > 0);
     if (check_clearance) metrics.add_clearance(config.environment.clearance(state.r_g));
     metrics.add_gains(guidance.diagnostics(), T);
