@@ -48,7 +48,9 @@ AgsmcGuidance::AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains&
                              std::string name)
     : params_((params.validate(), params)),
       model_((model.validate(), model)),
-      name_(std::move(name)) {}
+      name_(std::move(name)),
+      surface_({params_.C1.x(), params_.C1.y(), params_.C2, params_.C3}, params_.lambda,
+               params_.global, GlobalSlidingSurface::DecayEvaluation::Vectorised) {}
 
 AgsmcGuidance::Errors AgsmcGuidance::errors(const TrackingErrors& t) {
   Errors e;
@@ -62,10 +64,7 @@ AgsmcGuidance::Errors AgsmcGuidance::errors(const TrackingErrors& t) {
 }
 
 void AgsmcGuidance::reset(const GuidanceInput& initial) {
-  const Errors e = errors(tracking_errors(initial));
-  sigma1_0_ = params_.C1.cwiseProduct(e.x1) + e.x2;
-  sigma2_0_ = params_.C2 * e.x3 + e.x4;
-  sigma3_0_ = params_.C3 * e.x5 + e.x6;
+  surface_.reset(tracking_errors(initial));
   kappa_ = params_.kappa0;
   s_.setZero();
   last_t_ = initial.t;
@@ -80,18 +79,14 @@ GuidanceCommand AgsmcGuidance::update(const GuidanceInput& in) {
   last_t_ = t;
 
   const Eigen::Vector4d& k = model_.stiffness;
-  const Eigen::Vector3d decay = params_.global
-                                    ? Eigen::Vector3d((-params_.lambda.array() * t).exp())
-                                    : Eigen::Vector3d::Zero();
 
   // eqs (14)–(16)
-  const Eigen::Vector2d sigma1 = params_.C1.cwiseProduct(e.x1) + e.x2;
-  const double sigma2 = params_.C2 * e.x3 + e.x4;
-  const double sigma3 = params_.C3 * e.x5 + e.x6;
-  const Eigen::Vector2d s1 = sigma1 - decay[0] * sigma1_0_;
-  const double s2 = sigma2 - decay[1] * sigma2_0_;
-  const double s3 = sigma3 - decay[2] * sigma3_0_;
-  s_ << s1, s2, s3;
+  const SlidingSurfaceSample surface = surface_.evaluate(tracking, t);
+  s_ = surface.s;
+  const Eigen::Vector2d s1 = surface.s.head<2>();
+  const double s2 = surface.s[kChannelZ];
+  const double s3 = surface.s[kChannelHeading];
+  const Eigen::Vector4d& global_rate = surface.global_rate;
 
   // f2, f4, f6 of eqs (9), (11), (13)
   const Eigen::Vector4d f = reduced_drift(tracking, ref, model_);
@@ -110,14 +105,14 @@ GuidanceCommand AgsmcGuidance::update(const GuidanceInput& in) {
   }
 
   // eqs (20)–(22); −Ṗσ(0) = λ e^{−λt} σ(0)
-  const Eigen::Vector3d lam_decay = params_.lambda.cwiseProduct(decay);
   GuidanceCommand cmd;
   cmd.position_g.head<2>() =
-      -(params_.C1.cwiseProduct(e.x2) + f2 + lam_decay[0] * sigma1_0_ + kappa_[0] * sat1)
+      -(params_.C1.cwiseProduct(e.x2) + f2 + global_rate.head<2>() + kappa_[0] * sat1)
            .cwiseQuotient(k.head<2>());
   cmd.position_g.z() =
-      -(params_.C2 * e.x4 + f4 + lam_decay[1] * sigma2_0_ + kappa_[1] * sign(s2)) / k[2];
-  cmd.heading = -(params_.C3 * e.x6 + f6 + lam_decay[2] * sigma3_0_ + kappa_[2] * sign(s3)) / k[3];
+      -(params_.C2 * e.x4 + f4 + global_rate[kChannelZ] + kappa_[1] * sign(s2)) / k[2];
+  cmd.heading =
+      -(params_.C3 * e.x6 + f6 + global_rate[kChannelHeading] + kappa_[2] * sign(s3)) / k[3];
 
   // eqs (23)–(25), explicit Euler at the guidance rate: κ never decreases.
   const double n1 = s1.norm();

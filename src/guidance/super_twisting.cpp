@@ -52,13 +52,9 @@ SuperTwistingGuidance::SuperTwistingGuidance(const SuperTwistingParams& params,
                                              const ReducedModelGains& model, std::string name)
     : params_((params.validate(), params)),
       model_((model.validate(), model)),
-      name_(std::move(name)) {}
-
-namespace {
-
-Eigen::Vector4d slopes(const SuperTwistingParams& p) { return {p.C1.x(), p.C1.y(), p.C2, p.C3}; }
-
-}  // namespace
+      name_(std::move(name)),
+      surface_({params_.C1.x(), params_.C1.y(), params_.C2, params_.C3}, params_.lambda,
+               params_.global, GlobalSlidingSurface::DecayEvaluation::PerChannel) {}
 
 Eigen::Vector3d SuperTwistingGuidance::beta() const {
   const Eigen::Vector3d& e = params_.beta_epsilon;
@@ -66,8 +62,7 @@ Eigen::Vector3d SuperTwistingGuidance::beta() const {
 }
 
 void SuperTwistingGuidance::reset(const GuidanceInput& initial) {
-  const TrackingErrors e = tracking_errors(initial);
-  sigma0_ = slopes(params_).cwiseProduct(e.position) + e.rate;
+  surface_.reset(tracking_errors(initial));
   v_.setZero();
   alpha_ = params_.alpha0;
   alpha_peak_ = alpha_;
@@ -83,19 +78,18 @@ GuidanceCommand SuperTwistingGuidance::update(const GuidanceInput& in) {
   last_t_ = t;
 
   const Eigen::Vector4d& k = model_.stiffness;
-  const Eigen::Vector4d C = slopes(params_);
+  const Eigen::Vector4d& C = surface_.slopes();
   const Eigen::Vector3d beta_now = beta();
 
   const Eigen::Vector4d f = reduced_drift(e, ref, model_);  // eqs (9), (11), (13)
+  const SlidingSurfaceSample surface = surface_.evaluate(e, t);
   Eigen::Vector4d u;
   for (int j = 0; j < 4; ++j) {
     const int g = kGroup[j];
-    const double decay = params_.global ? std::exp(-params_.lambda[g] * t) : 0.0;
-    const double sigma = C[j] * e.position[j] + e.rate[j];
-    const double s = sigma - decay * sigma0_[j];
+    const double s = surface.s[j];
     s_[j] = s;
     const double twisting = alpha_[g] * std::sqrt(std::abs(s)) * sign(s) - v_[j];
-    u[j] = -(C[j] * e.rate[j] + f[j] + params_.lambda[g] * decay * sigma0_[j] + twisting) / k[j];
+    u[j] = -(C[j] * e.rate[j] + f[j] + surface.global_rate[j] + twisting) / k[j];
     // v̇ = −β sign(s), explicit Euler at the guidance rate; v enters the next command.
     v_[j] -= dt * beta_now[g] * sign(s);
   }

@@ -11,6 +11,7 @@
 
 #include "wayguide/guidance/guidance.hpp"
 #include "wayguide/guidance/reduced_model.hpp"
+#include "wayguide/guidance/sliding_surface.hpp"
 #include "wayguide/guidance/tracking_errors.hpp"
 
 namespace wayguide {
@@ -59,9 +60,7 @@ class AgsmcGuidance final : public Guidance {
   AgsmcParams params_;
   ReducedModelGains model_;
   std::string name_;
-  Eigen::Vector2d sigma1_0_ = Eigen::Vector2d::Zero();
-  double sigma2_0_ = 0.0;
-  double sigma3_0_ = 0.0;
+  GlobalSlidingSurface surface_;
   Eigen::Vector3d kappa_ = Eigen::Vector3d::Zero();
   Eigen::Vector4d s_ = Eigen::Vector4d::Zero();
   double last_t_ = 0.0;

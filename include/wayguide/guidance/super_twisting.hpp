@@ -22,6 +22,7 @@
 
 #include "wayguide/guidance/guidance.hpp"
 #include "wayguide/guidance/reduced_model.hpp"
+#include "wayguide/guidance/sliding_surface.hpp"
 
 namespace wayguide {
 
@@ -67,7 +68,7 @@ class SuperTwistingGuidance final : public Guidance {
   SuperTwistingParams params_;
   ReducedModelGains model_;
   std::string name_;
-  Eigen::Vector4d sigma0_ = Eigen::Vector4d::Zero();
+  GlobalSlidingSurface surface_;
   Eigen::Vector4d v_ = Eigen::Vector4d::Zero();  ///< integral terms v_j
   Eigen::Vector3d alpha_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d alpha_peak_ = Eigen::Vector3d::Zero();

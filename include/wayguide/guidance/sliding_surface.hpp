@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// The global sliding surface shared by the sliding-mode guidance laws (eqs 14–16, docs/model.md
+/// §5). Per channel j ∈ {x, y, z, ψ}, with the tracking errors of tracking_errors.hpp,
+///
+///   σ_j = C_j x_{pos,j} + x_{rate,j},      s_j = σ_j − e^{−λ_g t} σ_j(0)   (s = σ without the
+///   global term), and the term the laws add to cancel Ṗσ(0):  λ_g e^{−λ_g t} σ_j(0),
+///
+/// where g is the channel's group (x–y, z, ψ): the x and y channels share λ1, as they share one
+/// switching gain.
+
+#include <Eigen/Core>
+
+#include "wayguide/guidance/tracking_errors.hpp"
+
+namespace wayguide {
+
+/// The surface at one instant.
+struct SlidingSurfaceSample {
+  Eigen::Vector4d sigma = Eigen::Vector4d::Zero();  ///< σ, units of the rate errors
+  Eigen::Vector4d s = Eigen::Vector4d::Zero();      ///< the sliding variables (s1x, s1y, s2, s3)
+  /// λ e^{−λt} σ(0) per channel (−Ṗσ(0)); zero without the global term.
+  Eigen::Vector4d global_rate = Eigen::Vector4d::Zero();
+};
+
+class GlobalSlidingSurface {
+ public:
+  /// How e^{−λt} is evaluated. The two give the same number up to the last bit; each law keeps
+  /// the one its published flights were computed with, so that they stay bit-identical.
+  enum class DecayEvaluation {
+    Vectorised,  ///< one Eigen array exp over the three groups (the AGSMC family)
+    PerChannel,  ///< std::exp per channel (the super-twisting law)
+  };
+
+  /// `slopes` = (C1x, C1y, C2, C3), 1/s; `lambda` = λ of (x–y, z, ψ), 1/s; `global` false: s = σ.
+  GlobalSlidingSurface(const Eigen::Vector4d& slopes, const Eigen::Vector3d& lambda, bool global,
+                       DecayEvaluation decay);
+
+  /// Stores σ(0) from the errors at the start of the flight.
+  void reset(const TrackingErrors& initial);
+
+  /// σ, s and the global term at time `t` (s since the start of the flight).
+  SlidingSurfaceSample evaluate(const TrackingErrors& errors, double t) const;
+
+  const Eigen::Vector4d& slopes() const { return slopes_; }
+  const Eigen::Vector4d& initial_sigma() const { return sigma0_; }
+
+ private:
+  Eigen::Vector4d slopes_;
+  Eigen::Vector3d lambda_;
+  bool global_;
+  DecayEvaluation decay_;
+  Eigen::Vector4d sigma0_ = Eigen::Vector4d::Zero();
+};
+
+}  // namespace wayguide
