@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -202,9 +203,11 @@ void MpcGuidance::predict_reference(const GuidanceInput& input, ProblemData& dat
     return;
   }
   ReferenceFilter filter = *mission.reference_filter;
-  Eigen::Vector4d target = mission.active_target;
-  std::size_t active = mission.active_index;
-  const std::vector<Waypoint>* waypoints = mission.waypoints;
+  // A copy of the flight's supervisor, stepped along the prediction: the look-ahead switches
+  // waypoints by the supervisor's own acceptance rule and heading unwrapping.
+  std::optional<WaypointSupervisor> supervisor;
+  if (mission.supervisor != nullptr) supervisor.emplace(*mission.supervisor);
+  Eigen::Vector4d target = supervisor ? supervisor->target() : mission.active_target;
   const int shift = plan_age_ + 1;
   for (int j = 1; j <= N; ++j) {
     filter.step(target, params_.step);
@@ -214,7 +217,7 @@ void MpcGuidance::predict_reference(const GuidanceInput& input, ProblemData& dat
     eta_ddot[j - 1] = s.eta_ddot;
     // Would the supervisor switch at stage j? Judge by the previous plan where it reaches, else
     // by η (the vehicle follows η closely).
-    if (waypoints == nullptr || active + 1 >= waypoints->size()) continue;
+    if (!supervisor || supervisor->active_index() + 1 >= supervisor->waypoints().size()) continue;
     Vector3 p = s.eta.head<3>();
     double psi = s.eta[kChannelHeading];
     if (have_plan_ && j + shift <= N) {
@@ -222,14 +225,8 @@ void MpcGuidance::predict_reference(const GuidanceInput& input, ProblemData& dat
       p = x.head<3>();
       psi = x[3];
     }
-    const Waypoint& w = (*waypoints)[active];
-    if ((p - w.position_g).norm() <= mission.supervisor.acceptance_radius &&
-        std::abs(wrap_angle(psi - w.heading)) <= mission.supervisor.heading_tolerance) {
-      ++active;
-      const Waypoint& next = (*waypoints)[active];
-      const double eta4 = s.eta[kChannelHeading];
-      target << next.position_g, eta4 + wrap_angle(next.heading - eta4);
-    }
+    const double t_stage = input.t + j * params_.step;
+    if (supervisor->update(t_stage, p, psi, s.eta[kChannelHeading])) target = supervisor->target();
   }
 }
 

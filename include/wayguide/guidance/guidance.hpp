@@ -22,7 +22,9 @@ struct MissionView {
   std::size_t active_index = 0;
   Eigen::Vector4d active_target = Eigen::Vector4d::Zero();  ///< heading unwrapped
   const ReferenceFilter* reference_filter = nullptr;        ///< state and pole of η
-  SupervisorParams supervisor;
+  /// The supervisor itself, for a law that looks ahead: a copy stepped along a predicted path
+  /// switches waypoints exactly as the flight's would.
+  const WaypointSupervisor* supervisor = nullptr;
 };
 
 /// What a guidance law receives every guidance step.
