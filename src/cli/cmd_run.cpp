@@ -15,6 +15,7 @@ struct RunArgs {
   std::string out = "results/paper";
   bool no_plots = false;
   bool no_timeseries = false;
+  std::size_t log_every = 1;
   bool reproducible = false;
   bool list = false;
 };
@@ -36,6 +37,7 @@ void run(const RunArgs& args) {
   options.out_dir = args.out;
   options.plots = !args.no_plots;
   options.write_timeseries = !args.no_timeseries;
+  options.log_every = args.log_every;
   options.reproducible = args.reproducible;
   std::cerr << "scenario '" << scenario.name << "' (" << scenario.file << "), "
             << scenario.sim.waypoints.size() << " waypoints, writing to " << args.out << "\n";
@@ -60,6 +62,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
   cmd->add_flag("--no-plots", args->no_plots, "Do not run tools/plot_run.py on the results");
   cmd->add_flag("--no-timeseries", args->no_timeseries, "Write metrics only");
+  cmd->add_option("--log-every", args->log_every,
+                  "Write every N-th step of timeseries.csv (and the last one); streamed to disk")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_flag("--reproducible", args->reproducible,
                 "Leave wall-clock fields out of the files, so two runs compare byte for byte");
   cmd->add_flag("--list-guidance", args->list, "List the guidance laws this build has and exit");

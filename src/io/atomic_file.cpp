@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include <utility>
 
 namespace wayguide::io {
 namespace {
@@ -25,6 +26,8 @@ std::shared_mutex& write_gate() {
 }
 
 thread_local int write_guard_depth = 0;
+
+constexpr std::size_t kStreamBuffer = std::size_t{1} << 20;  // a streamed file's buffer, bytes
 
 std::filesystem::path temporary_for(const std::filesystem::path& path) {
   // The temporary lives beside the target so that rename stays within one file system; the pid
@@ -95,6 +98,59 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     const int err = errno;
     ::unlink(tmp.c_str());
     fail("rename onto", path, err);
+  }
+}
+
+StreamedFile::StreamedFile(std::filesystem::path path)
+    : path_(std::move(path)), tmp_(temporary_for(path_)) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail("create", tmp_, errno);
+  buffer_.reserve(kStreamBuffer);
+}
+
+StreamedFile::~StreamedFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void StreamedFile::write(const std::string& text) {
+  buffer_ += text;
+  if (buffer_.size() >= kStreamBuffer) flush_buffer();
+}
+
+void StreamedFile::flush_buffer() {
+  const WriteGuard guard;
+  const char* data = buffer_.data();
+  std::size_t left = buffer_.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd_, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write", tmp_, errno);
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  buffer_.clear();
+}
+
+void StreamedFile::commit() {
+  const WriteGuard guard;
+  flush_buffer();
+  if (::fsync(fd_) != 0) fail("flush", tmp_, errno);
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp_.c_str());
+    fail("close", tmp_, err);
+  }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp_.c_str());
+    fail("rename onto", path_, err);
   }
 }
 

@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+
+#include "wayguide/io/atomic_file.hpp"
 
 namespace wayguide::io {
 namespace {
@@ -90,53 +93,93 @@ const std::vector<std::string>& measured_timeseries_columns() {
   return columns;
 }
 
-void TimeseriesRecorder::on_step(const StepRecord& record) { rows_.push_back(record); }
-
-std::string TimeseriesRecorder::csv() const {
+std::string timeseries_header(bool measured) {
   std::string out;
   const auto& columns = timeseries_columns();
   for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i];
   // The measured columns only when there was a measurement model: an ideal flight's file is
   // what it always was.
-  const bool measured = !rows_.empty() && rows_.front().has_measurement;
   if (measured)
     for (const std::string& c : measured_timeseries_columns()) out += "," + c;
   out += '\n';
-  std::string line;
-  for (const StepRecord& r : rows_) {
-    line = fmt::format("{}", r.t);
-    for (int i = 0; i < 3; ++i) put(line, r.state.r_g[i]);
-    for (int i = 0; i < 3; ++i) put(line, r.state.v_g[i]);
-    for (int i = 0; i < 3; ++i) put(line, r.euler[i]);
-    for (int i = 0; i < 3; ++i) put(line, r.state.w_b[i]);
-    for (int i = 0; i < 3; ++i) put(line, r.command.position_g[i]);
-    put(line, r.command.heading);
-    for (int i = 0; i < 4; ++i) put(line, r.reference.eta[i]);
-    for (int i = 0; i < 4; ++i) put(line, r.reference.eta_dot[i]);
-    for (int i = 0; i < 4; ++i) put(line, r.reference.eta_ddot[i]);
-    const double nan = std::nan("");
-    for (int i = 0; i < 4; ++i)
-      put(line, r.diagnostics.has_sliding_variables ? r.diagnostics.sliding_variable[i] : nan);
-    // κ and the super-twisting's α are different gains: each has its own columns.
-    const bool kappa =
-        r.diagnostics.has_switching_gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Kappa;
-    const bool alpha =
-        r.diagnostics.has_switching_gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Alpha;
-    for (int i = 0; i < 3; ++i) put(line, kappa ? r.diagnostics.switching_gain[i] : nan);
-    line += fmt::format(",{}", r.active_waypoint + 1);
-    for (double w : r.state.rotor_speed) put(line, w);
-    for (bool s : r.rotors.saturated) line += s ? ",1" : ",0";
-    for (int i = 0; i < 3; ++i) put(line, alpha ? r.diagnostics.switching_gain[i] : nan);
-    if (measured) {
-      for (int i = 0; i < 3; ++i) put(line, r.measured_r_g[i]);
-      for (int i = 0; i < 3; ++i) put(line, r.measured_v_g[i]);
-      put(line, r.measured_heading);
-      put(line, r.measured_heading_rate);
-    }
-    out += line;
-    out += '\n';
-  }
   return out;
+}
+
+void append_timeseries_row(std::string& line, const StepRecord& r, bool measured) {
+  line += fmt::format("{}", r.t);
+  for (int i = 0; i < 3; ++i) put(line, r.state.r_g[i]);
+  for (int i = 0; i < 3; ++i) put(line, r.state.v_g[i]);
+  for (int i = 0; i < 3; ++i) put(line, r.euler[i]);
+  for (int i = 0; i < 3; ++i) put(line, r.state.w_b[i]);
+  for (int i = 0; i < 3; ++i) put(line, r.command.position_g[i]);
+  put(line, r.command.heading);
+  for (int i = 0; i < 4; ++i) put(line, r.reference.eta[i]);
+  for (int i = 0; i < 4; ++i) put(line, r.reference.eta_dot[i]);
+  for (int i = 0; i < 4; ++i) put(line, r.reference.eta_ddot[i]);
+  const double nan = std::nan("");
+  for (int i = 0; i < 4; ++i)
+    put(line, r.diagnostics.has_sliding_variables ? r.diagnostics.sliding_variable[i] : nan);
+  // κ and the super-twisting's α are different gains: each has its own columns.
+  const bool kappa =
+      r.diagnostics.has_switching_gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Kappa;
+  const bool alpha =
+      r.diagnostics.has_switching_gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Alpha;
+  for (int i = 0; i < 3; ++i) put(line, kappa ? r.diagnostics.switching_gain[i] : nan);
+  line += fmt::format(",{}", r.active_waypoint + 1);
+  for (double w : r.state.rotor_speed) put(line, w);
+  for (bool s : r.rotors.saturated) line += s ? ",1" : ",0";
+  for (int i = 0; i < 3; ++i) put(line, alpha ? r.diagnostics.switching_gain[i] : nan);
+  if (measured) {
+    for (int i = 0; i < 3; ++i) put(line, r.measured_r_g[i]);
+    for (int i = 0; i < 3; ++i) put(line, r.measured_v_g[i]);
+    put(line, r.measured_heading);
+    put(line, r.measured_heading_rate);
+  }
+  line += '\n';
+}
+
+void TimeseriesRecorder::on_step(const StepRecord& record) {
+  if (rows_ == 0) measured_ = record.has_measurement;
+  append_timeseries_row(body_, record, measured_);
+  ++rows_;
+}
+
+std::string TimeseriesRecorder::csv() const { return timeseries_header(measured_) + body_; }
+
+TimeseriesFileWriter::TimeseriesFileWriter(const std::filesystem::path& path,
+                                           std::size_t log_every)
+    : log_every_(log_every) {
+  if (log_every == 0) throw std::invalid_argument("--log-every must be >= 1, got 0");
+  file_ = std::make_unique<StreamedFile>(path);
+}
+
+TimeseriesFileWriter::~TimeseriesFileWriter() = default;
+
+void TimeseriesFileWriter::write_row(const StepRecord& record) {
+  if (rows_ == 0) {
+    measured_ = record.has_measurement;
+    file_->write(timeseries_header(measured_));
+  }
+  line_.clear();
+  append_timeseries_row(line_, record, measured_);
+  file_->write(line_);
+  ++rows_;
+}
+
+void TimeseriesFileWriter::on_step(const StepRecord& record) {
+  if (step_++ % log_every_ == 0) {
+    write_row(record);
+    skipped_.reset();
+  } else {
+    skipped_ = record;
+  }
+}
+
+void TimeseriesFileWriter::finish() {
+  if (skipped_) write_row(*skipped_);
+  skipped_.reset();
+  if (rows_ == 0) file_->write(timeseries_header(false));
+  file_->commit();
 }
 
 nlohmann::json metrics_json(const std::string& scenario, const std::string& guidance,

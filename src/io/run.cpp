@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <initializer_list>
 #include <iostream>
+#include <optional>
 #include <variant>
 
 #include "wayguide/io/atomic_file.hpp"
@@ -108,6 +109,7 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
                                       const std::vector<std::string>& guidance,
                                       const GuidanceRegistry& registry, const RunOptions& options) {
   if (guidance.empty()) throw ConfigError("no guidance law to run");
+  if (options.log_every == 0) throw ConfigError("--log-every must be >= 1, got 0");
   // Everything that can be wrong with the input is found before the first flight.
   for (const std::string& name : guidance) (void)build_guidance(scenario, name, registry);
   // The outputs are written into a fresh folder beside the target and put in its place when all
@@ -126,11 +128,13 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
     std::size_t index = 0;
     for (const std::string& name : guidance) {
       ++index;
-      TimeseriesRecorder recorder;
-      const RunResult result =
-          run_guidance(scenario, name, registry, options.write_timeseries ? &recorder : nullptr);
       const std::filesystem::path dir = out / name;
-      if (options.write_timeseries) write_file_atomically(dir / "timeseries.csv", recorder.csv());
+      // Streamed to disk as it is flown: memory stays bounded however long the flight.
+      std::optional<TimeseriesFileWriter> series;
+      if (options.write_timeseries) series.emplace(dir / "timeseries.csv", options.log_every);
+      const RunResult result =
+          run_guidance(scenario, name, registry, series ? &*series : nullptr);
+      if (series) series->finish();
       write_file_atomically(
           dir / "metrics.json",
           metrics_json(scenario.name, name, scenario.sim.seed, result, options.reproducible)

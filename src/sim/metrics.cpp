@@ -17,7 +17,8 @@ MetricsAccumulator::MetricsAccumulator(const std::vector<Waypoint>& waypoints)
 
 void MetricsAccumulator::add_step(double t, const Vector3& r_g, double heading, double cos_tilt,
                                   const ReferenceSample& reference, const GuidanceCommand& command,
-                                  bool rotor_saturated, bool after_first_waypoint) {
+                                  bool rotor_saturated, bool after_first_waypoint,
+                                  std::size_t active_waypoint) {
   const double e = (r_g - reference.eta.head<3>()).norm();
   sum_sq_ += e * e;
   m_.max_tracking_error_m = std::max(m_.max_tracking_error_m, e);
@@ -39,7 +40,10 @@ void MetricsAccumulator::add_step(double t, const Vector3& r_g, double heading, 
   previous_command_ = u;
   have_previous_ = true;
 
-  for (std::size_t i = 0; i < waypoints_.size(); ++i)
+  // The active waypoint and the one just reached: a flight passes its waypoints in turn, and
+  // looking at all of them every step would cost O(waypoints) a step.
+  const std::size_t first = active_waypoint > 0 ? active_waypoint - 1 : 0;
+  for (std::size_t i = first; i <= active_waypoint && i < waypoints_.size(); ++i)
     m_.min_distance_to_waypoint_m[i] =
         std::min(m_.min_distance_to_waypoint_m[i], (r_g - waypoints_[i].position_g).norm());
   min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt);
@@ -92,6 +96,8 @@ RunMetrics MetricsAccumulator::finish(const std::vector<double>& reach_times,
       if (at_ceiling(d.switching_gain[i], d.switching_gain_max[i])) ++m.adaptive_gains_at_cap;
   }
   m.guidance_statistics = guidance.statistics();
+  for (double& d : m.min_distance_to_waypoint_m)
+    if (std::isinf(d)) d = std::numeric_limits<double>::quiet_NaN();  // never active
   m.flight_time_s = flight_time;
   m.max_tilt_rad = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0));
   return m;

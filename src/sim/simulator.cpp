@@ -201,7 +201,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     const double heading =
         measurement ? std::atan2(-state.D_bg(1, 0), state.D_bg(0, 0)) : input.heading;
     metrics.add_step(t, state.r_g, heading, state.D_bg(2, 2), input.reference, command, saturated,
-                     supervisor.reached_count() > 0);
+                     supervisor.reached_count() > 0, supervisor.active_index());
     if (check_clearance) metrics.add_clearance(config.environment.clearance(state.r_g));
     metrics.add_gains(guidance.diagnostics(), T);
 

@@ -24,6 +24,31 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 void write_files_together(const std::filesystem::path& dir,
                           const std::map<std::string, std::string>& files);
 
+/// A file written piece by piece (a time series streamed as it is flown) that is whole or absent
+/// all the same: the pieces go to a temporary beside `path`, and commit() flushes it and renames
+/// it into place. Destroyed without commit(), it removes the temporary. Throws
+/// std::runtime_error naming the path and the system's reason when a write fails.
+class StreamedFile {
+ public:
+  explicit StreamedFile(std::filesystem::path path);
+  ~StreamedFile();
+  StreamedFile(const StreamedFile&) = delete;
+  StreamedFile& operator=(const StreamedFile&) = delete;
+
+  /// Appends `text`; buffered, written to the temporary about every megabyte.
+  void write(const std::string& text);
+  /// Flushes, closes and renames the temporary onto the path.
+  void commit();
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  void flush_buffer();
+  std::filesystem::path path_;
+  std::filesystem::path tmp_;
+  std::string buffer_;
+  int fd_ = -1;
+};
+
 /// Creates `dir` (and parents) and checks that a file can be created in it; throws
 /// std::runtime_error naming the folder otherwise. Call before a run starts.
 void ensure_writable_directory(const std::filesystem::path& dir);

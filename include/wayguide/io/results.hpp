@@ -4,7 +4,11 @@
 /// DIR/summary.csv, DIR/figures/ (by tools/plot_run.py). Numbers are written in the shortest form
 /// that reads back to the same double, so files are identical bit for bit across runs.
 
+#include <cstddef>
+#include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,18 +16,57 @@
 
 namespace wayguide::io {
 
-/// Collects the time series of one run in memory and renders it as CSV.
+/// Collects the time series of one run in memory, as CSV text (about 1 kB a step), for callers
+/// that want it whole (the Python bindings, tests). `wayguide run` streams it to disk instead
+/// (TimeseriesFileWriter), in memory bounded whatever the duration.
 class TimeseriesRecorder final : public StepObserver {
  public:
   void on_step(const StepRecord& record) override;
   /// Header (with units) and one row per step. When the flight had a measurement model, the
   /// columns of measured_timeseries_columns() follow: what the guidance saw.
   std::string csv() const;
-  std::size_t rows() const { return rows_.size(); }
+  std::size_t rows() const { return rows_; }
 
  private:
-  std::vector<StepRecord> rows_;
+  std::string body_;
+  std::size_t rows_ = 0;
+  bool measured_ = false;
 };
+
+class StreamedFile;
+
+/// Streams the time series of one run to `path` as it is flown, the same CSV as
+/// TimeseriesRecorder: every `log_every`-th step (0, N, 2N, ...) and the last one, so memory does
+/// not grow with the flight. The file appears whole at finish() (written to a temporary beside
+/// it until then); without finish() nothing is left behind.
+class TimeseriesFileWriter final : public StepObserver {
+ public:
+  /// Throws std::invalid_argument for log_every = 0 and std::runtime_error when the file cannot
+  /// be created.
+  TimeseriesFileWriter(const std::filesystem::path& path, std::size_t log_every = 1);
+  ~TimeseriesFileWriter() override;
+  void on_step(const StepRecord& record) override;
+  /// Writes the last step (when decimation skipped it) and puts the file in place.
+  void finish();
+  std::size_t rows() const { return rows_; }
+
+ private:
+  void write_row(const StepRecord& record);
+  std::unique_ptr<StreamedFile> file_;
+  std::size_t log_every_;
+  std::size_t step_ = 0;
+  std::size_t rows_ = 0;
+  bool measured_ = false;
+  std::optional<StepRecord> skipped_;  ///< the latest step not written
+  std::string line_;
+};
+
+/// The header line of timeseries.csv (with the measured columns when `measured`), newline
+/// included.
+std::string timeseries_header(bool measured);
+
+/// Appends one row of timeseries.csv for `record`, newline included.
+void append_timeseries_row(std::string& out, const StepRecord& record, bool measured);
 
 /// The column names of timeseries.csv, with units in brackets.
 const std::vector<std::string>& timeseries_columns();

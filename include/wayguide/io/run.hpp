@@ -2,6 +2,7 @@
 /// @file
 /// Running a scenario with one or more guidance laws and writing the results (`wayguide run`).
 
+#include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -23,6 +24,8 @@ RunResult run_guidance(const Scenario& scenario, const std::string& guidance,
 struct RunOptions {
   std::filesystem::path out_dir = "results/paper";
   bool write_timeseries = true;
+  /// Write every N-th step of the time series (and the last); 1 writes every step.
+  std::size_t log_every = 1;
   bool reproducible = false;  ///< no wall-clock fields in the files
   bool plots = true;          ///< run tools/plot_run.py on the folder afterwards
   bool progress = true;       ///< one line per guidance law on stderr

@@ -32,6 +32,9 @@ struct RunMetrics {
   double max_tracking_error_first_5s_m = std::numeric_limits<double>::quiet_NaN();
   double rms_heading_error_rad = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 4> command_total_variation{};  ///< Σ|Δu| of (r̄1, r̄2, r̄3, ψ̄)
+  /// Closest approach to each waypoint, m, while it was the active one or the one just reached
+  /// (until the next is reached): a cost per step that does not grow with the mission. NaN
+  /// (null) for a waypoint never made active.
   std::vector<double> min_distance_to_waypoint_m;
   double min_clearance_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN without obstacles
   double max_tilt_rad = 0.0;
@@ -47,10 +50,11 @@ class MetricsAccumulator {
  public:
   explicit MetricsAccumulator(const std::vector<Waypoint>& waypoints);
 
-  /// `cos_tilt` is D33, the cosine of the angle between z_b and z_g.
+  /// `cos_tilt` is D33, the cosine of the angle between z_b and z_g; `active_waypoint` is the
+  /// supervisor's active index. Constant time, whatever the number of waypoints.
   void add_step(double t, const Vector3& r_g, double heading, double cos_tilt,
                 const ReferenceSample& reference, const GuidanceCommand& command,
-                bool rotor_saturated, bool after_first_waypoint);
+                bool rotor_saturated, bool after_first_waypoint, std::size_t active_waypoint);
   void add_clearance(double clearance);
   /// The guidance's adaptive gains over one step of `dt` s.
   void add_gains(const GuidanceDiagnostics& diagnostics, double dt);
