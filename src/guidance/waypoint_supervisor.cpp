@@ -29,11 +29,20 @@ WaypointSupervisor::WaypointSupervisor(std::vector<Waypoint> waypoints,
       msg << "waypoint " << i << " is not finite";
       throw std::invalid_argument(msg.str());
     }
+    const Waypoint& w = waypoints_[i];
+    if (!(std::isnan(w.speed) || (std::isfinite(w.speed) && w.speed > 0.0)) ||
+        !(std::isfinite(w.hold_time) && w.hold_time >= 0.0)) {
+      std::ostringstream msg;
+      msg << "waypoint " << i << ": speed must be > 0 (or unset) and hold_time >= 0, got "
+          << w.speed << " m/s and " << w.hold_time << " s";
+      throw std::invalid_argument(msg.str());
+    }
   }
 }
 
 void WaypointSupervisor::reset(double reference_heading) {
   reach_times_.clear();
+  holding_ = false;
   activate(0, reference_heading);
 }
 
@@ -51,9 +60,20 @@ bool WaypointSupervisor::within_acceptance(const Waypoint& w, const Vector3& r_g
 
 bool WaypointSupervisor::update(double t, const Vector3& r_g, double heading,
                                 double reference_heading) {
+  if (holding_) {
+    if (t < hold_until_) return false;
+    holding_ = false;
+    activate(active_ + 1, reference_heading);
+    return true;
+  }
   if (all_reached() || !within_acceptance(waypoints_[active_], r_g, heading)) return false;
   reach_times_.push_back(t);
   if (active_ + 1 < waypoints_.size()) {
+    if (waypoints_[active_].hold_time > 0.0) {
+      holding_ = true;
+      hold_until_ = t + waypoints_[active_].hold_time;
+      return false;
+    }
     activate(active_ + 1, reference_heading);
     return true;
   }

@@ -255,7 +255,18 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   {
     YamlMap r = top.map("reference");
     sc.sim.reference.pole = r.positive("pole", 1.0);
+    // Limits are given together; one given, the others take these defaults.
+    if (r.has("max_speed") || r.has("max_acceleration") || r.has("max_jerk")) {
+      sc.sim.reference.max_speed = r.positive("max_speed", kDefaultMaxSpeed);
+      sc.sim.reference.max_acceleration = r.positive("max_acceleration", kDefaultMaxAcceleration);
+      sc.sim.reference.max_jerk = r.positive("max_jerk", kDefaultMaxJerk);
+    }
     r.finish();
+    try {
+      sc.sim.reference.validate();
+    } catch (const std::invalid_argument& e) {
+      r.fail_here(e.what());
+    }
   }
   {
     YamlMap w = top.map("waypoints");

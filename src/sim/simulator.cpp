@@ -66,6 +66,29 @@ void SimulationConfig::validate() const {
   if (controller_vehicle) controller_vehicle->validate();
   inner_loop.validate();
   reference.validate();
+  if (reference.limited()) {
+    // The reference's acceleration must be within what the vehicle can fly: a tilt of
+    // asin(a/g) at most (an acceleration of a in any direction, against gravity) and a thrust
+    // of m (g + a) at most.
+    const double g = vehicle.gravity;
+    const double a = reference.max_acceleration;
+    const double max_thrust = 4.0 * vehicle.rotor.thrust_coefficient * vehicle.rotor.max_speed *
+                              vehicle.rotor.max_speed;
+    if (!(a < g && std::asin(a / g) < divergence.max_tilt)) {
+      std::ostringstream msg;
+      msg << "reference.max_acceleration = " << a << " m/s² asks for a tilt of "
+          << (a < g ? std::asin(a / g) : 1.5707963267948966)
+          << " rad, not below divergence.max_tilt = " << divergence.max_tilt
+          << " rad (and must be below gravity, " << g << " m/s²)";
+      fail(msg.str());
+    }
+    if (!(vehicle.mass * (g + a) < max_thrust)) {
+      std::ostringstream msg;
+      msg << "reference.max_acceleration = " << a << " m/s² asks for a thrust of "
+          << vehicle.mass * (g + a) << " N, more than the rotors' " << max_thrust << " N";
+      fail(msg.str());
+    }
+  }
   supervisor.validate();
   if (waypoints.empty()) fail("the waypoint list is empty");
   if (!initial_position.allFinite() || !std::isfinite(initial_heading))
@@ -232,7 +255,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     }
 
     plant.step(t, T, inner.rotors, disturbance, state);
-    reference.step(supervisor.target(), T);
+    reference.step(supervisor.target(), T, supervisor.target_speed());
 
     const double t_next = static_cast<double>(k + 1) * T;
     if (!state.all_finite()) {

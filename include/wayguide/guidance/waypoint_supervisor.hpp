@@ -4,16 +4,22 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "wayguide/math/rotation.hpp"
 
 namespace wayguide {
 
-/// `w = (x, y, z, ψ)`: a position in ground coordinates (m) and a heading (rad).
+/// `w = (x, y, z, ψ)`: a position in ground coordinates (m) and a heading (rad), and what a
+/// mission asks of it: the speed of the leg that leads to it and a hold once reached.
 struct Waypoint {
   Vector3 position_g = Vector3::Zero();
   double heading = 0.0;
+  /// Speed of the leg to this waypoint, m/s, for a limited reference (reference.max_speed caps
+  /// it); NaN: reference.max_speed.
+  double speed = std::numeric_limits<double>::quiet_NaN();
+  double hold_time = 0.0;  ///< s to wait once reached before the next waypoint becomes active
 };
 
 struct SupervisorParams {
@@ -31,13 +37,15 @@ class WaypointSupervisor {
   void reset(double reference_heading);
 
   /// Marks the active waypoint reached when the vehicle at `r_g` with heading `heading` is within
-  /// the acceptance radius and the heading tolerance, and then activates the next one.
-  /// Returns true when the active waypoint changed.
+  /// the acceptance radius and the heading tolerance, and then activates the next one (after
+  /// the waypoint's hold_time, when it has one). Returns true when the active waypoint changed.
   bool update(double t, const Vector3& r_g, double heading, double reference_heading);
 
   /// The active target for the reference filter, with the heading unwrapped to the nearest
   /// equivalent of η4 at activation.
   const Eigen::Vector4d& target() const { return target_; }
+  /// Speed of the leg to the active waypoint, m/s (NaN: the reference's max_speed).
+  double target_speed() const { return waypoints_[active_].speed; }
   std::size_t active_index() const { return active_; }
   std::size_t reached_count() const { return reach_times_.size(); }
   bool all_reached() const { return reach_times_.size() == waypoints_.size(); }
@@ -55,6 +63,8 @@ class WaypointSupervisor {
   SupervisorParams params_;
   std::size_t active_ = 0;
   std::vector<double> reach_times_;
+  bool holding_ = false;      ///< reached the active waypoint, waiting out its hold_time
+  double hold_until_ = 0.0;  ///< s
   Eigen::Vector4d target_ = Eigen::Vector4d::Zero();
 };
 

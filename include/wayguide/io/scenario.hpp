@@ -30,6 +30,12 @@ struct ScenarioLimits {
   double max_place_distance = 50000.0;   ///< m, the farthest a place may lie from home
 };
 
+/// The reference limits a scenario gets when it gives some of them (or flies a mission file)
+/// but not these: m/s, m/s², m/s³.
+inline constexpr double kDefaultMaxSpeed = 5.0;
+inline constexpr double kDefaultMaxAcceleration = 2.0;
+inline constexpr double kDefaultMaxJerk = 5.0;
+
 /// A scenario as read from its file: the simulation configuration plus what is built per run
 /// (guidance laws and disturbances are built fresh for every run from these nodes).
 struct Scenario {
