@@ -1,5 +1,7 @@
 #include "wayguide/planners/ground_station.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <fstream>
@@ -31,7 +33,9 @@ Vector3 to_ecef(const GeodeticPoint& g) {
           (n * (1.0 - kWgs84E2) + g.altitude_m) * std::sin(lat)};
 }
 
-const char* command_name(int command) {
+}  // namespace
+
+const char* mavlink_command_name(int command) {
   switch (command) {
     case 16:
       return "NAV_WAYPOINT";
@@ -47,16 +51,54 @@ const char* command_name(int command) {
       return "NAV_LAND";
     case 22:
       return "NAV_TAKEOFF";
+    case 31:
+      return "NAV_LOITER_TO_ALT";
     case 82:
       return "NAV_SPLINE_WAYPOINT";
+    case 84:
+      return "NAV_VTOL_TAKEOFF";
+    case 85:
+      return "NAV_VTOL_LAND";
+    case 93:
+      return "NAV_DELAY";
+    case 112:
+      return "CONDITION_DELAY";
+    case 115:
+      return "CONDITION_YAW";
+    case 177:
+      return "DO_JUMP";
     case 178:
       return "DO_CHANGE_SPEED";
+    case 183:
+      return "DO_SET_SERVO";
+    case 189:
+      return "DO_LAND_START";
+    case 201:
+      return "DO_SET_ROI";
+    case 203:
+      return "DO_DIGICAM_CONTROL";
+    case 205:
+      return "DO_MOUNT_CONTROL";
     case 206:
       return "DO_SET_CAM_TRIGG_DIST";
+    case 530:
+      return "SET_CAMERA_MODE";
+    case 2000:
+      return "IMAGE_START_CAPTURE";
+    case 2001:
+      return "IMAGE_STOP_CAPTURE";
+    case 2500:
+      return "VIDEO_START_CAPTURE";
+    case 2501:
+      return "VIDEO_STOP_CAPTURE";
+    case 3000:
+      return "DO_VTOL_TRANSITION";
     default:
-      return "command";
+      return "unknown command";
   }
 }
+
+namespace {
 
 enum class AltitudeReference { Absolute, RelativeToHome, Terrain };
 
@@ -81,64 +123,321 @@ AltitudeReference altitude_reference(int frame, const std::string& where) {
   throw MissionFileError(msg.str());
 }
 
-/// One navigation item, whatever the file format.
+
+/// The ground-frame position of a point at `height` m above home: east and north are the exact
+/// east-north-up components at home; up is the height itself, not ENU's up (which drops by
+/// d²/2R, 7.8 m at 10 km, below a point at home's height).
+Vector3 local_position(const GeodeticPoint& home, double latitude, double longitude,
+                       double height) {
+  const Vector3 enu = geodetic_to_enu(home, GeodeticPoint{latitude, longitude, home.altitude_m});
+  return {enu.x(), enu.y(), height};
+}
+
+/// One mission item, whatever the file format.
 struct RawItem {
   int command = 0;
   int frame = 0;
-  double yaw_deg = std::numeric_limits<double>::quiet_NaN();
-  double latitude = 0.0;
-  double longitude = 0.0;
-  double altitude = 0.0;
+  /// MAVLink's seven parameters; NaN where the file has none (null). 4, 5, 6: lat, lon, alt.
+  std::array<double, 7> p{};
   std::string where;  ///< for messages
   std::string name;
+  int jump_id = -1;  ///< what a DO_JUMP names: QGC's doJumpId, WPL's index
+  /// A complex item (survey, ...): its type, and how many stored items follow it (flagged
+  /// `in_complex`); a place list leaves both out, a flown mission flies the stored items.
+  std::string complex_type;
+  std::size_t complex_children = 0;
+  bool in_complex = false;
+  bool altitude_from_terrain_field = false;  ///< a null altitude replaced by QGC's "Altitude"
+
+  double yaw_deg() const { return p[3]; }
+  double latitude() const { return p[4]; }
+  double longitude() const { return p[5]; }
+  double altitude() const { return p[6]; }
 };
 
-void add_item(GroundStationMission& mission, const RawItem& item, double& heading,
-              double max_distance_m) {
-  if (item.command != kNavWaypoint && item.command != kNavSplineWaypoint) {
-    std::ostringstream msg;
-    msg << item.where << ": MAV_CMD " << item.command << " (" << command_name(item.command)
-        << ") is not a waypoint command; left out";
-    mission.warnings.push_back(msg.str());
-    return;
-  }
-  if (!std::isfinite(item.latitude) || std::abs(item.latitude) > 90.0 ||
-      !std::isfinite(item.longitude) || std::abs(item.longitude) > 180.0 ||
-      !std::isfinite(item.altitude)) {
-    std::ostringstream msg;
-    msg << item.where << ": latitude " << item.latitude << ", longitude " << item.longitude
-        << ", altitude " << item.altitude
-        << " is not a position (latitude within ±90°, longitude within ±180°, finite altitude)";
-    throw MissionFileError(msg.str());
-  }
-  const AltitudeReference reference = altitude_reference(item.frame, item.where);
-  GeodeticPoint point{item.latitude, item.longitude, item.altitude};
-  if (reference != AltitudeReference::Absolute) point.altitude_m += mission.home.altitude_m;
-  if (reference == AltitudeReference::Terrain)
-    mission.warnings.push_back(item.where +
-                               ": terrain-relative altitude taken as relative to home "
-                               "(no terrain model)");
-  if (std::isfinite(item.yaw_deg))
-    heading = std::remainder(kPi / 2.0 - item.yaw_deg * kPi / 180.0, 2.0 * kPi);
-  Place place;
-  place.name = item.name;
-  place.pose.position_g = geodetic_to_enu(mission.home, point);
-  if (const double distance = place.pose.position_g.norm(); !(distance <= max_distance_m)) {
+bool is_navigation_waypoint(int command) {
+  return command == kNavWaypoint || command == kNavSplineWaypoint;
+}
+
+void check_distance(const GroundStationMission& mission, const RawItem& item,
+                    const Vector3& position, double max_distance_m) {
+  if (const double distance = position.norm(); !(distance <= max_distance_m)) {
     std::ostringstream msg;
     msg.precision(10);
-    msg << item.where << ": latitude " << item.latitude << ", longitude " << item.longitude
-        << " lies " << std::llround(distance) << " m from home, more than the limit of "
-        << max_distance_m << " m (limits.max_place_distance in the scenario)";
-    if (item.latitude == 0.0 && item.longitude == 0.0)
+    msg << item.where << ": latitude " << item.latitude() << ", longitude " << item.longitude()
+        << ", height " << position.z() << " m lies " << std::llround(distance)
+        << " m from home, more than the limit of " << max_distance_m
+        << " m (limits.max_place_distance in the scenario)";
+    if (item.latitude() == 0.0 && item.longitude() == 0.0)
       msg << "; 0/0 is ArduPilot's placeholder for a waypoint without a position";
     else if (mission.home.latitude_deg == 0.0 && mission.home.longitude_deg == 0.0)
       msg << "; the home position is 0/0, ArduPilot's placeholder for a home not yet known";
     throw MissionFileError(msg.str());
   }
+}
+
+void add_item(GroundStationMission& mission, const RawItem& item, double& heading,
+              double max_distance_m) {
+  if (!item.complex_type.empty()) {
+    mission.warnings.push_back(item.where + ": item of type 'ComplexItem' (" + item.complex_type +
+                               ") is not a simple waypoint; left out");
+    return;
+  }
+  if (item.in_complex) return;
+  if (!is_navigation_waypoint(item.command)) {
+    std::ostringstream msg;
+    msg << item.where << ": MAV_CMD " << item.command << " ("
+        << mavlink_command_name(item.command) << ") is not a waypoint command; left out";
+    mission.warnings.push_back(msg.str());
+    return;
+  }
+  const double altitude = std::isfinite(item.altitude())
+                              ? item.altitude()
+                              : (mission.places.empty() ? 0.0
+                                                        : mission.places.back().pose.position_g.z());
+  if (!std::isfinite(item.latitude()) || std::abs(item.latitude()) > 90.0 ||
+      !std::isfinite(item.longitude()) || std::abs(item.longitude()) > 180.0) {
+    std::ostringstream msg;
+    msg << item.where << ": latitude " << item.latitude() << ", longitude " << item.longitude()
+        << " is not a position (latitude within ±90°, longitude within ±180°)";
+    throw MissionFileError(msg.str());
+  }
+  if (!std::isfinite(item.altitude()))
+    mission.warnings.push_back(item.where +
+                               ": the altitude is null (a terrain-following item): the previous "
+                               "place's height is taken");
+  const AltitudeReference reference = altitude_reference(item.frame, item.where);
+  if (reference == AltitudeReference::Terrain)
+    mission.warnings.push_back(item.where +
+                               ": terrain-relative altitude taken as relative to home "
+                               "(no terrain model)");
+  if (std::isfinite(item.yaw_deg()))
+    heading = std::remainder(kPi / 2.0 - item.yaw_deg() * kPi / 180.0, 2.0 * kPi);
+  Place place;
+  place.name = item.name;
+  place.pose.position_g = local_position(
+      mission.home, item.latitude(), item.longitude(),
+      reference == AltitudeReference::Absolute ? altitude - mission.home.altitude_m : altitude);
+  check_distance(mission, item, place.pose.position_g, max_distance_m);
   place.pose.heading = heading;
   mission.places.push_back(place);
 }
 
+
+// ---- the mission as flown ----------------------------------------------------------------------
+
+/// Notes that are said once for all the items they concern.
+class Notes {
+ public:
+  void add(const std::string& what, const std::string& where) {
+    auto it = std::find_if(notes_.begin(), notes_.end(),
+                           [&what](const auto& n) { return n.first == what; });
+    if (it == notes_.end()) notes_.emplace_back(what, std::vector<std::string>{where});
+    else it->second.push_back(where);
+  }
+  void write_to(std::vector<std::string>& out) const {
+    for (const auto& [what, wheres] : notes_) {
+      std::string list;
+      for (std::size_t i = 0; i < wheres.size() && i < 4; ++i) list += (i ? ", " : "") + wheres[i];
+      if (wheres.size() > 4) list += fmt_count(wheres.size() - 4);
+      out.push_back(list + ": " + what);
+    }
+  }
+
+ private:
+  static std::string fmt_count(std::size_t n) {
+    return " and " + std::to_string(n) + " more item" + (n == 1 ? "" : "s");
+  }
+  std::vector<std::pair<std::string, std::vector<std::string>>> notes_;
+};
+
+bool has_position(const RawItem& item) {
+  return std::isfinite(item.latitude()) && std::isfinite(item.longitude()) &&
+         !(item.latitude() == 0.0 && item.longitude() == 0.0);
+}
+
+void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
+               double max_distance_m, std::size_t max_waypoints) {
+  Notes notes;
+  Vector3 here = Vector3::Zero();  // home
+  double heading = 0.0;
+  double speed = mission.hover_speed;
+  std::map<std::size_t, double> jumps_left;  // DO_JUMP item → repeats still to fly
+  std::size_t executed = 0;
+  const std::size_t max_executed = 16 * (max_waypoints + items.size());
+
+  const auto push = [&](const RawItem& item, const Vector3& position, double hold) {
+    if (mission.sequence.size() >= max_waypoints) {
+      std::ostringstream msg;
+      msg << item.where << ": the mission flies more than " << max_waypoints
+          << " waypoints (limits.max_waypoints in the scenario)";
+      throw MissionFileError(msg.str());
+    }
+    check_distance(mission, item, position, max_distance_m);
+    Waypoint w;
+    w.position_g = position;
+    w.heading = heading;
+    w.speed = speed;
+    w.hold_time = hold;
+    mission.sequence.push_back(w);
+    here = position;
+  };
+  // The item's position, or (for the 0/0 placeholder and an empty position) where the vehicle
+  // is; its height from its frame, or the current one when null.
+  const auto position_of = [&](const RawItem& item, bool here_when_empty) {
+    const AltitudeReference reference = altitude_reference(item.frame, item.where);
+    if (reference == AltitudeReference::Terrain)
+      notes.add("terrain-relative altitude flown as height above home (no terrain model)",
+                item.where);
+    if (item.altitude_from_terrain_field)
+      notes.add("null altitude (terrain following): QGroundControl's \"Altitude\" taken",
+                item.where);
+    double height = here.z();
+    if (std::isfinite(item.altitude()))
+      height = reference == AltitudeReference::Absolute
+                   ? item.altitude() - mission.home.altitude_m
+                   : item.altitude();
+    else
+      notes.add("null altitude: flown at the previous waypoint's height", item.where);
+    if (!has_position(item)) {
+      if (!here_when_empty && item.latitude() == 0.0 && item.longitude() == 0.0)
+        notes.add("latitude/longitude 0/0, ArduPilot's placeholder for 'here': flown from where "
+                  "the vehicle is",
+                  item.where);
+      return Vector3(here.x(), here.y(), height);
+    }
+    if (std::abs(item.latitude()) > 90.0 || std::abs(item.longitude()) > 180.0) {
+      std::ostringstream msg;
+      msg << item.where << ": latitude " << item.latitude() << ", longitude " << item.longitude()
+          << " is not a position (latitude within ±90°, longitude within ±180°)";
+      throw MissionFileError(msg.str());
+    }
+    return local_position(mission.home, item.latitude(), item.longitude(), height);
+  };
+  const auto take_yaw = [&](const RawItem& item) {
+    if (std::isfinite(item.yaw_deg()))
+      heading = std::remainder(kPi / 2.0 - item.yaw_deg() * kPi / 180.0, 2.0 * kPi);
+  };
+  const auto hold_of = [&](const RawItem& item, double value) {
+    if (std::isfinite(value) && value > 0.0) return value;
+    if (std::isfinite(value) && value < 0.0)
+      notes.add("negative hold time: no hold", item.where);
+    return 0.0;
+  };
+
+  for (std::size_t pc = 0; pc < items.size(); ++pc) {
+    if (++executed > max_executed)
+      throw MissionFileError(items[pc].where +
+                             ": the mission's DO_JUMP loops run more than " +
+                             std::to_string(max_executed) + " items");
+    const RawItem& item = items[pc];
+    if (!item.complex_type.empty()) {
+      if (item.complex_children > 0)
+        notes.add("complex item '" + item.complex_type + "': the " +
+                      std::to_string(item.complex_children) +
+                      " items QGroundControl stored for it are flown (cameras are not simulated)",
+                  item.where);
+      else
+        notes.add("complex item '" + item.complex_type +
+                      "' without stored items (open and save the plan in QGroundControl to "
+                      "store them): not flown",
+                  item.where);
+      continue;
+    }
+    switch (item.command) {
+      case kNavWaypoint:
+      case kNavSplineWaypoint:
+        take_yaw(item);
+        push(item, position_of(item, false), hold_of(item, item.p[0]));
+        break;
+      case 19:  // NAV_LOITER_TIME: p1 s
+        take_yaw(item);
+        push(item, position_of(item, true), hold_of(item, item.p[0]));
+        break;
+      case 17:  // NAV_LOITER_UNLIM
+      case 18:  // NAV_LOITER_TURNS
+      case 31:  // NAV_LOITER_TO_ALT
+        take_yaw(item);
+        push(item, position_of(item, true), 0.0);
+        notes.add(std::string("MAV_CMD ") + std::to_string(item.command) + " (" +
+                      mavlink_command_name(item.command) +
+                      ") flown as a waypoint at its position, without loitering",
+                  item.where);
+        break;
+      case 22:  // NAV_TAKEOFF: up to its altitude, above its position or where the vehicle is
+      case 84:
+        take_yaw(item);
+        push(item, position_of(item, true), 0.0);
+        break;
+      case 21:  // NAV_LAND: down to its altitude (0: home's height)
+      case 85:
+        take_yaw(item);
+        push(item, position_of(item, true), 0.0);
+        break;
+      case 20: {  // NAV_RETURN_TO_LAUNCH: back above home at the current height, then down
+        const Vector3 above_home(0.0, 0.0, here.z());
+        push(item, above_home, 0.0);
+        push(item, Vector3::Zero(), 0.0);
+        break;
+      }
+      case 178:  // DO_CHANGE_SPEED: p2 m/s (−1, 0: no change)
+        if (std::isfinite(item.p[1]) && item.p[1] > 0.0) speed = item.p[1];
+        break;
+      case 177: {  // DO_JUMP: p1 the item to jump to, p2 how many times
+        const double repeat = item.p[1];
+        if (!(std::isfinite(repeat) && repeat >= 0.0 && repeat <= 1e6))
+          throw MissionFileError(item.where + ": DO_JUMP repeat count " + std::to_string(repeat) +
+                                 " cannot be flown to an end (give 0 to 1000000 repeats)");
+        std::size_t target = items.size();
+        for (std::size_t k = 0; k < items.size(); ++k)
+          if (items[k].jump_id >= 0 && static_cast<double>(items[k].jump_id) == item.p[0])
+            target = k;
+        if (target == items.size())
+          throw MissionFileError(item.where + ": DO_JUMP to item " + std::to_string(item.p[0]) +
+                                 ", which the mission does not have");
+        auto [left, inserted] = jumps_left.emplace(pc, repeat);
+        if (left->second >= 1.0) {
+          left->second -= 1.0;
+          pc = target - 1;  // the loop's ++pc lands on the target
+        } else {
+          jumps_left.erase(left);  // a later pass through the loop counts afresh
+        }
+        (void)inserted;
+        break;
+      }
+      default:
+        notes.add(std::string("MAV_CMD ") + std::to_string(item.command) + " (" +
+                      mavlink_command_name(item.command) + ") not flown",
+                  item.where);
+        break;
+    }
+  }
+  notes.write_to(mission.sequence_warnings);
+}
+
+
+// Both readings of one list of items: the places (navigation waypoints, for planning an order)
+// and the mission as flown in order. Neither empty is an error naming what was left out.
+void interpret(GroundStationMission& out, const std::vector<RawItem>& items, double max_distance_m,
+               std::size_t max_waypoints) {
+  double heading = 0.0;
+  for (const RawItem& item : items) add_item(out, item, heading, max_distance_m);
+  fly_items(out, items, max_distance_m, max_waypoints);
+}
+
+}  // namespace
+
+std::string describe_missing_waypoints(const std::string& file,
+                                       const std::vector<std::string>& warnings) {
+  std::string msg = file + ": the mission has no waypoint (MAV_CMD_NAV_WAYPOINT) items";
+  if (!warnings.empty()) {
+    msg += "; left out:";
+    for (const std::string& w : warnings) msg += "\n  " + w;
+  }
+  return msg;
+}
+
+namespace {
 double json_number(const nlohmann::json& value, const std::string& where) {
   if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();
   if (!value.is_number())
@@ -301,7 +600,7 @@ void reject_duplicate_keys(const std::string& text, const std::string& file) {
 }
 
 GroundStationMission read_qgc_plan(const std::string& text, const std::string& file,
-                                   double max_distance_m) {
+                                   double max_distance_m, std::size_t max_waypoints) {
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(text);
@@ -329,56 +628,96 @@ GroundStationMission read_qgc_plan(const std::string& text, const std::string& f
   if (!mission.contains("items") || !mission["items"].is_array())
     throw MissionFileError(file + ": mission.items: expected a list");
 
-  double heading = 0.0;
+  if (mission.contains("hoverSpeed") && mission["hoverSpeed"].is_number()) {
+    const double hover = mission["hoverSpeed"].get<double>();
+    if (std::isfinite(hover) && hover > 0.0) out.hover_speed = hover;
+  }
+  std::vector<RawItem> raw_items;
+  const auto read_simple = [&](const nlohmann::json& item, const std::string& where,
+                               std::size_t index) {
+    RawItem raw;
+    raw.where = where;
+    raw.command = json_integer(item, "command", where);
+    raw.frame = json_integer(item, "frame", where);
+    raw.jump_id = item.value("doJumpId", -1);
+    raw.name = "wp" + std::to_string(item.value("doJumpId", static_cast<int>(index) + 1));
+    raw.p.fill(std::numeric_limits<double>::quiet_NaN());
+    const bool has_params =
+        item.contains("params") && item["params"].is_array() && item["params"].size() == 7;
+    if (is_navigation_waypoint(raw.command) && !has_params)
+      throw MissionFileError(where + ".params: expected 7 numbers");
+    if (has_params) {
+      const nlohmann::json& p = item["params"];
+      for (std::size_t k = 0; k < 7; ++k)
+        raw.p[k] = json_number(p[k], where + ".params[" + std::to_string(k) + "]");
+    }
+    // A terrain-following item leaves its altitude to QGroundControl's upload (null here); its
+    // height above the ground is in "Altitude".
+    if (std::isnan(raw.p[6]) && item.contains("Altitude") && item["Altitude"].is_number()) {
+      raw.p[6] = item["Altitude"].get<double>();
+      raw.frame = 3;
+      raw.altitude_from_terrain_field = true;
+    }
+    return raw;
+  };
   const nlohmann::json& items = mission["items"];
   for (std::size_t i = 0; i < items.size(); ++i) {
     const nlohmann::json& item = items[i];
     const std::string where = file + ": mission.items[" + std::to_string(i) + "]";
     if (!item.is_object()) throw MissionFileError(where + ": expected an object");
     const std::string type = item.value("type", std::string());
-    if (type != "SimpleItem") {
-      out.warnings.push_back(where + ": item of type '" + type + "' (" +
-                             item.value("complexItemType", std::string("?")) +
-                             ") is not a simple waypoint; left out");
+    if (type == "SimpleItem") {
+      raw_items.push_back(read_simple(item, where, i));
       continue;
     }
-    RawItem raw;
-    raw.where = where;
-    raw.command = json_integer(item, "command", where);
-    raw.frame = json_integer(item, "frame", where);
-    raw.name = "wp" + std::to_string(item.value("doJumpId", static_cast<int>(i) + 1));
-    if (raw.command == kNavWaypoint || raw.command == kNavSplineWaypoint) {
-      if (!item.contains("params") || !item["params"].is_array() || item["params"].size() != 7)
-        throw MissionFileError(where + ".params: expected 7 numbers");
-      const nlohmann::json& p = item["params"];
-      raw.yaw_deg = json_number(p[3], where + ".params[3]");
-      raw.latitude = json_number(p[4], where + ".params[4]");
-      raw.longitude = json_number(p[5], where + ".params[5]");
-      raw.altitude = json_number(p[6], where + ".params[6]");
+    RawItem complex;
+    complex.where = where;
+    complex.complex_type = item.value("complexItemType", std::string("?"));
+    if (type != "ComplexItem") complex.complex_type = "type '" + type + "'";
+    // Surveys and corridor scans store the items they fly (transects, camera triggers).
+    std::vector<RawItem> children;
+    if (item.contains("TransectStyleComplexItem") && item["TransectStyleComplexItem"].is_object()) {
+      const nlohmann::json& t = item["TransectStyleComplexItem"];
+      if (t.contains("Items") && t["Items"].is_array()) {
+        for (std::size_t k = 0; k < t["Items"].size(); ++k) {
+          const std::string inner = where + ".TransectStyleComplexItem.Items[" +
+                                    std::to_string(k) + "]";
+          const nlohmann::json& child = t["Items"][k];
+          if (!child.is_object() || child.value("type", std::string()) != "SimpleItem")
+            throw MissionFileError(inner + ": expected a SimpleItem");
+          RawItem r = read_simple(child, inner, k);
+          r.in_complex = true;
+          r.jump_id = -1;
+          children.push_back(std::move(r));
+        }
+      }
     }
-    add_item(out, raw, heading, max_distance_m);
+    complex.complex_children = children.size();
+    raw_items.push_back(complex);
+    for (RawItem& r : children) raw_items.push_back(std::move(r));
   }
-  if (out.places.empty())
-    throw MissionFileError(file + ": the mission has no waypoint (MAV_CMD_NAV_WAYPOINT) items");
+  interpret(out, raw_items, max_distance_m, max_waypoints);
+  if (out.places.empty() && out.sequence.empty())
+    throw MissionFileError(describe_missing_waypoints(file, out.sequence_warnings));
   return out;
 }
 
 }  // namespace
 
 GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file,
-                                    double max_distance_m) {
+                                    double max_distance_m, std::size_t max_waypoints) {
   // nlohmann_json throws its own exceptions for what the checks above do not catch (a number
   // past double's range, a key of the wrong type read with value(), text that is not UTF-8 in
   // an error message): each is a malformed file, reported as such (found by fuzz_mission).
   try {
-    return read_qgc_plan(text, file, max_distance_m);
+    return read_qgc_plan(text, file, max_distance_m, max_waypoints);
   } catch (const nlohmann::json::exception& e) {
     throw MissionFileError(file + ": malformed plan: " + e.what());
   }
 }
 
 GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file,
-                                   double max_distance_m) {
+                                   double max_distance_m, std::size_t max_waypoints) {
   std::istringstream in(text);
   std::string line;
   std::size_t line_number = 0;
@@ -387,7 +726,7 @@ GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& f
   ++line_number;
   GroundStationMission out;
   bool have_home = false;
-  double heading = 0.0;
+  std::vector<RawItem> raw_items;
   while (std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -422,20 +761,20 @@ GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& f
     raw.where = where;
     raw.frame = static_cast<int>(v[2]);
     raw.command = static_cast<int>(v[3]);
-    raw.yaw_deg = v[7];
-    raw.latitude = v[8];
-    raw.longitude = v[9];
-    raw.altitude = v[10];
+    for (std::size_t k = 0; k < 7; ++k) raw.p[k] = v[4 + k];
     raw.name = "wp" + fields[0];
-    add_item(out, raw, heading, max_distance_m);
+    if (std::abs(v[0]) <= 1e6 && v[0] == std::floor(v[0])) raw.jump_id = static_cast<int>(v[0]);
+    raw_items.push_back(raw);
   }
   if (!have_home) throw MissionFileError(file + ": the mission has no home item (item 0)");
-  if (out.places.empty())
-    throw MissionFileError(file + ": the mission has no waypoint (MAV_CMD_NAV_WAYPOINT) items");
+  interpret(out, raw_items, max_distance_m, max_waypoints);
+  if (out.places.empty() && out.sequence.empty())
+    throw MissionFileError(describe_missing_waypoints(file, out.sequence_warnings));
   return out;
 }
 
-GroundStationMission read_mission_file(const std::string& file, double max_distance_m) {
+GroundStationMission read_mission_file(const std::string& file, double max_distance_m,
+                                       std::size_t max_waypoints) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw MissionFileError(file + ": cannot open the mission file");
   std::ostringstream buffer;
@@ -444,8 +783,8 @@ GroundStationMission read_mission_file(const std::string& file, double max_dista
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw MissionFileError(file + ": the mission file is empty");
   if (text.compare(first, 7, "QGC WPL") == 0)
-    return parse_qgc_wpl(text.substr(first), file, max_distance_m);
-  if (text[first] == '{') return parse_qgc_plan(text, file, max_distance_m);
+    return parse_qgc_wpl(text.substr(first), file, max_distance_m, max_waypoints);
+  if (text[first] == '{') return parse_qgc_plan(text, file, max_distance_m, max_waypoints);
   throw MissionFileError(file +
                          ": neither a QGroundControl .plan (JSON) nor a 'QGC WPL 110' mission");
 }

@@ -65,7 +65,7 @@ void plan(const PlanArgs& args) {
   // The mission is read, checked and planned before any output folder exists.
   planners::PlanOptions options;
   const planners::PlanProblem problem = planners::problem_from_scenario(scenario, options);
-  const planners::PlanResult result = planners::plan_scenario(scenario);
+  const planners::PlanResult result = planners::plan_scenario(scenario, problem, options);
   const std::string mission = planners::mission_scenario_yaml(scenario, result);
   const std::string table = planners::plan_table_markdown(problem, result, args.reproducible);
   const std::string json = planners::plan_json(problem, result, args.reproducible).dump(2) + "\n";

@@ -3,13 +3,16 @@
 /// Missions from ground stations: QGroundControl `.plan` files (JSON) and `QGC WPL 110` text
 /// missions, converted to places in local east-north-up metres about the home position.
 ///
-/// Geodetic (WGS-84 latitude, longitude, ellipsoidal height) → ECEF → ENU at home: exact, no
-/// flat-earth approximation. Altitudes relative to home (MAV_FRAME 3) add the home altitude;
-/// absolute ones (MAV_FRAME 0) are taken as given; terrain-relative ones (10) are treated as
+/// East and north: geodetic (WGS-84 latitude, longitude) → ECEF → ENU at home, exact, no
+/// flat-earth approximation. Up: the height above home, without the curvature drop of ENU's up
+/// (d²/2R, 7.8 m at 10 km): a relative altitude (MAV_FRAME 3, 6) is that height as given, an
+/// absolute one (0, 5) less the home altitude; a terrain-relative one (10, 11) is taken as
 /// relative to home with a warning. Headings: MAVLink yaw is degrees clockwise from north, the
 /// ground frame's ψ is counter-clockwise from east, so ψ = π/2 − yaw; an empty yaw (NaN, null)
-/// keeps the previous place's heading.
+/// keeps the previous heading. docs/missions.md says what is flown and what is refused.
 
+#include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,11 +37,28 @@ struct Place {
   Waypoint pose;
 };
 
+/// A mission file read two ways: as places to visit in the best order (`places.mission_file`:
+/// its navigation waypoints) and as the mission to fly in the file's order
+/// (`waypoints.from_mission`: every item, docs/missions.md).
 struct GroundStationMission {
   GeodeticPoint home;
   std::vector<Place> places;          ///< the navigation waypoints, in the file's order
-  std::vector<std::string> warnings;  ///< items left out and why
+  std::vector<std::string> warnings;  ///< items left out of `places` and why
+  /// The mission as flown: every navigation item in order (takeoff, waypoints, loiters, land,
+  /// return to launch as two waypoints; DO_JUMP loops unrolled; survey transects as stored),
+  /// with the speed set by hoverSpeed and DO_CHANGE_SPEED (NaN: none given) and hold times.
+  std::vector<Waypoint> sequence;
+  /// What the flown mission leaves out or reads in its own way, one line per kind of item.
+  std::vector<std::string> sequence_warnings;
+  double hover_speed = std::numeric_limits<double>::quiet_NaN();  ///< QGC's hoverSpeed, m/s
 };
+
+/// "NAV_WAYPOINT", "DO_CHANGE_SPEED", ... for a MAV_CMD number ("unknown command" otherwise).
+const char* mavlink_command_name(int command);
+
+/// The message for a mission without navigation waypoints, listing what was left out.
+std::string describe_missing_waypoints(const std::string& file,
+                                       const std::vector<std::string>& warnings);
 
 /// A mission file is malformed: the message names the file and the item or line.
 class MissionFileError : public std::runtime_error {
@@ -57,15 +77,18 @@ constexpr double kDefaultMaxMissionDistance = 50000.0;
 /// and complex items (surveys, ...) are left out with a warning. A key given twice in one JSON
 /// object is a MissionFileError with both lines.
 GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file,
-                                    double max_distance_m = kDefaultMaxMissionDistance);
+                                    double max_distance_m = kDefaultMaxMissionDistance,
+                                    std::size_t max_waypoints = 100000);
 
 /// Parses a "QGC WPL 110" mission: tab-separated INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 LAT LON
 /// ALT AUTOCONTINUE; item 0 is the home position.
 GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file,
-                                   double max_distance_m = kDefaultMaxMissionDistance);
+                                   double max_distance_m = kDefaultMaxMissionDistance,
+                                   std::size_t max_waypoints = 100000);
 
 /// Reads either format, told apart by content (a "QGC WPL" first line or a JSON object).
 GroundStationMission read_mission_file(const std::string& file,
-                                       double max_distance_m = kDefaultMaxMissionDistance);
+                                       double max_distance_m = kDefaultMaxMissionDistance,
+                                       std::size_t max_waypoints = 100000);
 
 }  // namespace wayguide::planners

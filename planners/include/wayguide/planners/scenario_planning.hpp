@@ -24,6 +24,11 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
 /// Plans the scenario's places and puts the waypoints into scenario.sim.waypoints.
 PlanResult plan_scenario(io::Scenario& scenario);
 
+/// The same for a problem already read with problem_from_scenario() (which says its warnings;
+/// reading it once says them once).
+PlanResult plan_scenario(io::Scenario& scenario, const PlanProblem& problem,
+                         const PlanOptions& options);
+
 /// The complete scenario YAML that `wayguide run` flies: the scenario file with `places` and
 /// `planning` removed and `waypoints.list` set to the planned sequence.
 std::string mission_scenario_yaml(const io::Scenario& scenario, const PlanResult& result);
