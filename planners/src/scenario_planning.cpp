@@ -91,10 +91,10 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
     std::filesystem::path mission = places.string("mission_file", "");
     if (mission.is_relative()) mission = std::filesystem::path(scenario.directory) / mission;
     try {
-      GroundStationMission m = read_mission_file(mission.string(), limits.max_place_distance,
+      GroundStationMission m = io::read_mission_file(mission.string(), limits.max_place_distance,
                                                  static_cast<std::size_t>(limits.max_waypoints));
       if (m.places.empty())
-        throw MissionFileError(describe_missing_waypoints(mission.string(), m.warnings));
+        throw MissionFileError(io::describe_missing_waypoints(mission.string(), m.warnings));
       problem.places = std::move(m.places);
       for (const std::string& warning : m.warnings)
         std::fprintf(stderr, "wayguide: warning: %s\n", warning.c_str());

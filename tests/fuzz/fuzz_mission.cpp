@@ -1,15 +1,15 @@
 /// libFuzzer harness: ground-station missions, QGroundControl .plan (JSON) and QGC WPL 110 text
-/// (planners::parse_qgc_plan / parse_qgc_wpl); the first byte picks the reader. Bad input must be
+/// (io::parse_qgc_plan / parse_qgc_wpl); the first byte picks the reader. Bad input must be
 /// a MissionFileError.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "fuzz_common.hpp"
-#include "wayguide/planners/ground_station.hpp"
+#include "wayguide/io/mission_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace wayguide::planners;
+  using namespace wayguide::io;
   if (size == 0) return 0;
   const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
   try {

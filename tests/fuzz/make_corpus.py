@@ -316,7 +316,7 @@ def dictionaries():
     write_dict("delimited_log", csv + list(mapping_keys))
     json_tokens = ["{", "}", "[", "]", ":", ",", '"', "true", "false", "null", "\\u0000",
                    "\\ud800", "QGC WPL 110", "\t"] + NUMBERS
-    mission_names = source_names("planners/src/ground_station.cpp")
+    mission_names = source_names("src/io/mission_file.cpp")
     write_dict("mission", json_tokens + ['"%s"' % k for k in mission_names])
     ulog_tokens = ["int8_t", "uint8_t", "int16_t", "uint16_t", "int32_t", "uint32_t", "int64_t",
                    "uint64_t", "float", "double", "bool", "char", "[", "]", ";", ":", " ",

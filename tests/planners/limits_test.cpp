@@ -11,12 +11,15 @@
 #include <regex>
 #include <string>
 
+#include "wayguide/io/mission_file.hpp"
 #include "wayguide/io/scenario.hpp"
-#include "wayguide/planners/ground_station.hpp"
 #include "wayguide/planners/plan.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
 
 namespace wayguide::planners {
+
+using io::parse_qgc_plan;
+using io::parse_qgc_wpl;
 namespace {
 
 namespace fs = std::filesystem;

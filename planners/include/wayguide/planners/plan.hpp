@@ -13,11 +13,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wayguide/io/mission_file.hpp"
 #include "wayguide/planners/connector.hpp"
-#include "wayguide/planners/ground_station.hpp"
 #include "wayguide/planners/ordering.hpp"
 
 namespace wayguide::planners {
+
+// The mission readers live in io (they need no OMPL); the planners use their types as their own.
+using io::GeodeticPoint;
+using io::GroundStationMission;
+using io::MissionFileError;
+using io::Place;
 
 /// Heading of the waypoints where a leg bends.
 enum class IntermediateHeading {

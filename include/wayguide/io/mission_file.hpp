@@ -19,7 +19,7 @@
 
 #include "wayguide/guidance/waypoint_supervisor.hpp"
 
-namespace wayguide::planners {
+namespace wayguide::io {
 
 /// Latitude and longitude in degrees, altitude in metres.
 struct GeodeticPoint {
@@ -91,4 +91,4 @@ GroundStationMission read_mission_file(const std::string& file,
                                        double max_distance_m = kDefaultMaxMissionDistance,
                                        std::size_t max_waypoints = 100000);
 
-}  // namespace wayguide::planners
+}  // namespace wayguide::io

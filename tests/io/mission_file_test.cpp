@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "wayguide/planners/ground_station.hpp"
+#include "wayguide/io/mission_file.hpp"
 
-namespace wayguide::planners {
+namespace wayguide::io {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -186,4 +186,4 @@ TEST(GeodeticToEnu, HomeIsTheOriginAndUpIsUp) {
 }
 
 }  // namespace
-}  // namespace wayguide::planners
+}  // namespace wayguide::io

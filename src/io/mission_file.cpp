@@ -1,4 +1,4 @@
-#include "wayguide/planners/ground_station.hpp"
+#include "wayguide/io/mission_file.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace wayguide::planners {
+namespace wayguide::io {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -789,4 +789,4 @@ GroundStationMission read_mission_file(const std::string& file, double max_dista
                          ": neither a QGroundControl .plan (JSON) nor a 'QGC WPL 110' mission");
 }
 
-}  // namespace wayguide::planners
+}  // namespace wayguide::io
