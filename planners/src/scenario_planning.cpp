@@ -1,6 +1,7 @@
 #include "wayguide/planners/scenario_planning.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -91,11 +92,11 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
     std::filesystem::path mission = places.string("mission_file", "");
     if (mission.is_relative()) mission = std::filesystem::path(scenario.directory) / mission;
     try {
-      GroundStationMission m = io::read_mission_file(mission.string(), limits.max_place_distance,
-                                                 static_cast<std::size_t>(limits.max_waypoints));
-      if (m.places.empty())
-        throw MissionFileError(io::describe_missing_waypoints(mission.string(), m.warnings));
+      GroundStationMission m =
+          io::read_mission_file(mission.string(), limits.max_place_distance,
+                                static_cast<std::size_t>(limits.max_waypoints));
       problem.places = std::move(m.places);
+      problem.home = m.home;
       for (const std::string& warning : m.warnings)
         std::fprintf(stderr, "wayguide: warning: %s\n", warning.c_str());
     } catch (const MissionFileError& e) {
@@ -156,6 +157,12 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
   options.max_step_length = planning.nonnegative("max_step_length", options.max_step_length);
   options.max_heading_step = planning.nonnegative("max_heading_step", options.max_heading_step);
   options.max_waypoints = static_cast<std::size_t>(limits.max_waypoints);
+  if (planning.has("home")) {
+    const Eigen::VectorXd home = planning.vector("home", Eigen::VectorXd::Zero(3), 3);
+    if (std::abs(home[0]) > 90.0 || std::abs(home[1]) > 180.0)
+      planning.fail("home", "expected [latitude (±90°), longitude (±180°), altitude (m)]");
+    problem.home = {home[0], home[1], home[2]};
+  }
   planning.finish();
   try {
     options.validate();

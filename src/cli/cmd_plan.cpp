@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/mission_file.hpp"
 #include "wayguide/io/result_folder.hpp"
 #include "wayguide/io/subprocess.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
@@ -42,14 +43,16 @@ void plot(const std::filesystem::path& out) {
               << rc << ")\n";
 }
 
-// Every entry `wayguide plan` writes: mission.yaml, plan.md, plan.json, figures/.
+// Every entry `wayguide plan` writes: mission.yaml, mission.plan, mission.waypoints, plan.md,
+// plan.json, figures/.
 std::filesystem::path foreign_to_plan(const std::filesystem::path& dir) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     std::filesystem::path name = entry.path().filename();
     if (io::is_leftover_of_a_writer(name)) continue;
     if (entry.is_directory() && name == "figures") continue;
     if (entry.is_regular_file() &&
-        (name == "mission.yaml" || name == "plan.md" || name == "plan.json"))
+        (name == "mission.yaml" || name == "mission.plan" || name == "mission.waypoints" ||
+         name == "plan.md" || name == "plan.json"))
       continue;
     return name;
   }
@@ -67,6 +70,10 @@ void plan(const PlanArgs& args) {
   const planners::PlanProblem problem = planners::problem_from_scenario(scenario, options);
   const planners::PlanResult result = planners::plan_scenario(scenario, problem, options);
   const std::string mission = planners::mission_scenario_yaml(scenario, result);
+  // The same sequence for a ground station: QGroundControl loads either file and flies it.
+  const std::vector<Waypoint> sequence = result.waypoints();
+  const std::string qgc_plan = io::write_qgc_plan(problem.home, sequence);
+  const std::string wpl = io::write_qgc_wpl(problem.home, sequence);
   const std::string table = planners::plan_table_markdown(problem, result, args.reproducible);
   const std::string json = planners::plan_json(problem, result, args.reproducible).dump(2) + "\n";
 
@@ -75,6 +82,8 @@ void plan(const PlanArgs& args) {
   const std::filesystem::path out = folder.dir();
   try {
     io::write_file_atomically(out / "mission.yaml", mission);
+    io::write_file_atomically(out / "mission.plan", qgc_plan);
+    io::write_file_atomically(out / "mission.waypoints", wpl);
     io::write_file_atomically(out / "plan.md", table);
     io::write_file_atomically(out / "plan.json", json);
     if (!args.no_plots) plot(out);
@@ -94,7 +103,8 @@ void add_plan_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "plan",
       "Order and connect a scenario's places among its obstacles (OMPL) and write the "
-      "mission (mission.yaml, which `wayguide run` flies), a table and figures");
+      "mission (mission.yaml, which `wayguide run` flies; mission.plan and mission.waypoints "
+      "for QGroundControl), a table and figures");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file with `places:`")
       ->required()
       ->check(CLI::ExistingFile);

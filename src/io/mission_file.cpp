@@ -11,6 +11,7 @@
 #include <sstream>
 #include <vector>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 namespace wayguide::io {
@@ -165,7 +166,7 @@ void check_distance(const GroundStationMission& mission, const RawItem& item,
     std::ostringstream msg;
     msg.precision(10);
     msg << item.where << ": latitude " << item.latitude() << ", longitude " << item.longitude()
-        << ", height " << position.z() << " m lies " << std::llround(distance)
+        << " lies " << std::llround(distance)
         << " m from home, more than the limit of " << max_distance_m
         << " m (limits.max_place_distance in the scenario)";
     if (item.latitude() == 0.0 && item.longitude() == 0.0)
@@ -419,10 +420,29 @@ void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
 // Both readings of one list of items: the places (navigation waypoints, for planning an order)
 // and the mission as flown in order. Neither empty is an error naming what was left out.
 void interpret(GroundStationMission& out, const std::vector<RawItem>& items, double max_distance_m,
-               std::size_t max_waypoints) {
-  double heading = 0.0;
-  for (const RawItem& item : items) add_item(out, item, heading, max_distance_m);
-  fly_items(out, items, max_distance_m, max_waypoints);
+               std::size_t max_waypoints, MissionReading reading, const std::string& file) {
+  // Only the reading asked for can fail: an ArduPilot 0/0 waypoint is no place to plan through
+  // but is flown from where the vehicle is, and a DO_JUMP that never ends does not matter to
+  // the places.
+  try {
+    double heading = 0.0;
+    for (const RawItem& item : items) add_item(out, item, heading, max_distance_m);
+  } catch (const MissionFileError&) {
+    if (reading == MissionReading::Places) throw;
+    out.places.clear();
+    out.warnings.clear();
+  }
+  try {
+    fly_items(out, items, max_distance_m, max_waypoints);
+  } catch (const MissionFileError&) {
+    if (reading == MissionReading::Flight) throw;
+    out.sequence.clear();
+    out.sequence_warnings.clear();
+  }
+  if (reading == MissionReading::Places && out.places.empty())
+    throw MissionFileError(describe_missing_waypoints(file, out.warnings));
+  if (reading == MissionReading::Flight && out.sequence.empty())
+    throw MissionFileError(describe_missing_waypoints(file, out.sequence_warnings));
 }
 
 }  // namespace
@@ -600,7 +620,8 @@ void reject_duplicate_keys(const std::string& text, const std::string& file) {
 }
 
 GroundStationMission read_qgc_plan(const std::string& text, const std::string& file,
-                                   double max_distance_m, std::size_t max_waypoints) {
+                                   double max_distance_m, std::size_t max_waypoints,
+                                    MissionReading reading) {
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(text);
@@ -696,28 +717,28 @@ GroundStationMission read_qgc_plan(const std::string& text, const std::string& f
     raw_items.push_back(complex);
     for (RawItem& r : children) raw_items.push_back(std::move(r));
   }
-  interpret(out, raw_items, max_distance_m, max_waypoints);
-  if (out.places.empty() && out.sequence.empty())
-    throw MissionFileError(describe_missing_waypoints(file, out.sequence_warnings));
+  interpret(out, raw_items, max_distance_m, max_waypoints, reading, file);
   return out;
 }
 
 }  // namespace
 
 GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file,
-                                    double max_distance_m, std::size_t max_waypoints) {
+                                    double max_distance_m, std::size_t max_waypoints,
+                                    MissionReading reading) {
   // nlohmann_json throws its own exceptions for what the checks above do not catch (a number
   // past double's range, a key of the wrong type read with value(), text that is not UTF-8 in
   // an error message): each is a malformed file, reported as such (found by fuzz_mission).
   try {
-    return read_qgc_plan(text, file, max_distance_m, max_waypoints);
+    return read_qgc_plan(text, file, max_distance_m, max_waypoints, reading);
   } catch (const nlohmann::json::exception& e) {
     throw MissionFileError(file + ": malformed plan: " + e.what());
   }
 }
 
 GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file,
-                                   double max_distance_m, std::size_t max_waypoints) {
+                                   double max_distance_m, std::size_t max_waypoints,
+                                    MissionReading reading) {
   std::istringstream in(text);
   std::string line;
   std::size_t line_number = 0;
@@ -767,14 +788,125 @@ GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& f
     raw_items.push_back(raw);
   }
   if (!have_home) throw MissionFileError(file + ": the mission has no home item (item 0)");
-  interpret(out, raw_items, max_distance_m, max_waypoints);
-  if (out.places.empty() && out.sequence.empty())
-    throw MissionFileError(describe_missing_waypoints(file, out.sequence_warnings));
+  interpret(out, raw_items, max_distance_m, max_waypoints, reading, file);
+  return out;
+}
+
+namespace {
+
+GeodeticPoint from_ecef(const Vector3& e) {
+  // Bowring's iteration; ten rounds reach double precision for any height a mission has.
+  const double p = std::hypot(e.x(), e.y());
+  const double lon = std::atan2(e.y(), e.x());
+  double lat = std::atan2(e.z(), p * (1.0 - kWgs84E2));
+  double h = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    const double n = kWgs84A / std::sqrt(1.0 - kWgs84E2 * std::sin(lat) * std::sin(lat));
+    h = p / std::cos(lat) - n;
+    lat = std::atan2(e.z(), p * (1.0 - kWgs84E2 * n / (n + h)));
+  }
+  return {lat * 180.0 / kPi, lon * 180.0 / kPi, h};
+}
+
+double yaw_degrees(double heading) {
+  double yaw = 90.0 - heading * 180.0 / kPi;
+  yaw = std::fmod(yaw, 360.0);
+  return yaw < 0.0 ? yaw + 360.0 : yaw;
+}
+
+}  // namespace
+
+GeodeticPoint local_to_geodetic(const GeodeticPoint& home, const Vector3& position) {
+  const double lat = home.latitude_deg * kPi / 180.0;
+  const double lon = home.longitude_deg * kPi / 180.0;
+  const double sl = std::sin(lat), cl = std::cos(lat), so = std::sin(lon), co = std::cos(lon);
+  const Vector3 origin = to_ecef(home);
+  // ENU → ECEF; the up component u is found so that the point lies at home's height.
+  const auto ecef_of = [&](double u) {
+    const double x = position.x(), y = position.y();
+    return Vector3(origin.x() - so * x - sl * co * y + cl * co * u,
+                   origin.y() + co * x - sl * so * y + cl * so * u, origin.z() + cl * y + sl * u);
+  };
+  double u = 0.0;
+  GeodeticPoint g;
+  for (int k = 0; k < 8; ++k) {
+    g = from_ecef(ecef_of(u));
+    u -= g.altitude_m - home.altitude_m;
+  }
+  g = from_ecef(ecef_of(u));
+  g.altitude_m = home.altitude_m + position.z();
+  return g;
+}
+
+std::string write_qgc_plan(const GeodeticPoint& home, const std::vector<Waypoint>& sequence,
+                           double hover_speed) {
+  nlohmann::json items = nlohmann::json::array();
+  double speed = hover_speed;
+  int id = 1;
+  for (const Waypoint& w : sequence) {
+    if (std::isfinite(w.speed) && w.speed != speed) {
+      speed = w.speed;
+      items.push_back({{"type", "SimpleItem"},
+                       {"command", 178},
+                       {"frame", 2},
+                       {"doJumpId", id++},
+                       {"autoContinue", true},
+                       {"params", {1, speed, -1, 0, 0, 0, 0}}});
+    }
+    const GeodeticPoint g = local_to_geodetic(home, w.position_g);
+    const double z = w.position_g.z();
+    items.push_back({{"type", "SimpleItem"},
+                     {"command", kNavWaypoint},
+                     {"frame", 3},
+                     {"doJumpId", id++},
+                     {"autoContinue", true},
+                     {"AltitudeMode", 1},
+                     {"Altitude", z},
+                     {"AMSLAltAboveTerrain", nullptr},
+                     {"params",
+                      {w.hold_time, 0, 0, yaw_degrees(w.heading), g.latitude_deg, g.longitude_deg,
+                       z}}});
+  }
+  nlohmann::json plan = {
+      {"fileType", "Plan"},
+      {"version", 1},
+      {"groundStation", "wayguide"},
+      {"geoFence", {{"circles", nlohmann::json::array()},
+                    {"polygons", nlohmann::json::array()},
+                    {"version", 2}}},
+      {"rallyPoints", {{"points", nlohmann::json::array()}, {"version", 2}}},
+      {"mission",
+       {{"version", 2},
+        {"firmwareType", 12},
+        {"vehicleType", 2},
+        {"cruiseSpeed", 15},
+        {"hoverSpeed", hover_speed},
+        {"plannedHomePosition", {home.latitude_deg, home.longitude_deg, home.altitude_m}},
+        {"items", items}}}};
+  return plan.dump(4) + "\n";
+}
+
+std::string write_qgc_wpl(const GeodeticPoint& home, const std::vector<Waypoint>& sequence) {
+  std::string out = "QGC WPL 110\n";
+  out += fmt::format("0\t1\t0\t16\t0\t0\t0\t0\t{}\t{}\t{}\t1\n", home.latitude_deg,
+                     home.longitude_deg, home.altitude_m);
+  std::size_t index = 1;
+  double speed = std::numeric_limits<double>::quiet_NaN();
+  for (const Waypoint& w : sequence) {
+    if (std::isfinite(w.speed) && !(w.speed == speed)) {
+      speed = w.speed;
+      out += fmt::format("{}\t0\t2\t178\t1\t{}\t-1\t0\t0\t0\t0\t1\n", index++, speed);
+    }
+    const GeodeticPoint g = local_to_geodetic(home, w.position_g);
+    out += fmt::format("{}\t0\t3\t16\t{}\t0\t0\t{}\t{}\t{}\t{}\t1\n", index++, w.hold_time,
+                       yaw_degrees(w.heading), g.latitude_deg, g.longitude_deg,
+                       w.position_g.z());
+  }
   return out;
 }
 
 GroundStationMission read_mission_file(const std::string& file, double max_distance_m,
-                                       std::size_t max_waypoints) {
+                                       std::size_t max_waypoints, MissionReading reading) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw MissionFileError(file + ": cannot open the mission file");
   std::ostringstream buffer;
@@ -783,8 +915,8 @@ GroundStationMission read_mission_file(const std::string& file, double max_dista
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw MissionFileError(file + ": the mission file is empty");
   if (text.compare(first, 7, "QGC WPL") == 0)
-    return parse_qgc_wpl(text.substr(first), file, max_distance_m, max_waypoints);
-  if (text[first] == '{') return parse_qgc_plan(text, file, max_distance_m, max_waypoints);
+    return parse_qgc_wpl(text.substr(first), file, max_distance_m, max_waypoints, reading);
+  if (text[first] == '{') return parse_qgc_plan(text, file, max_distance_m, max_waypoints, reading);
   throw MissionFileError(file +
                          ": neither a QGroundControl .plan (JSON) nor a 'QGC WPL 110' mission");
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <mutex>
 #include <set>
@@ -10,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "wayguide/io/mission_file.hpp"
 #include "wayguide/io/model_file.hpp"
 #include "wayguide/sim/disturbances.hpp"
 
@@ -132,6 +134,7 @@ ScenarioLimits read_limits(YamlMap map) {
   l.max_waypoints = at_least_one("max_waypoints", l.max_waypoints);
   l.max_places = at_least_one("max_places", l.max_places);
   l.max_place_distance = map.positive("max_place_distance", l.max_place_distance);
+  l.max_altitude = map.positive("max_altitude", l.max_altitude);
   map.finish();
   return l;
 }
@@ -175,6 +178,73 @@ Environment read_environment(YamlMap map) {
   return env;
 }
 
+// `waypoints.from_mission`: the mission file's items, in order, become the waypoint list. Its
+// speeds set the reference's limits and its length the time limit, unless the scenario gives
+// them; its extent and heights are checked before anything flies.
+void fly_mission_file(Scenario& sc, YamlMap& w, bool end_given, bool time_limit_given) {
+  std::filesystem::path file = w.string("from_mission", "");
+  if (file.is_relative()) file = std::filesystem::path(sc.directory) / file;
+  GroundStationMission mission;
+  try {
+    mission = read_mission_file(file.string(), sc.limits.max_place_distance,
+                                static_cast<std::size_t>(sc.limits.max_waypoints),
+                                MissionReading::Flight);
+  } catch (const MissionFileError& e) {
+    w.fail("from_mission", e.what());
+  }
+  for (std::size_t i = 0; i < mission.sequence.size(); ++i) {
+    const double height = mission.sequence[i].position_g.z();
+    if (!(std::abs(height) <= sc.limits.max_altitude))
+      w.fail("from_mission",
+             fmt::format("{}: waypoint {} of {} lies {:.6g} m above home, beyond "
+                         "limits.max_altitude = {} m (an absolute altitude given as a relative "
+                         "one? raise the limit in the scenario's limits section to allow more)",
+                         file.string(), i + 1, mission.sequence.size(), height,
+                         sc.limits.max_altitude));
+  }
+  sc.sim.waypoints = mission.sequence;
+  sc.warnings.insert(sc.warnings.end(), mission.sequence_warnings.begin(),
+                     mission.sequence_warnings.end());
+
+  ReferenceFilterParams& r = sc.sim.reference;
+  if (!r.limited()) {
+    // The mission's fastest leg is the limit; each leg flies at its own speed.
+    double fastest = std::isfinite(mission.hover_speed) ? mission.hover_speed : 0.0;
+    for (const Waypoint& wp : mission.sequence)
+      if (std::isfinite(wp.speed)) fastest = std::max(fastest, wp.speed);
+    r.max_speed = fastest > 0.0 ? fastest : kDefaultMaxSpeed;
+    r.max_acceleration = kDefaultMaxAcceleration;
+    r.max_jerk = kDefaultMaxJerk;
+  }
+  if (!end_given) sc.sim.end.mode = EndCondition::Mode::AfterLastWaypoint;
+  if (sc.sim.end.mode == EndCondition::Mode::AfterLastWaypoint && !time_limit_given) {
+    // One and a half times the reference's own time along the legs and holds, and a minute:
+    // room for the vehicle to settle at every waypoint.
+    double seconds = 0.0;
+    Vector3 here = sc.sim.initial_position;
+    for (const Waypoint& wp : sc.sim.waypoints) {
+      const double speed =
+          std::isfinite(wp.speed) ? std::min(wp.speed, r.max_speed) : r.max_speed;
+      seconds += JerkLimitedProfile((wp.position_g - here).norm(), speed, r.max_acceleration,
+                                    r.max_jerk)
+                     .duration() +
+                 wp.hold_time;
+      here = wp.position_g;
+    }
+    sc.sim.end.time_limit = 1.5 * seconds + 60.0;
+  }
+  const double horizon = sc.sim.end.mode == EndCondition::Mode::FixedDuration
+                             ? sc.sim.end.duration
+                             : sc.sim.end.time_limit;
+  const double steps = horizon / sc.sim.step;
+  if (!(steps <= static_cast<double>(sc.limits.max_steps)))
+    w.fail("from_mission",
+           fmt::format("flying the mission may take {:.6g} s (simulation.time_limit), {:.3g} "
+                       "steps at {} s, more than limits.max_steps = {} (raise it in the "
+                       "scenario's limits section to allow more)",
+                       horizon, steps, sc.sim.step, sc.limits.max_steps));
+}
+
 }  // namespace
 
 MeasurementParams read_measurement(YamlMap m) {
@@ -206,8 +276,12 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   if (top.has("limits")) sc.limits = read_limits(top.map("limits"));
   else top.node("limits");
 
+  bool end_given = false;
+  bool time_limit_given = false;
   {
     YamlMap s = top.map("simulation");
+    end_given = s.has("end");
+    time_limit_given = s.has("time_limit");
     sc.sim.step = s.positive("step", 0.01);
     const std::string end =
         s.choice("end", "fixed_duration", {"fixed_duration", "after_last_waypoint"});
@@ -274,8 +348,14 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     sc.sim.supervisor.heading_tolerance = w.positive("heading_tolerance", 0.05);
     sc.sim.waypoints = read_waypoint_list(w, "list", sc.limits.max_waypoints);
     const bool has_places = root["places"].IsDefined();
-    if (sc.sim.waypoints.empty() && !has_places)
-      w.fail("list", "the waypoint list is empty (give waypoints.list, or places to plan)");
+    if (w.has("from_mission")) {
+      if (w.has("list")) w.fail("from_mission", "give waypoints.list or waypoints.from_mission, not both");
+      fly_mission_file(sc, w, end_given, time_limit_given);
+    } else if (sc.sim.waypoints.empty() && !has_places) {
+      w.fail("list",
+             "the waypoint list is empty (give waypoints.list, waypoints.from_mission, or places "
+             "to plan)");
+    }
     w.finish();
   }
   if (top.has("measurement")) sc.measurement = read_measurement(top.map("measurement"));

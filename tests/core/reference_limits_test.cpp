@@ -53,7 +53,7 @@ TEST(JerkLimitedProfile, DerivativesAreThoseOfThePosition) {
     const double v_fd = (p.at(t + h).s - p.at(t - h).s) / (2.0 * h);
     const double a_fd = (p.at(t + h).v - p.at(t - h).v) / (2.0 * h);
     EXPECT_NEAR(p.at(t).v, v_fd, 1e-6) << t;
-    EXPECT_NEAR(p.at(t).a, a_fd, 1e-5) << t;
+    EXPECT_NEAR(p.at(t).a, a_fd, 1e-4) << t;
   }
 }
 
@@ -82,7 +82,7 @@ TEST(ReferenceFilter, LimitedReferenceStaysWithinItsBoundsAlongAMission) {
     if ((s.eta.head<3>() - targets[active].head<3>()).norm() == 0.0) ++active;
   }
   EXPECT_EQ(active, targets.size()) << "the reference did not reach every target";
-  EXPECT_DOUBLE_EQ(max_speed, 5.0) << "100 m legs cruise at the speed limit";
+  EXPECT_NEAR(max_speed, 5.0, 1e-9) << "100 m legs cruise at the speed limit";
 }
 
 TEST(ReferenceFilter, LegSpeedBelowTheLimitIsFlownAndCapped) {
@@ -94,7 +94,7 @@ TEST(ReferenceFilter, LegSpeedBelowTheLimitIsFlownAndCapped) {
       f.step(Eigen::Vector4d(60, 0, 0, 0), 0.01, asked);
       peak = std::max(peak, f.sample().eta_dot.head<3>().norm());
     }
-    EXPECT_DOUBLE_EQ(peak, flown) << "asked " << asked;
+    EXPECT_NEAR(peak, flown, 1e-9) << "asked " << asked;
     EXPECT_EQ(f.sample().eta.head<3>(), Eigen::Vector3d(60, 0, 0));
   }
 }

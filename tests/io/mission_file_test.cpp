@@ -187,3 +187,45 @@ TEST(GeodeticToEnu, HomeIsTheOriginAndUpIsUp) {
 
 }  // namespace
 }  // namespace wayguide::io
+
+namespace wayguide::io {
+namespace {
+
+// A planned sequence written as .plan and WPL reads back as the same waypoints, to 1e-6 m, in
+// both hemispheres and across the antimeridian.
+TEST(MissionWriter, PlanAndWplRoundTripToAMicrometre) {
+  std::vector<Waypoint> sequence;
+  for (int k = 0; k < 40; ++k) {
+    Waypoint w;
+    w.position_g = Vector3(250.0 * std::cos(0.3 * k) + 3.7 * k, 180.0 * std::sin(0.2 * k) - 1000.0,
+                           5.0 + 0.75 * k);
+    w.heading = std::remainder(0.4 * k, 2.0 * kPi);
+    w.hold_time = k % 5 == 0 ? 2.5 : 0.0;
+    if (k >= 20) w.speed = 3.0;
+    sequence.push_back(w);
+  }
+  for (const GeodeticPoint home :
+       {GeodeticPoint{kHomeLat, kHomeLon, kHomeAlt}, GeodeticPoint{-33.8688, 151.2093, 40.0},
+        GeodeticPoint{64.1, 179.999, 10.0}}) {
+    for (const bool plan : {true, false}) {
+      const GroundStationMission m =
+          plan ? parse_qgc_plan(write_qgc_plan(home, sequence), "rt.plan", 5e4, 1000,
+                                MissionReading::Flight)
+               : parse_qgc_wpl(write_qgc_wpl(home, sequence), "rt.waypoints", 5e4, 1000,
+                               MissionReading::Flight);
+      ASSERT_EQ(m.sequence.size(), sequence.size()) << (plan ? "plan" : "wpl");
+      EXPECT_TRUE(m.sequence_warnings.empty()) << m.sequence_warnings.front();
+      for (std::size_t i = 0; i < sequence.size(); ++i) {
+        EXPECT_LE((m.sequence[i].position_g - sequence[i].position_g).norm(), 1e-6)
+            << (plan ? "plan" : "wpl") << " waypoint " << i << " home " << home.longitude_deg;
+        EXPECT_NEAR(std::remainder(m.sequence[i].heading - sequence[i].heading, 2.0 * kPi), 0.0,
+                    1e-9);
+        EXPECT_EQ(m.sequence[i].hold_time, sequence[i].hold_time);
+      }
+      EXPECT_EQ(m.sequence[25].speed, 3.0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace wayguide::io

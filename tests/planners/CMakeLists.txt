@@ -1,5 +1,5 @@
-# Tests of wayguide_planners: ordering against brute force, exact segment clearance, ground-station
-# mission files, connecting and its errors, and the forest flown by the AGSMC.
+# Tests of wayguide_planners: ordering against brute force, exact segment clearance, planned
+# sequences written as missions, connecting and its errors, and the forest flown by the AGSMC.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

@@ -84,7 +84,10 @@ TEST(MissionLimits, TheDistanceLimitCanBeRaised) {
   EXPECT_NE(error_of([] { (void)parse_qgc_plan(plan_with(47.412742, 8.545594), "p", 1000.0); }),
             "");
   const GroundStationMission far = parse_qgc_plan(plan_with(0, 0), "far.plan", 1e7);
-  EXPECT_GT(far.places.back().pose.position_g.norm(), 5e6);
+  // Thousands of kilometres east and north, and still 10 m above home: heights are heights
+  // above home, not ENU's up (which put this point 7,651 km below the ground).
+  EXPECT_GT(far.places.back().pose.position_g.norm(), 4e6);
+  EXPECT_EQ(far.places.back().pose.position_g.z(), 10.0);
 }
 
 TEST(MissionLimits, ADuplicateJsonKeyIsAnErrorWithBothLines) {

@@ -53,6 +53,13 @@ struct GroundStationMission {
   double hover_speed = std::numeric_limits<double>::quiet_NaN();  ///< QGC's hoverSpeed, m/s
 };
 
+/// Which reading of a mission file its caller needs: only that one's errors are thrown (an
+/// ArduPilot 0/0 waypoint is no place to plan through, but is flown from where the vehicle is).
+enum class MissionReading {
+  Places,  ///< `places`: its navigation waypoints, to visit in the best order
+  Flight,  ///< `sequence`: the mission as flown, in the file's order
+};
+
 /// "NAV_WAYPOINT", "DO_CHANGE_SPEED", ... for a MAV_CMD number ("unknown command" otherwise).
 const char* mavlink_command_name(int command);
 
@@ -72,23 +79,43 @@ class MissionFileError : public std::runtime_error {
 /// planning through it would split it into millions of waypoints.
 constexpr double kDefaultMaxMissionDistance = 50000.0;
 
-/// Parses a QGroundControl .plan (JSON: mission.items[], mission.plannedHomePosition). Keeps
-/// SimpleItems with MAV_CMD_NAV_WAYPOINT (16) or MAV_CMD_NAV_SPLINE_WAYPOINT (82); other commands
-/// and complex items (surveys, ...) are left out with a warning. A key given twice in one JSON
-/// object is a MissionFileError with both lines.
+/// Parses a QGroundControl .plan (JSON: mission.items[], mission.plannedHomePosition). Its places
+/// are the SimpleItems with MAV_CMD_NAV_WAYPOINT (16) or MAV_CMD_NAV_SPLINE_WAYPOINT (82), other
+/// commands and complex items (surveys, ...) left out with a warning; its sequence is every item
+/// as flown (GroundStationMission). A key given twice in one JSON object is a MissionFileError
+/// with both lines; so is a reading (`reading`) without a waypoint, naming what was left out, and
+/// a mission flying more than `max_waypoints`.
 GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file,
                                     double max_distance_m = kDefaultMaxMissionDistance,
-                                    std::size_t max_waypoints = 100000);
+                                    std::size_t max_waypoints = 100000,
+    MissionReading reading = MissionReading::Places);
 
 /// Parses a "QGC WPL 110" mission: tab-separated INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 LAT LON
 /// ALT AUTOCONTINUE; item 0 is the home position.
 GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file,
                                    double max_distance_m = kDefaultMaxMissionDistance,
-                                   std::size_t max_waypoints = 100000);
+                                   std::size_t max_waypoints = 100000,
+    MissionReading reading = MissionReading::Places);
 
 /// Reads either format, told apart by content (a "QGC WPL" first line or a JSON object).
 GroundStationMission read_mission_file(const std::string& file,
                                        double max_distance_m = kDefaultMaxMissionDistance,
-                                       std::size_t max_waypoints = 100000);
+                                       std::size_t max_waypoints = 100000,
+    MissionReading reading = MissionReading::Places);
+
+/// The inverse of the readers' conversion: the latitude and longitude whose east and north
+/// about `home` are position's x and y, and the altitude home.altitude_m + position.z (the
+/// height above home). Exact to well below a micrometre.
+GeodeticPoint local_to_geodetic(const GeodeticPoint& home, const Vector3& position);
+
+/// A QGroundControl .plan that flies `sequence` in order from `home`: one NAV_WAYPOINT a
+/// waypoint (height above home, MAV_FRAME 3; yaw from the heading; hold time as param 1) and a
+/// DO_CHANGE_SPEED where the leg speed changes; hoverSpeed is `hover_speed` (m/s). Reading it
+/// back gives the same waypoints (to 1e-6 m).
+std::string write_qgc_plan(const GeodeticPoint& home, const std::vector<Waypoint>& sequence,
+                           double hover_speed = 5.0);
+
+/// The same mission as "QGC WPL 110" text (item 0 the home position).
+std::string write_qgc_wpl(const GeodeticPoint& home, const std::vector<Waypoint>& sequence);
 
 }  // namespace wayguide::io

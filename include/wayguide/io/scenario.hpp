@@ -28,13 +28,15 @@ struct ScenarioLimits {
   std::uint64_t max_waypoints = 100000;  ///< waypoints, listed or planned
   std::uint64_t max_places = 1000;       ///< places to plan a route through (the order is n²)
   double max_place_distance = 50000.0;   ///< m, the farthest a place may lie from home
+  double max_altitude = 5000.0;  ///< m, the largest |height above home| of a mission's waypoint
 };
 
 /// The reference limits a scenario gets when it gives some of them (or flies a mission file)
-/// but not these: m/s, m/s², m/s³.
+/// but not these: m/s, m/s², m/s³. A gentle jerk keeps the AGSMC's switching channels calm at
+/// speed (at 5 m/s³ its heading gain grows until the flight diverges, docs/missions.md).
 inline constexpr double kDefaultMaxSpeed = 5.0;
-inline constexpr double kDefaultMaxAcceleration = 2.0;
-inline constexpr double kDefaultMaxJerk = 5.0;
+inline constexpr double kDefaultMaxAcceleration = 1.0;
+inline constexpr double kDefaultMaxJerk = 1.0;
 
 /// A scenario as read from its file: the simulation configuration plus what is built per run
 /// (guidance laws and disturbances are built fresh for every run from these nodes).
@@ -55,8 +57,9 @@ struct Scenario {
   /// What the guidance sees (`measurement:`); ideal (the true state) by default.
   MeasurementParams measurement;
   ScenarioLimits limits;
-  /// What loading noted without refusing (a model file's channel left at its nominal gains);
-  /// `wayguide run` prints them.
+  /// What loading noted without refusing (a model file's channel left at its nominal gains, a
+  /// mission file's commands that are not flown, ...), one line per kind: `wayguide run` prints
+  /// them once.
   std::vector<std::string> warnings;
 };
 

@@ -56,6 +56,9 @@ struct PlanProblem {
   std::vector<Place> places;               ///< to visit, in no particular order
   std::optional<std::size_t> final_place;  ///< index into `places` of a fixed last place
   double acceptance_radius = 0.10;  ///< m, the supervisor's; places closer than twice it overlap
+  /// Where the ground frame's origin lies on the earth, for the .plan and WPL files `wayguide
+  /// plan` writes: the mission file's home, or `planning.home` (default: PX4's simulation home).
+  GeodeticPoint home{47.397742, 8.545594, 488.0};
 };
 
 /// One waypoint of the trackable sequence.
