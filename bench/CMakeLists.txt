@@ -17,6 +17,10 @@ else()
   message(STATUS "wayguide: bench_simulator without the MuJoCo anchor (install libmujoco-dev)")
 endif()
 
+# A 10 km, 500-waypoint mission flown to its end: time per step and peak memory (bench/mission_bench.cpp).
+add_executable(bench_mission mission_bench.cpp)
+target_link_libraries(bench_mission PRIVATE wayguide_io)
+
 foreach(part IN ITEMS mpc planners estimators campaign)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     if(part STREQUAL "campaign" OR TARGET wayguide_${part})
