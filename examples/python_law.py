@@ -40,7 +40,7 @@ def main():
     print("|---|---|---|---|---|---|")
     for f in flights:
         m, ts = f.metrics, f.timeseries
-        z_error = np.abs(ts["r_z[m]"] - ts["eta_z[m]"]).max()
+        z_error = np.abs(ts["r_z"] - ts["eta_z"]).max()
         print(f"| {f.guidance} | {f.status} | {m['waypoints_reached']}/{m['waypoints_total']} "
               f"| {m['rms_tracking_error_m']:.4f} | {m['max_tracking_error_m']:.4f} "
               f"| {z_error:.4f} |")

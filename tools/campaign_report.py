@@ -25,6 +25,7 @@ the ranking metric (lower first; default rms_tracking_error_m). Means and standa
 """
 import argparse
 import csv
+import json
 import math
 import os
 import sys
@@ -41,12 +42,13 @@ METRICS = [
     ("rms_heading_error_rad", "RMS heading error", "rad"),
     ("completion_time_s", "completion time", "s"),
     ("max_tilt_rad", "max tilt", "rad"),
-    ("command_tv_x_m", "TV of x command", "m"),
-    ("command_tv_y_m", "TV of y command", "m"),
-    ("command_tv_z_m", "TV of z command", "m"),
-    ("command_tv_heading_rad", "TV of heading command", "rad"),
+    ("command_total_variation_x", "TV of x command", "m"),
+    ("command_total_variation_y", "TV of y command", "m"),
+    ("command_total_variation_z", "TV of z command", "m"),
+    ("command_total_variation_psi", "TV of heading command", "rad"),
 ]
-BOX_METRICS = ["rms_tracking_error_m", "max_tracking_error_m", "command_tv_z_m"]
+TEXT_COLUMNS = {"scenario", "setting", "parameter", "value", "guidance", "adaptive_gain"}
+BOX_METRICS = ["rms_tracking_error_m", "max_tracking_error_m", "command_total_variation_z"]
 
 
 def read_runs(path):
@@ -79,13 +81,13 @@ def aggregate(runs, rank_metric="rms_tracking_error_m"):
     groups = OrderedDict()
     for r in runs:
         key = (r["scenario"], r["setting"])
-        groups.setdefault(key, OrderedDict()).setdefault(r["method"], []).append(r)
+        groups.setdefault(key, OrderedDict()).setdefault(r["guidance"], []).append(r)
     out = []
     for (scenario, setting), methods in groups.items():
         rows = []
         for method, rs in methods.items():
             row = OrderedDict(scenario=scenario, setting=setting, parameter=rs[0]["parameter"],
-                              value=rs[0]["value"], method=method, runs=len(rs))
+                              value=rs[0]["value"], guidance=method, runs=len(rs))
             row["success_rate"] = sum(1 for r in rs if r["status"] == "completed") / len(rs)
             # Flown to the end, but mostly by the solver's fallback: not a success, and said so.
             row["degraded_runs"] = sum(1 for r in rs if r["status"] == "degraded")
@@ -93,7 +95,7 @@ def aggregate(runs, rank_metric="rms_tracking_error_m"):
             # ceiling: a gain held at its cap wanted more than it was allowed.
             gains = [r.get("adaptive_gain", "") for r in rs if r.get("adaptive_gain", "")]
             row["adaptive_gain"] = gains[0] if gains else ""
-            row["runs_gain_at_cap"] = sum(1 for r in rs if number(r.get("gains_at_cap", "")) > 0)
+            row["runs_gain_at_cap"] = sum(1 for r in rs if number(r.get("adaptive_gains_at_cap", "")) > 0)
             for col, _, _ in METRICS:
                 m, s, w, n = mean_std_worst([number(r[col]) for r in rs])
                 row[col + "_mean"], row[col + "_std"], row[col + "_worst"], row[col + "_n"] = m, s, w, n
@@ -157,7 +159,7 @@ def success_cell(row):
 
 def table_cells(row, decimals):
     """The cells of one summary row, as the Markdown table and report.html show them."""
-    return ([str(row["rank"]), row["method"], str(row["runs"]), success_cell(row)] +
+    return ([str(row["rank"]), row["guidance"], str(row["runs"]), success_cell(row)] +
             [cell(row, col, decimals) for col, _, _ in METRICS] + [gain_cell(row)])
 
 
@@ -182,7 +184,7 @@ def markdown(summary, title=None):
         if g != group:
             group = g
             lines += ["", f"### {row['scenario']} — {row['setting']}", ""]
-            header = ["rank", "method", "runs", "success"] + [f"{label} [{unit}]" for _, label, unit in METRICS]
+            header = ["rank", "guidance", "runs", "success"] + [f"{label} [{unit}]" for _, label, unit in METRICS]
             header.append("gain at cap")
             lines.append("| " + " | ".join(header) + " |")
             lines.append("|" + "|".join(["---:", ":---", "---:", "---:"] + ["---:"] * (len(METRICS) + 1)) + "|")
@@ -218,14 +220,14 @@ def latex(summary):
                     f"\\caption{{{latex_escape(row['scenario'])}, {latex_escape(row['setting'])}: "
                     "mean $\\pm$ std (worst)}",
                     f"\\begin{{tabular}}{{{cols}}}", "\\toprule",
-                    " & ".join(["Rank", "Method", "Runs", "Success"] +
+                    " & ".join(["Rank", "Guidance", "Runs", "Success"] +
                                [f"{latex_escape(label)} [{unit}]" for _, label, unit in METRICS] +
                                ["Gain at cap"]) + " \\\\",
                     "\\midrule"]
         success = f"{100 * row['success_rate']:.0f}\\,\\%"
         if row["degraded_runs"]:
             success += f" ({row['degraded_runs']} degraded)"
-        cells = [str(row["rank"]), f"\\texttt{{{latex_escape(row['method'])}}}", str(row["runs"]), success]
+        cells = [str(row["rank"]), f"\\texttt{{{latex_escape(row['guidance'])}}}", str(row["runs"]), success]
         for col, _, _ in METRICS:
             c = cell(row, col, decimals)
             cells.append("--" if c == "–" else "$" + c.replace(" ± ", " \\pm ").replace("<", "{<}") + "$")
@@ -248,6 +250,12 @@ def write_summary_csv(summary, path):
         for row in summary:
             w.writerow(["" if isinstance(row[k], float) and not math.isfinite(row[k]) else
                         repr(row[k]) if isinstance(row[k], float) else row[k] for k in keys])
+    # The units beside it, as every CSV of wayguide has them (docs/files.md): "" text, "1" counts.
+    units = {col + suffix: (unit if suffix != "_n" else "1")
+             for col, _, unit in METRICS for suffix in ("_mean", "_std", "_worst", "_n")}
+    with open(os.path.splitext(path)[0] + ".units.json", "w") as f:
+        json.dump({k: units.get(k, "" if k in TEXT_COLUMNS else "1") for k in keys}, f, indent=2)
+        f.write("\n")
 
 
 def campaign_name(folder):
@@ -294,7 +302,7 @@ def _is_number(text):
 
 def figure_steps(runs, summary, trajectories, out, formats, plt):
     """[(name, function that draws and saves one figure and returns the file names)]."""
-    methods = style.sorted_laws(OrderedDict.fromkeys(r["method"] for r in runs))
+    methods = style.sorted_laws(OrderedDict.fromkeys(r["guidance"] for r in runs))
     settings = list(OrderedDict.fromkeys(r["setting"] for r in runs))
     non_sweep = [s for s in settings if not any(r["parameter"] for r in runs if r["setting"] == s)]
     label_of = {col: f"{label} [{unit}]" for col, label, unit in METRICS}
@@ -305,7 +313,7 @@ def figure_steps(runs, summary, trajectories, out, formats, plt):
         fig, axes = plt.subplots(1, len(shown), figsize=(max(4.5, 0.45 * len(methods) * len(shown) + 1.5), 3.6),
                                  squeeze=False)
         for ax, setting in zip(axes[0], shown):
-            data = [[number(r[metric]) for r in runs if r["setting"] == setting and r["method"] == m]
+            data = [[number(r[metric]) for r in runs if r["setting"] == setting and r["guidance"] == m]
                     for m in methods]
             data = [[x for x in d if math.isfinite(x)] or [math.nan] for d in data]
             parts = ax.boxplot(data, labels=methods, showfliers=True, patch_artist=True, widths=0.6)
@@ -332,7 +340,7 @@ def figure_steps(runs, summary, trajectories, out, formats, plt):
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.4))
         for m in methods:
             pts = sorted((number(s["value"]), s["rms_tracking_error_m_mean"], s["success_rate"])
-                         for s in rows if s["method"] == m)
+                         for s in rows if s["guidance"] == m)
             if not pts:
                 continue
             kw = style.line_kwargs(m, len(pts), markers=len(pts))

@@ -24,7 +24,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import wayguide_style as style  # noqa: E402
 from plot_run import load  # noqa: E402
 
-CHANNELS = [("x", "m"), ("y", "m"), ("z", "m"), ("heading", "rad")]
+# (model.yaml's channel, the CSV columns' suffix, unit): columns are measured_x ... setpoint_psi.
+CHANNELS = [("x", "x", "m"), ("y", "y", "m"), ("z", "z", "m"), ("heading", "psi", "rad")]
 MEASURED = {"color": "#1f77b4", "lw": 1.3, "label": "measured"}
 PREDICTED = {"color": "#d62728", "lw": 1.1, "ls": "--", "label": "predicted"}
 SETPOINT = {"color": "0.55", "lw": 0.9, "ls": ":", "label": "setpoint u"}
@@ -51,10 +52,10 @@ def nrmse(model, channel, key):
 
 def positions(d, model, title, key, folder, stem, formats):
     fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
-    for ax, (c, unit) in zip(axes, CHANNELS):
-        ax.plot(d["t"], d[f"{c}_setpoint"], **SETPOINT)
-        ax.plot(d["t"], d[f"{c}_measured"], **MEASURED)
-        ax.plot(d["t"], d[f"{c}_predicted"], **PREDICTED)
+    for ax, (c, col, unit) in zip(axes, CHANNELS):
+        ax.plot(d["t"], d[f"setpoint_{col}"], **SETPOINT)
+        ax.plot(d["t"], d[f"measured_{col}"], **MEASURED)
+        ax.plot(d["t"], d[f"predicted_{col}"], **PREDICTED)
         ax.set_ylabel(f"{c} [{unit}]")
         ax.set_title(f"{c}{nrmse(model, c, key)}", fontsize=9, loc="left")
     axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.15), ncol=3, frameon=False)
@@ -68,10 +69,10 @@ def positions(d, model, title, key, folder, stem, formats):
 
 def tracking_errors(d, model, folder, formats):
     fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
-    for ax, (c, unit) in zip(axes, CHANNELS):
-        u = d[f"{c}_setpoint"]
-        ax.plot(d["t"], d[f"{c}_measured"] - u, **MEASURED)
-        ax.plot(d["t"], d[f"{c}_predicted"] - u, **PREDICTED)
+    for ax, (c, col, unit) in zip(axes, CHANNELS):
+        u = d[f"setpoint_{col}"]
+        ax.plot(d["t"], d[f"measured_{col}"] - u, **MEASURED)
+        ax.plot(d["t"], d[f"predicted_{col}"] - u, **PREDICTED)
         ax.set_ylabel(f"e {c} [{unit}]")
         ax.set_title(f"{c}{nrmse(model, c, 'nrmse_tracking_error')}", fontsize=9, loc="left")
     axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.15), ncol=2, frameon=False)

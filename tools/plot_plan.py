@@ -36,7 +36,7 @@ def read_flown(path):
     with open(path, newline="") as f:
         rows = csv.reader(f)
         header = next(rows)
-        ix, iy, iz = (header.index(c) for c in ("r_x[m]", "r_y[m]", "r_z[m]"))
+        ix, iy, iz = (header.index(c) for c in ("r_x", "r_y", "r_z"))
         for row in rows:
             xs.append(float(row[ix]))
             ys.append(float(row[iy]))

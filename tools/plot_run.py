@@ -130,8 +130,8 @@ GAIN_COLUMNS = {
 def fig2(name, d, figures, formats):
     colour = style.law_style(name)[0]
     fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
-    labels = [("r_x", "cmd_x", "eta_x", "x [m]"), ("r_y", "cmd_y", "eta_y", "y [m]"),
-              ("r_z", "cmd_z", "eta_z", "z [m]"), ("alpha3", "cmd_psi", "eta_psi", "ψ [rad]")]
+    labels = [("r_x", "command_x", "eta_x", "x [m]"), ("r_y", "command_y", "eta_y", "y [m]"),
+              ("r_z", "command_z", "eta_z", "z [m]"), ("alpha3", "command_psi", "eta_psi", "ψ [rad]")]
     t = d["t"]
     for ax, (actual, cmd, ref, label) in zip(axes, labels):
         ax.plot(t, d[cmd], color=style.COMMAND, lw=0.7, alpha=0.9, label="command (r̄, ψ̄)")

@@ -292,8 +292,8 @@ def time_series(runs):
     """One figure, one time axis: tracking error, the commands, each adaptive gain."""
     laws = style.sorted_laws(runs)
     rows = [("‖r − η‖ [m]", lambda d: tracking_error_of(d), None),
-            ("r̄1 [m]", lambda d: d["cmd_x"], None), ("r̄2 [m]", lambda d: d["cmd_y"], None),
-            ("r̄3 [m]", lambda d: d["cmd_z"], None), ("ψ̄ [rad]", lambda d: d["cmd_psi"], None)]
+            ("r̄1 [m]", lambda d: d["command_x"], None), ("r̄2 [m]", lambda d: d["command_y"], None),
+            ("r̄3 [m]", lambda d: d["command_z"], None), ("ψ̄ [rad]", lambda d: d["command_psi"], None)]
     import plot_run
 
     for kind in ("kappa", "alpha"):
@@ -353,7 +353,7 @@ def write_campaign_report(path, name, runs, summary, metrics, box_metrics, traje
     import campaign_report as cr
 
     page = Page(f"wayguide campaign: {name}")
-    methods = style.sorted_laws(dict.fromkeys(r["method"] for r in runs))
+    methods = style.sorted_laws(dict.fromkeys(r["guidance"] for r in runs))
     page.raw(f"<h1>wayguide campaign: {html.escape(name)}</h1>")
     page.note(f"{len(runs)} runs; methods " + ", ".join(methods) + ". Each cell: mean ± standard "
               "deviation (worst) over the runs where the metric is defined, methods in rank order "
@@ -361,7 +361,7 @@ def write_campaign_report(path, name, runs, summary, metrics, box_metrics, traje
               "command (chattering). Gain at cap: runs whose adaptive gain (κ, or the "
               "super-twisting's α) ends at its ceiling.")
     page.heading("summary")
-    header = ["rank", "method", "runs", "success"] + [f"{label} [{unit}]" for _, label, unit in metrics]
+    header = ["rank", "guidance", "runs", "success"] + [f"{label} [{unit}]" for _, label, unit in metrics]
     header.append("gain at cap")
     group = None
     table = []
@@ -378,7 +378,7 @@ def write_campaign_report(path, name, runs, summary, metrics, box_metrics, traje
             group = g
             page.heading(f"{row['scenario']} — {row['setting']}", 3)
         cells = [html.escape(c) for c in summary_cells(row)]
-        cells[1] = swatch(row["method"])
+        cells[1] = swatch(row["guidance"])
         table.append(cells)
     flush()
     settings = list(dict.fromkeys(r["setting"] for r in runs))
@@ -389,7 +389,7 @@ def write_campaign_report(path, name, runs, summary, metrics, box_metrics, traje
         for m in methods:
             xs, ys = [], []
             for r in runs:
-                if r["method"] != m:
+                if r["guidance"] != m:
                     continue
                 v = cr.number(r.get(metric, ""))
                 if math.isfinite(v):
@@ -412,7 +412,7 @@ def write_campaign_report(path, name, runs, summary, metrics, box_metrics, traje
         rows = [s for s in summary if s["parameter"] == p]
         for m in methods:
             pts = sorted((cr.number(s["value"]), s["rms_tracking_error_m_mean"], s["success_rate"])
-                         for s in rows if s["method"] == m)
+                         for s in rows if s["guidance"] == m)
             if not pts:
                 continue
             colour, _, _, dash = style.law_style(m)

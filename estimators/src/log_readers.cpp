@@ -47,12 +47,38 @@ std::string strip_brackets(const std::string& line, int fields, std::size_t row,
   return line.substr(pos);
 }
 
+// One line into its fields, quoted as RFC 4180 quotes them: a field in double quotes may hold
+// the delimiter, and "" inside it is one quote. An unquoted field is trimmed; blanks around a
+// quoted one are dropped. (A line break inside quotes is not supported: logs have none.)
 std::vector<std::string> split(const std::string& s, char delimiter) {
   std::vector<std::string> out;
+  if (s.empty()) return out;
   std::string field;
-  std::istringstream in(s);
-  while (std::getline(in, field, delimiter)) out.push_back(trim(field));
-  if (!s.empty() && s.back() == delimiter) out.emplace_back();
+  bool in_quotes = false;
+  bool quoted = false;  // this field was quoted: what follows its closing quote is blank
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (in_quotes) {
+      if (c != '"') {
+        field += c;
+      } else if (i + 1 < s.size() && s[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else {
+        in_quotes = false;
+      }
+    } else if (c == delimiter) {
+      out.push_back(quoted ? field : trim(field));
+      field.clear();
+      quoted = false;
+    } else if (c == '"' && !quoted && trim(field).empty()) {
+      field.clear();
+      in_quotes = quoted = true;
+    } else if (!quoted) {
+      field += c;
+    }
+  }
+  out.push_back(quoted ? field : trim(field));
   return out;
 }
 
@@ -147,31 +173,32 @@ void ColumnMapping::validate() const {
 ColumnMapping mapping_preset(const std::string& name) {
   ColumnMapping m;
   if (name == "wayguide") {
-    // timeseries.csv of `wayguide run` (src/io/results.cpp): units in brackets are ignored; the
-    // heading is the third 1-2-3 angle and its rate is derived (ψ̇ ≠ ω_z at a tilt).
+    // timeseries.csv of `wayguide run` (src/io/results.cpp, docs/files.md); the names of older
+    // files (cmd_x[m], ...) are read too, units in brackets ignored. The heading is the third
+    // 1-2-3 angle and its rate is derived (ψ̇ ≠ ω_z at a tilt).
     m.ignore_units_in_names = true;
     m.time = "t";
     for (int i = 0; i < 3; ++i) {
       const std::string a = kAxis[i];
       m.position[i] = "r_" + a;
       m.velocity[i] = "v_" + a;
-      m.setpoint[i] = "cmd_" + a;
+      m.setpoint[i] = "command_" + a + "|cmd_" + a;
     }
     m.heading = "alpha3";
-    m.setpoint_heading = "cmd_psi";
+    m.setpoint_heading = "command_psi|cmd_psi";
     return m;
   }
   if (name == "wayguide_measured") {
-    // timeseries.csv of a flight with a measurement model: what the guidance saw (meas_*),
+    // timeseries.csv of a flight with a measurement model: what the guidance saw (measured_*),
     // noise and delay included, as a real log holds it; the setpoint is the command as before.
     m = mapping_preset("wayguide");
     for (int i = 0; i < 3; ++i) {
       const std::string a = kAxis[i];
-      m.position[i] = "meas_r_" + a;
-      m.velocity[i] = "meas_v_" + a;
+      m.position[i] = "measured_r_" + a + "|meas_r_" + a;
+      m.velocity[i] = "measured_v_" + a + "|meas_v_" + a;
     }
-    m.heading = "meas_psi";
-    m.heading_rate = "meas_psi_dot";
+    m.heading = "measured_psi|meas_psi";
+    m.heading_rate = "measured_psi_dot|meas_psi_dot";
     return m;
   }
   if (name == "acsl") {
@@ -345,6 +372,8 @@ FlightRecord parse_delimited_log(const std::string& text, const std::string& nam
     next = end + 1;
     return true;
   };
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first column's name.
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) next = 3;
   std::string line;
   std::size_t line_no = 0;
   std::vector<std::string> header_names;
@@ -512,7 +541,8 @@ bool log_has_measured_columns(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   std::string header;
   if (!in || !std::getline(in, header)) return false;
-  return header.find("meas_r_x") != std::string::npos;
+  return header.find("measured_r_x") != std::string::npos ||
+         header.find("meas_r_x") != std::string::npos;
 }
 
 ColumnMapping preset_for_log(const std::string& format, const std::string& file) {

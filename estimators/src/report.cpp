@@ -36,15 +36,41 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
+// CSV columns follow io's scheme (docs/files.md): snake_case names, the fourth channel `psi`, and
+// the units in a sidecar NAME.units.json rather than in the header.
+const char* kColumnChannels[4] = {"x", "y", "z", "psi"};
+
+std::string units_sidecar(const std::vector<std::pair<std::string, std::string>>& columns) {
+  std::string out = "{";
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    out += std::string(i ? "," : "") + "\n  \"" + columns[i].first + "\": \"" + columns[i].second +
+           "\"";
+  return out + "\n}\n";
+}
+
+std::vector<std::pair<std::string, std::string>> prediction_columns() {
+  std::vector<std::pair<std::string, std::string>> columns = {{"t", "s"}};
+  for (int c = 0; c < 4; ++c)
+    for (const char* what : {"measured_", "predicted_", "setpoint_"})
+      columns.emplace_back(what + std::string(kColumnChannels[c]), kUnits[c]);
+  return columns;
+}
+
+std::vector<std::pair<std::string, std::string>> disturbance_columns() {
+  // d̂ = (γ, β), the input disturbance of eqs (6)–(7); its norm takes m and rad together.
+  return {{"t", "s"},       {"gamma_x", "m"}, {"gamma_y", "m"},
+          {"gamma_z", "m"}, {"beta", "rad"},  {"norm", "m"}};
+}
+
+std::string header_of(const std::vector<std::pair<std::string, std::string>>& columns) {
+  std::string out;
+  for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i].first;
+  return out + "\n";
+}
+
 std::string prediction_csv(const Prediction& p) {
   std::ostringstream o;
-  o << "t[s]";
-  for (int c = 0; c < 4; ++c) {
-    const std::string n = kChannelNames[c], u = kUnits[c];
-    o << "," << n << "_measured[" << u << "]," << n << "_predicted[" << u << "]," << n
-      << "_setpoint[" << u << "]";
-  }
-  o << "\n";
+  o << header_of(prediction_columns());
   for (Eigen::Index k = 0; k < p.t.size(); ++k) {
     o << num(p.t(k));
     for (int c = 0; c < 4; ++c) {
@@ -238,11 +264,15 @@ std::map<std::string, std::string> render_outputs(const Identification& fit,
   std::map<std::string, std::string> out;
   out["model.yaml"] = model_yaml(fit, ctx);
   out["validation.csv"] = prediction_csv(fit.validation_prediction);
-  if (fit.other_flight_prediction)
+  out["validation.units.json"] = units_sidecar(prediction_columns());
+  if (fit.other_flight_prediction) {
     out["other_flight.csv"] = prediction_csv(*fit.other_flight_prediction);
+    out["other_flight.units.json"] = units_sidecar(prediction_columns());
+  }
   {
     std::ostringstream o;
-    o << "t[s],gamma_x[m],gamma_y[m],gamma_z[m],beta[rad],norm[-]\n";
+    o << header_of(disturbance_columns());
+    out["disturbance.units.json"] = units_sidecar(disturbance_columns());
     const auto& d = fit.disturbance;
     for (Eigen::Index k = 0; k < d.t.size(); ++k) {
       o << num(d.t(k));

@@ -48,11 +48,11 @@ def bound(log, t0):
     with open(log) as f:
         rows = list(csv.DictReader(f))
     col = lambda name: [float(r[name]) for r in rows]
-    t = col("t[s]")
-    q = [col("r_x[m]"), col("r_y[m]"), col("r_z[m]"), unwrap(col("alpha3[rad]"))]
-    qd = [col("v_x[m/s]"), col("v_y[m/s]"), col("v_z[m/s]"), None]
+    t = col("t")
+    q = [col("r_x"), col("r_y"), col("r_z"), unwrap(col("alpha3"))]
+    qd = [col("v_x"), col("v_y"), col("v_z"), None]
     qd[3] = diff(t, q[3])
-    u = [col("cmd_x[m]"), col("cmd_y[m]"), col("cmd_z[m]"), col("cmd_psi[rad]")]
+    u = [col("command_x"), col("command_y"), col("command_z"), col("command_psi")]
     d = []
     for i in range(4):
         qdd = diff(t, qd[i])

@@ -69,7 +69,7 @@ def fly(wayguide, sc, out, law="agsmc"):
         yaml.safe_dump(sc, f, sort_keys=False)
     rc, text = run([wayguide, "run", path, "-g", law, "--out", out, "--no-plots",
                     "--reproducible"])
-    if rc != 0:
+    if rc not in (0, 1):  # 1: flown, but the mission did not complete (metrics.json says why)
         return {"status": "refused", "reason": text.strip().splitlines()[-1]}
     with open(os.path.join(out, law, "metrics.json")) as f:
         m = json.load(f)

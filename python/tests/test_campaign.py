@@ -49,7 +49,7 @@ def test_runs_are_the_same_bytes_for_one_and_two_threads(tmp_path):
 def test_a_python_law_in_a_campaign_flies_as_the_built_in_one(tmp_path):
     runs = wayguide.campaign(small_campaign(), jobs=2, quick=True, guidance={"offset": Offset},
                              as_frame=False)
-    method, setting = runs["method"], runs["setting"]
+    method, setting = runs["guidance"], runs["setting"]
     numbers = [c for c, v in runs.items() if v.dtype == float and c not in ("run",)]
     for s in ("paper", "wind", "offset=0"):
         builtin = (method == "unsupervised") & (setting == s)
@@ -105,5 +105,5 @@ def test_a_bad_campaign_is_a_config_error():
 def test_a_campaign_file_runs_in_quick_mode():
     runs = wayguide.campaign(SOURCE_DIR / "experiments" / "paper" / "campaign.yaml", jobs=2,
                              quick=True, as_frame=False)
-    assert {"agsmc", "unsupervised"} <= set(runs["method"])
+    assert {"agsmc", "unsupervised"} <= set(runs["guidance"])
     assert (runs["flight_time_s"] <= 10.0).all()

@@ -18,7 +18,7 @@ def test_a_bad_file_gives_the_commands_message(tmp_path):
     message = str(error.value)
     assert message.startswith(f"{bad}:{line}: ") and "reference.pole" in message, message
     cli = run_cli("run", bad, "--no-plots", "-o", tmp_path / "out")
-    assert cli.returncode == 1
+    assert cli.returncode == 2
     assert cli.stderr.strip() == f"wayguide: error: {message}"
     assert isinstance(error.value, ValueError)
 

@@ -96,17 +96,16 @@ def test_a_python_law_sees_the_state_the_simulator_logs(short_paper):
     flight = wayguide.run(scenario, Recorder())
     assert flight.guidance == "Recorder"
     got = np.array(seen)
-    names = ["t[s]", "r_x[m]", "r_y[m]", "r_z[m]", "v_x[m/s]", "v_y[m/s]", "v_z[m/s]",
-             "alpha1[rad]", "alpha2[rad]", "alpha3[rad]", "w_x[rad/s]", "w_y[rad/s]",
-             "w_z[rad/s]", "eta_x[m]", "eta_y[m]", "eta_z[m]", "eta_psi[rad]", "eta_dot_x[m/s]",
-             "eta_dot_y[m/s]", "eta_dot_z[m/s]", "eta_dot_psi[rad/s]", "eta_ddot_x[m/s^2]",
-             "eta_ddot_y[m/s^2]", "eta_ddot_z[m/s^2]", "eta_ddot_psi[rad/s^2]", "waypoint[-]"]
+    names = ["t", "r_x", "r_y", "r_z", "v_x", "v_y", "v_z", "alpha1", "alpha2", "alpha3", "w_x",
+             "w_y", "w_z", "eta_x", "eta_y", "eta_z", "eta_psi", "eta_dot_x", "eta_dot_y",
+             "eta_dot_z", "eta_dot_psi", "eta_ddot_x", "eta_ddot_y", "eta_ddot_z", "eta_ddot_psi",
+             "waypoint"]
     assert got.shape == (600, len(names))
     for i, name in enumerate(names):
         np.testing.assert_array_equal(got[:, i], flight.timeseries[name], err_msg=name)
-    np.testing.assert_array_equal(flight.timeseries["cmd_z[m]"],
-                                  flight.timeseries["eta_z[m]"] + 0.01)
-    assert np.abs(flight.timeseries["alpha1[rad]"]).max() > 0  # the disturbance tilts it
+    np.testing.assert_array_equal(flight.timeseries["command_z"],
+                                  flight.timeseries["eta_z"] + 0.01)
+    assert np.abs(flight.timeseries["alpha1"]).max() > 0  # the disturbance tilts it
 
 
 def test_a_law_object_flies_again_after_reset(short_paper):

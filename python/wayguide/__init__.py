@@ -5,7 +5,7 @@ laws written in Python that fly in the same simulator as the built-in ones (docs
     scenario = wayguide.load_scenario("experiments/paper/scenario.yaml")
     scenario.set("reference.pole", 2.0)
     flight = wayguide.run(scenario, "agsmc")
-    flight.metrics["rms_tracking_error_m"], flight.timeseries["r_x[m]"]
+    flight.metrics["rms_tracking_error_m"], flight.timeseries["r_x"]
 """
 
 import csv as _csv

@@ -15,12 +15,15 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <system_error>
 #include <thread>
 
 #include "wayguide/io/atomic_file.hpp"
 #include "wayguide/io/interrupt.hpp"
+#include "wayguide/io/manifest.hpp"
+#include "wayguide/io/result_folder.hpp"
 #include "wayguide/io/results.hpp"
 #include "wayguide/io/run.hpp"
 #include "wayguide/math/rotation.hpp"
@@ -408,15 +411,23 @@ class TrajectoryRecorder final : public StepObserver {
     for (int i = 0; i < 4; ++i) put(r.reference.eta[i]);
     for (int i = 0; i < 3; ++i) put(r.command.position_g[i]);
     put(r.command.heading);
+    // κ and the super-twisting's α: different gains in different units, each in its columns.
+    const bool gains = r.diagnostics.has_switching_gains;
+    const bool alpha = gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Alpha;
     for (int i = 0; i < 3; ++i)
-      put(r.diagnostics.has_switching_gains ? r.diagnostics.switching_gain[i] : std::nan(""));
+      put(gains && !alpha ? r.diagnostics.switching_gain[i] : std::nan(""));
+    for (int i = 0; i < 3; ++i) put(alpha ? r.diagnostics.switching_gain[i] : std::nan(""));
     out_ += '\n';
   }
-  std::string csv() const {
-    return "t[s],r_x[m],r_y[m],r_z[m],psi[rad],eta_x[m],eta_y[m],eta_z[m],eta_psi[rad],cmd_x[m],"
-           "cmd_y[m],cmd_z[m],cmd_psi[rad],gain1,gain2,gain3\n" +
-           out_;
+  static const std::vector<std::string>& columns() {
+    static const std::vector<std::string> c = {
+        "t",      "r_x",     "r_y",       "r_z",       "alpha3",    "eta_x",       "eta_y",
+        "eta_z",  "eta_psi", "command_x", "command_y", "command_z", "command_psi", "kappa1",
+        "kappa2", "kappa3",  "alpha_xy",  "alpha_z",   "alpha_psi"};
+    return c;
   }
+  std::string csv() const { return csv_header(columns()) + out_; }
+  std::string units_json() const { return io::units_json(columns()); }
 
  private:
   std::string out_;
@@ -536,7 +547,7 @@ const std::vector<std::string>& campaign_columns() {
                                                    "setting",
                                                    "parameter",
                                                    "value",
-                                                   "method",
+                                                   "guidance",
                                                    "seed",
                                                    "status",
                                                    "waypoints_reached",
@@ -547,20 +558,23 @@ const std::vector<std::string>& campaign_columns() {
                                                    "max_tracking_error_m",
                                                    "max_tracking_error_first_5s_m",
                                                    "rms_heading_error_rad",
-                                                   "command_tv_x_m",
-                                                   "command_tv_y_m",
-                                                   "command_tv_z_m",
-                                                   "command_tv_heading_rad",
+                                                   "command_total_variation_x",
+                                                   "command_total_variation_y",
+                                                   "command_total_variation_z",
+                                                   "command_total_variation_psi",
                                                    "max_tilt_rad",
                                                    "rotor_saturation_steps",
                                                    "min_clearance_m",
                                                    "flight_time_s",
-                                                   "gain_final_1",
-                                                   "gain_final_2",
-                                                   "gain_final_3",
+                                                   "kappa_final_1",
+                                                   "kappa_final_2",
+                                                   "kappa_final_3",
+                                                   "alpha_final_1",
+                                                   "alpha_final_2",
+                                                   "alpha_final_3",
                                                    "adaptive_gain",
-                                                   "gains_at_cap",
-                                                   "gain_time_at_cap_s",
+                                                   "adaptive_gains_at_cap",
+                                                   "adaptive_gain_time_at_cap_s",
                                                    "initial_speed_m_s",
                                                    "initial_offset_m",
                                                    "reason",
@@ -804,8 +818,12 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
   row += ',' + std::to_string(m.rotor_saturation_steps);
   num(m.min_clearance_m);
   num(m.flight_time_s);
-  for (std::size_t i = 0; i < 3; ++i)
-    num(i < m.adaptive_gain_final.size() ? m.adaptive_gain_final[i] : std::nan(""));
+  // κ and the super-twisting's α are different gains in different units: each has its columns.
+  for (const bool alpha : {false, true}) {
+    const bool mine = (m.adaptive_gain == "alpha") == alpha;
+    for (std::size_t i = 0; i < 3; ++i)
+      num(mine && i < m.adaptive_gain_final.size() ? m.adaptive_gain_final[i] : std::nan(""));
+  }
   text(m.adaptive_gain);
   row += ',' + (m.adaptive_gain.empty() ? std::string() : std::to_string(m.adaptive_gains_at_cap));
   num(m.adaptive_gain.empty() ? std::nan("") : m.adaptive_gain_time_at_cap_s);
@@ -813,8 +831,126 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
   num(initial_offset);
   row += ',' + csv_quoted(result.reason);
   row += ',' + run.hash;
-  if (run.record_trajectory && status != "error") out.trajectory_csv = trajectory.csv();
+  if (run.record_trajectory && status != "error") {
+    out.trajectory_csv = trajectory.csv();
+    out.trajectory_units = trajectory.units_json();
+  }
   return out;
+}
+
+namespace {
+
+// What a campaign folder may hold: its own files, and the folders of its report and workers.
+bool is_campaign_file(const std::string& name) {
+  for (const char* own :
+       {"runs.csv", "runs.units.json", "timing.csv", "timing.units.json", "campaign.yaml",
+        "manifest.json", "journal.csv", "shard.json", "report.html", "log.txt", "stdout.txt"})
+    if (name == own) return true;
+  return false;
+}
+
+bool is_trajectory_file(const std::string& name) {
+  const auto ends = [&name](const std::string& tail) {
+    return name.size() > tail.size() &&
+           name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return ends(".csv") || ends(".units.json");
+}
+
+}  // namespace
+
+void prepare_campaign_folder(const std::filesystem::path& dir, bool resume,
+                             const std::vector<std::filesystem::path>& keep) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<fs::path> owned;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    const fs::path name = entry.path().filename();
+    if (is_leftover_of_a_writer(name)) continue;
+    const std::string s = name.string();
+    if (entry.is_directory() && (s == "report" || s == ".workers")) {
+      owned.push_back(entry.path());
+      continue;
+    }
+    if (entry.is_directory() && s == "trajectories") {
+      for (const fs::directory_entry& inner : fs::directory_iterator(entry.path())) {
+        const std::string f = inner.path().filename().string();
+        if (!(inner.is_regular_file() && is_trajectory_file(f)) &&
+            !is_leftover_of_a_writer(inner.path().filename()))
+          throw ConfigError("campaign: the output folder '" + dir.string() + "' holds '" +
+                            (name / f).string() +
+                            "', which a campaign does not write: choose another folder (-o)");
+      }
+      owned.push_back(entry.path());
+      continue;
+    }
+    if (entry.is_regular_file() && is_campaign_file(s)) {
+      owned.push_back(entry.path());
+      continue;
+    }
+    throw ConfigError("campaign: the output folder '" + dir.string() + "' holds '" + s +
+                      "', which is not a campaign's result: choose another folder (-o)");
+  }
+  if (resume) return;
+  // An earlier campaign's results go before any of this one's are written.
+  std::size_t removed = 0;
+  for (const fs::path& p : owned) {
+    const fs::path whole = fs::weakly_canonical(p, ec);
+    const bool holds_kept = std::any_of(keep.begin(), keep.end(), [&](const fs::path& k) {
+      const fs::path rel = fs::weakly_canonical(k, ec).lexically_relative(whole);
+      return !rel.empty() && *rel.begin() != "..";
+    });
+    if (holds_kept) continue;
+    removed += fs::remove_all(p, ec) > 0 ? 1 : 0;
+    if (ec)
+      throw std::runtime_error("campaign: cannot remove '" + p.string() +
+                               "' of an earlier campaign: " + ec.message());
+  }
+  if (removed > 0)
+    std::cerr << "campaign: removed an earlier campaign's results from " << dir.string() << "\n";
+}
+
+std::string relocated_campaign_yaml(const std::string& text, const std::string& file,
+                                    const std::filesystem::path& from_dir,
+                                    const std::filesystem::path& to_dir) {
+  namespace fs = std::filesystem;
+  if (text.empty()) return text;  // a campaign given as a tree (Python), not read from a file
+  YAML::Node root = parse_yaml_text(text, file);
+  if (!root.IsMap() || !root["scenarios"] || !root["scenarios"].IsSequence()) return text;
+  std::error_code ec;
+  const fs::path to = fs::weakly_canonical(fs::absolute(to_dir), ec);
+  for (std::size_t i = 0; i < root["scenarios"].size(); ++i) {
+    YAML::Node entry = root["scenarios"][i];
+    if (!entry.IsScalar()) continue;
+    const fs::path p = entry.Scalar();
+    if (p.is_absolute()) continue;
+    const fs::path target = fs::weakly_canonical(fs::absolute(from_dir / p), ec);
+    const fs::path rel = target.lexically_relative(to);
+    entry = (rel.empty() ? target : rel).generic_string();
+  }
+  return "# The campaign as flown; its scenario paths are relative to this folder.\n" +
+         YAML::Dump(root) + "\n";
+}
+
+std::string campaign_manifest_json(const Campaign& campaign) {
+  Manifest m;
+  m.command = "campaign";
+  for (const CampaignCombination& c : campaign.combinations)
+    m.scenarios.push_back({c.scenario, c.scenario_file, c.setting, c.yaml});
+  std::set<std::uint64_t> seeds;
+  std::vector<std::string> laws;
+  for (const CampaignRun& r : campaign.runs) {
+    seeds.insert(r.seed);
+    if (std::find(laws.begin(), laws.end(), r.method) == laws.end()) laws.push_back(r.method);
+  }
+  m.seeds.assign(seeds.begin(), seeds.end());
+  m.guidance = laws;
+  m.extra["campaign"] = campaign.name;
+  m.extra["campaign_file"] = campaign.file;
+  m.extra["quick"] = campaign.quick;
+  m.extra["runs"] = campaign.runs.size();
+  return manifest_json(m);
 }
 
 CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& registry,
@@ -822,6 +958,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   namespace fs = std::filesystem;
   const auto start = std::chrono::steady_clock::now();
   const fs::path dir = options.out_dir;
+  if (options.check_folder) prepare_campaign_folder(dir, options.resume);
   ensure_writable_directory(dir);
   const bool any_trajectory = options.write_trajectories &&
                               std::any_of(campaign.runs.begin(), campaign.runs.end(),
@@ -918,9 +1055,14 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   for (std::size_t i = 0; i < n; ++i)
     if (!rows[i]) pending.push_back(i);
 
+  // On a terminal one line redrawn in place; elsewhere (a log, `| tee`) plain lines, every 10 s
+  // (auto) or every second (always).
   const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const bool show = options.progress == CampaignOptions::Progress::Always ||
-                    (options.progress == CampaignOptions::Progress::Auto && tty);
+  const bool show = options.progress != CampaignOptions::Progress::Never;
+  const auto interval = tty ? std::chrono::milliseconds(200)
+                        : options.progress == CampaignOptions::Progress::Always
+                            ? std::chrono::milliseconds(1000)
+                            : std::chrono::milliseconds(10000);
   std::mutex mutex;
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;
@@ -928,7 +1070,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   for (std::size_t i = 0; i < n; ++i)
     if (rows[i] && !success[i]) ++failed_now;
   std::exception_ptr fatal;
-  auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(20);
 
   const auto print_progress = [&](bool final_line) {
     const double elapsed =
@@ -953,9 +1095,10 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       std::string trajectory_error;
       if (!r.trajectory_csv.empty() && options.write_trajectories) {
         try {
-          write_file_atomically(
-              dir / "trajectories" / trajectory_name(campaign.combinations[run.combination], run),
-              r.trajectory_csv);
+          const fs::path file =
+              dir / "trajectories" / trajectory_name(campaign.combinations[run.combination], run);
+          write_file_atomically(file, r.trajectory_csv);
+          write_file_atomically(units_path(file), r.trajectory_units);
         } catch (const std::exception& e) {
           trajectory_error = e.what();
         }
@@ -975,7 +1118,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
         std::fflush(journal);
         ++journaled;
       }
-      if (show && std::chrono::steady_clock::now() - last_print > std::chrono::milliseconds(200)) {
+      if (show && std::chrono::steady_clock::now() - last_print > interval) {
         last_print = std::chrono::steady_clock::now();
         print_progress(false);
       }
@@ -1032,10 +1175,16 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     std::ifstream in(campaign.file);
     std::stringstream text;
     text << in.rdbuf();
+    const std::string saved = relocated_campaign_yaml(text.str(), campaign.file,
+                                                      fs::path(campaign.file).parent_path(), dir);
+    const std::string manifest = campaign_manifest_json(campaign);
     const WriteGuard final_phase;
     write_file_atomically(dir / "runs.csv", runs_csv);
+    write_file_atomically(dir / "runs.units.json", units_json(campaign_columns()));
     write_file_atomically(dir / "timing.csv", timing_csv);
-    write_file_atomically(dir / "campaign.yaml", text.str());
+    write_file_atomically(dir / "timing.units.json", units_json({"run", "wall_time_s"}));
+    write_file_atomically(dir / "campaign.yaml", saved);
+    write_file_atomically(dir / "manifest.json", manifest);
     fs::remove(dir / "journal.csv");
   }
   summary.wall_time_s =

@@ -14,6 +14,8 @@
 #include <thread>
 
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/manifest.hpp"
+#include "wayguide/io/results.hpp"
 #include "wayguide/io/subprocess.hpp"
 
 namespace wayguide::io {
@@ -161,10 +163,13 @@ Campaign campaign_shard(const Campaign& campaign, const ShardSpec& shard) {
 CampaignSummary run_campaign_shard(const Campaign& campaign, const ShardSpec& shard,
                                    const GuidanceRegistry& registry,
                                    const CampaignOptions& options) {
+  prepare_campaign_folder(options.out_dir, options.resume);
   ensure_writable_directory(options.out_dir);
   json m = manifest(campaign, shard);
   write_file_atomically(options.out_dir / kManifest, m.dump(1) + "\n");
-  const CampaignSummary s = run_campaign(campaign_shard(campaign, shard), registry, options);
+  CampaignOptions in_folder = options;
+  in_folder.check_folder = false;
+  const CampaignSummary s = run_campaign(campaign_shard(campaign, shard), registry, in_folder);
   m["finished"] = true;
   m["flown"] = s.ran;
   m["kept"] = s.reused;
@@ -302,12 +307,33 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
     if (status != "completed") ++summary.failed;
   }
 
+  {
+    std::vector<fs::path> inputs;
+    for (const ShardFolder& s : shards) inputs.push_back(s.dir);
+    prepare_campaign_folder(out, false, inputs);
+  }
   ensure_writable_directory(out);
   write_file_atomically(out / "runs.csv", runs_csv);
+  write_file_atomically(out / "runs.units.json", units_json(campaign_columns()));
   write_file_atomically(out / "timing.csv", timing_csv);
+  write_file_atomically(out / "timing.units.json", units_json({"run", "wall_time_s"}));
   for (const ShardFolder& s : shards) {
+    // Its scenario paths were relative to the shard's folder: now to the merged one.
     if (fs::exists(s.dir / "campaign.yaml") && !fs::exists(out / "campaign.yaml"))
-      write_file_atomically(out / "campaign.yaml", read_text(s.dir / "campaign.yaml"));
+      write_file_atomically(
+          out / "campaign.yaml",
+          relocated_campaign_yaml(read_text(s.dir / "campaign.yaml"),
+                                  (s.dir / "campaign.yaml").string(), s.dir, out));
+    if (fs::exists(s.dir / "manifest.json") && !fs::exists(out / "manifest.json")) {
+      nlohmann::ordered_json manifest =
+          nlohmann::ordered_json::parse(read_text(s.dir / "manifest.json"));
+      manifest["command"] = "campaign merge";
+      manifest["command_line"] = process_command_line();
+      std::vector<std::string> folders;
+      for (const ShardFolder& f : shards) folders.push_back(f.dir.string());
+      manifest["shards"] = folders;
+      write_file_atomically(out / "manifest.json", manifest.dump(2) + "\n");
+    }
     if (fs::is_directory(s.dir / "trajectories")) {
       ensure_writable_directory(out / "trajectories");
       for (const fs::directory_entry& e : fs::directory_iterator(s.dir / "trajectories"))
@@ -325,6 +351,7 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, const fs::pa
   const std::size_t n = std::max<std::size_t>(
       1, std::min<std::size_t>(processes, std::max<std::size_t>(campaign.runs.size(), 1)));
   const fs::path out = options.out_dir;
+  prepare_campaign_folder(out, options.resume);
   const fs::path workers = out / ".workers";
   ensure_writable_directory(workers);
 

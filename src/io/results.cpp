@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -34,75 +35,129 @@ std::string cell(double v, int digits = 4) {
 
 std::string format_number(double value) { return fmt::format("{}", value); }
 
+namespace {
+
+// The unit of every column name any CSV of `wayguide run` or `wayguide campaign` has (docs/files.md):
+// "" for text, "1" for a count, flag or index. One table, so that a name means one thing in every file.
+const std::map<std::string, std::string>& unit_table() {
+  static const std::map<std::string, std::string> units = [] {
+    std::map<std::string, std::string> u;
+    const char* xyz[3] = {"x", "y", "z"};
+    u["t"] = "s";
+    for (const char* a : xyz) {
+      const std::string s = a;
+      u["r_" + s] = "m";
+      u["v_" + s] = "m/s";
+      u["w_" + s] = "rad/s";
+      u["command_" + s] = "m";
+      u["eta_" + s] = "m";
+      u["eta_dot_" + s] = "m/s";
+      u["eta_ddot_" + s] = "m/s^2";
+      u["measured_r_" + s] = "m";
+      u["measured_v_" + s] = "m/s";
+      u[s] = "m";  // waypoints.csv
+      u["command_total_variation_" + s] = "m";
+    }
+    for (const char* a : {"alpha1", "alpha2", "alpha3"}) u[a] = "rad";
+    u["command_psi"] = "rad";
+    u["eta_psi"] = "rad";
+    u["eta_dot_psi"] = "rad/s";
+    u["eta_ddot_psi"] = "rad/s^2";
+    u["s1_x"] = u["s1_y"] = u["s2"] = "m/s";
+    u["s3"] = "rad/s";
+    u["kappa1"] = u["kappa2"] = u["kappa_final_1"] = u["kappa_final_2"] = "m/s^2";
+    u["kappa3"] = u["kappa_final_3"] = "rad/s^2";
+    u["waypoint"] = "1";
+    for (const char* r : {"1", "2", "3", "4"}) {
+      u[std::string("rotor") + r] = "rad/s";
+      u[std::string("saturated") + r] = "1";
+    }
+    u["alpha_xy"] = u["alpha_z"] = u["alpha_final_1"] = u["alpha_final_2"] = "m^0.5/s^1.5";
+    u["alpha_psi"] = u["alpha_final_3"] = "rad^0.5/s^1.5";
+    u["measured_psi"] = "rad";
+    u["measured_psi_dot"] = "rad/s";
+    u["psi"] = "rad";  // waypoints.csv
+    u["command_total_variation_psi"] = "rad";
+    // Metrics: the names of metrics.json, whose last word is their unit.
+    for (const char* text : {"scenario", "setting", "parameter", "value", "guidance", "status",
+                             "adaptive_gain", "reason", "config_hash"})
+      u[text] = "";
+    for (const char* count : {"run", "seed", "waypoints_reached", "waypoints_total",
+                              "adaptive_gains_at_cap", "rotor_saturation_steps", "steps"})
+      u[count] = "1";
+    for (const char* m : {"rms_tracking_error_m", "rms_tracking_error_after_first_waypoint_m",
+                          "max_tracking_error_m", "max_tracking_error_first_5s_m",
+                          "min_clearance_m", "initial_offset_m"})
+      u[m] = "m";
+    for (const char* rad : {"rms_heading_error_rad", "max_tilt_rad"}) u[rad] = "rad";
+    for (const char* s :
+         {"completion_time_s", "flight_time_s", "adaptive_gain_time_at_cap_s", "wall_time_s"})
+      u[s] = "s";
+    u["initial_speed_m_s"] = "m/s";
+    return u;
+  }();
+  return units;
+}
+
+}  // namespace
+
+const std::string& column_unit(const std::string& name) {
+  const auto& table = unit_table();
+  const auto it = table.find(name);
+  if (it == table.end())
+    throw std::logic_error("column '" + name + "' has no unit (docs/files.md)");
+  return it->second;
+}
+
+std::string units_json(const std::vector<std::string>& columns) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const std::string& c : columns) j[c] = column_unit(c);
+  return j.dump(2) + "\n";
+}
+
+std::filesystem::path units_path(const std::filesystem::path& csv) {
+  std::filesystem::path p = csv;
+  p.replace_extension(".units.json");
+  return p;
+}
+
+std::string csv_header(const std::vector<std::string>& columns) {
+  std::string out;
+  for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i];
+  return out + "\n";
+}
+
 const std::vector<std::string>& timeseries_columns() {
-  static const std::vector<std::string> columns = {"t[s]",
-                                                   "r_x[m]",
-                                                   "r_y[m]",
-                                                   "r_z[m]",
-                                                   "v_x[m/s]",
-                                                   "v_y[m/s]",
-                                                   "v_z[m/s]",
-                                                   "alpha1[rad]",
-                                                   "alpha2[rad]",
-                                                   "alpha3[rad]",
-                                                   "w_x[rad/s]",
-                                                   "w_y[rad/s]",
-                                                   "w_z[rad/s]",
-                                                   "cmd_x[m]",
-                                                   "cmd_y[m]",
-                                                   "cmd_z[m]",
-                                                   "cmd_psi[rad]",
-                                                   "eta_x[m]",
-                                                   "eta_y[m]",
-                                                   "eta_z[m]",
-                                                   "eta_psi[rad]",
-                                                   "eta_dot_x[m/s]",
-                                                   "eta_dot_y[m/s]",
-                                                   "eta_dot_z[m/s]",
-                                                   "eta_dot_psi[rad/s]",
-                                                   "eta_ddot_x[m/s^2]",
-                                                   "eta_ddot_y[m/s^2]",
-                                                   "eta_ddot_z[m/s^2]",
-                                                   "eta_ddot_psi[rad/s^2]",
-                                                   "s1_x[m/s]",
-                                                   "s1_y[m/s]",
-                                                   "s2[m/s]",
-                                                   "s3[rad/s]",
-                                                   "kappa1[m/s^2]",
-                                                   "kappa2[m/s^2]",
-                                                   "kappa3[rad/s^2]",
-                                                   "waypoint[-]",
-                                                   "rotor1[rad/s]",
-                                                   "rotor2[rad/s]",
-                                                   "rotor3[rad/s]",
-                                                   "rotor4[rad/s]",
-                                                   "sat1[-]",
-                                                   "sat2[-]",
-                                                   "sat3[-]",
-                                                   "sat4[-]",
-                                                   "alpha_xy[m^0.5/s^1.5]",
-                                                   "alpha_z[m^0.5/s^1.5]",
-                                                   "alpha_psi[rad^0.5/s^1.5]"};
+  static const std::vector<std::string> columns = {
+      "t",           "r_x",        "r_y",        "r_z",        "v_x",          "v_y",
+      "v_z",         "alpha1",     "alpha2",     "alpha3",     "w_x",          "w_y",
+      "w_z",         "command_x",  "command_y",  "command_z",  "command_psi",  "eta_x",
+      "eta_y",       "eta_z",      "eta_psi",    "eta_dot_x",  "eta_dot_y",    "eta_dot_z",
+      "eta_dot_psi", "eta_ddot_x", "eta_ddot_y", "eta_ddot_z", "eta_ddot_psi", "s1_x",
+      "s1_y",        "s2",         "s3",         "kappa1",     "kappa2",       "kappa3",
+      "waypoint",    "rotor1",     "rotor2",     "rotor3",     "rotor4",       "saturated1",
+      "saturated2",  "saturated3", "saturated4", "alpha_xy",   "alpha_z",      "alpha_psi"};
   return columns;
 }
 
 const std::vector<std::string>& measured_timeseries_columns() {
   static const std::vector<std::string> columns = {
-      "meas_r_x[m]",   "meas_r_y[m]",   "meas_r_z[m]",   "meas_v_x[m/s]",
-      "meas_v_y[m/s]", "meas_v_z[m/s]", "meas_psi[rad]", "meas_psi_dot[rad/s]"};
+      "measured_r_x", "measured_r_y", "measured_r_z", "measured_v_x",
+      "measured_v_y", "measured_v_z", "measured_psi", "measured_psi_dot"};
   return columns;
 }
 
-std::string timeseries_header(bool measured) {
-  std::string out;
-  const auto& columns = timeseries_columns();
-  for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i];
+std::vector<std::string> timeseries_column_names(bool measured) {
+  std::vector<std::string> c = timeseries_columns();
   // The measured columns only when there was a measurement model: an ideal flight's file is
   // what it always was.
   if (measured)
-    for (const std::string& c : measured_timeseries_columns()) out += "," + c;
-  out += '\n';
-  return out;
+    c.insert(c.end(), measured_timeseries_columns().begin(), measured_timeseries_columns().end());
+  return c;
+}
+
+std::string timeseries_header(bool measured) {
+  return csv_header(timeseries_column_names(measured));
 }
 
 void append_timeseries_row(std::string& line, const StepRecord& r, bool measured) {
@@ -145,6 +200,18 @@ void TimeseriesRecorder::on_step(const StepRecord& record) {
 }
 
 std::string TimeseriesRecorder::csv() const { return timeseries_header(measured_) + body_; }
+
+std::vector<std::string> TimeseriesRecorder::columns() const {
+  return timeseries_column_names(measured_);
+}
+
+std::string TimeseriesRecorder::units_json() const { return io::units_json(columns()); }
+
+std::vector<std::string> TimeseriesFileWriter::columns() const {
+  return timeseries_column_names(measured_);
+}
+
+std::string TimeseriesFileWriter::units_json() const { return io::units_json(columns()); }
 
 TimeseriesFileWriter::TimeseriesFileWriter(const std::filesystem::path& path,
                                            std::size_t log_every)
@@ -259,12 +326,54 @@ std::string summary_markdown(const std::string& scenario, const std::vector<Summ
   return out.str();
 }
 
+const std::vector<std::string>& summary_columns() {
+  static const std::vector<std::string> columns = {"guidance",
+                                                   "status",
+                                                   "waypoints_reached",
+                                                   "waypoints_total",
+                                                   "rms_tracking_error_m",
+                                                   "rms_tracking_error_after_first_waypoint_m",
+                                                   "max_tracking_error_m",
+                                                   "rms_heading_error_rad",
+                                                   "command_total_variation_x",
+                                                   "command_total_variation_y",
+                                                   "command_total_variation_z",
+                                                   "command_total_variation_psi",
+                                                   "max_tilt_rad",
+                                                   "adaptive_gain",
+                                                   "kappa_final_1",
+                                                   "kappa_final_2",
+                                                   "kappa_final_3",
+                                                   "alpha_final_1",
+                                                   "alpha_final_2",
+                                                   "alpha_final_3",
+                                                   "adaptive_gains_at_cap",
+                                                   "min_clearance_m",
+                                                   "steps"};
+  return columns;
+}
+
+const std::vector<std::string>& waypoint_columns() {
+  static const std::vector<std::string> columns = {"x", "y", "z", "psi"};
+  return columns;
+}
+
+namespace {
+
+void put_final_gains(std::string& line, const RunMetrics& m) {
+  // κ and the super-twisting's α are different gains in different units: each has its columns,
+  // as metrics.json has kappa_final or alpha_final.
+  for (const bool alpha : {false, true}) {
+    const bool mine = (m.adaptive_gain == "alpha") == alpha;
+    for (std::size_t i = 0; i < 3; ++i)
+      put(line, mine && i < m.adaptive_gain_final.size() ? m.adaptive_gain_final[i] : std::nan(""));
+  }
+}
+
+}  // namespace
+
 std::string summary_csv(const std::vector<SummaryRow>& rows) {
-  std::string out =
-      "guidance,status,waypoints_reached,waypoints_total,rms_tracking_error_m,"
-      "rms_tracking_error_after_first_waypoint_m,max_tracking_error_m,rms_heading_error_rad,"
-      "tv_cmd_x,tv_cmd_y,tv_cmd_z,tv_cmd_psi,max_tilt_rad,adaptive_gain,gain_final_1,"
-      "gain_final_2,gain_final_3,adaptive_gains_at_cap,min_clearance_m,steps\n";
+  std::string out = csv_header(summary_columns());
   for (const SummaryRow& row : rows) {
     const RunMetrics& m = row.result.metrics;
     std::string line = row.guidance + "," + to_string(row.result.status) + "," +
@@ -277,8 +386,7 @@ std::string summary_csv(const std::vector<SummaryRow>& rows) {
     for (double tv : m.command_total_variation) put(line, tv);
     put(line, m.max_tilt_rad);
     line += "," + m.adaptive_gain;
-    for (std::size_t i = 0; i < 3; ++i)
-      put(line, i < m.adaptive_gain_final.size() ? m.adaptive_gain_final[i] : std::nan(""));
+    put_final_gains(line, m);
     line += "," + std::to_string(m.adaptive_gains_at_cap);
     put(line, m.min_clearance_m);
     line += "," + std::to_string(m.steps);

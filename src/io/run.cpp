@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/manifest.hpp"
 #include "wayguide/io/result_folder.hpp"
 #include "wayguide/io/subprocess.hpp"
 
@@ -82,13 +83,14 @@ std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir) {
       if (name == "figures") continue;  // tools/plot_run.py's
       for (const fs::directory_entry& inner : fs::directory_iterator(entry.path())) {
         if (is_leftover_of_a_writer(inner.path().filename())) continue;
-        if (!is_run_file(inner, {"metrics.json", "timeseries.csv"}))
+        if (!is_run_file(inner, {"metrics.json", "timeseries.csv", "timeseries.units.json"}))
           return name / inner.path().filename();
       }
       continue;
     }
-    if (!is_run_file(
-            entry, {"summary.md", "summary.csv", "waypoints.csv", "obstacles.json", "report.html"}))
+    if (!is_run_file(entry, {"summary.md", "summary.csv", "summary.units.json", "waypoints.csv",
+                             "waypoints.units.json", "obstacles.json", "report.html",
+                             "manifest.json"}))
       return name;
   }
   return {};
@@ -134,7 +136,10 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
       if (options.write_timeseries) series.emplace(dir / "timeseries.csv", options.log_every);
       const RunResult result =
           run_guidance(scenario, name, registry, series ? &*series : nullptr);
-      if (series) series->finish();
+      if (series) {
+        series->finish();
+        write_file_atomically(dir / "timeseries.units.json", series->units_json());
+      }
       write_file_atomically(
           dir / "metrics.json",
           metrics_json(scenario.name, name, scenario.sim.seed, result, options.reproducible)
@@ -149,7 +154,7 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
       }
       rows.push_back({name, result});
     }
-    std::string waypoints = "x[m],y[m],z[m],psi[rad]\n";
+    std::string waypoints = csv_header(waypoint_columns());
     for (const Waypoint& w : scenario.sim.waypoints)
       waypoints += fmt::format("{},{},{},{}\n", w.position_g.x(), w.position_g.y(),
                                w.position_g.z(), w.heading);
@@ -158,7 +163,15 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
       write_file_atomically(out / "obstacles.json",
                             environment_json(scenario.sim.environment).dump(2) + "\n");
     write_file_atomically(out / "summary.md", summary_markdown(scenario.name, rows));
+    write_file_atomically(out / "waypoints.units.json", units_json(waypoint_columns()));
     write_file_atomically(out / "summary.csv", summary_csv(rows));
+    write_file_atomically(out / "summary.units.json", units_json(summary_columns()));
+    Manifest manifest;
+    manifest.command = "run";
+    manifest.scenarios.push_back({scenario.name, scenario.file, "", scenario.yaml});
+    manifest.seeds = {scenario.sim.seed};
+    manifest.guidance = guidance;
+    write_file_atomically(out / "manifest.json", manifest_json(manifest));
     if (options.plots) make_figures(out, options.out_dir);
     folder.commit();
   } catch (const std::exception& e) {

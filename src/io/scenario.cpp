@@ -269,6 +269,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
   sc.directory = dir.empty() ? "." : dir.string();
   if (!root.IsMap()) throw ConfigError(file + ": a scenario is a YAML mapping of sections");
+  sc.yaml = YAML::Dump(root) + "\n";
   YamlMap top(root, file, "");
 
   sc.name = top.string("name", std::filesystem::path(file).stem().string());

@@ -210,7 +210,7 @@ TEST(CampaignReport, TablesRecomputedFromTheCsvMatchIt) {
   std::map<std::string, std::size_t> col;
   for (std::size_t j = 0; j < summary[0].size(); ++j) col[summary[0][j]] = j;
   for (std::size_t i = 1; i < summary.size(); ++i) {
-    const auto key = std::make_pair(summary[i][col["setting"]], summary[i][col["method"]]);
+    const auto key = std::make_pair(summary[i][col["setting"]], summary[i][col["guidance"]]);
     const std::vector<double>& v = rms.at(key);
     double mean = 0, worst = 0;
     for (double x : v) {

@@ -186,8 +186,8 @@ TEST(AdaptiveGain, TimeseriesKeepsAlphaOutOfTheKappaColumns) {
     EXPECT_NE(it, names.end()) << name;
     return cells[static_cast<std::size_t>(it - names.begin())];
   };
-  EXPECT_EQ(at("kappa1[m/s^2]"), "");
-  EXPECT_EQ(at("alpha_xy[m^0.5/s^1.5]"), "1");  // α(0) = alpha0 = 1
+  EXPECT_EQ(at("kappa1"), "");
+  EXPECT_EQ(at("alpha_xy"), "1");  // α(0) = alpha0 = 1
 }
 
 // ---- campaigns ----------------------------------------------------------------------------

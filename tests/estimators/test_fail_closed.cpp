@@ -126,10 +126,11 @@ TEST(IdentifyFailClosed, ACleanLogGivesAFiniteModel) {
 TEST(IdentifyFailClosed, AnOutlierOf1e300FailsOrStaysFinite) {
   // Line 1500 (t = 15 s), column 1: r_x.
   expect_fail_closed(identify_csv("outlier", with_cell(good_csv(), 1500, 1, "1e300")));
-  // The setpoint too (column cmd_x).
+  // The setpoint too (column command_x).
   const std::string header = good_csv().substr(0, good_csv().find('\n'));
   std::size_t cmd_x = 0;
-  for (std::size_t pos = 0; pos < header.find("cmd_x"); pos = header.find(',', pos) + 1) ++cmd_x;
+  for (std::size_t pos = 0; pos < header.find("command_x"); pos = header.find(',', pos) + 1)
+    ++cmd_x;
   expect_fail_closed(identify_csv("outlier_sp", with_cell(good_csv(), 1500, cmd_x - 1, "1e300")));
 }
 

@@ -127,6 +127,32 @@ TEST(CsvMapping, ConvertsDegreesMillimetresAndZDown) {
   EXPECT_NEAR(r.position(10, 3), 0.1 * M_PI / 180.0, 1e-12);
 }
 
+TEST(CsvQuoting, AQuotedHeaderAndAByteOrderMarkReadAsThePlainLog) {
+  const std::string plain = simple_log(20);
+  const FlightRecord expected = parse_delimited_log(plain, "log.csv", simple_mapping());
+  // RFC 4180: every header field quoted, one with a doubled quote, a quoted number; and the
+  // UTF-8 byte-order mark a spreadsheet writes first.
+  std::string quoted =
+      "\xEF\xBB\xBF\"t\",\"x\",\"y\",\"z\", \"psi\" ,\"sx\",\"sy\",\"sz\",\"spsi\"\r\n" +
+      plain.substr(plain.find('\n') + 1);
+  const std::size_t second_row = quoted.find('\n', quoted.find('\n') + 1) + 1;
+  quoted.insert(second_row, "\"");
+  quoted.insert(quoted.find(',', second_row), "\"");
+  const FlightRecord r = parse_delimited_log(quoted, "quoted.csv", simple_mapping());
+  ASSERT_EQ(r.t.size(), expected.t.size());
+  for (Eigen::Index k = 0; k < r.t.size(); ++k) {
+    EXPECT_EQ(r.t(k), expected.t(k));
+    EXPECT_EQ(r.position.row(k), expected.position.row(k));
+    EXPECT_EQ(r.setpoint.row(k), expected.setpoint.row(k));
+  }
+  // A quoted name keeps its delimiter and its doubled quote.
+  ColumnMapping m = simple_mapping();
+  apply_mapping_override(m, "time=time, \"s\"");
+  const std::string odd =
+      "\"time, \"\"s\"\"\",x,y,z,psi,sx,sy,sz,spsi\n" + plain.substr(plain.find('\n') + 1);
+  EXPECT_EQ(parse_delimited_log(odd, "odd.csv", m).t.size(), expected.t.size());
+}
+
 TEST(CsvMapping, UnknownKeyIsAnErrorNamingIt) {
   const std::string e =
       error_of([] { parse_column_mapping("time: t\nposition_x: a\n", "m.yaml"); });

@@ -80,8 +80,8 @@ TEST(MeasurementScenario, TimeseriesRecordsWhatTheGuidanceSawOnlyWhenOn) {
   const auto& header = rows.front();
   const std::size_t n = timeseries_columns().size();
   ASSERT_EQ(header.size(), n + measured_timeseries_columns().size());
-  EXPECT_EQ(header[n], "meas_r_x[m]");
-  EXPECT_EQ(header.back(), "meas_psi_dot[rad/s]");
+  EXPECT_EQ(header[n], "measured_r_x");
+  EXPECT_EQ(header.back(), "measured_psi_dot");
   // The measured position is the truth plus noise of the σ asked for; the heading is noiseless.
   double sum2 = 0.0, heading_err = 0.0;
   for (std::size_t k = 1; k < rows.size(); ++k) {

@@ -110,7 +110,8 @@ struct CampaignRowResult {
   std::string row;
   double wall_time_s = 0.0;
   bool success = false;
-  std::string trajectory_csv;  ///< only when the run records its trajectory
+  std::string trajectory_csv;    ///< only when the run records its trajectory
+  std::string trajectory_units;  ///< its units sidecar (NAME.units.json)
 };
 
 /// Flies one run. Never throws for what happens in flight or for an unexpected error inside
@@ -123,10 +124,31 @@ struct CampaignOptions {
   std::filesystem::path out_dir = "results/campaign";
   unsigned threads = 1;
   bool resume = false;  ///< keep finished runs of DIR whose configuration hash matches
-  enum class Progress { Auto, Always, Never } progress = Progress::Auto;  ///< Auto: a TTY
+  /// Progress on stderr. Auto: a line redrawn in place on a terminal, else a plain line every 10 s;
+  /// Always: the same, a plain line every second; Never: none.
+  enum class Progress { Auto, Always, Never } progress = Progress::Auto;
   bool write_trajectories = true;
   std::function<void(Scenario&)> prepare;  ///< run on every scenario before it flies
+  /// Check the folder first (prepare_campaign_folder): off where the caller did it already.
+  bool check_folder = true;
 };
+
+/// Before a campaign writes into `dir`: refuses (ConfigError naming the entry) a folder that
+/// holds anything a campaign does not write, and, unless `resume`, removes an earlier campaign's
+/// results (runs.csv, timing.csv, trajectories/, report/, manifest.json, ...), so that a folder
+/// never mixes two campaigns. An absent folder is fine. Entries that hold a folder of `keep`
+/// (the shards a merge reads) stay.
+void prepare_campaign_folder(const std::filesystem::path& dir, bool resume,
+                             const std::vector<std::filesystem::path>& keep = {});
+
+/// The campaign file's text with its `scenarios:` paths made relative to `to_dir` instead of
+/// `from_dir` (absolute paths stay): the campaign.yaml saved in a result folder runs from there.
+std::string relocated_campaign_yaml(const std::string& text, const std::string& file,
+                                    const std::filesystem::path& from_dir,
+                                    const std::filesystem::path& to_dir);
+
+/// manifest.json of a campaign folder: the combinations' scenarios as flown, the seeds and laws.
+std::string campaign_manifest_json(const Campaign& campaign);
 
 struct CampaignSummary {
   std::size_t total = 0;
@@ -137,7 +159,8 @@ struct CampaignSummary {
 };
 
 /// Runs the campaign and writes DIR/runs.csv (sorted by run index, atomically), DIR/timing.csv,
-/// DIR/campaign.yaml (a copy) and DIR/trajectories/. Each finished run is appended and flushed
+/// DIR/campaign.yaml (a copy whose scenario paths hold from DIR), DIR/manifest.json and
+/// DIR/trajectories/, each CSV with its units sidecar. Each finished run is appended and flushed
 /// to DIR/journal.csv, so that an interrupted campaign resumes (`resume`) without redoing it.
 CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& registry,
                              const CampaignOptions& options);

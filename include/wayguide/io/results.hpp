@@ -3,6 +3,11 @@
 /// What a run writes: DIR/<guidance>/timeseries.csv and metrics.json, DIR/summary.md and
 /// DIR/summary.csv, DIR/figures/ (by tools/plot_run.py). Numbers are written in the shortest form
 /// that reads back to the same double, so files are identical bit for bit across runs.
+///
+/// Column names follow one scheme (docs/files.md): snake_case, a metric's column is its
+/// metrics.json key (a list's entries get `_x`, `_y`, `_z`, `_psi` or `_1`, `_2`, `_3`), and no
+/// unit in a CSV header: the units of NAME.csv are in NAME.units.json beside it, so that
+/// pandas.read_csv and numpy.genfromtxt(names=True) read every file as it is.
 
 #include <cstddef>
 #include <filesystem>
@@ -25,6 +30,9 @@ class TimeseriesRecorder final : public StepObserver {
   /// Header (with units) and one row per step. When the flight had a measurement model, the
   /// columns of measured_timeseries_columns() follow: what the guidance saw.
   std::string csv() const;
+  /// The column names of csv(), and its units sidecar (units_json of them).
+  std::vector<std::string> columns() const;
+  std::string units_json() const;
   std::size_t rows() const { return rows_; }
 
  private:
@@ -49,6 +57,9 @@ class TimeseriesFileWriter final : public StepObserver {
   /// Writes the last step (when decimation skipped it) and puts the file in place.
   void finish();
   std::size_t rows() const { return rows_; }
+  /// The column names of the file, and its units sidecar (units_json of them).
+  std::vector<std::string> columns() const;
+  std::string units_json() const;
 
  private:
   void write_row(const StepRecord& record);
@@ -61,6 +72,8 @@ class TimeseriesFileWriter final : public StepObserver {
   std::string line_;
 };
 
+/// The column names of timeseries.csv (with the measured columns when `measured`).
+std::vector<std::string> timeseries_column_names(bool measured);
 /// The header line of timeseries.csv (with the measured columns when `measured`), newline
 /// included.
 std::string timeseries_header(bool measured);
@@ -68,7 +81,17 @@ std::string timeseries_header(bool measured);
 /// Appends one row of timeseries.csv for `record`, newline included.
 void append_timeseries_row(std::string& out, const StepRecord& record, bool measured);
 
-/// The column names of timeseries.csv, with units in brackets.
+/// The unit of a column name of any CSV that io writes ("" for text, "1" for counts, flags and
+/// indices). Throws std::logic_error for a name that has none: every column is documented.
+const std::string& column_unit(const std::string& name);
+/// NAME.units.json for a CSV with these columns: {"column": "unit", ...} in column order.
+std::string units_json(const std::vector<std::string>& columns);
+/// The sidecar of a CSV file: DIR/NAME.csv → DIR/NAME.units.json.
+std::filesystem::path units_path(const std::filesystem::path& csv);
+/// The header line (with its newline) of a CSV with these columns.
+std::string csv_header(const std::vector<std::string>& columns);
+
+/// The column names of timeseries.csv (units: column_unit()).
 const std::vector<std::string>& timeseries_columns();
 
 /// The columns added after timeseries_columns() when the flight had a measurement model
@@ -91,5 +114,9 @@ struct SummaryRow {
 };
 std::string summary_markdown(const std::string& scenario, const std::vector<SummaryRow>& rows);
 std::string summary_csv(const std::vector<SummaryRow>& rows);
+/// The columns of summary.csv, in order.
+const std::vector<std::string>& summary_columns();
+/// The waypoints a scenario flies, as waypoints.csv (x, y, z, psi).
+const std::vector<std::string>& waypoint_columns();
 
 }  // namespace wayguide::io

@@ -61,6 +61,9 @@ struct Scenario {
   /// mission file's commands that are not flown, ...), one line per kind: `wayguide run` prints
   /// them once.
   std::vector<std::string> warnings;
+  /// The scenario as flown, as YAML text: the file's tree after any overrides (`run --set`, a
+  /// campaign's settings), recorded in the result folder's manifest.json.
+  std::string yaml;
 };
 
 /// Reads a `measurement:` mapping (position_noise, velocity_noise, heading_noise,

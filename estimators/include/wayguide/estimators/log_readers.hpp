@@ -52,12 +52,12 @@ struct ColumnMapping {
 };
 
 /// Presets: "wayguide" (timeseries.csv of `wayguide run`: the true state), "wayguide_measured"
-/// (the same file of a flight with a measurement model: its meas_* columns, what the guidance
+/// (the same file of a flight with a measurement model: its measured_* columns, what the guidance
 /// saw), "acsl" (ACSL flight stack log), "nanobench" (NanoBench pid_aligned.csv). Throws
 /// std::invalid_argument for another name.
 ColumnMapping mapping_preset(const std::string& name);
 
-/// Whether a log's header has wayguide's measured columns (meas_r_x, ...).
+/// Whether a log's header has wayguide's measured columns (measured_r_x, ...).
 bool log_has_measured_columns(const std::string& file);
 
 /// The preset for a log of `format`: for "wayguide", "wayguide_measured" when the log has the
