@@ -78,8 +78,9 @@ for name in paper comparison robustness tuning global_term; do
     fi
     if [ "$name" = global_term ]; then
       # The reaching phase of one flight started off its reference, AGSMC against ASMC.
+      # Exit 1: the ASMC's flight diverges, as it is meant to; its results are written.
       "$wayguide" run experiments/global_term/scenario.yaml -g agsmc,asmc --out "results/global_term-run" \
-        --no-plots --reproducible >/dev/null
+        --no-plots --reproducible >/dev/null || [ $? -eq 1 ]
       /usr/bin/python3 experiments/global_term/plot_reaching.py \
         agsmc=results/global_term-run/agsmc/timeseries.csv asmc=results/global_term-run/asmc/timeseries.csv \
         --out "$figs/$name/reaching_phase.png" 2>/dev/null

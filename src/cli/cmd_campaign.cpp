@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -19,22 +20,19 @@ namespace {
 
 struct CampaignArgs {
   std::string file;
-  std::string out;
+  CommonOptions common;
   unsigned jobs = 0;
   bool quick = false;
   bool resume = false;
   bool no_trajectories = false;
   bool dry_run = false;
-  bool no_plots = false;
-  std::string progress = "auto";
   std::string shard;
   std::string parallel = "auto";
 };
 
 struct MergeArgs {
   std::vector<std::string> dirs;
-  std::string out;
-  bool no_plots = false;
+  CommonOptions common;
 };
 
 // Threads share one process, and with it the MPC's process-wide solver lock: worker processes
@@ -60,18 +58,19 @@ int run(const CampaignArgs& args) {
   const io::GuidanceRegistry registry = make_registry();
   const io::Campaign campaign = io::load_campaign(args.file, args.quick, registry);
   io::CampaignOptions options;
-  options.out_dir = args.out.empty() ? std::filesystem::path("results") /
-                                           (campaign.name + (args.quick ? "-quick" : "") +
-                                            (shard ? "-shard-" + std::to_string(shard->index) +
-                                                         "-of-" + std::to_string(shard->count)
-                                                   : ""))
-                                     : std::filesystem::path(args.out);
+  options.out_dir = args.common.out.empty()
+                        ? std::filesystem::path("results") /
+                              folder_name(campaign.name + (args.quick ? "-quick" : "") +
+                                          (shard ? "-shard-" + std::to_string(shard->index) +
+                                                       "-of-" + std::to_string(shard->count)
+                                                 : ""))
+                        : std::filesystem::path(args.common.out);
   options.threads = args.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : args.jobs;
   options.resume = args.resume;
   options.write_trajectories = !args.no_trajectories;
-  options.progress = args.progress == "always"  ? io::CampaignOptions::Progress::Always
-                     : args.progress == "never" ? io::CampaignOptions::Progress::Never
-                                                : io::CampaignOptions::Progress::Auto;
+  options.progress = !args.common.show_progress()       ? io::CampaignOptions::Progress::Never
+                     : args.common.progress == "always" ? io::CampaignOptions::Progress::Always
+                                                        : io::CampaignOptions::Progress::Auto;
   options.prepare = [](io::Scenario& sc) { prepare_scenario(sc); };
   const bool processes = !shard && use_processes(args, campaign, registry, options.threads);
   std::size_t runs = campaign.runs.size();
@@ -79,16 +78,18 @@ int run(const CampaignArgs& args) {
     runs = static_cast<std::size_t>(
         std::count_if(campaign.runs.begin(), campaign.runs.end(),
                       [&](const io::CampaignRun& r) { return io::in_shard(r.index, *shard); }));
-  std::cerr << "campaign '" << campaign.name << "'" << (args.quick ? " (quick)" : "");
+  std::ostringstream head;
+  head << "campaign '" << campaign.name << "'" << (args.quick ? " (quick)" : "");
   if (shard)
-    std::cerr << ", shard " << shard->index << "/" << shard->count << " (hash "
-              << io::campaign_hash(campaign) << "): " << runs << " of " << campaign.runs.size();
-  else std::cerr << ": " << runs;
-  std::cerr << " runs (" << campaign.combinations.size() << " scenario/setting combinations), "
-            << options.threads
-            << (processes ? (options.threads == 1 ? " worker process" : " worker processes")
-                          : (options.threads == 1 ? " thread" : " threads"))
-            << ", writing to " << options.out_dir.string() << "\n";
+    head << ", shard " << shard->index << "/" << shard->count << " (hash "
+         << io::campaign_hash(campaign) << "): " << runs << " of " << campaign.runs.size();
+  else head << ": " << runs;
+  head << " runs (" << campaign.combinations.size() << " scenario/setting combinations), "
+       << options.threads
+       << (processes ? (options.threads == 1 ? " worker process" : " worker processes")
+                     : (options.threads == 1 ? " thread" : " threads"))
+       << ", writing to " << options.out_dir.string() << "\n";
+  if (!args.common.quiet) std::cerr << head.str();
   if (args.dry_run) {
     for (const auto& c : campaign.combinations)
       std::cout << c.scenario << "\t" << c.setting << "\n";
@@ -105,21 +106,26 @@ int run(const CampaignArgs& args) {
   } else {
     s = io::run_campaign(campaign, registry, options);
   }
-  std::cerr << "done: " << s.total << " runs (" << s.ran << " flown, " << s.reused
-            << " kept from before), " << s.failed << " not completed, " << s.wall_time_s << " s; "
-            << (options.out_dir / "runs.csv").string() << "\n";
+  report_written(args.common, options.out_dir);
+  // The result (stdout): what was flown and where its rows are.
+  if (!args.common.quiet)
+    std::cout << "done: " << s.total << " runs (" << s.ran << " flown, " << s.reused
+              << " kept from before), " << s.failed << " not completed, " << s.wall_time_s << " s; "
+              << (options.out_dir / "runs.csv").string() << "\n";
   // A shard holds a share of the runs: its tables would mislead; the merged folder gets them.
-  if (!shard && !args.no_plots) io::make_campaign_report(options.out_dir);
+  if (!shard && !args.common.no_plots) io::make_campaign_report(options.out_dir);
   return 0;
 }
 
 int merge(const MergeArgs& args) {
   std::vector<std::filesystem::path> dirs(args.dirs.begin(), args.dirs.end());
-  const io::MergeSummary s = io::merge_campaign_shards(dirs, args.out);
-  std::cerr << "merged " << s.shards << " shard" << (s.shards == 1 ? "" : "s") << ": " << s.total
-            << " runs, " << s.failed << " not completed; "
-            << (std::filesystem::path(args.out) / "runs.csv").string() << "\n";
-  if (!args.no_plots) io::make_campaign_report(args.out);
+  const io::MergeSummary s = io::merge_campaign_shards(dirs, args.common.out);
+  report_written(args.common, args.common.out);
+  if (!args.common.quiet)
+    std::cout << "merged " << s.shards << " shard" << (s.shards == 1 ? "" : "s") << ": " << s.total
+              << " runs, " << s.failed << " not completed; "
+              << (std::filesystem::path(args.common.out) / "runs.csv").string() << "\n";
+  if (!args.common.no_plots) io::make_campaign_report(args.common.out);
   return 0;
 }
 
@@ -147,22 +153,16 @@ void add_campaign_command(CLI::App& app) {
                   "process-wide lock, as the MPC's Ipopt does)")
       ->check(CLI::IsMember({"auto", "threads", "processes"}))
       ->capture_default_str();
-  cmd->add_option("-o,--out", args->out, "Output folder (default: results/<campaign name>)");
+  // --no-plots: no tables, figures or report.html (tools/campaign_report.py DIR draws them later).
+  add_common_options(cmd, args->common, "results/<campaign name>", true);
   cmd->add_flag("--quick", args->quick,
                 "Quick mode: the file's quick section (few seeds, short flights)");
   cmd->add_flag(
       "--resume", args->resume,
       "Keep the finished runs already in the output folder whose configuration is unchanged");
   cmd->add_flag("--no-trajectories", args->no_trajectories, "Do not write DIR/trajectories/");
-  cmd->add_flag("--no-plots", args->no_plots,
-                "Write no tables, figures or report.html (tools/campaign_report.py DIR draws them "
-                "later)");
   cmd->add_flag("--dry-run", args->dry_run,
                 "Check the file and list its combinations; fly nothing");
-  cmd->add_option("--progress", args->progress,
-                  "Progress line on stderr: auto (when a terminal), always, never")
-      ->check(CLI::IsMember({"auto", "always", "never"}))
-      ->capture_default_str();
   auto margs = std::make_shared<MergeArgs>();
   CLI::App* merge_cmd = cmd->add_subcommand(
       "merge",
@@ -171,8 +171,8 @@ void add_campaign_command(CLI::App& app) {
       "missing), and writes OUT/runs.csv byte-identical to a single run's, timing.csv, "
       "campaign.yaml and trajectories/");
   merge_cmd->add_option("dirs", margs->dirs, "The shards' folders")->required();
-  merge_cmd->add_option("-o,--out", margs->out, "Output folder")->required();
-  merge_cmd->add_flag("--no-plots", margs->no_plots, "Write no tables, figures or report.html");
+  add_common_options(merge_cmd, margs->common, "", true);
+  merge_cmd->get_option("--out")->required();
   merge_cmd->callback([margs] { merge(*margs); });
   cmd->callback([args, merge_cmd] {
     if (!merge_cmd->parsed()) run(*args);

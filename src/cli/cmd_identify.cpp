@@ -18,7 +18,10 @@
 #include "wayguide/estimators/report.hpp"
 #include "wayguide/estimators/ulog.hpp"
 #include "wayguide/io/atomic_file.hpp"
+#include "wayguide/io/manifest.hpp"
+#include "wayguide/io/result_folder.hpp"
 #include "wayguide/io/subprocess.hpp"
+#include "wayguide/io/yaml_util.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -35,7 +38,7 @@ struct IdentifyArgs {
   bool lag = false;
   std::string validate;
   std::string rho_from;
-  std::string out;
+  CommonOptions common;
   std::vector<double> window;
   bool no_motion_detect = false;
   double validation_fraction = 0.3;
@@ -47,9 +50,6 @@ struct IdentifyArgs {
   double confidence = 0.90;
   double disturbance_cutoff = 1.0;
   bool sinusoid = false;
-  bool quiet = false;
-  bool no_plots = false;
-  bool verbose = false;
   bool list_topics = false;
   std::vector<double> validate_window;
   double max_log_mb = static_cast<double>(est::kDefaultMaxLogBytes) / (1024.0 * 1024.0);
@@ -162,8 +162,44 @@ int list_topics(const IdentifyArgs& a) {
   return 0;
 }
 
+// The files `wayguide identify` writes into its folder (figures/ holds only its figures).
+bool is_identify_file(const std::string& name) {
+  for (const char* own : {"model.yaml", "validation.csv", "validation.units.json",
+                          "other_flight.csv", "other_flight.units.json", "disturbance.csv",
+                          "disturbance.units.json", "manifest.json", "report.html"})
+    if (name == own) return true;
+  return false;
+}
+
+// Refuses a folder that holds anything identify does not write (before anything is fitted), and
+// returns the earlier identification's files, which go once the new ones are in place.
+std::vector<std::filesystem::path> earlier_identification(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> owned;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return owned;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    const fs::path name = entry.path().filename();
+    if (io::is_leftover_of_a_writer(name)) continue;
+    if (entry.is_directory() && name == "figures") {
+      for (const fs::directory_entry& f : fs::directory_iterator(entry.path()))
+        if (f.is_regular_file()) owned.push_back(f.path());
+      continue;
+    }
+    if (entry.is_regular_file() && is_identify_file(name.string())) {
+      owned.push_back(entry.path());
+      continue;
+    }
+    throw io::ConfigError("identify: the output folder '" + dir.string() + "' holds '" +
+                          name.string() +
+                          "', which is not an identification's result: choose another folder (-o)");
+  }
+  return owned;
+}
+
 int identify(const IdentifyArgs& a, bool& writing) {
   if (a.list_topics) return list_topics(a);
+  const std::vector<std::filesystem::path> earlier = earlier_identification(a.common.out);
   const std::string format = a.format.empty() ? guess_format(a.log) : a.format;
   est::PreprocessOptions pre;
   pre.step = a.step;
@@ -185,8 +221,8 @@ int identify(const IdentifyArgs& a, bool& writing) {
   opt.rho_confidence = a.confidence;
   opt.disturbance_cutoff_hz = a.disturbance_cutoff;
   opt.fit_disturbance_sinusoid = a.sinusoid;
-  opt.verbose = a.verbose;
-  est::set_solver_logging(a.verbose);
+  opt.verbose = a.common.verbose;
+  est::set_solver_logging(a.common.verbose);
 
   const est::FlightRecord raw = read(a.log, a, format);
   const auto [id_part, val_part] = est::preprocess(raw, pre);
@@ -221,32 +257,54 @@ int identify(const IdentifyArgs& a, bool& writing) {
     fit.warnings.push_back("rho and d^ measured on " + a.rho_from + " with these gains");
   }
   est::ReportContext ctx{a.log, format, a.validate};
-  const auto outputs = est::render_outputs(fit, ctx);
+  auto outputs = est::render_outputs(fit, ctx);
+  {
+    io::Manifest manifest;
+    manifest.command = "identify";
+    manifest.extra["log"] = a.log;
+    manifest.extra["format"] = format;
+    manifest.extra["model"] = a.model;
+    if (!a.validate.empty()) manifest.extra["validate"] = a.validate;
+    if (!a.rho_from.empty()) manifest.extra["rho_from"] = a.rho_from;
+    outputs["manifest.json"] = io::manifest_json(manifest);
+  }
+  const std::string out = a.common.out;
   // All files are written whole before any is renamed into place: a full disk changes nothing
   // and leaves no temporary (io::write_files_together's message says what it did).
   writing = true;
-  io::write_files_together(a.out, outputs);
-  if (!a.quiet) {
-    for (const auto& w : fit.warnings) std::cerr << "warning: " << w << "\n";
-    std::cerr << "identified " << to_string(opt.model.structure) << " model from " << a.log << " ("
+  io::write_files_together(out, outputs);
+  // What an earlier identification wrote and this one did not (other_flight.csv without
+  // --validate): gone, so that the folder holds one identification.
+  for (const std::filesystem::path& p : earlier) {
+    const std::string relative = p.lexically_relative(out).generic_string();
+    std::error_code ec;
+    if (outputs.count(relative) == 0) std::filesystem::remove(p, ec);
+  }
+  // Warnings are diagnostics (stderr, even with --quiet); the identified model is the result
+  // (stdout).
+  for (const auto& w : fit.warnings) std::cerr << "warning: " << w << "\n";
+  if (!a.common.quiet) {
+    std::cout << "identified " << to_string(opt.model.structure) << " model from " << a.log << " ("
               << fit.identification_duration_s << " s, validation " << fit.validation_duration_s
               << " s)\n";
-    for (const auto& ch : fit.channels) print_channel(std::cerr, ch, fit.has_standard_errors);
-    if (a.verbose) {
+    for (const auto& ch : fit.channels) print_channel(std::cout, ch, fit.has_standard_errors);
+    if (a.common.verbose) {
       for (const auto& ch : fit.channels)
         if (ch.identified) std::cerr << "solver, channel " << ch.name << ":\n" << ch.solver_report;
     }
     const est::DisturbanceEstimate& d = fit.disturbance;
-    std::cerr << "  rho " << d.rho << " (per channel:";
+    std::cout << "  rho " << d.rho << " (per channel:";
     for (const auto& ch : fit.channels) {
       if (!ch.identified) continue;
-      std::cerr << " " << ch.name << " " << ch.disturbance_bound << " (noise sigma "
+      std::cout << " " << ch.name << " " << ch.disturbance_bound << " (noise sigma "
                 << ch.disturbance_noise << ")";
     }
-    std::cerr << "; " << d.quantile_level << "-quantile bounds at confidence " << d.confidence
-              << "; raw max |d^| " << d.rho_max << ")\nwrote " << a.out << "/model.yaml\n";
+    std::cout << "; " << d.quantile_level << "-quantile bounds at confidence " << d.confidence
+              << "; raw max |d^| " << d.rho_max << ")\n";
+    std::cerr << "wrote " << out << "/model.yaml\n";
   }
-  if (!a.no_plots) plot(a.out, a.quiet);
+  if (!a.common.no_plots) plot(out, a.common.quiet);
+  report_written(a.common, out);
   return 0;
 }
 
@@ -285,7 +343,6 @@ void add_identify_command(CLI::App& app) {
                   "Time window T0,T1 of the --validate flight, s (default: all of it, trimmed to "
                   "where its setpoint moves unless --no-motion-detect)")
       ->delimiter(',');
-  auto* out = cmd->add_option("-o,--out", a->out, "Output folder");
   cmd->add_flag("--list-topics", a->list_topics,
                 "List the topics of a ULog (samples, rate, fields) and exit; no --out needed");
   cmd->add_option("--window", a->window, "Time window T0,T1 of the log to use, s")->delimiter(',');
@@ -313,15 +370,13 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--max-log-mb", a->max_log_mb,
                   "Largest log file to read, MiB (a larger one is refused before it is read)")
       ->capture_default_str();
-  cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
-  cmd->add_flag("--no-plots", a->no_plots,
-                "Draw no figures (tools/plot_identify.py DIR draws DIR/figures/ later)");
-  cmd->add_flag("-v,--verbose", a->verbose, "Print the solver's reports and its log (Ceres, glog)");
-  cmd->callback([a, out] {
-    if (!a->list_topics && out->count() == 0) {
-      std::cerr << "identify: --out is required\n";
-      throw CLI::RuntimeError(2);
-    }
+  // --no-plots: no figures (tools/plot_identify.py DIR draws DIR/figures/ later); --verbose also
+  // prints the solver's reports and its log (Ceres, glog).
+  add_common_options(cmd, a->common, "results/<log file name>-identified", true);
+  cmd->callback([a] {
+    if (a->common.out.empty())
+      a->common.out =
+          "results/" + folder_name(std::filesystem::path(a->log).stem().string()) + "-identified";
     bool writing = false;
     try {
       identify(*a, writing);
@@ -330,7 +385,11 @@ void add_identify_command(CLI::App& app) {
       // failure while writing says itself which files it changed.
       std::cerr << "identify: failed" << (writing ? "" : ", no model written") << ": " << e.what()
                 << "\n";
-      throw CLI::RuntimeError(1);
+      // A log or an option that cannot be used is bad input (2); a fit that fails is 1.
+      const bool bad_input = dynamic_cast<const est::LogError*>(&e) != nullptr ||
+                             dynamic_cast<const std::invalid_argument*>(&e) != nullptr ||
+                             dynamic_cast<const io::ConfigError*>(&e) != nullptr;
+      throw CLI::RuntimeError(bad_input ? kExitUsage : kExitFailed);
     }
   });
 }

@@ -10,6 +10,7 @@
 
 #include "wayguide/io/atomic_file.hpp"
 #include "wayguide/io/mission_file.hpp"
+#include "wayguide/io/manifest.hpp"
 #include "wayguide/io/result_folder.hpp"
 #include "wayguide/io/subprocess.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
@@ -19,8 +20,7 @@ namespace {
 
 struct PlanArgs {
   std::string scenario;
-  std::string out = "results/plan";
-  bool no_plots = false;
+  CommonOptions common;
   bool reproducible = false;
 };
 
@@ -52,7 +52,8 @@ std::filesystem::path foreign_to_plan(const std::filesystem::path& dir) {
     if (entry.is_directory() && name == "figures") continue;
     if (entry.is_regular_file() &&
         (name == "mission.yaml" || name == "mission.plan" || name == "mission.waypoints" ||
-         name == "plan.md" || name == "plan.json"))
+         name == "plan.md" || name == "plan.json" || name == "manifest.json" ||
+         name == "report.html"))
       continue;
     return name;
   }
@@ -77,7 +78,8 @@ void plan(const PlanArgs& args) {
   const std::string table = planners::plan_table_markdown(problem, result, args.reproducible);
   const std::string json = planners::plan_json(problem, result, args.reproducible).dump(2) + "\n";
 
-  const std::filesystem::path target = args.out;
+  const std::filesystem::path target =
+      args.common.out.empty() ? "results/" + folder_name(scenario.name) + "-plan" : args.common.out;
   io::ResultFolder folder(target, foreign_to_plan, "wayguide plan");
   const std::filesystem::path out = folder.dir();
   try {
@@ -86,11 +88,18 @@ void plan(const PlanArgs& args) {
     io::write_file_atomically(out / "mission.waypoints", wpl);
     io::write_file_atomically(out / "plan.md", table);
     io::write_file_atomically(out / "plan.json", json);
-    if (!args.no_plots) plot(out);
+    io::Manifest manifest;
+    manifest.command = "plan";
+    manifest.scenarios.push_back({scenario.name, scenario.file, "", scenario.yaml});
+    manifest.seeds = {scenario.sim.seed};
+    io::write_file_atomically(out / "manifest.json", io::manifest_json(manifest));
+    if (!args.common.no_plots) plot(out);
     folder.commit();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());
   }
+  report_written(args.common, target);
+  if (args.common.quiet) return;
   std::cout << table;
   std::cerr << "wrote " << (target / "mission.yaml").string() << "; fly it with `wayguide run "
             << (target / "mission.yaml").string() << "`\n";
@@ -108,8 +117,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("scenario", args->scenario, "Scenario YAML file with `places:`")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
-  cmd->add_flag("--no-plots", args->no_plots, "Do not run tools/plot_plan.py");
+  add_common_options(cmd, args->common, "results/<scenario name>-plan", true);
   cmd->add_flag("--reproducible", args->reproducible,
                 "Leave planning times out of the files, so two runs compare byte for byte");
   cmd->callback([args] { plan(*args); });

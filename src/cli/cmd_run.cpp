@@ -1,9 +1,11 @@
-// `wayguide run [SCENARIO] [--guidance a,b] [--out DIR]`: fly a scenario with each named law.
+// `wayguide run [SCENARIO] [--guidance a,b] [--set key.path=value] [--out DIR]`: fly a scenario
+// with each named law.
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "commands.hpp"
+#include "wayguide/io/campaign.hpp"
 #include "wayguide/io/run.hpp"
 
 namespace wayguide::cli {
@@ -12,37 +14,120 @@ namespace {
 struct RunArgs {
   std::string scenario;
   std::vector<std::string> guidance;
-  std::string out = "results/paper";
-  bool no_plots = false;
+  std::vector<std::string> set;
+  CommonOptions common;
   bool no_timeseries = false;
   std::size_t log_every = 1;
   bool reproducible = false;
   bool list = false;
 };
 
-void run(const RunArgs& args) {
+// A copy of a YAML tree without the marks of the text it was parsed from (every node then has
+// yaml-cpp's default mark, line 1): an error in a value given on the command line is then
+// recognised, and named by its --set, not by a line of the scenario file it never was on.
+YAML::Node without_marks(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar:
+      return YAML::Node(node.Scalar());
+    case YAML::NodeType::Sequence: {
+      YAML::Node out(YAML::NodeType::Sequence);
+      for (const auto& item : node) out.push_back(without_marks(item));
+      return out;
+    }
+    case YAML::NodeType::Map: {
+      YAML::Node out(YAML::NodeType::Map);
+      for (const auto& kv : node) out[kv.first.Scalar()] = without_marks(kv.second);
+      return out;
+    }
+    default:
+      return YAML::Node(YAML::NodeType::Null);
+  }
+}
+
+// The scenario file's tree (or the built-in paper scenario's) with every --set applied, then
+// read and validated as one: a bad value is the scenario's error, naming the key.
+io::Scenario scenario_with_overrides(const RunArgs& args) {
+  const std::string file = args.scenario.empty() ? io::paper_scenario().file : args.scenario;
+  YAML::Node root = args.scenario.empty() ? io::parse_yaml_text(io::paper_scenario().yaml, file)
+                                          : io::load_yaml_file(args.scenario);
+  if (args.set.empty()) {
+    io::Scenario sc = io::parse_scenario_node(root, file);
+    if (args.scenario.empty()) sc.directory = ".";
+    return sc;
+  }
+  for (const std::string& assignment : args.set) {
+    const std::size_t eq = assignment.find('=');
+    const std::string where = "--set " + assignment;
+    if (eq == std::string::npos || eq == 0)
+      throw io::ConfigError(where + ": expected key.path=value (a YAML value)");
+    const std::string path = assignment.substr(0, eq);
+    const YAML::Node value = io::parse_yaml_text(assignment.substr(eq + 1), where);
+    io::set_yaml_path(root, path, without_marks(value), where);
+  }
+  try {
+    io::Scenario sc = io::parse_scenario_node(root, file);
+    if (args.scenario.empty()) sc.directory = ".";
+    return sc;
+  } catch (const io::ConfigError& e) {
+    // A value set here has no line in the file (yaml-cpp gives it line 1): the message names
+    // the --set it came from instead.
+    const std::string message = e.what();
+    const std::string first_line = file + ":1: ";
+    for (const std::string& assignment : args.set) {
+      const std::string path = assignment.substr(0, assignment.find('='));
+      if (message.compare(0, first_line.size(), first_line) == 0 &&
+          message.compare(first_line.size(), path.size(), path) == 0)
+        throw io::ConfigError("--set " + assignment + ": " + message.substr(first_line.size()));
+    }
+    std::string given;
+    for (const std::string& s : args.set) given += (given.empty() ? "" : ", ") + s;
+    throw io::ConfigError(message + " (with --set " + given + ")");
+  }
+}
+
+int run(const RunArgs& args) {
   const io::GuidanceRegistry registry = make_registry();
   if (args.list) {
     for (const auto& name : registry.names())
       std::cout << name << "\t" << registry.description(name) << "\n";
-    return;
+    return kExitOk;
   }
-  io::Scenario scenario =
-      args.scenario.empty() ? io::paper_scenario() : io::load_scenario(args.scenario);
+  io::Scenario scenario = scenario_with_overrides(args);
   prepare_scenario(scenario);
   for (const auto& w : scenario.warnings) std::cerr << "warning: " << w << "\n";
   const std::vector<std::string> names =
       args.guidance.empty() ? scenario.guidance_names : args.guidance;
+  const std::string out =
+      args.common.out.empty() ? "results/" + folder_name(scenario.name) : args.common.out;
   io::RunOptions options;
-  options.out_dir = args.out;
-  options.plots = !args.no_plots;
+  options.out_dir = out;
+  options.plots = !args.common.no_plots;
   options.write_timeseries = !args.no_timeseries;
   options.log_every = args.log_every;
   options.reproducible = args.reproducible;
-  std::cerr << "scenario '" << scenario.name << "' (" << scenario.file << "), "
-            << scenario.sim.waypoints.size() << " waypoints, writing to " << args.out << "\n";
-  io::run_and_write(scenario, names, registry, options);
-  std::cerr << "wrote " << args.out << "/summary.md\n";
+  options.progress = args.common.show_progress();
+  if (!args.common.quiet)
+    std::cerr << "scenario '" << scenario.name << "' (" << scenario.file << "), "
+              << scenario.sim.waypoints.size() << " waypoints, writing to " << out << "\n";
+  const std::vector<io::SummaryRow> rows = io::run_and_write(scenario, names, registry, options);
+  report_written(args.common, out);
+  // The results go to stdout: one line per law (stderr has the progress and diagnostics).
+  std::size_t failed = 0;
+  for (const io::SummaryRow& row : rows) {
+    if (row.result.status != MissionStatus::Completed) ++failed;
+    if (!args.common.quiet)
+      std::cout << row.guidance << "\t" << to_string(row.result.status) << "\t"
+                << row.result.metrics.waypoints_reached << "/" << row.result.metrics.waypoints_total
+                << " waypoints\t" << io::format_number(row.result.metrics.rms_tracking_error_m)
+                << " m RMS\n";
+  }
+  if (!args.common.quiet) std::cerr << "wrote " << out << "/summary.md\n";
+  if (failed > 0) {
+    std::cerr << "wayguide: " << failed << " of " << rows.size() << " flights did not complete ("
+              << out << "/summary.md says why)\n";
+    return kExitFailed;
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -59,8 +144,11 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("-g,--guidance", args->guidance,
                   "Guidance laws to fly, comma-separated (default: the scenario's guidance.laws)")
       ->delimiter(',');
-  cmd->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
-  cmd->add_flag("--no-plots", args->no_plots, "Do not run tools/plot_run.py on the results");
+  cmd->add_option("--set", args->set,
+                  "Override a scenario key before it is checked: key.path=value, the value read "
+                  "as YAML (e.g. --set reference.pole=2 --set waypoints.list.0=[1,0,1,0]); "
+                  "repeatable; the manifest records the scenario as flown");
+  add_common_options(cmd, args->common, "results/<scenario name>", true);
   cmd->add_flag("--no-timeseries", args->no_timeseries, "Write metrics only");
   cmd->add_option("--log-every", args->log_every,
                   "Write every N-th step of timeseries.csv (and the last one); streamed to disk")
@@ -69,7 +157,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--reproducible", args->reproducible,
                 "Leave wall-clock fields out of the files, so two runs compare byte for byte");
   cmd->add_flag("--list-guidance", args->list, "List the guidance laws this build has and exit");
-  cmd->callback([args] { run(*args); });
+  cmd->callback([args] {
+    const int rc = run(*args);
+    if (rc != kExitOk) throw CLI::RuntimeError(rc);
+  });
 }
 
 }  // namespace wayguide::cli

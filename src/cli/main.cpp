@@ -7,6 +7,10 @@
 
 #include "commands.hpp"
 #include "wayguide/io/interrupt.hpp"
+#include "wayguide/io/yaml_util.hpp"
+#ifdef WAYGUIDE_HAS_ESTIMATORS
+#include "wayguide/estimators/flight_record.hpp"
+#endif
 #include "wayguide/version.hpp"
 
 int main(int argc, char** argv) {
@@ -28,13 +32,41 @@ int main(int argc, char** argv) {
 #ifdef WAYGUIDE_HAS_PLANNERS
   wayguide::cli::add_plan_command(app);
 #endif
+  // One table of exit codes for every command (README.md): 0 done, 1 failed, 2 bad command line
+  // or bad input, 130/143 stopped by a signal (io/interrupt.cpp ends the process itself).
+  using wayguide::cli::kExitFailed;
+  using wayguide::cli::kExitOk;
+  using wayguide::cli::kExitUsage;
+  // Hidden (no group): prints the bash completion script, generated from the option lists above.
+  app.add_flag_callback(
+         "--bash-completion",
+         [&app] {
+           std::cout << wayguide::cli::bash_completion(app);
+           throw CLI::Success();
+         },
+         "Print a bash completion script")
+      ->group("");
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own status, its message already printed
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int rc = app.exit(e);  // prints the help, the version, or what is wrong
+    return rc == 0 ? kExitOk : kExitUsage;
+  } catch (const wayguide::io::ConfigError& e) {
+    std::cerr << "wayguide: error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "wayguide: error: " << e.what() << "\n";
+    return kExitUsage;
+#ifdef WAYGUIDE_HAS_ESTIMATORS
+  } catch (const wayguide::estimators::LogError& e) {
+    std::cerr << "wayguide: error: " << e.what() << "\n";
+    return kExitUsage;
+#endif
   } catch (const std::exception& e) {
     std::cerr << "wayguide: error: " << e.what() << "\n";
-    return 1;
+    return kExitFailed;
   }
-  return 0;
+  return kExitOk;
 }

@@ -299,7 +299,7 @@ TEST(RunOutputFolder, FolderWithOtherFilesIsRefusedBeforeAnythingFlies) {
   fs::create_directories(out / "agsmc");
   std::ofstream(out / "notes.txt") << "my notes\n";
   const fs::path log = tmp.path() / "run.log";
-  EXPECT_EQ(run_to_end(paper_run_args(out), log), 1);
+  EXPECT_EQ(run_to_end(paper_run_args(out), log), 2);
   const std::string err = read_file(log);
   EXPECT_NE(err.find("notes.txt"), std::string::npos) << err;  // says which entry
   EXPECT_EQ(err.find("[1/"), std::string::npos) << "a flight ran before the error: " << err;
@@ -410,7 +410,7 @@ TEST(RunInput, NonUtf8NameIsAnErrorWithFileAndLineBeforeAnythingIsWritten) {
   std::ofstream(file, std::ios::binary) << yaml;
   const fs::path out = tmp.path() / "out";
   const fs::path log = tmp.path() / "run.log";
-  EXPECT_EQ(run_to_end({"run", file.string(), "--no-plots", "--out", out.string()}, log), 1);
+  EXPECT_EQ(run_to_end({"run", file.string(), "--no-plots", "--out", out.string()}, log), 2);
   const std::string err = read_file(log);
   EXPECT_NE(err.find(file.string() + ":" + std::to_string(line) + ": name: is not UTF-8"),
             std::string::npos)
@@ -430,7 +430,7 @@ TEST(PlanInput, NonUtf8PlaceNameOrBadInputCreatesNoFolder) {
   std::ofstream(file, std::ios::binary) << yaml;
   const fs::path out = tmp.path() / "out";
   const fs::path log = tmp.path() / "plan.log";
-  EXPECT_EQ(run_to_end({"plan", file.string(), "--no-plots", "--out", out.string()}, log), 1);
+  EXPECT_EQ(run_to_end({"plan", file.string(), "--no-plots", "--out", out.string()}, log), 2);
   const std::string err = read_file(log);
   EXPECT_NE(err.find("name: is not UTF-8"), std::string::npos) << err;
   EXPECT_NE(err.find(file.string() + ":"), std::string::npos) << err;
@@ -440,7 +440,7 @@ TEST(PlanInput, NonUtf8PlaceNameOrBadInputCreatesNoFolder) {
   EXPECT_EQ(
       run_to_end(
           {"plan", (tmp.path() / "empty.yaml").string(), "--no-plots", "--out", out.string()}, log),
-      1);
+      2);
   EXPECT_FALSE(fs::exists(out));
 }
 #endif
