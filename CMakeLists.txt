@@ -137,6 +137,23 @@ add_executable(wayguide src/cli/main.cpp)
 target_link_libraries(wayguide PRIVATE wayguide_app)
 target_compile_options(wayguide PRIVATE ${WAYGUIDE_WARNINGS})
 
+# ---- bash completion and man page, generated from the built command's own options -----------
+# (the man page by help2man, when it is installed).
+find_program(WAYGUIDE_HELP2MAN help2man)
+set(WAYGUIDE_SHARE_BUILD ${CMAKE_CURRENT_BINARY_DIR}/share)
+set(WAYGUIDE_DOC_OUTPUTS ${WAYGUIDE_SHARE_BUILD}/bash-completion/completions/wayguide)
+if(WAYGUIDE_HELP2MAN)
+  list(APPEND WAYGUIDE_DOC_OUTPUTS ${WAYGUIDE_SHARE_BUILD}/man/man1/wayguide.1)
+else()
+  message(STATUS "wayguide: no man page (install help2man)")
+endif()
+add_custom_command(OUTPUT ${WAYGUIDE_DOC_OUTPUTS}
+  COMMAND ${CMAKE_COMMAND} -DWAYGUIDE=$<TARGET_FILE:wayguide> -DOUT_DIR=${WAYGUIDE_SHARE_BUILD}
+    -DHELP2MAN=${WAYGUIDE_HELP2MAN} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/generate_docs.cmake
+  DEPENDS wayguide ${CMAKE_CURRENT_SOURCE_DIR}/cmake/generate_docs.cmake
+  COMMENT "wayguide: bash completion and man page" VERBATIM)
+add_custom_target(wayguide_docs ALL DEPENDS ${WAYGUIDE_DOC_OUTPUTS})
+
 # ---- install: the libraries, their headers, the command, its helper scripts, a package config --
 install(TARGETS wayguide_core wayguide_io EXPORT wayguideTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -155,6 +172,11 @@ foreach(ext IN ITEMS mpc planners estimators)
   endif()
 endforeach()
 install(TARGETS wayguide RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${WAYGUIDE_SHARE_BUILD}/bash-completion/completions/wayguide
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+if(WAYGUIDE_HELP2MAN)
+  install(FILES ${WAYGUIDE_SHARE_BUILD}/man/man1/wayguide.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
 # The binary finds these as ../share/wayguide/tools beside itself (io::helper_script).
 install(DIRECTORY tools/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wayguide/tools
   FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)

@@ -11,7 +11,7 @@ PACKAGES=(
   coinor-libipopt-dev
   libceres-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
-  python3-numpy python3-matplotlib python3-plotly chromium
+  python3-numpy python3-matplotlib python3-plotly chromium help2man
   pybind11-dev python3-dev python3-pytest python3-pandas python3-yaml
   clang libclang-rt-14-dev clang-format clang-tidy
   slurm-wlm munge parallel

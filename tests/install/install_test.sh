@@ -13,6 +13,8 @@ cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 test -f "$work/prefix/lib/cmake/wayguide/wayguideConfig.cmake"
 test -f "$work/prefix/include/wayguide/version.hpp"
 test -f "$work/prefix/share/wayguide/tools/plot_run.py"
+test -f "$work/prefix/share/bash-completion/completions/wayguide"
+if command -v help2man > /dev/null; then test -f "$work/prefix/share/man/man1/wayguide.1"; fi
 
 generator=()
 command -v ninja > /dev/null && generator=(-G Ninja)
