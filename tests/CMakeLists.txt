@@ -39,3 +39,14 @@ if(EXISTS /usr/bin/python3)
   set_tests_properties(Report.HtmlDrawsEveryPlotInHeadlessChromium PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
+
+# The result files as a user's script reads them (pandas, numpy), the manifests, exit codes,
+# `run --set`, the bash completion and the man page: tests/files, with Debian's interpreter.
+find_program(WAYGUIDE_TEST_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(WAYGUIDE_TEST_PYTHON AND NOT WAYGUIDE_SANITIZE)
+  add_test(NAME Files.ResultFilesAndCommandLine
+    COMMAND ${WAYGUIDE_TEST_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/files)
+  set_tests_properties(Files.ResultFilesAndCommandLine PROPERTIES
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;WAYGUIDE_BINARY=$<TARGET_FILE:wayguide>;WAYGUIDE_SOURCE_DIR=${PROJECT_SOURCE_DIR};WAYGUIDE_SHARE=${PROJECT_BINARY_DIR}/share"
+    TIMEOUT 300)
+endif()

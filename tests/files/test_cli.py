@@ -1,0 +1,75 @@
+"""The bash completion and the man page generated at build time name every subcommand and
+option that the binary's own --help reports."""
+
+import os
+import pathlib
+import re
+import subprocess
+
+import pytest
+
+SOURCE = pathlib.Path(os.environ.get("WAYGUIDE_SOURCE_DIR",
+                                     pathlib.Path(__file__).resolve().parents[2]))
+BINARY = pathlib.Path(os.environ.get("WAYGUIDE_BINARY", SOURCE / "build" / "wayguide"))
+SHARE = pathlib.Path(os.environ.get("WAYGUIDE_SHARE", BINARY.parent / "share"))
+COMPLETION = SHARE / "bash-completion" / "completions" / "wayguide"
+
+
+def help_of(*command):
+    r = subprocess.run([str(BINARY), *command, "--help"], capture_output=True, text=True,
+                       check=True)
+    return r.stdout
+
+
+def subcommands(*command):
+    text = help_of(*command)
+    if "SUBCOMMANDS:" not in text.upper():
+        return []
+    listing = re.split(r"(?i)subcommands:\n", text)[1]
+    return re.findall(r"^  ([a-z]+)\b", listing, flags=re.M)
+
+
+def options(*command):
+    return sorted(set(re.findall(r"(?<![\w-])(--[a-z][a-z0-9-]*)", help_of(*command))))
+
+
+def complete(*words):
+    """What the completion offers after `wayguide WORDS...` (the last word being typed)."""
+    line = " ".join(["wayguide", *words])
+    script = (f"source {COMPLETION}; COMP_WORDS=(wayguide {' '.join(words)}); "
+              f"COMP_CWORD={len(words)}; COMP_LINE='{line}'; _wayguide; "
+              "printf '%s\\n' \"${COMPREPLY[@]}\"")
+    r = subprocess.run(["bash", "-c", script], capture_output=True, text=True, check=True)
+    return set(r.stdout.split())
+
+
+def commands():
+    out = [()]
+    for name in subcommands():
+        out.append((name,))
+        out.extend((name, sub) for sub in subcommands(name))
+    return out
+
+
+def test_the_completion_offers_every_subcommand_and_option():
+    assert COMPLETION.is_file(), COMPLETION
+    top = subcommands()
+    assert "run" in top
+    assert set(top) <= complete("")
+    for command in commands():
+        offered = complete(*command, "--")
+        missing = [o for o in options(*command) if o not in offered]
+        assert not missing, (command, missing)
+    assert "--set" in complete("run", "--")
+    assert complete("run", "--progress", "") == {"auto", "always", "never"}
+    assert complete("run", "--pro") == {"--progress"}
+
+
+def test_the_man_page_documents_every_subcommand():
+    page = SHARE / "man" / "man1" / "wayguide.1"
+    if not page.exists():
+        pytest.skip("help2man is not installed: no man page")
+    text = page.read_text()
+    for name in subcommands():
+        assert f"wayguide {name}" in text, name
+    assert "EXIT STATUS" in text and "--set" in text.replace("\\-", "-")
