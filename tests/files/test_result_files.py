@@ -73,8 +73,10 @@ def folders(tmp_path_factory):
     root = tmp_path_factory.mktemp("files")
     out = {}
     laws = "agsmc,super_twisting,unsupervised"
-    r = wayguide("run", PAPER, "-g", laws, "--no-plots", "--reproducible", "-o", root / "run")
+    # With its figures and report: the plotting scripts read the files by these names.
+    r = wayguide("run", PAPER, "-g", laws, "--reproducible", "-o", root / "run")
     assert r.returncode == 0, r.stderr
+    assert "warning" not in r.stderr, r.stderr
     out["run"] = root / "run"
     # The measured columns: a flight with a measurement model, set on the command line.
     r = wayguide("run", PAPER, "-g", "agsmc", "--no-plots", "--set",
@@ -84,7 +86,8 @@ def folders(tmp_path_factory):
     out["measured"] = root / "measured"
     if has("campaign"):
         campaign = SOURCE / "experiments" / "paper" / "campaign.yaml"
-        r = wayguide("campaign", campaign, "--quick", "-j", "2", "-q", "-o", root / "campaign")
+        r = wayguide("campaign", campaign, "--quick", "-j", "2", "-q", "--no-plots", "-o",
+                     root / "campaign")
         assert r.returncode == 0, r.stderr
         report = subprocess.run(["/usr/bin/python3", SOURCE / "tools" / "campaign_report.py",
                                  root / "campaign", "--no-figures"], capture_output=True,
@@ -99,6 +102,7 @@ def folders(tmp_path_factory):
         log = root / "excitation" / "excitation" / "timeseries.csv"
         r = wayguide("identify", log, "--validate", log, "-q", "-o", root / "identify")
         assert r.returncode == 0, r.stderr
+        assert "the figures were not drawn" not in r.stderr, r.stderr
         out["identify"] = root / "identify"
     if has("plan"):
         r = wayguide("plan", SOURCE / "experiments" / "forest" / "scenario.yaml", "--no-plots",
@@ -163,7 +167,8 @@ def test_the_saved_campaign_flies_the_same_runs_from_its_folder(folders, tmp_pat
         pytest.skip("no campaign command in this build")
     saved = folders["campaign"] / "campaign.yaml"
     # From another working folder: the saved file's paths hold from where it lies.
-    r = wayguide("campaign", saved, "--quick", "-j", "1", "-q", "-o", tmp_path / "again",
+    r = wayguide("campaign", saved, "--quick", "-j", "1", "-q", "--no-plots", "-o",
+                 tmp_path / "again",
                  cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "again" / "runs.csv").read_bytes() == \
@@ -179,11 +184,11 @@ def test_a_campaign_replaces_an_earlier_campaigns_results_and_refuses_other_file
     (out / "trajectories").mkdir(parents=True)
     (out / "trajectories" / "old__x__agsmc__seed9.csv").write_text("t\n0\n")
     (out / "runs.csv").write_text("run\n0\n")
-    r = wayguide("campaign", campaign, "--quick", "-q", "-o", out)
+    r = wayguide("campaign", campaign, "--quick", "-q", "--no-plots", "-o", out)
     assert r.returncode == 0, r.stderr
     assert not (out / "trajectories" / "old__x__agsmc__seed9.csv").exists()
     (out / "notes.txt").write_text("mine")
-    r = wayguide("campaign", campaign, "--quick", "-q", "-o", out)
+    r = wayguide("campaign", campaign, "--quick", "-q", "--no-plots", "-o", out)
     assert r.returncode == 2 and "notes.txt" in r.stderr, r.stderr
     assert (out / "notes.txt").read_text() == "mine"
 
