@@ -30,7 +30,9 @@ def subcommands(*command):
 
 
 def options(*command):
-    return sorted(set(re.findall(r"(?<![\w-])(--[a-z][a-z0-9-]*)", help_of(*command))))
+    """The options --help lists (lines "  -o,--out TEXT ...", "  --set TEXT ...")."""
+    return sorted(set(re.findall(r"^  (?:-[A-Za-z],)?(--[a-z][a-z0-9-]*)", help_of(*command),
+                                 flags=re.M)))
 
 
 def complete(*words):
