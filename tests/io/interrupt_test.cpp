@@ -348,7 +348,9 @@ std::string mount_private_tmpfs(const fs::path& at, std::uintmax_t bytes) {
 TEST(RunOutputFolder, MountPointIsWrittenInPlaceUnderAMarker) {
   TempDir tmp("mountpoint");
   ASSERT_EQ(run_to_end(paper_run_args(tmp.path() / "new"), tmp.path() / "new.log"), 0);
-  const auto new_run = snapshot(tmp.path() / "new");
+  // The manifest records the command line, whose -o differs: every other file must match.
+  auto new_run = snapshot(tmp.path() / "new");
+  ASSERT_EQ(new_run.erase("manifest.json"), 1u);
   const fs::path disk = tmp.path() / "disk";
   const std::string why = mount_private_tmpfs(disk, std::uintmax_t{64} << 20);
   if (!why.empty()) GTEST_SKIP() << why;
@@ -365,7 +367,9 @@ TEST(RunOutputFolder, MountPointIsWrittenInPlaceUnderAMarker) {
   EXPECT_NE(err.find("written in place"), std::string::npos) << err;
   if (interrupted) EXPECT_NE(err.find("did not finish"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(marker));
-  EXPECT_EQ(snapshot(disk), new_run);
+  auto in_place = snapshot(disk);
+  EXPECT_EQ(in_place.erase("manifest.json"), 1u);
+  EXPECT_EQ(in_place, new_run);
   ::umount2(disk.c_str(), MNT_DETACH);
 }
 
