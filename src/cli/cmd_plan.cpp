@@ -9,8 +9,8 @@
 #include <memory>
 
 #include "wayguide/io/atomic_file.hpp"
-#include "wayguide/io/mission_file.hpp"
 #include "wayguide/io/manifest.hpp"
+#include "wayguide/io/mission_file.hpp"
 #include "wayguide/io/result_folder.hpp"
 #include "wayguide/io/subprocess.hpp"
 #include "wayguide/planners/scenario_planning.hpp"

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <utility>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <utility>
 
 namespace wayguide {
 

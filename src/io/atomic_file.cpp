@@ -10,8 +10,8 @@
 #include <shared_mutex>
 #include <stdexcept>
 #include <string>
-#include <vector>
 #include <utility>
+#include <vector>
 
 namespace wayguide::io {
 namespace {

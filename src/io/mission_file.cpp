@@ -124,7 +124,6 @@ AltitudeReference altitude_reference(int frame, const std::string& where) {
   throw MissionFileError(msg.str());
 }
 
-
 /// The ground-frame position of a point at `height` m above home: east and north are the exact
 /// east-north-up components at home; up is the height itself, not ENU's up (which drops by
 /// d²/2R, 7.8 m at 10 km, below a point at home's height).
@@ -166,9 +165,8 @@ void check_distance(const GroundStationMission& mission, const RawItem& item,
     std::ostringstream msg;
     msg.precision(10);
     msg << item.where << ": latitude " << item.latitude() << ", longitude " << item.longitude()
-        << " lies " << std::llround(distance)
-        << " m from home, more than the limit of " << max_distance_m
-        << " m (limits.max_place_distance in the scenario)";
+        << " lies " << std::llround(distance) << " m from home, more than the limit of "
+        << max_distance_m << " m (limits.max_place_distance in the scenario)";
     if (item.latitude() == 0.0 && item.longitude() == 0.0)
       msg << "; 0/0 is ArduPilot's placeholder for a waypoint without a position";
     else if (mission.home.latitude_deg == 0.0 && mission.home.longitude_deg == 0.0)
@@ -187,15 +185,15 @@ void add_item(GroundStationMission& mission, const RawItem& item, double& headin
   if (item.in_complex) return;
   if (!is_navigation_waypoint(item.command)) {
     std::ostringstream msg;
-    msg << item.where << ": MAV_CMD " << item.command << " ("
-        << mavlink_command_name(item.command) << ") is not a waypoint command; left out";
+    msg << item.where << ": MAV_CMD " << item.command << " (" << mavlink_command_name(item.command)
+        << ") is not a waypoint command; left out";
     mission.warnings.push_back(msg.str());
     return;
   }
-  const double altitude = std::isfinite(item.altitude())
-                              ? item.altitude()
-                              : (mission.places.empty() ? 0.0
-                                                        : mission.places.back().pose.position_g.z());
+  const double altitude =
+      std::isfinite(item.altitude())
+          ? item.altitude()
+          : (mission.places.empty() ? 0.0 : mission.places.back().pose.position_g.z());
   if (!std::isfinite(item.latitude()) || std::abs(item.latitude()) > 90.0 ||
       !std::isfinite(item.longitude()) || std::abs(item.longitude()) > 180.0) {
     std::ostringstream msg;
@@ -223,7 +221,6 @@ void add_item(GroundStationMission& mission, const RawItem& item, double& headin
   place.pose.heading = heading;
   mission.places.push_back(place);
 }
-
 
 // ---- the mission as flown ----------------------------------------------------------------------
 
@@ -295,16 +292,15 @@ void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
                 item.where);
     double height = here.z();
     if (std::isfinite(item.altitude()))
-      height = reference == AltitudeReference::Absolute
-                   ? item.altitude() - mission.home.altitude_m
-                   : item.altitude();
-    else
-      notes.add("null altitude: flown at the previous waypoint's height", item.where);
+      height = reference == AltitudeReference::Absolute ? item.altitude() - mission.home.altitude_m
+                                                        : item.altitude();
+    else notes.add("null altitude: flown at the previous waypoint's height", item.where);
     if (!has_position(item)) {
       if (!here_when_empty && item.latitude() == 0.0 && item.longitude() == 0.0)
-        notes.add("latitude/longitude 0/0, ArduPilot's placeholder for 'here': flown from where "
-                  "the vehicle is",
-                  item.where);
+        notes.add(
+            "latitude/longitude 0/0, ArduPilot's placeholder for 'here': flown from where "
+            "the vehicle is",
+            item.where);
       return Vector3(here.x(), here.y(), height);
     }
     if (std::abs(item.latitude()) > 90.0 || std::abs(item.longitude()) > 180.0) {
@@ -321,15 +317,13 @@ void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
   };
   const auto hold_of = [&](const RawItem& item, double value) {
     if (std::isfinite(value) && value > 0.0) return value;
-    if (std::isfinite(value) && value < 0.0)
-      notes.add("negative hold time: no hold", item.where);
+    if (std::isfinite(value) && value < 0.0) notes.add("negative hold time: no hold", item.where);
     return 0.0;
   };
 
   for (std::size_t pc = 0; pc < items.size(); ++pc) {
     if (++executed > max_executed)
-      throw MissionFileError(items[pc].where +
-                             ": the mission's DO_JUMP loops run more than " +
+      throw MissionFileError(items[pc].where + ": the mission's DO_JUMP loops run more than " +
                              std::to_string(max_executed) + " items");
     const RawItem& item = items[pc];
     if (!item.complex_type.empty()) {
@@ -415,7 +409,6 @@ void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
   }
   notes.write_to(mission.sequence_warnings);
 }
-
 
 // Both readings of one list of items: the places (navigation waypoints, for planning an order)
 // and the mission as flown in order. Neither empty is an error naming what was left out.
@@ -621,7 +614,7 @@ void reject_duplicate_keys(const std::string& text, const std::string& file) {
 
 GroundStationMission read_qgc_plan(const std::string& text, const std::string& file,
                                    double max_distance_m, std::size_t max_waypoints,
-                                    MissionReading reading) {
+                                   MissionReading reading) {
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(text);
@@ -701,8 +694,8 @@ GroundStationMission read_qgc_plan(const std::string& text, const std::string& f
       const nlohmann::json& t = item["TransectStyleComplexItem"];
       if (t.contains("Items") && t["Items"].is_array()) {
         for (std::size_t k = 0; k < t["Items"].size(); ++k) {
-          const std::string inner = where + ".TransectStyleComplexItem.Items[" +
-                                    std::to_string(k) + "]";
+          const std::string inner =
+              where + ".TransectStyleComplexItem.Items[" + std::to_string(k) + "]";
           const nlohmann::json& child = t["Items"][k];
           if (!child.is_object() || child.value("type", std::string()) != "SimpleItem")
             throw MissionFileError(inner + ": expected a SimpleItem");
@@ -738,7 +731,7 @@ GroundStationMission parse_qgc_plan(const std::string& text, const std::string& 
 
 GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file,
                                    double max_distance_m, std::size_t max_waypoints,
-                                    MissionReading reading) {
+                                   MissionReading reading) {
   std::istringstream in(text);
   std::string line;
   std::size_t line_number = 0;
@@ -855,25 +848,26 @@ std::string write_qgc_plan(const GeodeticPoint& home, const std::vector<Waypoint
     }
     const GeodeticPoint g = local_to_geodetic(home, w.position_g);
     const double z = w.position_g.z();
-    items.push_back({{"type", "SimpleItem"},
-                     {"command", kNavWaypoint},
-                     {"frame", 3},
-                     {"doJumpId", id++},
-                     {"autoContinue", true},
-                     {"AltitudeMode", 1},
-                     {"Altitude", z},
-                     {"AMSLAltAboveTerrain", nullptr},
-                     {"params",
-                      {w.hold_time, 0, 0, yaw_degrees(w.heading), g.latitude_deg, g.longitude_deg,
-                       z}}});
+    items.push_back(
+        {{"type", "SimpleItem"},
+         {"command", kNavWaypoint},
+         {"frame", 3},
+         {"doJumpId", id++},
+         {"autoContinue", true},
+         {"AltitudeMode", 1},
+         {"Altitude", z},
+         {"AMSLAltAboveTerrain", nullptr},
+         {"params",
+          {w.hold_time, 0, 0, yaw_degrees(w.heading), g.latitude_deg, g.longitude_deg, z}}});
   }
   nlohmann::json plan = {
       {"fileType", "Plan"},
       {"version", 1},
       {"groundStation", "wayguide"},
-      {"geoFence", {{"circles", nlohmann::json::array()},
-                    {"polygons", nlohmann::json::array()},
-                    {"version", 2}}},
+      {"geoFence",
+       {{"circles", nlohmann::json::array()},
+        {"polygons", nlohmann::json::array()},
+        {"version", 2}}},
       {"rallyPoints", {{"points", nlohmann::json::array()}, {"version", 2}}},
       {"mission",
        {{"version", 2},
@@ -899,8 +893,7 @@ std::string write_qgc_wpl(const GeodeticPoint& home, const std::vector<Waypoint>
     }
     const GeodeticPoint g = local_to_geodetic(home, w.position_g);
     out += fmt::format("{}\t0\t3\t16\t{}\t0\t0\t{}\t{}\t{}\t{}\t1\n", index++, w.hold_time,
-                       yaw_degrees(w.heading), g.latitude_deg, g.longitude_deg,
-                       w.position_g.z());
+                       yaw_degrees(w.heading), g.latitude_deg, g.longitude_deg, w.position_g.z());
   }
   return out;
 }

@@ -213,8 +213,7 @@ std::vector<std::string> TimeseriesFileWriter::columns() const {
 
 std::string TimeseriesFileWriter::units_json() const { return io::units_json(columns()); }
 
-TimeseriesFileWriter::TimeseriesFileWriter(const std::filesystem::path& path,
-                                           std::size_t log_every)
+TimeseriesFileWriter::TimeseriesFileWriter(const std::filesystem::path& path, std::size_t log_every)
     : log_every_(log_every) {
   if (log_every == 0) throw std::invalid_argument("--log-every must be >= 1, got 0");
   file_ = std::make_unique<StreamedFile>(path);

@@ -88,9 +88,9 @@ std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir) {
       }
       continue;
     }
-    if (!is_run_file(entry, {"summary.md", "summary.csv", "summary.units.json", "waypoints.csv",
-                             "waypoints.units.json", "obstacles.json", "report.html",
-                             "manifest.json"}))
+    if (!is_run_file(entry,
+                     {"summary.md", "summary.csv", "summary.units.json", "waypoints.csv",
+                      "waypoints.units.json", "obstacles.json", "report.html", "manifest.json"}))
       return name;
   }
   return {};
@@ -134,8 +134,7 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
       // Streamed to disk as it is flown: memory stays bounded however long the flight.
       std::optional<TimeseriesFileWriter> series;
       if (options.write_timeseries) series.emplace(dir / "timeseries.csv", options.log_every);
-      const RunResult result =
-          run_guidance(scenario, name, registry, series ? &*series : nullptr);
+      const RunResult result = run_guidance(scenario, name, registry, series ? &*series : nullptr);
       if (series) {
         series->finish();
         write_file_atomically(dir / "timeseries.units.json", series->units_json());

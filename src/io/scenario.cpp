@@ -223,12 +223,11 @@ void fly_mission_file(Scenario& sc, YamlMap& w, bool end_given, bool time_limit_
     double seconds = 0.0;
     Vector3 here = sc.sim.initial_position;
     for (const Waypoint& wp : sc.sim.waypoints) {
-      const double speed =
-          std::isfinite(wp.speed) ? std::min(wp.speed, r.max_speed) : r.max_speed;
-      seconds += JerkLimitedProfile((wp.position_g - here).norm(), speed, r.max_acceleration,
-                                    r.max_jerk)
-                     .duration() +
-                 wp.hold_time;
+      const double speed = std::isfinite(wp.speed) ? std::min(wp.speed, r.max_speed) : r.max_speed;
+      seconds +=
+          JerkLimitedProfile((wp.position_g - here).norm(), speed, r.max_acceleration, r.max_jerk)
+              .duration() +
+          wp.hold_time;
       here = wp.position_g;
     }
     sc.sim.end.time_limit = 1.5 * seconds + 60.0;
@@ -350,7 +349,8 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     sc.sim.waypoints = read_waypoint_list(w, "list", sc.limits.max_waypoints);
     const bool has_places = root["places"].IsDefined();
     if (w.has("from_mission")) {
-      if (w.has("list")) w.fail("from_mission", "give waypoints.list or waypoints.from_mission, not both");
+      if (w.has("list"))
+        w.fail("from_mission", "give waypoints.list or waypoints.from_mission, not both");
       fly_mission_file(sc, w, end_given, time_limit_given);
     } else if (sc.sim.waypoints.empty() && !has_places) {
       w.fail("list",

@@ -72,8 +72,8 @@ void SimulationConfig::validate() const {
     // of m (g + a) at most.
     const double g = vehicle.gravity;
     const double a = reference.max_acceleration;
-    const double max_thrust = 4.0 * vehicle.rotor.thrust_coefficient * vehicle.rotor.max_speed *
-                              vehicle.rotor.max_speed;
+    const double max_thrust =
+        4.0 * vehicle.rotor.thrust_coefficient * vehicle.rotor.max_speed * vehicle.rotor.max_speed;
     if (!(a < g && std::asin(a / g) < divergence.max_tilt)) {
       std::ostringstream msg;
       msg << "reference.max_acceleration = " << a << " m/s² asks for a tilt of "

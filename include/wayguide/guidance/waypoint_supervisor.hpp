@@ -63,7 +63,7 @@ class WaypointSupervisor {
   SupervisorParams params_;
   std::size_t active_ = 0;
   std::vector<double> reach_times_;
-  bool holding_ = false;      ///< reached the active waypoint, waiting out its hold_time
+  bool holding_ = false;     ///< reached the active waypoint, waiting out its hold_time
   double hold_until_ = 0.0;  ///< s
   Eigen::Vector4d target_ = Eigen::Vector4d::Zero();
 };

@@ -88,20 +88,20 @@ constexpr double kDefaultMaxMissionDistance = 50000.0;
 GroundStationMission parse_qgc_plan(const std::string& text, const std::string& file,
                                     double max_distance_m = kDefaultMaxMissionDistance,
                                     std::size_t max_waypoints = 100000,
-    MissionReading reading = MissionReading::Places);
+                                    MissionReading reading = MissionReading::Places);
 
 /// Parses a "QGC WPL 110" mission: tab-separated INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 LAT LON
 /// ALT AUTOCONTINUE; item 0 is the home position.
 GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& file,
                                    double max_distance_m = kDefaultMaxMissionDistance,
                                    std::size_t max_waypoints = 100000,
-    MissionReading reading = MissionReading::Places);
+                                   MissionReading reading = MissionReading::Places);
 
 /// Reads either format, told apart by content (a "QGC WPL" first line or a JSON object).
 GroundStationMission read_mission_file(const std::string& file,
                                        double max_distance_m = kDefaultMaxMissionDistance,
                                        std::size_t max_waypoints = 100000,
-    MissionReading reading = MissionReading::Places);
+                                       MissionReading reading = MissionReading::Places);
 
 /// The inverse of the readers' conversion: the latitude and longitude whose east and north
 /// about `home` are position's x and y, and the altitude home.altitude_m + position.z (the
