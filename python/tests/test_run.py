@@ -13,8 +13,9 @@ from conftest import PAPER, read_timeseries_csv, run_cli
 
 def cli_flight(scenario_path, law, out):
     result = run_cli("run", scenario_path, "-g", law, "--reproducible", "--no-plots", "-o", out)
-    assert result.returncode == 0, result.stderr
     metrics = json.loads((out / law / "metrics.json").read_text())
+    # Exit 0 when the flight completed, 1 when it ran but did not (the exit-code table).
+    assert result.returncode == (0 if metrics["status"] == "completed" else 1), result.stderr
     header, series = read_timeseries_csv(out / law / "timeseries.csv")
     return metrics, header, series
 

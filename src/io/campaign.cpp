@@ -869,6 +869,18 @@ void prepare_campaign_folder(const std::filesystem::path& dir, bool resume,
     const fs::path name = entry.path().filename();
     if (is_leftover_of_a_writer(name)) continue;
     const std::string s = name.string();
+    // A folder that holds what is kept (the shards a merge reads, as the SLURM and GNU parallel
+    // recipes keep them in DIR/shards) is the user's, neither foreign nor cleared.
+    if (entry.is_directory()) {
+      const fs::path inside = fs::weakly_canonical(entry.path(), ec);
+      const bool holds_kept = std::any_of(keep.begin(), keep.end(), [&](const fs::path& k) {
+        const fs::path whole = fs::weakly_canonical(k, ec);
+        const auto mismatch =
+            std::mismatch(inside.begin(), inside.end(), whole.begin(), whole.end());
+        return mismatch.first == inside.end();
+      });
+      if (holds_kept) continue;
+    }
     if (entry.is_directory() && (s == "report" || s == ".workers")) {
       owned.push_back(entry.path());
       continue;

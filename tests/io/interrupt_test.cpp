@@ -74,11 +74,25 @@ int run_to_end(const std::vector<std::string>& args, const fs::path& log,
 
 // Every file under `root` (hidden ones too), relative to it, with its bytes: two snapshots are
 // equal when the folders hold the same files with the same contents.
+// manifest.json records the command line, and so the folder it was given: that one argument
+// becomes "DIR", so that two runs of one input into two folders compare equal.
+std::string without_the_out_folder(const std::string& manifest) {
+  nlohmann::json j = nlohmann::json::parse(manifest);
+  nlohmann::json& args = j.at("command_line");
+  for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--out" || args[i] == "-o") args[i + 1] = "DIR";
+  return j.dump(2);
+}
+
 std::map<fs::path, std::string> snapshot(const fs::path& root) {
   std::map<fs::path, std::string> files;
   if (!fs::exists(root)) return files;
-  for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_regular_file()) files[fs::relative(e.path(), root)] = read_file(e.path());
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path name = fs::relative(e.path(), root);
+    const std::string text = read_file(e.path());
+    files[name] = name == "manifest.json" ? without_the_out_folder(text) : text;
+  }
   return files;
 }
 
@@ -260,9 +274,11 @@ TEST(RunReproducibility, PaperScenarioTwiceGivesIdenticalFiles) {
                         "summary.csv", "summary.md"}) {
     EXPECT_NE(std::find(files.begin(), files.end(), fs::path(f)), files.end()) << f;
   }
+  const auto x_files = snapshot(a);
+  const auto y_files = snapshot(b);
   for (const fs::path& f : files) {
-    const std::string x = read_file(a / f);
-    const std::string y = read_file(b / f);
+    const std::string& x = x_files.at(f);
+    const std::string& y = y_files.at(f);
     EXPECT_FALSE(x.empty()) << f;
     EXPECT_TRUE(x == y) << f << " differs between two runs of the same input";
   }
