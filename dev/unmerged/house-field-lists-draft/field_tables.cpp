@@ -1,0 +1,26 @@
+#include "wayguide/scenario/field_tables.hpp"
+
+#include "wayguide/control/inner_loop.hpp"
+#include "wayguide/guidance/reference_filter.hpp"
+#include "wayguide/guidance/waypoint_supervisor.hpp"
+#include "wayguide/scenario/scenario.hpp"
+#include "wayguide/sim/measurement.hpp"
+#include "wayguide/sim/simulator.hpp"
+#include "wayguide/vehicle/params.hpp"
+
+namespace wayguide::scenario {
+
+std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_field_tables() {
+  using config::field_rows;
+  return {
+      {"divergence", field_rows<DivergenceParams>("divergence.")},
+      {"vehicle", field_rows<VehicleParams>("vehicle.")},
+      {"inner_loop", field_rows<InnerLoopGains>("inner_loop.")},
+      {"reference", field_rows<ReferenceFilterParams>("reference.")},
+      {"waypoints", field_rows<SupervisorParams>("waypoints.")},
+      {"measurement", field_rows<MeasurementParams>("measurement.")},
+      {"limits", field_rows<ScenarioLimits>("limits.")},
+  };
+}
+
+}  // namespace wayguide::scenario
