@@ -309,6 +309,7 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
 
   {
     std::vector<fs::path> inputs;
+    inputs.reserve(shards.size());
     for (const ShardFolder& s : shards) inputs.push_back(s.dir);
     prepare_campaign_folder(out, false, inputs);
   }
@@ -330,6 +331,7 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
       manifest["command"] = "campaign merge";
       manifest["command_line"] = process_command_line();
       std::vector<std::string> folders;
+      folders.reserve(shards.size());
       for (const ShardFolder& f : shards) folders.push_back(f.dir.string());
       manifest["shards"] = folders;
       write_file_atomically(out / "manifest.json", manifest.dump(2) + "\n");
