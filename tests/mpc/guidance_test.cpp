@@ -29,6 +29,15 @@ MpcVehicle vehicle_of(const SimulationConfig& c) {
   return MpcVehicle{c.vehicle.mass, c.vehicle.gravity, c.step};
 }
 
+/// `p` with the solver's CPU-time safety net lifted. These flights test what the MPC computes,
+/// not how fast: under the sanitizers or on a loaded machine one solve can take more than the
+/// default 0.5 s of process CPU time, and a cap that fires makes the flight machine-dependent.
+/// The cap's own behaviour is tested with a cap set on purpose.
+MpcParams untimed(MpcParams p = MpcParams{}) {
+  p.solver.max_cpu_time = 1.0e3;
+  return p;
+}
+
 std::map<std::string, double> stats(const RunResult& r) {
   return {r.metrics.guidance_statistics.begin(), r.metrics.guidance_statistics.end()};
 }
@@ -60,7 +69,7 @@ TEST(MpcGuidance, TracksAtLeastAsWellAsUnsupervisedWithoutDisturbance) {
   const SimulationConfig c = paper_config(20.0);
   NoDisturbance none;
   UnsupervisedGuidance unsupervised;
-  MpcGuidance mpc(MpcParams{}, ReducedModelGains{}, vehicle_of(c), c.environment);
+  MpcGuidance mpc(untimed(), ReducedModelGains{}, vehicle_of(c), c.environment);
   const RunResult u = simulate(c, unsupervised, none);
   const RunResult m = simulate(c, mpc, none);
   ASSERT_TRUE(flew_through(m.status)) << m.reason;
@@ -74,9 +83,9 @@ TEST(MpcGuidance, TracksAtLeastAsWellAsUnsupervisedWithoutDisturbance) {
 TEST(MpcGuidance, OffsetFreeVariantBeatsMpcUnderThePaperDisturbance) {
   const SimulationConfig c = paper_config(40.0);
   SinusoidalDisturbance disturbance = SinusoidalDisturbance::paper();
-  MpcGuidance mpc(MpcParams{}, ReducedModelGains{}, vehicle_of(c), c.environment, "mpc");
-  MpcGuidance mpc_do(MpcParams::offset_free(), ReducedModelGains{}, vehicle_of(c), c.environment,
-                     "mpc-do");
+  MpcGuidance mpc(untimed(), ReducedModelGains{}, vehicle_of(c), c.environment, "mpc");
+  MpcGuidance mpc_do(untimed(MpcParams::offset_free()), ReducedModelGains{}, vehicle_of(c),
+                     c.environment, "mpc-do");
   const RunResult m = simulate(c, mpc, disturbance);
   const RunResult d = simulate(c, mpc_do, disturbance);
   ASSERT_EQ(m.status, MissionStatus::Completed) << m.reason;
@@ -98,9 +107,9 @@ TEST(MpcGuidance, CommandedTiltStaysWithinATightLimit) {
   c.end.duration = 6.0;
   NoDisturbance none;
   CommandedTilt loose_tilt(c), tight_tilt(c);
-  MpcGuidance loose(MpcParams{}, ReducedModelGains{}, vehicle_of(c), c.environment);
+  MpcGuidance loose(untimed(), ReducedModelGains{}, vehicle_of(c), c.environment);
   ASSERT_TRUE(flew_through(simulate(c, loose, none, &loose_tilt).status));
-  MpcParams p;
+  MpcParams p = untimed();
   p.constraints.max_tilt = 0.08;
   MpcGuidance tight(p, ReducedModelGains{}, vehicle_of(c), c.environment);
   const RunResult r = simulate(c, tight, none, &tight_tilt);
@@ -124,7 +133,7 @@ TEST(MpcGuidance, GoesAroundASphereWithTheRequestedClearance) {
   NoDisturbance none;
   UnsupervisedGuidance straight;
   EXPECT_EQ(simulate(c, straight, none).status, MissionStatus::Collided);
-  MpcGuidance mpc(MpcParams{}, ReducedModelGains{}, vehicle_of(c), c.environment);
+  MpcGuidance mpc(untimed(), ReducedModelGains{}, vehicle_of(c), c.environment);
   const RunResult r = simulate(c, mpc, none);
   ASSERT_EQ(r.status, MissionStatus::Completed) << r.reason;
   EXPECT_GE(r.metrics.min_clearance_m, c.environment.safety_clearance);
@@ -192,7 +201,7 @@ TEST(MpcGuidance, AnAbsurdModelEndsDegradedAfterFewSolves) {
   NoDisturbance none;
   ReducedModelGains absurd;
   absurd.stiffness.setConstant(1.0e9);
-  MpcParams p;
+  MpcParams p = untimed();  // the iteration cap ends each solve, not the clock
   p.solver.max_consecutive_failures = 3;
   p.solver.max_iterations = 20;
   MpcGuidance mpc(p, absurd, vehicle_of(c), c.environment);
@@ -223,7 +232,8 @@ TEST(MpcGuidance, ACpuCapOfAlmostZeroIsCountedAndTheRunFliesToItsEnd) {
 TEST(MpcGuidance, IsDeterministicAfterReset) {
   SimulationConfig c = paper_config(2.0);
   SinusoidalDisturbance disturbance = SinusoidalDisturbance::paper();
-  MpcGuidance mpc(MpcParams::offset_free(), ReducedModelGains{}, vehicle_of(c), c.environment);
+  MpcGuidance mpc(untimed(MpcParams::offset_free()), ReducedModelGains{}, vehicle_of(c),
+                  c.environment);
   const RunResult a = simulate(c, mpc, disturbance);
   std::vector<int> iterations_a;
   for (const SolveRecord& s : mpc.solve_log()) iterations_a.push_back(s.iterations);
@@ -238,7 +248,7 @@ TEST(MpcGuidance, IsDeterministicAfterReset) {
 TEST(MpcGuidance, ReportsTheStatisticsOfMetricsJson) {
   SimulationConfig c = paper_config(1.0);
   NoDisturbance none;
-  MpcGuidance mpc(MpcParams{}, ReducedModelGains{}, vehicle_of(c), c.environment);
+  MpcGuidance mpc(untimed(), ReducedModelGains{}, vehicle_of(c), c.environment);
   const auto s = stats(simulate(c, mpc, none));
   for (const char* key : {"solve_time_ms.median", "solve_time_ms.p95", "solve_time_ms.p99",
                           "solve_time_ms.max", "iterations_median", "fallbacks"}) {
