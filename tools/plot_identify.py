@@ -11,8 +11,11 @@ writes in each of --formats (default $WAYGUIDE_FIGURE_FORMATS, else png,pdf):
   DIR/figures/tracking_error.*  tracking error e = q − u, measured and predicted
   DIR/figures/other_flight.*    the position on the other flight (with --validate)
   DIR/figures/disturbance.*     d̂(t) of every channel, its norm and the bound ρ̂ on the norm
+  DIR/figures/structures.*      the validation tracking-error NRMSE of every structure that
+                                `--model auto` tried (DIR/structures.csv), the chosen one marked
 """
 import argparse
+import csv
 import os
 import sys
 
@@ -29,6 +32,7 @@ CHANNELS = [("x", "x", "m"), ("y", "y", "m"), ("z", "z", "m"), ("heading", "psi"
 MEASURED = {"color": "#1f77b4", "lw": 1.3, "label": "measured"}
 PREDICTED = {"color": "#d62728", "lw": 1.1, "ls": "--", "label": "predicted"}
 SETPOINT = {"color": "0.55", "lw": 0.9, "ls": ":", "label": "setpoint u"}
+BAR_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"]  # x, y, z, heading
 
 
 def read_model(folder):
@@ -109,6 +113,42 @@ def disturbance(d, model, folder, formats):
     return names
 
 
+def structures(rows, folder, formats):
+    """One row of bars per structure tried: each channel's validation tracking-error NRMSE."""
+    fig, ax = plt.subplots(figsize=(7, 0.42 * len(rows) + 1.4))
+    height = 0.8 / len(CHANNELS)
+    for i, (c, col, _) in enumerate(CHANNELS):
+        ys, widths = [], []
+        for r, row in enumerate(rows):
+            cell = row.get(f"nrmse_tracking_{col}", "")
+            if cell:
+                ys.append(r + (i - 1.5) * height)
+                widths.append(float(cell))
+        if ys:  # a channel no structure identified has no bars and no legend entry
+            ax.barh(ys, widths, height=height, label=c, color=BAR_COLOURS[i])
+    labels = []
+    for row in rows:
+        name = row["structure"]
+        if row.get("fitted") != "1":
+            name += "  (no model)"
+        labels.append(("★ " if row.get("chosen") == "1" else "") + name)
+    ax.set_yticks(range(len(rows)))
+    ax.set_yticklabels(labels, fontsize=8)
+    for tick, row in zip(ax.get_yticklabels(), rows):
+        if row.get("chosen") == "1":
+            tick.set_fontweight("bold")
+    ax.invert_yaxis()
+    ax.set_xlabel("validation tracking-error NRMSE (smaller is better)")
+    ax.legend(ncol=4, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.0 + 0.5 / len(rows)),
+              frameon=False)
+    fig.suptitle("structures tried by --model auto (★ chosen: most channels, smallest criterion)",
+                 fontsize=9, y=0.995)
+    fig.tight_layout()
+    names = style.save(fig, folder, "structures", formats)
+    plt.close(fig)
+    return names
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
     ap.add_argument("folder", help="a `wayguide identify` output folder")
@@ -142,6 +182,12 @@ def main(argv):
     if os.path.isfile(dist):
         dd = load(dist)
         steps.append(("disturbance", lambda: disturbance(dd, model, figures, formats)))
+    table = os.path.join(folder, "structures.csv")
+    if os.path.isfile(table):
+        with open(table, newline="", encoding="utf-8") as f:
+            rows = list(csv.DictReader(f))
+        if rows:
+            steps.append(("structures", lambda: structures(rows, figures, formats)))
     progress = style.Progress("plot_identify.py", len(steps))
     written = []
     for what, make in steps:

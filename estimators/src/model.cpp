@@ -43,6 +43,11 @@ std::array<bool, kParameterCount> free_parameters(const ModelOptions& options) {
   return f;
 }
 
+std::string describe(const ModelOptions& options) {
+  return std::string(to_string(options.structure)) + (options.delay ? "+delay" : "") +
+         (options.lag ? "+lag" : "");
+}
+
 std::array<bool, kStateCount> used_states(const ModelOptions& options) {
   std::array<bool, kStateCount> s{};
   s[kQ] = true;

@@ -285,6 +285,36 @@ std::map<std::string, std::string> render_outputs(const Identification& fit,
   return out;
 }
 
+std::map<std::string, std::string> selection_outputs(const StructureSelection& selection) {
+  const std::vector<std::pair<std::string, std::string>> columns = {{"structure", ""},
+                                                                    {"chosen", "1"},
+                                                                    {"fitted", "1"},
+                                                                    {"identified_channels", "1"},
+                                                                    {"parameters", "1"},
+                                                                    {"criterion", "1"},
+                                                                    {"nrmse_tracking_x", "1"},
+                                                                    {"nrmse_tracking_y", "1"},
+                                                                    {"nrmse_tracking_z", "1"},
+                                                                    {"nrmse_tracking_psi", "1"},
+                                                                    {"reason", ""}};
+  std::ostringstream o;
+  o << header_of(columns);
+  for (std::size_t i = 0; i < selection.candidates.size(); ++i) {
+    const StructureCandidate& c = selection.candidates[i];
+    o << describe(c.model) << "," << (i == selection.chosen ? 1 : 0) << "," << (c.fitted ? 1 : 0)
+      << "," << c.identified_channels << "," << c.parameters << "," << cell(c.criterion);
+    for (double e : c.nrmse_tracking_error) o << "," << cell(e);
+    // Free text in an unquoted cell: its commas and quotes become semicolons and apostrophes,
+    // so that every CSV reader splits the row alike.
+    std::string reason = c.reason;
+    std::replace(reason.begin(), reason.end(), ',', ';');
+    std::replace(reason.begin(), reason.end(), '"', '\'');
+    std::replace(reason.begin(), reason.end(), '\n', ' ');
+    o << "," << reason << "\n";
+  }
+  return {{"structures.csv", o.str()}, {"structures.units.json", units_sidecar(columns)}};
+}
+
 void write_outputs(const std::string& dir, const std::map<std::string, std::string>& outputs) {
   namespace fs = std::filesystem;
   for (const auto& [name, text] : outputs) {

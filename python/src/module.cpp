@@ -478,13 +478,24 @@ py::object identify(const std::string& log, const std::string& format_in, const 
       pre.t_begin = window->first;
       pre.t_end = window->second;
     }
+    const bool automatic = model == "auto";
+    if (automatic && (delay || lag)) {
+      throw std::invalid_argument(
+          "delay and lag choose within a named model; model='auto' tries every structure with "
+          "and without them");
+    }
     est::IdentifyOptions opt;
-    opt.model.structure = est::parse_model_structure(model);
-    opt.model.delay = delay;
-    opt.model.lag = lag;
+    if (!automatic) {
+      opt.model.structure = est::parse_model_structure(model);
+      opt.model.delay = delay;
+      opt.model.lag = lag;
+    }
     const est::FlightRecord raw = est::read_flight_log(log, format, std::nullopt);
     const auto [id_part, val_part] = est::preprocess(raw, pre);
-    est::Identification fit = est::identify(id_part, val_part, opt);
+    est::StructureSelection selection;
+    est::Identification fit = automatic
+                                  ? est::identify_best_structure(id_part, val_part, opt, selection)
+                                  : est::identify(id_part, val_part, opt);
     if (!validate.empty()) {
       est::PreprocessOptions whole = pre;
       whole.t_begin = -std::numeric_limits<double>::infinity();
@@ -494,7 +505,11 @@ py::object identify(const std::string& log, const std::string& format_in, const 
           fit, est::preprocess_whole(est::read_flight_log(validate, format, std::nullopt), whole));
     }
     const est::ReportContext context{log, format, validate};
-    if (!out_dir.empty()) est::write_outputs(out_dir, est::render_outputs(fit, context));
+    if (!out_dir.empty()) {
+      auto outputs = est::render_outputs(fit, context);
+      if (automatic) outputs.merge(est::selection_outputs(selection));
+      est::write_outputs(out_dir, outputs);
+    }
     yaml = est::model_yaml(fit, context);
   }
   return from_yaml(YAML::Load(yaml));

@@ -55,7 +55,11 @@ def test_identify_returns_the_model_file_of_the_command(tmp_path, excitation_log
     from_cli = yaml.safe_load((tmp_path / "cli" / "model.yaml").read_text())
     assert normalized(model) == normalized(from_cli)
     assert (tmp_path / "py" / "model.yaml").read_text() == (tmp_path / "cli" / "model.yaml").read_text()
-    assert model["structure"] == "paper"
+    assert model["structure"] in ("paper", "feedforward", "feedforward-integral")
+    assert (tmp_path / "py" / "structures.csv").read_text() == \
+        (tmp_path / "cli" / "structures.csv").read_text()
+    paper = wayguide.identify(excitation_log, format="wayguide", model="paper")
+    assert paper["structure"] == "paper"
     assert model["channels"]["z"]["stiffness"] > 0
     feedforward = wayguide.identify(excitation_log, format="wayguide", model="feedforward")
     assert feedforward["structure"] == "feedforward"

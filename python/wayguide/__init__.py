@@ -178,13 +178,14 @@ def campaign(source, jobs=2, *, quick=False, out=None, guidance=None, trajectori
     return read_runs_csv(_os.path.join(out, "runs.csv"), as_frame)
 
 
-def identify(log, format=None, model="paper", *, delay=False, lag=False, window=None,
+def identify(log, format=None, model="auto", *, delay=False, lag=False, window=None,
              detect_motion=True, validate=None, out=None):
     """Identifies the reduced closed-loop model from a flight log, as ``wayguide identify`` does,
     and returns model.yaml as a dict (per channel x, y, z, heading: stiffness, damping, their
     standard errors and fit qualities; rho). ``format``: wayguide, csv, acsl, nanobench or ulog
-    (default: ulog for .ulg, else wayguide); ``model``: paper, feedforward or
-    feedforward-integral; ``window``: (t0, t1) in the log's time, s. ``out`` also writes the
+    (default: ulog for .ulg, else wayguide); ``model``: auto (each structure with and without
+    delay and lag, chosen by validation error), paper, feedforward or feedforward-integral;
+    ``window``: (t0, t1) in the log's time, s. ``out`` also writes the
     folder ``wayguide identify`` writes (model.yaml, which a scenario takes as
     ``guidance_model.from_file``)."""
     if not hasattr(_wayguide, "_identify"):

@@ -3,6 +3,7 @@
 // and write DIR/model.yaml, which a scenario can take as `guidance_model: {from_file: ...}`.
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,8 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+
+#include <fmt/format.h>
 
 #include "commands.hpp"
 #include "wayguide/estimators/identify.hpp"
@@ -33,7 +36,7 @@ struct IdentifyArgs {
   std::string format;
   std::string mapping_file;
   std::vector<std::string> map;
-  std::string model = "paper";
+  std::string model = "auto";
   bool delay = false;
   bool lag = false;
   std::string validate;
@@ -164,9 +167,10 @@ int list_topics(const IdentifyArgs& a) {
 
 // The files `wayguide identify` writes into its folder (figures/ holds only its figures).
 bool is_identify_file(const std::string& name) {
-  for (const char* own : {"model.yaml", "validation.csv", "validation.units.json",
-                          "other_flight.csv", "other_flight.units.json", "disturbance.csv",
-                          "disturbance.units.json", "manifest.json", "report.html"})
+  for (const char* own :
+       {"model.yaml", "validation.csv", "validation.units.json", "other_flight.csv",
+        "other_flight.units.json", "disturbance.csv", "disturbance.units.json", "manifest.json",
+        "report.html", "structures.csv", "structures.units.json"})
     if (name == own) return true;
   return false;
 }
@@ -197,6 +201,25 @@ std::vector<std::filesystem::path> earlier_identification(const std::filesystem:
   return owned;
 }
 
+void print_selection(std::ostream& out, const est::StructureSelection& sel) {
+  out << "structures (validation tracking-error NRMSE x y z heading; criterion, smaller is "
+         "better):\n";
+  for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
+    const est::StructureCandidate& c = sel.candidates[i];
+    out << (i == sel.chosen ? "  * " : "    ") << est::describe(c.model) << ": ";
+    if (!c.fitted) {
+      out << "no model (" << c.reason << ")\n";
+      continue;
+    }
+    for (double e : c.nrmse_tracking_error) {
+      if (std::isfinite(e)) out << fmt::format("{:.3f} ", e);
+      else out << "- ";
+    }
+    out << fmt::format("; {} channels, {} parameters, criterion {:.1f}\n", c.identified_channels,
+                       c.parameters, c.criterion);
+  }
+}
+
 int identify(const IdentifyArgs& a, bool& writing) {
   if (a.list_topics) return list_topics(a);
   const std::vector<std::filesystem::path> earlier = earlier_identification(a.common.out);
@@ -210,10 +233,18 @@ int identify(const IdentifyArgs& a, bool& writing) {
     pre.t_begin = a.window[0];
     pre.t_end = a.window[1];
   }
+  const bool automatic = a.model == "auto";
+  if (automatic && (a.delay || a.lag)) {
+    throw std::invalid_argument(std::string(a.delay ? "--delay" : "--lag") +
+                                " chooses within a named --model; --model auto tries every "
+                                "structure with and without delay and lag");
+  }
   est::IdentifyOptions opt;
-  opt.model.structure = est::parse_model_structure(a.model);
-  opt.model.delay = a.delay;
-  opt.model.lag = a.lag;
+  if (!automatic) {
+    opt.model.structure = est::parse_model_structure(a.model);
+    opt.model.delay = a.delay;
+    opt.model.lag = a.lag;
+  }
   opt.shooting_segment_s = a.segment;
   opt.robust_loss_scale = a.robust_scale;
   opt.smoothing_cutoff_hz = a.cutoff;
@@ -226,7 +257,10 @@ int identify(const IdentifyArgs& a, bool& writing) {
 
   const est::FlightRecord raw = read(a.log, a, format);
   const auto [id_part, val_part] = est::preprocess(raw, pre);
-  est::Identification fit = est::identify(id_part, val_part, opt);
+  est::StructureSelection selection;
+  est::Identification fit = automatic
+                                ? est::identify_best_structure(id_part, val_part, opt, selection)
+                                : est::identify(id_part, val_part, opt);
   if (!a.validate.empty()) {
     const est::FlightRecord other = read(a.validate, a, format);
     // The other flight is trimmed as the log was: its own window, then (with motion detection)
@@ -264,10 +298,12 @@ int identify(const IdentifyArgs& a, bool& writing) {
     manifest.extra["log"] = a.log;
     manifest.extra["format"] = format;
     manifest.extra["model"] = a.model;
+    manifest.extra["structure"] = est::describe(fit.model);
     if (!a.validate.empty()) manifest.extra["validate"] = a.validate;
     if (!a.rho_from.empty()) manifest.extra["rho_from"] = a.rho_from;
     outputs["manifest.json"] = io::manifest_json(manifest);
   }
+  if (automatic) outputs.merge(est::selection_outputs(selection));
   const std::string out = a.common.out;
   // All files are written whole before any is renamed into place: a full disk changes nothing
   // and leaves no temporary (io::write_files_together's message says what it did).
@@ -284,7 +320,8 @@ int identify(const IdentifyArgs& a, bool& writing) {
   // (stdout).
   for (const auto& w : fit.warnings) std::cerr << "warning: " << w << "\n";
   if (!a.common.quiet) {
-    std::cout << "identified " << to_string(opt.model.structure) << " model from " << a.log << " ("
+    if (automatic) print_selection(std::cout, selection);
+    std::cout << "identified " << est::describe(fit.model) << " model from " << a.log << " ("
               << fit.identification_duration_s << " s, validation " << fit.validation_duration_s
               << " s)\n";
     for (const auto& ch : fit.channels) print_channel(std::cout, ch, fit.has_standard_errors);
@@ -328,11 +365,14 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--map", a->map,
                   "Mapping override key=value (vectors as a:b:c), e.g. --map time=t "
                   "--map position=px:py:pz --map z_down=true");
-  cmd->add_option("-m,--model", a->model, "paper | feedforward | feedforward-integral")
+  cmd->add_option("-m,--model", a->model,
+                  "auto | paper | feedforward | feedforward-integral (auto: each of the three, "
+                  "with and without delay and lag, chosen by validation error; structures.csv)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"paper", "feedforward", "feedforward-integral"}));
-  cmd->add_flag("--delay", a->delay, "Also fit an input delay");
-  cmd->add_flag("--lag", a->lag, "Also fit a first-order lag on the acceleration");
+      ->check(CLI::IsMember({"auto", "paper", "feedforward", "feedforward-integral"}));
+  cmd->add_flag("--delay", a->delay, "Also fit an input delay (with a named --model)");
+  cmd->add_flag("--lag", a->lag,
+                "Also fit a first-order lag on the acceleration (with a named --model)");
   cmd->add_option("--validate", a->validate,
                   "Another flight of the same vehicle to score the model on (*_other_flight)")
       ->check(CLI::ExistingFile);

@@ -77,6 +77,8 @@ Outcome identify_csv(const std::string& name, const std::string& csv, bool windo
   std::vector<std::string> args = {"identify",
                                    (dir / "timeseries.csv").string(),
                                    "--no-motion-detect",
+                                   "--model",
+                                   "paper",
                                    "-q",
                                    "--no-plots",
                                    "--out",

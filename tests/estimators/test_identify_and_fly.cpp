@@ -77,7 +77,7 @@ TEST(IdentifyAndFly, TheMissionsOwnNoisyLogGivesAModelWithTheHeadingAtNominalGai
 
   std::string err;
   ASSERT_EQ(
-      run_cli({"identify", (dir / "run" / "agsmc" / "timeseries.csv").string(),
+      run_cli({"identify", (dir / "run" / "agsmc" / "timeseries.csv").string(), "--model", "paper",
                "--disturbance-cutoff", "0.5", "--no-plots", "--out", (dir / "ident").string()},
               &err),
       0)

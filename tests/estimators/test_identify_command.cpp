@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "commands.hpp"
 #include "six_dof_flight.hpp"
@@ -42,12 +43,50 @@ TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
   EXPECT_EQ(rc, 0);
   EXPECT_TRUE(fs::exists(dir / "out" / "model.yaml"));
   EXPECT_TRUE(fs::exists(dir / "out" / "validation.csv"));
+  // --model auto (the default): every structure tried, one row each, exactly one chosen, and
+  // the one model.yaml holds.
+  {
+    std::ifstream in(dir / "out" / "structures.csv");
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line.rfind("structure,chosen,fitted,", 0), 0u) << line;
+    int rows = 0;
+    int chosen = 0;
+    std::string chosen_name;
+    while (std::getline(in, line)) {
+      ++rows;
+      const auto comma = line.find(',');
+      if (line.compare(comma, 3, ",1,") == 0) {
+        ++chosen;
+        chosen_name = line.substr(0, comma);
+      }
+    }
+    EXPECT_EQ(rows, 12);
+    EXPECT_EQ(chosen, 1);
+    std::ifstream model(dir / "out" / "model.yaml");
+    std::stringstream text;
+    text << model.rdbuf();
+    const std::string structure = chosen_name.substr(0, chosen_name.find('+'));
+    EXPECT_NE(text.str().find("structure: " + structure + "\n"), std::string::npos)
+        << chosen_name << "\n"
+        << text.str();
+    EXPECT_NE(text.str().find(std::string("delay: ") +
+                              (chosen_name.find("+delay") != std::string::npos ? "true" : "false")),
+              std::string::npos);
+    EXPECT_TRUE(fs::exists(dir / "out" / "structures.units.json"));
+  }
+  // --delay and --lag choose within a named structure; with auto they are an error.
+  EXPECT_NE(run_cli({"identify", (dir / "timeseries.csv").string(), "--lag", "-q", "--out",
+                     (dir / "lag").string()}),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "lag" / "model.yaml"));
   // tools/plot_identify.py's figures, where matplotlib is there to draw them.
   if (fs::exists("/usr/bin/python3") &&
       std::system("/usr/bin/python3 -c 'import matplotlib' 2> /dev/null") == 0) {
     EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "tracking_error.png"));
     EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "position.pdf"));
     EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "disturbance.png"));
+    EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "structures.png"));
   }
   fs::remove_all(dir);
 }
@@ -75,7 +114,7 @@ TEST(IdentifyCommand, FullDiskWritesNothingAndLeavesNoTemporaries) {
   std::ofstream(dir / "timeseries.csv") << testing::excitation_flight_csv(f);
   const auto identify = [&dir](const std::string& out) {
     return run_cli({"identify", (dir / "timeseries.csv").string(), "--window", "3,30",
-                    "--no-motion-detect", "-q", "--out", (dir / out).string()});
+                    "--no-motion-detect", "--model", "paper", "-q", "--out", (dir / out).string()});
   };
   ASSERT_EQ(identify("ok"), 0);
   const std::uintmax_t model_size = fs::file_size(dir / "ok" / "model.yaml");

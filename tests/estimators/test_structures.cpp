@@ -51,6 +51,63 @@ TEST(Identification, RecoversFeedforwardIntegralDelayAndLag) {
   for (int i = 0; i < kParameterCount; ++i) EXPECT_TRUE(x.estimated[i]);
 }
 
+// --model auto: the twelve structures, and the selection that finds the one that made the log.
+const StructureCandidate& chosen(const StructureSelection& sel) {
+  return sel.candidates.at(sel.chosen);
+}
+
+TEST(StructureSelection, TriesTwelveStructuresSimplestFirst) {
+  const std::vector<ModelOptions> all = candidate_structures();
+  ASSERT_EQ(all.size(), 12u);
+  EXPECT_EQ(describe(all.front()), "paper");
+  EXPECT_EQ(describe(all[3]), "paper+delay+lag");
+  EXPECT_EQ(describe(all.back()), "feedforward-integral+delay+lag");
+}
+
+TEST(StructureSelection, FindsTheLagThatMadeTheLog) {
+  SyntheticFlight s;
+  s.model = {ModelStructure::Paper, false, true};
+  for (auto& t : s.truth) {
+    t = testing::paper_parameters(4.0, 4.0);
+    t[kLag] = 0.3;
+  }
+  s.duration = 30.0;
+  const FlightRecord log = make_synthetic_flight(s);
+  const auto [id, val] = split_for_validation(log, 0.3);
+  StructureSelection sel;
+  const Identification fit = identify_best_structure(id, val, IdentifyOptions{}, sel);
+  ASSERT_EQ(sel.candidates.size(), 12u);
+  const StructureCandidate& best = chosen(sel);
+  EXPECT_TRUE(fit.model.lag) << describe(fit.model);
+  EXPECT_TRUE(best.model.lag);
+  EXPECT_EQ(best.identified_channels, 4);
+  // The chosen one is the smallest criterion among those with the most channels.
+  for (const StructureCandidate& c : sel.candidates) {
+    if (c.fitted && c.identified_channels == best.identified_channels) {
+      EXPECT_LE(best.criterion, c.criterion) << describe(c.model);
+    }
+  }
+  // Without the lag, the structure that made the log predicts the validation part worse.
+  const StructureCandidate& paper = sel.candidates.front();
+  ASSERT_TRUE(paper.fitted) << paper.reason;
+  EXPECT_GT(paper.nrmse_tracking_error[0], best.nrmse_tracking_error[0]);
+  EXPECT_NEAR(fit.channels[0].value[kLag], 0.3, 0.05);
+}
+
+TEST(StructureSelection, KeepsThePaperStructureWhenItMadeTheLog) {
+  SyntheticFlight s;
+  for (auto& t : s.truth) t = testing::paper_parameters(3.0, 4.5);
+  s.duration = 30.0;
+  const FlightRecord log = make_synthetic_flight(s);
+  const auto [id, val] = split_for_validation(log, 0.3);
+  StructureSelection sel;
+  const Identification fit = identify_best_structure(id, val, IdentifyOptions{}, sel);
+  // Extra terms fit the noise of the identification part, not the validation part: the
+  // criterion's penalty keeps the three parameters fewer.
+  EXPECT_EQ(describe(fit.model), "paper");
+  EXPECT_NEAR(fit.channels[0].value[kStiffness], 3.0, 0.15);
+}
+
 TEST(Identification, LogShorterThanOneShootingSegmentIsAnError) {
   SyntheticFlight s;
   s.duration = 3.0;

@@ -172,6 +172,41 @@ struct Identification {
 Identification identify(const FlightRecord& identification, const FlightRecord& validation,
                         const IdentifyOptions& options);
 
+/// One structure tried by identify_best_structure().
+struct StructureCandidate {
+  ModelOptions model;
+  bool fitted = false;  ///< whether identify() returned a model; `reason` says why not
+  std::string reason;
+  int identified_channels = 0;
+  int parameters = 0;  ///< free parameters over the identified channels
+  /// Σ over the identified channels of N ln(NRMSE²) + 2 p, with N the validation samples, NRMSE
+  /// the validation tracking-error NRMSE and p the channel's free parameters (Akaike's criterion
+  /// on the validation record; smaller is better). NaN when not fitted.
+  double criterion = std::numeric_limits<double>::quiet_NaN();
+  std::array<double, 4> nrmse_tracking_error{
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+};
+
+/// Every candidate and the one chosen (index into `candidates`).
+struct StructureSelection {
+  std::vector<StructureCandidate> candidates;
+  std::size_t chosen = 0;
+};
+
+/// The twelve structures `--model auto` tries, simplest first: paper, feedforward and
+/// feedforward-integral, each without and with delay, lag, and both.
+std::vector<ModelOptions> candidate_structures();
+
+/// identify() with each of candidate_structures() (`options.model` is ignored), keeping the one
+/// that identifies the most channels and, among those, has the smallest criterion (ties: the
+/// simpler). `selection` receives the table. Throws IdentificationError, naming each structure
+/// and why, when none gives a model.
+Identification identify_best_structure(const FlightRecord& identification,
+                                       const FlightRecord& validation,
+                                       const IdentifyOptions& options,
+                                       StructureSelection& selection);
+
 /// The prediction of `record` by the fitted channels (initial state estimated per channel).
 Prediction predict(const Identification& fit, const FlightRecord& record);
 

@@ -33,6 +33,8 @@ struct ModelOptions {
   bool delay = false;  ///< fit an input delay τ_d
   bool lag = false;    ///< fit a first-order lag τ_l on the acceleration
 };
+/// "paper", "feedforward+delay", "feedforward-integral+delay+lag", ...
+std::string describe(const ModelOptions& options);
 
 /// Index of each parameter in the fixed-size parameter vector of a channel.
 enum ParameterIndex : int {

@@ -29,6 +29,11 @@ std::string model_yaml(const Identification& fit, const ReportContext& context);
 std::map<std::string, std::string> render_outputs(const Identification& fit,
                                                   const ReportContext& context);
 
+/// structures.csv (and its units sidecar) of `--model auto`: one row per structure tried
+/// (structure, chosen, fitted, identified_channels, parameters, criterion, the validation
+/// tracking-error NRMSE per channel nrmse_tracking_{x,y,z,psi}, and why it gave no model).
+std::map<std::string, std::string> selection_outputs(const StructureSelection& selection);
+
 /// Writes the rendered outputs under `dir` (created). Throws std::runtime_error naming the file.
 void write_outputs(const std::string& dir, const std::map<std::string, std::string>& outputs);
 
