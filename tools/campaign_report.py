@@ -400,6 +400,7 @@ def main(argv=None):
     ap.add_argument("--rank-by", default="rms_tracking_error_m", help="metric that ranks methods")
     ap.add_argument("--title", help="heading of the Markdown tables")
     ap.add_argument("--formats", help="figure formats, comma-separated: png, pdf, svg")
+    ap.add_argument("-q", "--quiet", action="store_true", help="no progress lines (errors still)")
     ap.add_argument("--no-figures", action="store_true", help="no matplotlib figures")
     ap.add_argument("--no-html", action="store_true", help="no FOLDER/report.html")
     ap.add_argument("--shown-as", help="the folder's name in messages (default: FOLDER)")
@@ -453,15 +454,16 @@ def main(argv=None):
                                               lambda row: table_cells(row, decimals))
             return ["report.html"]
         steps.append(("report.html", html))
-    progress = style.Progress("campaign_report", len(steps))
+    progress = style.Progress("campaign_report", len(steps), quiet=args.quiet)
     made = []
     for what, make in steps:
         progress.step(what)
         made += make()
     progress.finish()
     n_fig = sum(1 for m in made if m != "report.html")
-    print(f"campaign_report: {len(runs)} runs, {len(summary)} rows -> {os.path.join(shown, os.path.relpath(out, args.folder)) if not args.out else out} "
-          f"({n_fig} figure files{', report.html' if 'report.html' in made else ''})", file=sys.stderr)
+    if not args.quiet:
+        print(f"campaign_report: {len(runs)} runs, {len(summary)} rows -> {os.path.join(shown, os.path.relpath(out, args.folder)) if not args.out else out} "
+              f"({n_fig} figure files{', report.html' if 'report.html' in made else ''})", file=sys.stderr)
     return 0
 
 

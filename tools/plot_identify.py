@@ -153,6 +153,7 @@ def main(argv):
     ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
     ap.add_argument("folder", help="a `wayguide identify` output folder")
     ap.add_argument("--formats", help="figure formats, comma-separated: png, pdf, svg")
+    ap.add_argument("-q", "--quiet", action="store_true", help="no progress lines (errors still)")
     args = ap.parse_args(argv[1:])
     try:
         formats = style.figure_formats(args.formats)
@@ -188,13 +189,14 @@ def main(argv):
             rows = list(csv.DictReader(f))
         if rows:
             steps.append(("structures", lambda: structures(rows, figures, formats)))
-    progress = style.Progress("plot_identify.py", len(steps))
+    progress = style.Progress("plot_identify.py", len(steps), quiet=args.quiet)
     written = []
     for what, make in steps:
         progress.step(what)
         written += make()
     progress.finish()
-    print(f"plot_identify.py: wrote {len(written)} figure files to {figures}", file=sys.stderr)
+    if not args.quiet:
+        print(f"plot_identify.py: wrote {len(written)} figure files to {figures}", file=sys.stderr)
     return 0
 
 

@@ -277,6 +277,7 @@ def main(argv):
     ap.add_argument("--no-html", action="store_true", help="no report.html")
     ap.add_argument("--no-figures", action="store_true", help="only report.html")
     ap.add_argument("--shown-as", help="the folder's name in messages (default: FOLDER)")
+    ap.add_argument("-q", "--quiet", action="store_true", help="no progress lines (errors still)")
     args = ap.parse_args(argv[1:])
     root = args.folder
     shown = args.shown_as or root
@@ -318,7 +319,7 @@ def main(argv):
                                          header, rows, title=title)
             return ["report.html"]
         steps.append(("report.html", html))
-    progress = style.Progress("plot_run.py", len(steps))
+    progress = style.Progress("plot_run.py", len(steps), quiet=args.quiet)
     written = []
     for what, make in steps:
         progress.step(what)
@@ -330,7 +331,8 @@ def main(argv):
         parts.append(f"{n_fig} figure files ({', '.join(formats)}) to {os.path.join(shown, 'figures')}")
     if "report.html" in written:
         parts.append(os.path.join(shown, "report.html"))
-    print(f"plot_run.py: wrote {' and '.join(parts) or 'nothing'}", file=sys.stderr)
+    if not args.quiet:
+        print(f"plot_run.py: wrote {' and '.join(parts) or 'nothing'}", file=sys.stderr)
     return 0
 
 

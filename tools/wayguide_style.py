@@ -107,13 +107,15 @@ class Progress:
     """Progress lines on stderr: "plot_run: plotting 3/15: fig4_paths". Plain lines when stderr is
     not a terminal (a log, `| tee`), one line rewritten in place on a terminal."""
 
-    def __init__(self, tool, total, stream=None):
-        self.tool, self.total, self.done = tool, total, 0
+    def __init__(self, tool, total, stream=None, quiet=False):
+        self.tool, self.total, self.done, self.quiet = tool, total, 0, quiet
         self.stream = stream or sys.stderr
         self.tty = self.stream.isatty()
 
     def step(self, what):
         self.done += 1
+        if self.quiet:
+            return
         line = f"{self.tool}: plotting {self.done}/{self.total}: {what}"
         if self.tty:
             self.stream.write("\r\033[K" + line)
@@ -122,7 +124,7 @@ class Progress:
         self.stream.flush()
 
     def finish(self):
-        if self.tty and self.done:
+        if self.tty and self.done and not self.quiet:
             self.stream.write("\n")
             self.stream.flush()
 

@@ -113,7 +113,9 @@ int run(const CampaignArgs& args) {
               << " kept from before), " << s.failed << " not completed, " << s.wall_time_s << " s; "
               << (options.out_dir / "runs.csv").string() << "\n";
   // A shard holds a share of the runs: its tables would mislead; the merged folder gets them.
-  if (!shard && !args.common.no_plots) io::make_campaign_report(options.out_dir);
+  if (!shard && !args.common.no_plots) {
+    io::make_campaign_report(options.out_dir, !args.common.show_progress());
+  }
   return 0;
 }
 
@@ -125,7 +127,8 @@ int merge(const MergeArgs& args) {
     std::cout << "merged " << s.shards << " shard" << (s.shards == 1 ? "" : "s") << ": " << s.total
               << " runs, " << s.failed << " not completed; "
               << (std::filesystem::path(args.common.out) / "runs.csv").string() << "\n";
-  if (!args.common.no_plots) io::make_campaign_report(args.common.out);
+  if (!args.common.no_plots)
+    io::make_campaign_report(args.common.out, !args.common.show_progress());
   return 0;
 }
 

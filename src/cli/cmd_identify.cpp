@@ -96,9 +96,9 @@ void plot(const std::string& out, bool quiet) {
   }
   int rc = 0;
   try {
-    io::SpawnOptions options;
-    if (quiet) options.stderr_file = "/dev/null";
-    rc = io::run_program({"/usr/bin/python3", script.string(), out}, options);
+    std::vector<std::string> argv = {"/usr/bin/python3", script.string(), out};
+    if (quiet) argv.emplace_back("--quiet");  // its progress only: its errors still show
+    rc = io::run_program(argv);
   } catch (const std::exception& e) {
     std::cerr << "wayguide: warning: the figures were not drawn: " << e.what() << "\n";
     return;

@@ -171,7 +171,7 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
     manifest.seeds = {scenario.sim.seed};
     manifest.guidance = guidance;
     write_file_atomically(out / "manifest.json", manifest_json(manifest));
-    if (options.plots) make_figures(out, options.out_dir);
+    if (options.plots) make_figures(out, options.out_dir, !options.progress);
     folder.commit();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());
@@ -183,7 +183,7 @@ namespace {
 
 // Runs tools/<script> FOLDER [--shown-as SHOWN]; false, with a warning, when it cannot.
 bool run_plotting_script(const std::string& name, const std::filesystem::path& folder,
-                         const std::filesystem::path& shown_as) {
+                         const std::filesystem::path& shown_as, bool quiet) {
   const std::filesystem::path script = helper_script(name);
   if (!std::filesystem::exists("/usr/bin/python3") || script.empty()) {
     std::cerr << "warning: no figures: /usr/bin/python3 or tools/" << name << " is missing\n";
@@ -192,6 +192,7 @@ bool run_plotting_script(const std::string& name, const std::filesystem::path& f
   // An argument vector, never a shell command line: no path can be read as shell syntax.
   std::vector<std::string> argv = {"/usr/bin/python3", script.string(), folder.string()};
   if (!shown_as.empty()) argv.insert(argv.end(), {"--shown-as", shown_as.string()});
+  if (quiet) argv.emplace_back("--quiet");
   int rc = 0;
   try {
     rc = run_program(argv);
@@ -209,12 +210,13 @@ bool run_plotting_script(const std::string& name, const std::filesystem::path& f
 
 }  // namespace
 
-bool make_figures(const std::filesystem::path& results_dir, const std::filesystem::path& shown_as) {
-  return run_plotting_script("plot_run.py", results_dir, shown_as);
+bool make_figures(const std::filesystem::path& results_dir, const std::filesystem::path& shown_as,
+                  bool quiet) {
+  return run_plotting_script("plot_run.py", results_dir, shown_as, quiet);
 }
 
-bool make_campaign_report(const std::filesystem::path& campaign_dir) {
-  return run_plotting_script("campaign_report.py", campaign_dir, {});
+bool make_campaign_report(const std::filesystem::path& campaign_dir, bool quiet) {
+  return run_plotting_script("campaign_report.py", campaign_dir, {}, quiet);
 }
 
 }  // namespace wayguide::io

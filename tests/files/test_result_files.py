@@ -229,6 +229,10 @@ def test_results_go_to_stdout_and_diagnostics_to_stderr(tmp_path):
     assert "writing to" in r.stderr
     q = wayguide("run", PAPER, "-g", "unsupervised", "--no-plots", "-q", "-o", tmp_path / "o")
     assert q.returncode == 0 and q.stdout == "" and q.stderr == "", q.stderr
+    # -q silences the plotting script's progress too (its figures are still drawn).
+    p = wayguide("run", PAPER, "-g", "unsupervised", "-q", "-o", tmp_path / "p")
+    assert p.returncode == 0 and p.stdout == "" and p.stderr == "", p.stderr
+    assert (tmp_path / "p" / "report.html").exists()
 
 
 def test_the_default_folder_is_named_after_the_scenario(tmp_path):

@@ -49,15 +49,16 @@ std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir);
 
 /// Runs the plotting script (tools/plot_run.py) on a results folder: the figures and
 /// report.html. `shown_as` is the folder's name in the script's messages (the run writes into a
-/// temporary folder renamed at the end). Returns false (with a warning on stderr) when
-/// /usr/bin/python3 or matplotlib is missing or the script fails.
+/// temporary folder renamed at the end); `quiet` silences its progress lines, not its errors.
+/// Returns false (with a warning on stderr) when /usr/bin/python3 or matplotlib is missing or
+/// the script fails.
 bool make_figures(const std::filesystem::path& results_dir,
-                  const std::filesystem::path& shown_as = {});
+                  const std::filesystem::path& shown_as = {}, bool quiet = false);
 
 /// Runs tools/campaign_report.py on a campaign folder: DIR/report/ (tables.md, tables.tex,
 /// summary.csv, the figures) and DIR/report.html. Returns false (with a warning on stderr) when
-/// /usr/bin/python3 is missing or the script fails.
-bool make_campaign_report(const std::filesystem::path& campaign_dir);
+/// /usr/bin/python3 is missing or the script fails; `quiet` as for make_figures().
+bool make_campaign_report(const std::filesystem::path& campaign_dir, bool quiet = false);
 
 /// The environment as DIR/obstacles.json holds it: bounds, vehicle_radius, safety_clearance and
 /// the obstacles ({"type": "box", "min", "max"}, {"type": "cylinder", "center", "radius",
