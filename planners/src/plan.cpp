@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "wayguide/io/run.hpp"
 #include "wayguide/planners/clearance.hpp"
 
 namespace wayguide::planners {
@@ -337,27 +338,8 @@ std::string plan_table_markdown(const PlanProblem& problem, const PlanResult& re
 nlohmann::json plan_json(const PlanProblem& problem, const PlanResult& result, bool reproducible) {
   using nlohmann::json;
   const auto vec = [](const Vector3& p) { return json::array({p.x(), p.y(), p.z()}); };
-  json j;
-  const Environment& env = problem.environment;
-  if (env.bounds) j["bounds"] = {{"min", vec(env.bounds->first)}, {"max", vec(env.bounds->second)}};
-  j["vehicle_radius"] = env.vehicle_radius;
-  j["safety_clearance"] = env.safety_clearance;
-  json obstacles = json::array();
-  for (const Obstacle& o : env.obstacles) {
-    if (const auto* b = std::get_if<BoxObstacle>(&o)) {
-      obstacles.push_back(
-          {{"type", "box"}, {"min", vec(b->min_corner)}, {"max", vec(b->max_corner)}});
-    } else if (const auto* c = std::get_if<CylinderObstacle>(&o)) {
-      obstacles.push_back({{"type", "cylinder"},
-                           {"center", {c->center_xy.x(), c->center_xy.y()}},
-                           {"radius", c->radius},
-                           {"z_min", c->z_min},
-                           {"z_max", c->z_max}});
-    } else if (const auto* s = std::get_if<SphereObstacle>(&o)) {
-      obstacles.push_back({{"type", "sphere"}, {"center", vec(s->center)}, {"radius", s->radius}});
-    }
-  }
-  j["obstacles"] = obstacles;
+  // The environment as a run's obstacles.json holds it, then the plan's own keys.
+  json j = io::environment_json(problem.environment);
   j["start"] = {{"position", vec(problem.start.position_g)}, {"heading", problem.start.heading}};
   json places = json::array();
   for (std::size_t i = 0; i < problem.places.size(); ++i) {

@@ -114,7 +114,7 @@ int run(const CampaignArgs& args) {
               << (options.out_dir / "runs.csv").string() << "\n";
   // A shard holds a share of the runs: its tables would mislead; the merged folder gets them.
   if (!shard && !args.common.no_plots) {
-    io::make_campaign_report(options.out_dir, !args.common.show_progress());
+    io::make_campaign_report(options.out_dir, args.common.quiet);
   }
   return 0;
 }
@@ -127,8 +127,7 @@ int merge(const MergeArgs& args) {
     std::cout << "merged " << s.shards << " shard" << (s.shards == 1 ? "" : "s") << ": " << s.total
               << " runs, " << s.failed << " not completed; "
               << (std::filesystem::path(args.common.out) / "runs.csv").string() << "\n";
-  if (!args.common.no_plots)
-    io::make_campaign_report(args.common.out, !args.common.show_progress());
+  if (!args.common.no_plots) io::make_campaign_report(args.common.out, args.common.quiet);
   return 0;
 }
 

@@ -106,6 +106,7 @@ int run(const RunArgs& args) {
   options.log_every = args.log_every;
   options.reproducible = args.reproducible;
   options.progress = args.common.show_progress();
+  options.quiet = args.common.quiet;
   if (!args.common.quiet)
     std::cerr << "scenario '" << scenario.name << "' (" << scenario.file << "), "
               << scenario.sim.waypoints.size() << " waypoints, writing to " << out << "\n";

@@ -582,6 +582,15 @@ const std::vector<std::string>& campaign_columns() {
   return columns;
 }
 
+std::size_t campaign_column(const std::string& name) {
+  const auto& columns = campaign_columns();
+  const auto at = std::find(columns.begin(), columns.end(), name);
+  if (at == columns.end()) throw std::logic_error("runs.csv has no column '" + name + "'");
+  return static_cast<std::size_t>(at - columns.begin());
+}
+
+std::vector<std::string> split_campaign_row(const std::string& line) { return split_csv(line); }
+
 Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool quick,
                         const GuidanceRegistry& registry) {
   if (!root.IsMap()) throw ConfigError(file + ": a campaign is a YAML mapping");
@@ -1006,6 +1015,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
           timing[std::stoul(f[0])] = std::strtod(f[1].c_str(), nullptr);
       }
     }
+    const std::size_t status_column = campaign_column("status");
     const auto take = [&](const std::vector<std::string>& f, const std::string& row, double w) {
       if (f.size() != columns || !is_index(f[0])) return;
       const auto at = position.find(std::stoul(f[0]));
@@ -1015,7 +1025,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       if (!rows[i]) ++reused;
       rows[i] = row;
       wall[i] = w;
-      success[i] = f[7] == "completed";
+      success[i] = f[status_column] == "completed";
     };
     for (const char* name : {"runs.csv", "journal.csv"}) {
       std::ifstream in(dir / name);

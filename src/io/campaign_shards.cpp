@@ -292,19 +292,11 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
     runs_csv += *rows[i] + "\n";
     timing_csv += std::to_string(i) + "," + wall[i] + "\n";
   }
-  // The status is the eighth field; fields before it may be quoted (with doubled quotes).
+  // A run failed unless its status column says it completed.
+  const std::size_t status_column = campaign_column("status");
   for (std::size_t i = 0; i < total; ++i) {
-    const std::string& row = *rows[i];
-    std::size_t field = 0;
-    bool quoted = false;
-    std::string status;
-    for (char c : row) {
-      if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) ++field;
-      else if (field == 7) status += c;
-      if (field > 7) break;
-    }
-    if (status != "completed") ++summary.failed;
+    const std::vector<std::string> fields = split_campaign_row(*rows[i]);
+    if (fields.size() <= status_column || fields[status_column] != "completed") ++summary.failed;
   }
 
   {

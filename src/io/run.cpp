@@ -171,7 +171,7 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
     manifest.seeds = {scenario.sim.seed};
     manifest.guidance = guidance;
     write_file_atomically(out / "manifest.json", manifest_json(manifest));
-    if (options.plots) make_figures(out, options.out_dir, !options.progress);
+    if (options.plots) make_figures(out, options.out_dir, options.quiet);
     folder.commit();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());

@@ -29,6 +29,7 @@ struct RunOptions {
   bool reproducible = false;  ///< no wall-clock fields in the files
   bool plots = true;          ///< run tools/plot_run.py on the folder afterwards
   bool progress = true;       ///< one line per guidance law on stderr
+  bool quiet = false;         ///< -q: the plotting script prints no progress either
 };
 
 /// Runs every named law on the scenario and writes DIR/<law>/{timeseries.csv,metrics.json},
