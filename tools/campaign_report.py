@@ -454,12 +454,7 @@ def main(argv=None):
                                               lambda row: table_cells(row, decimals))
             return ["report.html"]
         steps.append(("report.html", html))
-    progress = style.Progress("campaign_report", len(steps), quiet=args.quiet)
-    made = []
-    for what, make in steps:
-        progress.step(what)
-        made += make()
-    progress.finish()
+    made = style.run_steps("campaign_report", steps, quiet=args.quiet)
     n_fig = sum(1 for m in made if m != "report.html")
     if not args.quiet:
         print(f"campaign_report: {len(runs)} runs, {len(summary)} rows -> {os.path.join(shown, os.path.relpath(out, args.folder)) if not args.out else out} "

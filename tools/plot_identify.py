@@ -189,12 +189,7 @@ def main(argv):
             rows = list(csv.DictReader(f))
         if rows:
             steps.append(("structures", lambda: structures(rows, figures, formats)))
-    progress = style.Progress("plot_identify.py", len(steps), quiet=args.quiet)
-    written = []
-    for what, make in steps:
-        progress.step(what)
-        written += make()
-    progress.finish()
+    written = style.run_steps("plot_identify.py", steps, quiet=args.quiet)
     if not args.quiet:
         print(f"plot_identify.py: wrote {len(written)} figure files to {figures}", file=sys.stderr)
     return 0

@@ -319,12 +319,7 @@ def main(argv):
                                          header, rows, title=title)
             return ["report.html"]
         steps.append(("report.html", html))
-    progress = style.Progress("plot_run.py", len(steps), quiet=args.quiet)
-    written = []
-    for what, make in steps:
-        progress.step(what)
-        written += make()
-    progress.finish()
+    written = style.run_steps("plot_run.py", steps, quiet=args.quiet)
     n_fig = sum(1 for w in written if w != "report.html")
     parts = []
     if n_fig:

@@ -129,6 +129,18 @@ class Progress:
             self.stream.flush()
 
 
+def run_steps(tool, steps, quiet=False):
+    """Runs each `(name, make)` of `steps` in order with a progress line (Progress), and returns
+    the lists the `make()`s return, joined (the files each wrote)."""
+    progress = Progress(tool, len(steps), quiet=quiet)
+    made = []
+    for what, make in steps:
+        progress.step(what)
+        made += make()
+    progress.finish()
+    return made
+
+
 def decimals_for(values, digits=3, most=6):
     """Decimal places that show the smallest non-zero magnitude among values with `digits`
     significant digits (a column of a table shares them), at most `most`."""
