@@ -1096,7 +1096,7 @@ Identification identify_best_structure(const FlightRecord& identification,
       ++cand.identified_channels;
       cand.parameters += p;
       // A channel the validation cannot score (no tracking error at all) adds its penalty only.
-      cand.criterion += (std::isfinite(e) && e > 0.0 ? n * std::log(e * e) : 0.0) + 2.0 * p;
+      cand.criterion += (std::isfinite(e) && e > 0.0 ? n * std::log(e * e) : 0.0) + std::log(n) * p;
     }
     selection.candidates.push_back(cand);
     const StructureCandidate* chosen = best ? &selection.candidates[selection.chosen] : nullptr;

@@ -202,7 +202,7 @@ std::vector<std::filesystem::path> earlier_identification(const std::filesystem:
 }
 
 void print_selection(std::ostream& out, const est::StructureSelection& sel) {
-  out << "structures (validation tracking-error NRMSE x y z heading; criterion, smaller is "
+  out << "structures (validation tracking-error NRMSE x y z heading; criterion (BIC), smaller is "
          "better):\n";
   for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
     const est::StructureCandidate& c = sel.candidates[i];

@@ -71,7 +71,7 @@ TEST(StructureSelection, FindsTheLagThatMadeTheLog) {
     t = testing::paper_parameters(4.0, 4.0);
     t[kLag] = 0.3;
   }
-  s.duration = 30.0;
+  s.duration = 20.0;
   const FlightRecord log = make_synthetic_flight(s);
   const auto [id, val] = split_for_validation(log, 0.3);
   StructureSelection sel;
@@ -97,13 +97,13 @@ TEST(StructureSelection, FindsTheLagThatMadeTheLog) {
 TEST(StructureSelection, KeepsThePaperStructureWhenItMadeTheLog) {
   SyntheticFlight s;
   for (auto& t : s.truth) t = testing::paper_parameters(3.0, 4.5);
-  s.duration = 30.0;
+  s.duration = 20.0;
   const FlightRecord log = make_synthetic_flight(s);
   const auto [id, val] = split_for_validation(log, 0.3);
   StructureSelection sel;
   const Identification fit = identify_best_structure(id, val, IdentifyOptions{}, sel);
-  // Extra terms fit the noise of the identification part, not the validation part: the
-  // criterion's penalty keeps the three parameters fewer.
+  // A lag or delay the log does not have only fits noise: the criterion's penalty (p ln N)
+  // keeps the two gains alone.
   EXPECT_EQ(describe(fit.model), "paper");
   EXPECT_NEAR(fit.channels[0].value[kStiffness], 3.0, 0.15);
 }

@@ -179,9 +179,9 @@ struct StructureCandidate {
   std::string reason;
   int identified_channels = 0;
   int parameters = 0;  ///< free parameters over the identified channels
-  /// Σ over the identified channels of N ln(NRMSE²) + 2 p, with N the validation samples, NRMSE
-  /// the validation tracking-error NRMSE and p the channel's free parameters (Akaike's criterion
-  /// on the validation record; smaller is better). NaN when not fitted.
+  /// Σ over the identified channels of N ln(NRMSE²) + p ln N, with N the validation samples,
+  /// NRMSE the validation tracking-error NRMSE and p the channel's free parameters (the Bayesian
+  /// information criterion on the validation record; smaller is better). NaN when not fitted.
   double criterion = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 4> nrmse_tracking_error{
       std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
