@@ -80,18 +80,25 @@ target_include_directories(wayguide_core PUBLIC
 target_link_libraries(wayguide_core PUBLIC Eigen3::Eigen)
 target_compile_options(wayguide_core PRIVATE ${WAYGUIDE_WARNINGS})
 
-# ---- io: configuration files and result files (yaml-cpp, nlohmann_json, fmt) -----------------
-file(GLOB WAYGUIDE_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
-add_library(wayguide_io ${WAYGUIDE_IO_SOURCES})
-add_library(wayguide::io ALIAS wayguide_io)
-target_link_libraries(wayguide_io PUBLIC wayguide_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
-set_target_properties(wayguide_core PROPERTIES EXPORT_NAME core)
-set_target_properties(wayguide_io PROPERTIES EXPORT_NAME io)
-target_compile_options(wayguide_io PRIVATE ${WAYGUIDE_WARNINGS})
-# Only the file that finds the helper scripts knows the source tree's path, so nothing else is
-# rebuilt (or cached apart) for a checkout at another place.
-set_source_files_properties(src/io/helper_scripts.cpp PROPERTIES
-  COMPILE_DEFINITIONS WAYGUIDE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# ---- config: YAML with file:line:key errors, atomic writes, subprocesses ------------------------
+# Small and free of the simulator: every target may link it.
+file(GLOB WAYGUIDE_CONFIG_SOURCES CONFIGURE_DEPENDS src/config/*.cpp)
+add_library(wayguide_config ${WAYGUIDE_CONFIG_SOURCES})
+add_library(wayguide::config ALIAS wayguide_config)
+target_include_directories(wayguide_config PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(wayguide_config PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt)
+target_compile_options(wayguide_config PRIVATE ${WAYGUIDE_WARNINGS})
+
+# ---- scenario: the scenario schema, disturbances from files, the guidance registry, model and
+# mission files --------------------------------------------------------------------------------
+file(GLOB WAYGUIDE_SCENARIO_SOURCES CONFIGURE_DEPENDS src/scenario/*.cpp)
+add_library(wayguide_scenario ${WAYGUIDE_SCENARIO_SOURCES})
+add_library(wayguide::scenario ALIAS wayguide_scenario)
+target_link_libraries(wayguide_scenario PUBLIC wayguide_core wayguide_config yaml-cpp
+  nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_options(wayguide_scenario PRIVATE ${WAYGUIDE_WARNINGS})
 # The paper's scenario file is built in as the default scenario, so the two cannot drift apart.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/experiments/paper/scenario.yaml WAYGUIDE_PAPER_YAML)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc.tmp
@@ -99,7 +106,27 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc.tmp
 file(COPY_FILE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc.tmp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc ONLY_IF_DIFFERENT)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS experiments/paper/scenario.yaml)
-target_include_directories(wayguide_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(wayguide_scenario PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# ---- app: flights and their result files, result folders, campaigns and shards, interrupts ---
+file(GLOB WAYGUIDE_APPLICATION_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_library(wayguide_app ${WAYGUIDE_APPLICATION_SOURCES})
+add_library(wayguide::app ALIAS wayguide_app)
+target_link_libraries(wayguide_app PUBLIC wayguide_scenario nlohmann_json::nlohmann_json
+  Threads::Threads)
+target_compile_options(wayguide_app PRIVATE ${WAYGUIDE_WARNINGS})
+# Only the file that finds the helper scripts knows the source tree's path, so nothing else is
+# rebuilt (or cached apart) for a checkout at another place.
+set_source_files_properties(src/app/helper_scripts.cpp PROPERTIES
+  COMPILE_DEFINITIONS WAYGUIDE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# wayguide::io, the one library these three were, stays as their sum for projects that link it.
+add_library(wayguide_io INTERFACE)
+add_library(wayguide::io ALIAS wayguide_io)
+target_link_libraries(wayguide_io INTERFACE wayguide_app)
+foreach(lib IN ITEMS core config scenario app io)
+  set_target_properties(wayguide_${lib} PROPERTIES EXPORT_NAME ${lib})
+endforeach()
 
 # ---- targets that each confine one heavy dependency ------------------------------------------
 if(WAYGUIDE_WITH_MPC AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpc/CMakeLists.txt)
@@ -112,29 +139,29 @@ if(WAYGUIDE_WITH_ESTIMATORS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimators/CM
   add_subdirectory(estimators)
 endif()
 
-# ---- the application layer (commands) and the `wayguide` executable --------------------------
-# src/cli/*.cpp except main.cpp form wayguide_app, which the end-to-end tests link too. Command
+# ---- the commands (src/cli) and the `wayguide` executable --------------------------
+# src/cli/*.cpp except main.cpp form wayguide_cli, which the end-to-end tests link too. Command
 # files of optional targets guard their bodies with WAYGUIDE_HAS_<TARGET>.
 file(GLOB WAYGUIDE_APP_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 list(REMOVE_ITEM WAYGUIDE_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/main.cpp)
-add_library(wayguide_app ${WAYGUIDE_APP_SOURCES})
-target_include_directories(wayguide_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
-target_link_libraries(wayguide_app PUBLIC wayguide_io CLI11::CLI11 Threads::Threads)
-target_compile_options(wayguide_app PRIVATE ${WAYGUIDE_WARNINGS})
+add_library(wayguide_cli ${WAYGUIDE_APP_SOURCES})
+target_include_directories(wayguide_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
+target_link_libraries(wayguide_cli PUBLIC wayguide_app CLI11::CLI11 Threads::Threads)
+target_compile_options(wayguide_cli PRIVATE ${WAYGUIDE_WARNINGS})
 foreach(ext IN ITEMS mpc planners estimators)
   string(TOUPPER ${ext} ext_upper)
   if(TARGET wayguide_${ext})
-    target_link_libraries(wayguide_app PUBLIC wayguide_${ext})
-    target_compile_definitions(wayguide_app PUBLIC WAYGUIDE_HAS_${ext_upper}=1)
+    target_link_libraries(wayguide_cli PUBLIC wayguide_${ext})
+    target_compile_definitions(wayguide_cli PUBLIC WAYGUIDE_HAS_${ext_upper}=1)
   endif()
 endforeach()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/cmd_campaign.cpp)
-  target_compile_definitions(wayguide_app PUBLIC WAYGUIDE_HAS_CAMPAIGN=1)
+  target_compile_definitions(wayguide_cli PUBLIC WAYGUIDE_HAS_CAMPAIGN=1)
 endif()
 
 add_executable(wayguide src/cli/main.cpp)
-target_link_libraries(wayguide PRIVATE wayguide_app)
+target_link_libraries(wayguide PRIVATE wayguide_cli)
 target_compile_options(wayguide PRIVATE ${WAYGUIDE_WARNINGS})
 
 # ---- bash completion and man page, generated from the built command's own options -----------
@@ -155,7 +182,8 @@ add_custom_command(OUTPUT ${WAYGUIDE_DOC_OUTPUTS}
 add_custom_target(wayguide_docs ALL DEPENDS ${WAYGUIDE_DOC_OUTPUTS})
 
 # ---- install: the libraries, their headers, the command, its helper scripts, a package config --
-install(TARGETS wayguide_core wayguide_io EXPORT wayguideTargets
+install(TARGETS wayguide_core wayguide_config wayguide_scenario wayguide_app wayguide_io
+  EXPORT wayguideTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/wayguide DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${WAYGUIDE_GENERATED}/include/wayguide/version.hpp
@@ -177,7 +205,7 @@ install(FILES ${WAYGUIDE_SHARE_BUILD}/bash-completion/completions/wayguide
 if(WAYGUIDE_HELP2MAN)
   install(FILES ${WAYGUIDE_SHARE_BUILD}/man/man1/wayguide.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 endif()
-# The binary finds these as ../share/wayguide/tools beside itself (io::helper_script).
+# The binary finds these as ../share/wayguide/tools beside itself (app::helper_script).
 install(DIRECTORY tools/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wayguide/tools
   FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/wayguide)
@@ -196,7 +224,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wayguideConfig.cmake
 if(WAYGUIDE_PYTHON)
   # The extension links the static libraries, so they are compiled position-independent (the
   # executables are not; the golden test shows that -fPIC leaves the paper's flights bit-identical).
-  foreach(lib IN ITEMS core io app mpc planners estimators)
+  foreach(lib IN ITEMS core config scenario app cli mpc planners estimators)
     if(TARGET wayguide_${lib})
       set_target_properties(wayguide_${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     endif()

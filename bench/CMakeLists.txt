@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 # measures them side by side: a minimal hand-written Eigen plant with a PD loop, and MuJoCo's RK4
 # step (only where MuJoCo is installed: Debian's libmujoco-dev).
 add_executable(bench_simulator simulator_bench.cpp anchors/eigen_anchor_bench.cpp)
-target_link_libraries(bench_simulator PRIVATE wayguide_io benchmark::benchmark)
+target_link_libraries(bench_simulator PRIVATE wayguide_app benchmark::benchmark)
 # Found by header and library rather than Debian's mujocoConfig.cmake, whose imported target names
 # /usr/include/libqhull_r/ (a package libmujoco-dev does not depend on), which fails the configure.
 find_path(WAYGUIDE_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
@@ -19,7 +19,7 @@ endif()
 
 # A 10 km, 500-waypoint mission flown to its end: time per step and peak memory (bench/mission_bench.cpp).
 add_executable(bench_mission mission_bench.cpp)
-target_link_libraries(bench_mission PRIVATE wayguide_io)
+target_link_libraries(bench_mission PRIVATE wayguide_app)
 
 foreach(part IN ITEMS mpc planners estimators campaign)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)

@@ -21,11 +21,11 @@
 
 #include <fmt/format.h>
 
+#include "wayguide/app/results.hpp"
+#include "wayguide/app/run.hpp"
 #include "wayguide/guidance/agsmc.hpp"
-#include "wayguide/io/mission_file.hpp"
-#include "wayguide/io/results.hpp"
-#include "wayguide/io/run.hpp"
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/scenario/mission_file.hpp"
+#include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/disturbances.hpp"
 
 int main(int argc, char** argv) {
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
 
   // 20 rows of 25 waypoints, 20 m apart, rows 20 m apart: 500 waypoints, 499 legs of 20 m.
-  const io::GeodeticPoint home{47.397742, 8.545594, 488.0};
+  const scenario::GeodeticPoint home{47.397742, 8.545594, 488.0};
   std::vector<Waypoint> sequence;
   for (int row = 0; row < 20; ++row)
     for (int col = 0; col < 25; ++col) {
@@ -50,15 +50,15 @@ int main(int argc, char** argv) {
       w.position_g = Vector3(20.0 * c, 20.0 * row, 20.0);
       sequence.push_back(w);
     }
-  std::ofstream(dir / "mission.waypoints") << io::write_qgc_wpl(home, sequence);
+  std::ofstream(dir / "mission.waypoints") << scenario::write_qgc_wpl(home, sequence);
   std::ofstream(dir / "scenario.yaml")
       << "name: bench_mission\nwaypoints:\n  from_mission: mission.waypoints\n"
       << "reference: {max_speed: 5}\n";
-  const io::Scenario scenario = io::load_scenario((dir / "scenario.yaml").string());
+  const scenario::Scenario scenario = scenario::load_scenario((dir / "scenario.yaml").string());
 
   AgsmcGuidance guidance(AgsmcParams{}, scenario.guidance_model);
-  const std::unique_ptr<Disturbance> disturbance = io::build_disturbance(scenario);
-  std::optional<io::TimeseriesFileWriter> writer;
+  const std::unique_ptr<Disturbance> disturbance = scenario::build_disturbance(scenario);
+  std::optional<app::TimeseriesFileWriter> writer;
   if (stream) {
     std::filesystem::create_directories(*stream);
     writer.emplace(*stream / "timeseries.csv", 1);

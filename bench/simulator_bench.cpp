@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "wayguide/guidance/agsmc.hpp"
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/disturbances.hpp"
 #include "wayguide/sim/simulator.hpp"
 
@@ -13,7 +13,7 @@ using namespace wayguide;
 
 // The paper flight at a given length: steps/s = time per closed-loop step.
 void BM_PaperFlight(benchmark::State& state) {
-  io::Scenario sc = io::paper_scenario();
+  scenario::Scenario sc = scenario::paper_scenario();
   sc.sim.end.duration = static_cast<double>(state.range(0));
   const auto steps = static_cast<std::int64_t>(sc.sim.end.duration / sc.sim.step);
   for (auto _ : state) {
@@ -31,7 +31,7 @@ BENCHMARK(BM_PaperFlight)->Arg(40)->Unit(benchmark::kMillisecond);
 
 // One closed-loop step in isolation, with the same pieces simulate() calls.
 void BM_ClosedLoopStep(benchmark::State& state) {
-  const io::Scenario sc = io::paper_scenario();
+  const scenario::Scenario sc = scenario::paper_scenario();
   const MultirotorPlant plant(sc.sim.vehicle);
   const CascadedInnerLoop inner(sc.sim.vehicle, sc.sim.inner_loop);
   ReferenceFilter reference(sc.sim.reference);

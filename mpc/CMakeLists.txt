@@ -10,5 +10,5 @@ target_include_directories(wayguide_mpc
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Ipopt stays PRIVATE: no public header includes it, so users of the target never see its
 # include paths or its -DHAVE_CSTDDEF.
-target_link_libraries(wayguide_mpc PUBLIC wayguide_io wayguide_core PRIVATE PkgConfig::IPOPT)
+target_link_libraries(wayguide_mpc PUBLIC wayguide_scenario wayguide_core PRIVATE PkgConfig::IPOPT)
 target_compile_options(wayguide_mpc PRIVATE ${WAYGUIDE_WARNINGS})

@@ -12,6 +12,6 @@ target_include_directories(wayguide_planners PUBLIC
 # OMPL stays private: no public header of this target includes it.
 target_include_directories(wayguide_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(wayguide_planners
-  PUBLIC wayguide_core wayguide_io nlohmann_json::nlohmann_json yaml-cpp
+  PUBLIC wayguide_core wayguide_scenario nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE ${OMPL_LIBRARIES} Boost::boost)
 target_compile_options(wayguide_planners PRIVATE ${WAYGUIDE_WARNINGS})

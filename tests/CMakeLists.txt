@@ -1,10 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Core and io tests: the core must build and pass with Eigen alone (plus io's parsers).
-file(GLOB WAYGUIDE_CORE_TESTS CONFIGURE_DEPENDS core/*.cpp io/*.cpp)
+# The core's tests and those of the config, scenario and app layers: one folder per library.
+file(GLOB WAYGUIDE_CORE_TESTS CONFIGURE_DEPENDS core/*.cpp config/*.cpp scenario/*.cpp app/*.cpp)
 add_executable(wayguide_tests ${WAYGUIDE_CORE_TESTS})
-target_link_libraries(wayguide_tests PRIVATE wayguide_app GTest::gtest_main)
+target_link_libraries(wayguide_tests PRIVATE wayguide_cli GTest::gtest_main)
+target_include_directories(wayguide_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wayguide_tests PRIVATE
   WAYGUIDE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WAYGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "wayguide/io/campaign.hpp"
-#include "wayguide/io/campaign_shards.hpp"
+#include "wayguide/app/campaign.hpp"
+#include "wayguide/app/campaign_shards.hpp"
 
 namespace {
 
@@ -33,14 +33,14 @@ void BM_CampaignPaperAgsmc(benchmark::State& state) {
          "[{amplitude: 0.01, angular_frequency: 2}]}]\n";
   const auto registry = wayguide::cli::make_registry();
   const auto campaign =
-      wayguide::io::load_campaign((dir / "campaign.yaml").string(), false, registry);
-  wayguide::io::CampaignOptions options;
+      wayguide::app::load_campaign((dir / "campaign.yaml").string(), false, registry);
+  wayguide::app::CampaignOptions options;
   options.out_dir = dir / "out";
   options.threads = threads;
-  options.progress = wayguide::io::CampaignOptions::Progress::Never;
+  options.progress = wayguide::app::CampaignOptions::Progress::Never;
   options.write_trajectories = false;
   for (auto _ : state) {
-    const auto summary = wayguide::io::run_campaign(campaign, registry, options);
+    const auto summary = wayguide::app::run_campaign(campaign, registry, options);
     benchmark::DoNotOptimize(summary.failed);
   }
   state.counters["flights_per_s"] =
@@ -80,15 +80,15 @@ void BM_CampaignMpcWorkers(benchmark::State& state) {
          "      disturbances: [{type: sum_of_sines, random_phases: true, force: [{amplitude: 0.2, "
          "angular_frequency: 1}], torque: [{amplitude: 0.01, angular_frequency: 2}]}]\n";
   const auto campaign =
-      wayguide::io::load_campaign((dir / "campaign.yaml").string(), false, registry);
-  wayguide::io::CampaignOptions options;
+      wayguide::app::load_campaign((dir / "campaign.yaml").string(), false, registry);
+  wayguide::app::CampaignOptions options;
   options.out_dir = dir / ("j" + std::to_string(jobs));
   options.threads = 1;
-  options.progress = wayguide::io::CampaignOptions::Progress::Never;
+  options.progress = wayguide::app::CampaignOptions::Progress::Never;
   options.write_trajectories = false;
   for (auto _ : state) {
-    const auto summary = jobs == 1 ? wayguide::io::run_campaign(campaign, registry, options)
-                                   : wayguide::io::run_campaign_in_processes(
+    const auto summary = jobs == 1 ? wayguide::app::run_campaign(campaign, registry, options)
+                                   : wayguide::app::run_campaign_in_processes(
                                          campaign, WAYGUIDE_BINARY, {}, jobs, options);
     benchmark::DoNotOptimize(summary.failed);
   }

@@ -5,4 +5,4 @@ target_link_libraries(bench_identification PRIVATE wayguide_estimators benchmark
 
 # The 6-DOF identification experiment whose figures docs/identification.md quotes.
 add_executable(identification_experiment identification_experiment.cpp)
-target_link_libraries(identification_experiment PRIVATE wayguide_estimators wayguide_io)
+target_link_libraries(identification_experiment PRIVATE wayguide_estimators wayguide_app)

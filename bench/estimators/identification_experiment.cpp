@@ -15,11 +15,11 @@ using wayguide::estimators::testing::excitation_flight;
 using wayguide::estimators::testing::ExcitationFlight;
 
 static RunResult fly(const ReducedModelGains& m, const Eigen::Vector3d& k0) {
-  io::Scenario sc = io::paper_scenario();
+  scenario::Scenario sc = scenario::paper_scenario();
   AgsmcParams p;
   p.kappa0 = k0;
   AgsmcGuidance g(p, m);
-  auto d = io::build_disturbance(sc);
+  auto d = scenario::build_disturbance(sc);
   return simulate(sc.sim, g, *d);
 }
 

@@ -20,7 +20,7 @@ struct Forest {
 const Forest& forest() {
   static const Forest f = [] {
     register_scenario_keys();
-    const io::Scenario s = io::load_scenario(WAYGUIDE_FOREST_SCENARIO);
+    const scenario::Scenario s = scenario::load_scenario(WAYGUIDE_FOREST_SCENARIO);
     Forest out;
     out.problem = problem_from_scenario(s, out.options);
     return out;

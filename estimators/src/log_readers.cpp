@@ -173,7 +173,7 @@ void ColumnMapping::validate() const {
 ColumnMapping mapping_preset(const std::string& name) {
   ColumnMapping m;
   if (name == "wayguide") {
-    // timeseries.csv of `wayguide run` (src/io/results.cpp, docs/files.md); the names of older
+    // timeseries.csv of `wayguide run` (src/app/results.cpp, docs/files.md); the names of older
     // files (cmd_x[m], ...) are read too, units in brackets ignored. The heading is the third
     // 1-2-3 angle and its rate is derived (ψ̇ ≠ ω_z at a tilt).
     m.ignore_units_in_names = true;

@@ -7,7 +7,7 @@
 namespace wayguide::mpc {
 namespace {
 
-int read_int(io::YamlMap& m, const std::string& key, int fallback, int max) {
+int read_int(config::YamlMap& m, const std::string& key, int fallback, int max) {
   const std::uint64_t v = m.unsigned_integer(key, static_cast<std::uint64_t>(fallback));
   if (v > static_cast<std::uint64_t>(max)) m.fail(key, "must be <= " + std::to_string(max));
   return static_cast<int>(v);
@@ -15,7 +15,7 @@ int read_int(io::YamlMap& m, const std::string& key, int fallback, int max) {
 
 }  // namespace
 
-MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
+MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext& context,
                           bool disturbance_observer) {
   MpcParams p = disturbance_observer ? MpcParams::offset_free() : MpcParams{};
   // Thrust defaults scale with the vehicle: keep a fifth of hover as the least vertical thrust
@@ -30,7 +30,7 @@ MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
   p.attitude_lag = map.boolean("attitude_lag", p.attitude_lag);
   p.attitude_time_constant = map.positive("attitude_time_constant", p.attitude_time_constant);
 
-  io::YamlMap w = map.map("weights");
+  config::YamlMap w = map.map("weights");
   p.weights.tracking = w.vector("tracking", p.weights.tracking, 4);
   p.weights.rate_tracking = w.vector("rate_tracking", p.weights.rate_tracking, 4);
   p.weights.command_rate = w.vector("command_rate", p.weights.command_rate, 4);
@@ -39,7 +39,7 @@ MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
   p.weights.obstacle_slack = w.positive("obstacle_slack", p.weights.obstacle_slack);
   w.finish();
 
-  io::YamlMap c = map.map("constraints");
+  config::YamlMap c = map.map("constraints");
   p.constraints.max_tilt = c.positive("max_tilt", p.constraints.max_tilt);
   p.constraints.min_thrust = c.nonnegative("min_thrust", p.constraints.min_thrust);
   p.constraints.max_thrust = c.positive("max_thrust", p.constraints.max_thrust);
@@ -53,7 +53,7 @@ MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
   p.constraints.ignore_boxes = c.boolean("ignore_boxes", p.constraints.ignore_boxes);
   c.finish();
 
-  io::YamlMap s = map.map("solver");
+  config::YamlMap s = map.map("solver");
   MpcSolverOptions& o = p.solver;
   o.max_iterations = read_int(s, "max_iterations", o.max_iterations, 100000);
   o.max_cpu_time = s.positive("max_cpu_time", o.max_cpu_time);
@@ -72,7 +72,7 @@ MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
   s.finish();
 
   if (disturbance_observer) {
-    io::YamlMap b = map.map("observer");
+    config::YamlMap b = map.map("observer");
     p.observer.disturbance_noise = b.vector("disturbance_noise", p.observer.disturbance_noise, 4);
     p.observer.position_noise = b.positive("position_noise", p.observer.position_noise);
     p.observer.velocity_noise = b.positive("velocity_noise", p.observer.velocity_noise);
@@ -87,10 +87,10 @@ MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
   return p;
 }
 
-void register_mpc_guidance(io::GuidanceRegistry& registry) {
+void register_mpc_guidance(scenario::GuidanceRegistry& registry) {
   const auto builder = [](bool observer, const char* name) {
-    return [observer, name](io::YamlMap& map,
-                            const io::GuidanceContext& ctx) -> std::unique_ptr<Guidance> {
+    return [observer, name](config::YamlMap& map,
+                            const scenario::GuidanceContext& ctx) -> std::unique_ptr<Guidance> {
       const MpcParams params = read_mpc_params(map, ctx, observer);
       MpcVehicle vehicle;
       vehicle.mass = ctx.vehicle_mass;

@@ -1,4 +1,5 @@
 #include "wayguide/planners/plan.hpp"
+#include "wayguide/scenario/environment_json.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -8,7 +9,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "wayguide/io/run.hpp"
 #include "wayguide/planners/clearance.hpp"
 
 namespace wayguide::planners {
@@ -339,7 +339,7 @@ nlohmann::json plan_json(const PlanProblem& problem, const PlanResult& result, b
   using nlohmann::json;
   const auto vec = [](const Vector3& p) { return json::array({p.x(), p.y(), p.z()}); };
   // The environment as a run's obstacles.json holds it, then the plan's own keys.
-  json j = io::environment_json(problem.environment);
+  json j = scenario::environment_json(problem.environment);
   j["start"] = {{"position", vec(problem.start.position_g)}, {"heading", problem.start.heading}};
   json places = json::array();
   for (std::size_t i = 0; i < problem.places.size(); ++i) {

@@ -1,4 +1,5 @@
 #include "wayguide/planners/scenario_planning.hpp"
+#include "wayguide/config/number_format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +10,7 @@
 
 #include <fmt/format.h>
 
-#include "wayguide/io/results.hpp"
-#include "wayguide/io/yaml_util.hpp"
+#include "wayguide/config/yaml_util.hpp"
 
 namespace wayguide::planners {
 namespace {
@@ -19,17 +19,17 @@ Place read_place(const YAML::Node& item, const std::string& file, std::size_t in
   const std::string path = "places.list[" + std::to_string(index) + "]";
   Place place;
   if (item.IsSequence()) {
-    io::YamlMap context(YAML::Node(YAML::NodeType::Map), file, path);
+    config::YamlMap context(YAML::Node(YAML::NodeType::Map), file, path);
     const std::string where = context.where(item) + ": " + path;
     if (item.size() != 4)
-      throw io::ConfigError(where + ": a place is [x, y, z, psi] or {name, position, heading}");
+      throw config::ConfigError(where + ": a place is [x, y, z, psi] or {name, position, heading}");
     for (std::size_t j = 0; j < 3; ++j)
       place.pose.position_g[static_cast<Eigen::Index>(j)] =
-          io::parse_number(item[j], where + "[" + std::to_string(j) + "]");
-    place.pose.heading = io::parse_number(item[3], where + "[3]");
+          config::parse_number(item[j], where + "[" + std::to_string(j) + "]");
+    place.pose.heading = config::parse_number(item[3], where + "[3]");
     return place;
   }
-  io::YamlMap map(item, file, path);
+  config::YamlMap map(item, file, path);
   if (!item.IsMap()) map.fail_here("a place is [x, y, z, psi] or {name, position, heading}");
   place.name = map.string("name", "");
   if (!map.has("position")) map.fail_here("a place needs a position [x, y, z]");
@@ -43,18 +43,18 @@ Place read_place(const YAML::Node& item, const std::string& file, std::size_t in
 }  // namespace
 
 void register_scenario_keys() {
-  io::allow_extra_scenario_key("places");
-  io::allow_extra_scenario_key("planning");
+  scenario::allow_extra_scenario_key("places");
+  scenario::allow_extra_scenario_key("planning");
 }
 
-bool has_places(const io::Scenario& scenario) {
+bool has_places(const scenario::Scenario& scenario) {
   return scenario.extra && scenario.extra.IsMap() && scenario.extra["places"].IsDefined();
 }
 
-PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& options) {
+PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOptions& options) {
   const std::string& file = scenario.file;
   YAML::Node places_node = scenario.extra["places"];
-  io::YamlMap places(places_node, file, "places");
+  config::YamlMap places(places_node, file, "places");
   if (!places_node.IsMap()) places.fail_here("expected a mapping with `list` or `mission_file`");
   if (!scenario.sim.waypoints.empty())
     places.fail_here(
@@ -72,7 +72,7 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
   if (has_list == has_file)
     places.fail_here(has_list ? "give either places.list or places.mission_file, not both"
                               : "give places.list or places.mission_file");
-  const io::ScenarioLimits& limits = scenario.limits;
+  const scenario::ScenarioLimits& limits = scenario.limits;
   if (has_list) {
     const std::vector<YAML::Node> items = places.sequence("list");
     for (std::size_t i = 0; i < items.size(); ++i) {
@@ -80,8 +80,8 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
       const double distance =
           (problem.places.back().pose.position_g - problem.start.position_g).norm();
       if (!(distance <= limits.max_place_distance)) {
-        const io::YamlMap context(YAML::Node(YAML::NodeType::Map), file, "places");
-        throw io::ConfigError(fmt::format(
+        const config::YamlMap context(YAML::Node(YAML::NodeType::Map), file, "places");
+        throw config::ConfigError(fmt::format(
             "{}: places.list[{}]: {:.6g} m from the start, more than limits.max_place_distance = "
             "{} m (raise it in the scenario's limits section to allow more)",
             context.where(items[i]), i, distance, limits.max_place_distance));
@@ -93,8 +93,8 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
     if (mission.is_relative()) mission = std::filesystem::path(scenario.directory) / mission;
     try {
       GroundStationMission m =
-          io::read_mission_file(mission.string(), limits.max_place_distance,
-                                static_cast<std::size_t>(limits.max_waypoints));
+          scenario::read_mission_file(mission.string(), limits.max_place_distance,
+                                      static_cast<std::size_t>(limits.max_waypoints));
       problem.places = std::move(m.places);
       problem.home = m.home;
       for (const std::string& warning : m.warnings)
@@ -129,7 +129,7 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
   const YAML::Node planning_node = scenario.extra["planning"].IsDefined()
                                        ? scenario.extra["planning"]
                                        : YAML::Node(YAML::NodeType::Map);
-  io::YamlMap planning(planning_node, file, "planning");
+  config::YamlMap planning(planning_node, file, "planning");
   ConnectorParams& c = options.connector;
   try {
     c.planner = planner_kind_from_string(
@@ -172,43 +172,43 @@ PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& opt
   return problem;
 }
 
-PlanResult plan_scenario(io::Scenario& scenario) {
+PlanResult plan_scenario(scenario::Scenario& scenario) {
   PlanOptions options;
   const PlanProblem problem = problem_from_scenario(scenario, options);
   return plan_scenario(scenario, problem, options);
 }
 
-PlanResult plan_scenario(io::Scenario& scenario, const PlanProblem& problem,
+PlanResult plan_scenario(scenario::Scenario& scenario, const PlanProblem& problem,
                          const PlanOptions& options) {
   PlanResult result;
   try {
     result = plan_mission(problem, options);
   } catch (const std::invalid_argument& e) {
-    throw io::ConfigError(scenario.file + ": " + e.what());
+    throw config::ConfigError(scenario.file + ": " + e.what());
   } catch (const UnreachableError& e) {
-    throw io::ConfigError(scenario.file + ": " + e.what());
+    throw config::ConfigError(scenario.file + ": " + e.what());
   }
   scenario.sim.waypoints = result.waypoints();
   try {
     scenario.sim.validate();
   } catch (const std::invalid_argument& e) {
-    throw io::ConfigError(scenario.file + ": " + e.what());
+    throw config::ConfigError(scenario.file + ": " + e.what());
   }
   return result;
 }
 
-std::string mission_scenario_yaml(const io::Scenario& scenario, const PlanResult& result) {
+std::string mission_scenario_yaml(const scenario::Scenario& scenario, const PlanResult& result) {
   if (scenario.file == "<built-in>")
     throw std::invalid_argument("a mission file is written from a scenario file");
-  YAML::Node root = io::load_yaml_file(scenario.file);
+  YAML::Node root = config::load_yaml_file(scenario.file);
   root.remove("places");
   root.remove("planning");
   YAML::Node list(YAML::NodeType::Sequence);
   for (const SequenceWaypoint& w : result.sequence) {
     YAML::Node item(YAML::NodeType::Sequence);
     item.SetStyle(YAML::EmitterStyle::Flow);
-    for (int k = 0; k < 3; ++k) item.push_back(io::format_number(w.waypoint.position_g[k]));
-    item.push_back(io::format_number(w.waypoint.heading));
+    for (int k = 0; k < 3; ++k) item.push_back(config::format_number(w.waypoint.position_g[k]));
+    item.push_back(config::format_number(w.waypoint.heading));
     list.push_back(item);
   }
   if (!root["waypoints"] || !root["waypoints"].IsMap())
@@ -226,7 +226,7 @@ std::string mission_scenario_yaml(const io::Scenario& scenario, const PlanResult
   std::ostringstream text;
   text << "# Planned by `wayguide plan` from " << scenario.file << " (planner " << result.planner
        << ", seed " << result.seed << ", " << (result.exact ? "exact" : "heuristic") << " order, "
-       << result.sequence.size() << " waypoints, " << io::format_number(result.total_length)
+       << result.sequence.size() << " waypoints, " << config::format_number(result.total_length)
        << " m).\n# Fly it with `wayguide run <this file>`.\n"
        << out.c_str() << "\n";
   return text.str();

@@ -26,13 +26,13 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "wayguide/io/campaign.hpp"
-#include "wayguide/io/guidance_registry.hpp"
-#include "wayguide/io/results.hpp"
-#include "wayguide/io/run.hpp"
-#include "wayguide/io/scenario.hpp"
-#include "wayguide/io/yaml_util.hpp"
+#include "wayguide/app/campaign.hpp"
+#include "wayguide/app/results.hpp"
+#include "wayguide/app/run.hpp"
+#include "wayguide/config/yaml_util.hpp"
 #include "wayguide/math/rotation.hpp"
+#include "wayguide/scenario/guidance_registry.hpp"
+#include "wayguide/scenario/scenario.hpp"
 
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 #include "wayguide/estimators/identify.hpp"
@@ -123,20 +123,20 @@ py::object from_yaml(const YAML::Node& node) {
 struct ScenarioHandle {
   std::string text;
   std::vector<std::pair<std::string, YAML::Node>> overrides;
-  io::Scenario scenario;
+  scenario::Scenario scenario;
   bool built_in = false;
 
   YAML::Node tree() const {
     YAML::Node root = YAML::Load(text);
     for (const auto& [path, value] : overrides)
-      io::set_yaml_path(root, path, YAML::Clone(value), scenario.file);
+      app::set_yaml_path(root, path, YAML::Clone(value), scenario.file);
     return root;
   }
 };
 
 ScenarioHandle load_scenario_handle(const std::string& file) {
   ScenarioHandle h;
-  h.scenario = io::load_scenario(file);  // the command's own path, with its messages
+  h.scenario = scenario::load_scenario(file);  // the command's own path, with its messages
   std::ifstream in(file);
   std::stringstream text;
   text << in.rdbuf();
@@ -147,7 +147,7 @@ ScenarioHandle load_scenario_handle(const std::string& file) {
 ScenarioHandle paper_scenario_handle() {
   ScenarioHandle h;
   h.text = kPaperScenarioYaml;
-  h.scenario = io::paper_scenario();
+  h.scenario = scenario::paper_scenario();
   h.built_in = true;
   return h;
 }
@@ -155,7 +155,7 @@ ScenarioHandle paper_scenario_handle() {
 void set_in_scenario(ScenarioHandle& h, const std::string& path, const py::handle& value) {
   ScenarioHandle edited = h;
   edited.overrides.emplace_back(path, to_yaml(value));
-  io::Scenario parsed = io::parse_scenario_node(edited.tree(), h.scenario.file);
+  scenario::Scenario parsed = scenario::parse_scenario_node(edited.tree(), h.scenario.file);
   if (h.built_in) parsed.directory = ".";
   h.overrides = std::move(edited.overrides);
   h.scenario = std::move(parsed);
@@ -300,34 +300,34 @@ class PythonGuidance final : public Guidance {
 
 /// A registry builder that calls `factory(**params)` (params from the scenario's
 /// guidance.<name> mapping) for every run: each run has its own law object.
-io::GuidanceBuilder python_builder(py::object factory, const std::string& name) {
+scenario::GuidanceBuilder python_builder(py::object factory, const std::string& name) {
   // Called with the GIL held; the builder's copy of the factory is released with it held too.
   std::shared_ptr<py::object> holder(new py::object(std::move(factory)), [](py::object* p) {
     py::gil_scoped_acquire gil;
     delete p;
   });
-  return
-      [holder, name](io::YamlMap& params, const io::GuidanceContext&) -> std::unique_ptr<Guidance> {
-        std::vector<std::pair<std::string, YAML::Node>> values;
-        const YAML::Node& node = params.yaml();
-        if (node && node.IsMap())
-          for (const auto& item : node)
-            values.emplace_back(item.first.Scalar(), params.node(item.first.Scalar()));
-        std::string error;
-        {
-          py::gil_scoped_acquire gil;
-          try {
-            py::dict kwargs;
-            for (const auto& [key, value] : values) kwargs[py::str(key)] = from_yaml(value);
-            py::object law = (*holder)(**kwargs);
-            return std::make_unique<PythonGuidance>(std::move(law), name);
-          } catch (py::error_already_set& e) {
-            error = e.what();
-          }
-        }
-        throw io::ConfigError(params.file() + ": " + params.path() +
+  return [holder, name](config::YamlMap& params,
+                        const scenario::GuidanceContext&) -> std::unique_ptr<Guidance> {
+    std::vector<std::pair<std::string, YAML::Node>> values;
+    const YAML::Node& node = params.yaml();
+    if (node && node.IsMap())
+      for (const auto& item : node)
+        values.emplace_back(item.first.Scalar(), params.node(item.first.Scalar()));
+    std::string error;
+    {
+      py::gil_scoped_acquire gil;
+      try {
+        py::dict kwargs;
+        for (const auto& [key, value] : values) kwargs[py::str(key)] = from_yaml(value);
+        py::object law = (*holder)(**kwargs);
+        return std::make_unique<PythonGuidance>(std::move(law), name);
+      } catch (py::error_already_set& e) {
+        error = e.what();
+      }
+    }
+    throw config::ConfigError(params.file() + ": " + params.path() +
                               ": the Python guidance law could not be made: " + error);
-      };
+  };
 }
 
 // ---- flights -----------------------------------------------------------------------------------
@@ -370,7 +370,7 @@ std::pair<std::vector<std::string>, std::vector<std::vector<double>>> parse_colu
 
 py::dict run_flight(const ScenarioHandle& handle, const py::object& guidance, bool timeseries,
                     bool reproducible) {
-  io::GuidanceRegistry registry = cli::make_registry();
+  scenario::GuidanceRegistry registry = cli::make_registry();
   std::string name;
   if (py::isinstance<py::str>(guidance)) {
     name = guidance.cast<std::string>();
@@ -380,23 +380,25 @@ py::dict run_flight(const ScenarioHandle& handle, const py::object& guidance, bo
     // the scenario may not give any).
     auto taken = std::make_shared<std::unique_ptr<Guidance>>(
         std::make_unique<PythonGuidance>(guidance, name));
-    registry.add(name, "a guidance law written in Python",
-                 [taken](io::YamlMap&, const io::GuidanceContext&) -> std::unique_ptr<Guidance> {
-                   if (!*taken) throw io::ConfigError("the Python guidance law was already used");
-                   return std::move(*taken);
-                 });
+    registry.add(
+        name, "a guidance law written in Python",
+        [taken](config::YamlMap&, const scenario::GuidanceContext&) -> std::unique_ptr<Guidance> {
+          if (!*taken) throw config::ConfigError("the Python guidance law was already used");
+          return std::move(*taken);
+        });
   }
-  io::Scenario scenario = handle.scenario;
+  scenario::Scenario scenario = handle.scenario;
   std::string metrics;
   std::string csv;
   std::string status;
   {
     py::gil_scoped_release release;
     cli::prepare_scenario(scenario);
-    io::TimeseriesRecorder recorder;
+    app::TimeseriesRecorder recorder;
     const RunResult result =
-        io::run_guidance(scenario, name, registry, timeseries ? &recorder : nullptr);
-    metrics = io::metrics_json(scenario.name, name, scenario.sim.seed, result, reproducible).dump();
+        app::run_guidance(scenario, name, registry, timeseries ? &recorder : nullptr);
+    metrics =
+        app::metrics_json(scenario.name, name, scenario.sim.seed, result, reproducible).dump();
     status = to_string(result.status);
     if (timeseries) csv = recorder.csv();
   }
@@ -422,7 +424,7 @@ py::dict run_flight(const ScenarioHandle& handle, const py::object& guidance, bo
 
 py::dict run_campaign(const py::object& source, unsigned jobs, bool quick,
                       const std::string& out_dir, const py::dict& laws, bool trajectories) {
-  io::GuidanceRegistry registry = cli::make_registry();
+  scenario::GuidanceRegistry registry = cli::make_registry();
   for (const auto& item : laws) {
     const std::string name = py::str(item.first).cast<std::string>();
     registry.add(name, "a guidance law written in Python",
@@ -433,20 +435,20 @@ py::dict run_campaign(const py::object& source, unsigned jobs, bool quick,
   if (py::isinstance<py::dict>(source)) tree = to_yaml(source);
   else file = py::str(source).cast<std::string>();
 
-  io::CampaignSummary summary;
+  app::CampaignSummary summary;
   std::size_t combinations = 0;
   {
     py::gil_scoped_release release;
-    const io::Campaign campaign = file ? io::load_campaign(*file, quick, registry)
-                                       : io::parse_campaign(tree, "<dict>", quick, registry);
+    const app::Campaign campaign = file ? app::load_campaign(*file, quick, registry)
+                                        : app::parse_campaign(tree, "<dict>", quick, registry);
     combinations = campaign.combinations.size();
-    io::CampaignOptions options;
+    app::CampaignOptions options;
     options.out_dir = out_dir;
     options.threads = std::max(1u, jobs);
-    options.progress = io::CampaignOptions::Progress::Never;
+    options.progress = app::CampaignOptions::Progress::Never;
     options.write_trajectories = trajectories;
-    options.prepare = [](io::Scenario& sc) { cli::prepare_scenario(sc); };
-    summary = io::run_campaign(campaign, registry, options);
+    options.prepare = [](scenario::Scenario& sc) { cli::prepare_scenario(sc); };
+    summary = app::run_campaign(campaign, registry, options);
   }
   py::dict out;
   out["total"] = summary.total;
@@ -518,10 +520,10 @@ py::object identify(const std::string& log, const std::string& format_in, const 
 
 #ifdef WAYGUIDE_HAS_PLANNERS
 Eigen::MatrixXd plan(const ScenarioHandle& handle) {
-  io::Scenario scenario = handle.scenario;
+  scenario::Scenario scenario = handle.scenario;
   py::gil_scoped_release release;
   if (!planners::has_places(scenario))
-    throw io::ConfigError(scenario.file + ": the scenario has no `places:` to plan");
+    throw config::ConfigError(scenario.file + ": the scenario has no `places:` to plan");
   const planners::PlanResult result = planners::plan_scenario(scenario);
   return waypoint_matrix(result.waypoints());
 }
@@ -535,12 +537,12 @@ PYBIND11_MODULE(_wayguide, m) {
   using namespace wayguide::python;
   m.doc() = "wayguide's C++ core; use the `wayguide` package";
 
-  static py::exception<io::ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
+  static py::exception<config::ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
   static py::exception<PythonGuidanceError> guidance_error(m, "GuidanceError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const io::ConfigError& e) {
+    } catch (const config::ConfigError& e) {
       config_error(e.what());
     } catch (const PythonGuidanceError& e) {
       guidance_error(e.what());
@@ -605,13 +607,13 @@ PYBIND11_MODULE(_wayguide, m) {
   m.def("_campaign", &run_campaign, py::arg("source"), py::arg("jobs"), py::arg("quick"),
         py::arg("out"), py::arg("laws"), py::arg("trajectories"));
   m.def("guidance_laws", [] {
-    const io::GuidanceRegistry registry = cli::make_registry();
+    const scenario::GuidanceRegistry registry = cli::make_registry();
     py::dict out;
     for (const std::string& name : registry.names())
       out[py::str(name)] = registry.description(name);
     return out;
   });
-  m.def("_timeseries_columns", [] { return io::timeseries_columns(); });
+  m.def("_timeseries_columns", [] { return app::timeseries_columns(); });
 #ifdef WAYGUIDE_HAS_ESTIMATORS
   m.def("_identify", &identify, py::arg("log"), py::arg("format"), py::arg("model"),
         py::arg("delay"), py::arg("lag"), py::arg("window"), py::arg("detect_motion"),

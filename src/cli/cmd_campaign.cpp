@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "wayguide/io/campaign.hpp"
-#include "wayguide/io/campaign_shards.hpp"
-#include "wayguide/io/run.hpp"
+#include "wayguide/app/campaign.hpp"
+#include "wayguide/app/campaign_shards.hpp"
+#include "wayguide/app/run.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -37,11 +37,11 @@ struct MergeArgs {
 
 // Threads share one process, and with it the MPC's process-wide solver lock: worker processes
 // give each MPC flight its own.
-bool use_processes(const CampaignArgs& args, const io::Campaign& campaign,
-                   const io::GuidanceRegistry& registry, unsigned threads) {
+bool use_processes(const CampaignArgs& args, const app::Campaign& campaign,
+                   const scenario::GuidanceRegistry& registry, unsigned threads) {
   if (args.parallel == "threads" || threads <= 1) return false;
   if (args.parallel == "processes") return true;
-  return std::any_of(campaign.runs.begin(), campaign.runs.end(), [&](const io::CampaignRun& r) {
+  return std::any_of(campaign.runs.begin(), campaign.runs.end(), [&](const app::CampaignRun& r) {
     return registry.process_serialized(r.method);
   });
 }
@@ -49,15 +49,15 @@ bool use_processes(const CampaignArgs& args, const io::Campaign& campaign,
 int run(const CampaignArgs& args) {
   if (args.file.empty())
     throw CLI::RequiredError("file (a campaign YAML file, or the command `merge`)");
-  std::optional<io::ShardSpec> shard;
-  if (!args.shard.empty()) shard = io::parse_shard(args.shard);
+  std::optional<app::ShardSpec> shard;
+  if (!args.shard.empty()) shard = app::parse_shard(args.shard);
   if (shard && args.parallel == "processes")
     throw std::invalid_argument(
         "--shard flies one share of the runs in this process: give it -j N threads, or run "
         "several shards");
-  const io::GuidanceRegistry registry = make_registry();
-  const io::Campaign campaign = io::load_campaign(args.file, args.quick, registry);
-  io::CampaignOptions options;
+  const scenario::GuidanceRegistry registry = make_registry();
+  const app::Campaign campaign = app::load_campaign(args.file, args.quick, registry);
+  app::CampaignOptions options;
   options.out_dir = args.common.out.empty()
                         ? std::filesystem::path("results") /
                               folder_name(campaign.name + (args.quick ? "-quick" : "") +
@@ -68,21 +68,21 @@ int run(const CampaignArgs& args) {
   options.threads = args.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : args.jobs;
   options.resume = args.resume;
   options.write_trajectories = !args.no_trajectories;
-  options.progress = !args.common.show_progress()       ? io::CampaignOptions::Progress::Never
-                     : args.common.progress == "always" ? io::CampaignOptions::Progress::Always
-                                                        : io::CampaignOptions::Progress::Auto;
-  options.prepare = [](io::Scenario& sc) { prepare_scenario(sc); };
+  options.progress = !args.common.show_progress()       ? app::CampaignOptions::Progress::Never
+                     : args.common.progress == "always" ? app::CampaignOptions::Progress::Always
+                                                        : app::CampaignOptions::Progress::Auto;
+  options.prepare = [](scenario::Scenario& sc) { prepare_scenario(sc); };
   const bool processes = !shard && use_processes(args, campaign, registry, options.threads);
   std::size_t runs = campaign.runs.size();
   if (shard)
     runs = static_cast<std::size_t>(
         std::count_if(campaign.runs.begin(), campaign.runs.end(),
-                      [&](const io::CampaignRun& r) { return io::in_shard(r.index, *shard); }));
+                      [&](const app::CampaignRun& r) { return app::in_shard(r.index, *shard); }));
   std::ostringstream head;
   head << "campaign '" << campaign.name << "'" << (args.quick ? " (quick)" : "");
   if (shard)
     head << ", shard " << shard->index << "/" << shard->count << " (hash "
-         << io::campaign_hash(campaign) << "): " << runs << " of " << campaign.runs.size();
+         << app::campaign_hash(campaign) << "): " << runs << " of " << campaign.runs.size();
   else head << ": " << runs;
   head << " runs (" << campaign.combinations.size() << " scenario/setting combinations), "
        << options.threads
@@ -95,16 +95,16 @@ int run(const CampaignArgs& args) {
       std::cout << c.scenario << "\t" << c.setting << "\n";
     return 0;
   }
-  io::CampaignSummary s;
+  app::CampaignSummary s;
   if (shard) {
-    s = io::run_campaign_shard(campaign, *shard, registry, options);
+    s = app::run_campaign_shard(campaign, *shard, registry, options);
   } else if (processes) {
     std::vector<std::string> selection;
     if (args.quick) selection.emplace_back("--quick");
-    s = io::run_campaign_in_processes(campaign, std::filesystem::read_symlink("/proc/self/exe"),
-                                      selection, options.threads, options);
+    s = app::run_campaign_in_processes(campaign, std::filesystem::read_symlink("/proc/self/exe"),
+                                       selection, options.threads, options);
   } else {
-    s = io::run_campaign(campaign, registry, options);
+    s = app::run_campaign(campaign, registry, options);
   }
   report_written(args.common, options.out_dir);
   // The result (stdout): what was flown and where its rows are.
@@ -114,20 +114,20 @@ int run(const CampaignArgs& args) {
               << (options.out_dir / "runs.csv").string() << "\n";
   // A shard holds a share of the runs: its tables would mislead; the merged folder gets them.
   if (!shard && !args.common.no_plots) {
-    io::make_campaign_report(options.out_dir, args.common.quiet);
+    app::make_campaign_report(options.out_dir, args.common.quiet);
   }
   return 0;
 }
 
 int merge(const MergeArgs& args) {
   std::vector<std::filesystem::path> dirs(args.dirs.begin(), args.dirs.end());
-  const io::MergeSummary s = io::merge_campaign_shards(dirs, args.common.out);
+  const app::MergeSummary s = app::merge_campaign_shards(dirs, args.common.out);
   report_written(args.common, args.common.out);
   if (!args.common.quiet)
     std::cout << "merged " << s.shards << " shard" << (s.shards == 1 ? "" : "s") << ": " << s.total
               << " runs, " << s.failed << " not completed; "
               << (std::filesystem::path(args.common.out) / "runs.csv").string() << "\n";
-  if (!args.common.no_plots) io::make_campaign_report(args.common.out, args.common.quiet);
+  if (!args.common.no_plots) app::make_campaign_report(args.common.out, args.common.quiet);
   return 0;
 }
 

@@ -15,16 +15,16 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "wayguide/app/helper_scripts.hpp"
+#include "wayguide/app/manifest.hpp"
+#include "wayguide/app/result_folder.hpp"
+#include "wayguide/config/atomic_file.hpp"
+#include "wayguide/config/yaml_util.hpp"
 #include "wayguide/estimators/identify.hpp"
 #include "wayguide/estimators/log_readers.hpp"
 #include "wayguide/estimators/preprocess.hpp"
 #include "wayguide/estimators/report.hpp"
 #include "wayguide/estimators/ulog.hpp"
-#include "wayguide/io/atomic_file.hpp"
-#include "wayguide/io/manifest.hpp"
-#include "wayguide/io/result_folder.hpp"
-#include "wayguide/io/subprocess.hpp"
-#include "wayguide/io/yaml_util.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -87,27 +87,6 @@ est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std
 }
 
 // DIR/figures/ from the files just written (tools/plot_identify.py); a warning when it cannot.
-void plot(const std::string& out, bool quiet) {
-  const std::filesystem::path script = io::helper_script("plot_identify.py");
-  if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) {
-    std::cerr << "wayguide: warning: no figures: /usr/bin/python3 or tools/plot_identify.py is "
-                 "missing\n";
-    return;
-  }
-  int rc = 0;
-  try {
-    std::vector<std::string> argv = {"/usr/bin/python3", script.string(), out};
-    if (quiet) argv.emplace_back("--quiet");  // its progress only: its errors still show
-    rc = io::run_program(argv);
-  } catch (const std::exception& e) {
-    std::cerr << "wayguide: warning: the figures were not drawn: " << e.what() << "\n";
-    return;
-  }
-  if (rc != 0)
-    std::cerr << "wayguide: warning: the figures were not drawn (" << script << " exited with "
-              << rc << "); model.yaml and the CSV files are complete\n";
-}
-
 /// "3.1 ± 0.2", or "3.1 (no standard error)" where none was computed.
 std::string with_error(double value, double error) {
   std::ostringstream o;
@@ -184,7 +163,7 @@ std::vector<std::filesystem::path> earlier_identification(const std::filesystem:
   if (!fs::is_directory(dir, ec)) return owned;
   for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
     const fs::path name = entry.path().filename();
-    if (io::is_leftover_of_a_writer(name)) continue;
+    if (app::is_leftover_of_a_writer(name)) continue;
     if (entry.is_directory() && name == "figures") {
       for (const fs::directory_entry& f : fs::directory_iterator(entry.path()))
         if (f.is_regular_file()) owned.push_back(f.path());
@@ -194,9 +173,9 @@ std::vector<std::filesystem::path> earlier_identification(const std::filesystem:
       owned.push_back(entry.path());
       continue;
     }
-    throw io::ConfigError("identify: the output folder '" + dir.string() + "' holds '" +
-                          name.string() +
-                          "', which is not an identification's result: choose another folder (-o)");
+    throw config::ConfigError(
+        "identify: the output folder '" + dir.string() + "' holds '" + name.string() +
+        "', which is not an identification's result: choose another folder (-o)");
   }
   return owned;
 }
@@ -293,7 +272,7 @@ int identify(const IdentifyArgs& a, bool& writing) {
   est::ReportContext ctx{a.log, format, a.validate};
   auto outputs = est::render_outputs(fit, ctx);
   {
-    io::Manifest manifest;
+    app::Manifest manifest;
     manifest.command = "identify";
     manifest.extra["log"] = a.log;
     manifest.extra["format"] = format;
@@ -301,14 +280,14 @@ int identify(const IdentifyArgs& a, bool& writing) {
     manifest.extra["structure"] = est::describe(fit.model);
     if (!a.validate.empty()) manifest.extra["validate"] = a.validate;
     if (!a.rho_from.empty()) manifest.extra["rho_from"] = a.rho_from;
-    outputs["manifest.json"] = io::manifest_json(manifest);
+    outputs["manifest.json"] = app::manifest_json(manifest);
   }
   if (automatic) outputs.merge(est::selection_outputs(selection));
   const std::string out = a.common.out;
   // All files are written whole before any is renamed into place: a full disk changes nothing
-  // and leaves no temporary (io::write_files_together's message says what it did).
+  // and leaves no temporary (config::write_files_together's message says what it did).
   writing = true;
-  io::write_files_together(out, outputs);
+  config::write_files_together(out, outputs);
   // What an earlier identification wrote and this one did not (other_flight.csv without
   // --validate): gone, so that the folder holds one identification.
   for (const std::filesystem::path& p : earlier) {
@@ -340,7 +319,9 @@ int identify(const IdentifyArgs& a, bool& writing) {
               << "; raw max |d^| " << d.rho_max << ")\n";
     std::cerr << "wrote " << out << "/model.yaml\n";
   }
-  if (!a.common.no_plots) plot(out, a.common.quiet);
+  if (!a.common.no_plots)
+    app::run_plotting_script("plot_identify.py", {out}, "model.yaml and the CSV files",
+                             a.common.quiet);
   report_written(a.common, out);
   return 0;
 }
@@ -428,7 +409,7 @@ void add_identify_command(CLI::App& app) {
       // A log or an option that cannot be used is bad input (2); a fit that fails is 1.
       const bool bad_input = dynamic_cast<const est::LogError*>(&e) != nullptr ||
                              dynamic_cast<const std::invalid_argument*>(&e) != nullptr ||
-                             dynamic_cast<const io::ConfigError*>(&e) != nullptr;
+                             dynamic_cast<const config::ConfigError*>(&e) != nullptr;
       throw CLI::RuntimeError(bad_input ? kExitUsage : kExitFailed);
     }
   });

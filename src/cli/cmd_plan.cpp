@@ -8,12 +8,12 @@
 #include <iostream>
 #include <memory>
 
-#include "wayguide/io/atomic_file.hpp"
-#include "wayguide/io/manifest.hpp"
-#include "wayguide/io/mission_file.hpp"
-#include "wayguide/io/result_folder.hpp"
-#include "wayguide/io/subprocess.hpp"
+#include "wayguide/app/helper_scripts.hpp"
+#include "wayguide/app/manifest.hpp"
+#include "wayguide/app/result_folder.hpp"
+#include "wayguide/config/atomic_file.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
+#include "wayguide/scenario/mission_file.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -24,31 +24,12 @@ struct PlanArgs {
   bool reproducible = false;
 };
 
-void plot(const std::filesystem::path& out) {
-  const std::filesystem::path script = io::helper_script("plot_plan.py");
-  if (script.empty()) {
-    std::cerr << "wayguide: warning: no figures: tools/plot_plan.py is missing\n";
-    return;
-  }
-  int rc = 0;
-  try {
-    rc = io::run_program({"/usr/bin/python3", script.string(), (out / "plan.json").string(),
-                          "--out", (out / "figures").string()});
-  } catch (const std::exception& e) {
-    std::cerr << "wayguide: warning: the figures were not drawn: " << e.what() << "\n";
-    return;
-  }
-  if (rc != 0)
-    std::cerr << "wayguide: warning: the figures were not drawn (" << script << " exited with "
-              << rc << ")\n";
-}
-
 // Every entry `wayguide plan` writes: mission.yaml, mission.plan, mission.waypoints, plan.md,
 // plan.json, figures/.
 std::filesystem::path foreign_to_plan(const std::filesystem::path& dir) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     std::filesystem::path name = entry.path().filename();
-    if (io::is_leftover_of_a_writer(name)) continue;
+    if (app::is_leftover_of_a_writer(name)) continue;
     if (entry.is_directory() && name == "figures") continue;
     if (entry.is_regular_file() &&
         (name == "mission.yaml" || name == "mission.plan" || name == "mission.waypoints" ||
@@ -62,9 +43,9 @@ std::filesystem::path foreign_to_plan(const std::filesystem::path& dir) {
 
 void plan(const PlanArgs& args) {
   planners::register_scenario_keys();
-  io::Scenario scenario = io::load_scenario(args.scenario);
+  scenario::Scenario scenario = scenario::load_scenario(args.scenario);
   if (!planners::has_places(scenario))
-    throw io::ConfigError(scenario.file + ": the scenario has no `places:` to plan");
+    throw config::ConfigError(scenario.file + ": the scenario has no `places:` to plan");
 
   // The mission is read, checked and planned before any output folder exists.
   planners::PlanOptions options;
@@ -73,27 +54,30 @@ void plan(const PlanArgs& args) {
   const std::string mission = planners::mission_scenario_yaml(scenario, result);
   // The same sequence for a ground station: QGroundControl loads either file and flies it.
   const std::vector<Waypoint> sequence = result.waypoints();
-  const std::string qgc_plan = io::write_qgc_plan(problem.home, sequence);
-  const std::string wpl = io::write_qgc_wpl(problem.home, sequence);
+  const std::string qgc_plan = scenario::write_qgc_plan(problem.home, sequence);
+  const std::string wpl = scenario::write_qgc_wpl(problem.home, sequence);
   const std::string table = planners::plan_table_markdown(problem, result, args.reproducible);
   const std::string json = planners::plan_json(problem, result, args.reproducible).dump(2) + "\n";
 
   const std::filesystem::path target =
       args.common.out.empty() ? "results/" + folder_name(scenario.name) + "-plan" : args.common.out;
-  io::ResultFolder folder(target, foreign_to_plan, "wayguide plan");
+  app::ResultFolder folder(target, foreign_to_plan, "wayguide plan");
   const std::filesystem::path out = folder.dir();
   try {
-    io::write_file_atomically(out / "mission.yaml", mission);
-    io::write_file_atomically(out / "mission.plan", qgc_plan);
-    io::write_file_atomically(out / "mission.waypoints", wpl);
-    io::write_file_atomically(out / "plan.md", table);
-    io::write_file_atomically(out / "plan.json", json);
-    io::Manifest manifest;
+    config::write_file_atomically(out / "mission.yaml", mission);
+    config::write_file_atomically(out / "mission.plan", qgc_plan);
+    config::write_file_atomically(out / "mission.waypoints", wpl);
+    config::write_file_atomically(out / "plan.md", table);
+    config::write_file_atomically(out / "plan.json", json);
+    app::Manifest manifest;
     manifest.command = "plan";
     manifest.scenarios.push_back({scenario.name, scenario.file, "", scenario.yaml});
     manifest.seeds = {scenario.sim.seed};
-    io::write_file_atomically(out / "manifest.json", io::manifest_json(manifest));
-    if (!args.common.no_plots) plot(out);
+    config::write_file_atomically(out / "manifest.json", app::manifest_json(manifest));
+    if (!args.common.no_plots)
+      app::run_plotting_script("plot_plan.py",
+                               {(out / "plan.json").string(), "--out", (out / "figures").string()},
+                               "the plan files");
     folder.commit();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());

@@ -5,8 +5,9 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "wayguide/io/campaign.hpp"
-#include "wayguide/io/run.hpp"
+#include "wayguide/app/campaign.hpp"
+#include "wayguide/app/run.hpp"
+#include "wayguide/config/number_format.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -46,12 +47,13 @@ YAML::Node without_marks(const YAML::Node& node) {
 
 // The scenario file's tree (or the built-in paper scenario's) with every --set applied, then
 // read and validated as one: a bad value is the scenario's error, naming the key.
-io::Scenario scenario_with_overrides(const RunArgs& args) {
-  const std::string file = args.scenario.empty() ? io::paper_scenario().file : args.scenario;
-  YAML::Node root = args.scenario.empty() ? io::parse_yaml_text(io::paper_scenario().yaml, file)
-                                          : io::load_yaml_file(args.scenario);
+scenario::Scenario scenario_with_overrides(const RunArgs& args) {
+  const std::string file = args.scenario.empty() ? scenario::paper_scenario().file : args.scenario;
+  YAML::Node root = args.scenario.empty()
+                        ? config::parse_yaml_text(scenario::paper_scenario().yaml, file)
+                        : config::load_yaml_file(args.scenario);
   if (args.set.empty()) {
-    io::Scenario sc = io::parse_scenario_node(root, file);
+    scenario::Scenario sc = scenario::parse_scenario_node(root, file);
     if (args.scenario.empty()) sc.directory = ".";
     return sc;
   }
@@ -59,16 +61,16 @@ io::Scenario scenario_with_overrides(const RunArgs& args) {
     const std::size_t eq = assignment.find('=');
     const std::string where = "--set " + assignment;
     if (eq == std::string::npos || eq == 0)
-      throw io::ConfigError(where + ": expected key.path=value (a YAML value)");
+      throw config::ConfigError(where + ": expected key.path=value (a YAML value)");
     const std::string path = assignment.substr(0, eq);
-    const YAML::Node value = io::parse_yaml_text(assignment.substr(eq + 1), where);
-    io::set_yaml_path(root, path, without_marks(value), where);
+    const YAML::Node value = config::parse_yaml_text(assignment.substr(eq + 1), where);
+    app::set_yaml_path(root, path, without_marks(value), where);
   }
   try {
-    io::Scenario sc = io::parse_scenario_node(root, file);
+    scenario::Scenario sc = scenario::parse_scenario_node(root, file);
     if (args.scenario.empty()) sc.directory = ".";
     return sc;
-  } catch (const io::ConfigError& e) {
+  } catch (const config::ConfigError& e) {
     // A value set here has no line in the file (yaml-cpp gives it line 1): the message names
     // the --set it came from instead.
     const std::string message = e.what();
@@ -77,29 +79,29 @@ io::Scenario scenario_with_overrides(const RunArgs& args) {
       const std::string path = assignment.substr(0, assignment.find('='));
       if (message.compare(0, first_line.size(), first_line) == 0 &&
           message.compare(first_line.size(), path.size(), path) == 0)
-        throw io::ConfigError("--set " + assignment + ": " + message.substr(first_line.size()));
+        throw config::ConfigError("--set " + assignment + ": " + message.substr(first_line.size()));
     }
     std::string given;
     for (const std::string& s : args.set) given += (given.empty() ? "" : ", ") + s;
-    throw io::ConfigError(message + " (with --set " + given + ")");
+    throw config::ConfigError(message + " (with --set " + given + ")");
   }
 }
 
 int run(const RunArgs& args) {
-  const io::GuidanceRegistry registry = make_registry();
+  const scenario::GuidanceRegistry registry = make_registry();
   if (args.list) {
     for (const auto& name : registry.names())
       std::cout << name << "\t" << registry.description(name) << "\n";
     return kExitOk;
   }
-  io::Scenario scenario = scenario_with_overrides(args);
+  scenario::Scenario scenario = scenario_with_overrides(args);
   prepare_scenario(scenario);
   for (const auto& w : scenario.warnings) std::cerr << "warning: " << w << "\n";
   const std::vector<std::string> names =
       args.guidance.empty() ? scenario.guidance_names : args.guidance;
   const std::string out =
       args.common.out.empty() ? "results/" + folder_name(scenario.name) : args.common.out;
-  io::RunOptions options;
+  app::RunOptions options;
   options.out_dir = out;
   options.plots = !args.common.no_plots;
   options.write_timeseries = !args.no_timeseries;
@@ -110,16 +112,16 @@ int run(const RunArgs& args) {
   if (!args.common.quiet)
     std::cerr << "scenario '" << scenario.name << "' (" << scenario.file << "), "
               << scenario.sim.waypoints.size() << " waypoints, writing to " << out << "\n";
-  const std::vector<io::SummaryRow> rows = io::run_and_write(scenario, names, registry, options);
+  const std::vector<app::SummaryRow> rows = app::run_and_write(scenario, names, registry, options);
   report_written(args.common, out);
   // The results go to stdout: one line per law (stderr has the progress and diagnostics).
   std::size_t failed = 0;
-  for (const io::SummaryRow& row : rows) {
+  for (const app::SummaryRow& row : rows) {
     if (row.result.status != MissionStatus::Completed) ++failed;
     if (!args.common.quiet)
       std::cout << row.guidance << "\t" << to_string(row.result.status) << "\t"
                 << row.result.metrics.waypoints_reached << "/" << row.result.metrics.waypoints_total
-                << " waypoints\t" << io::format_number(row.result.metrics.rms_tracking_error_m)
+                << " waypoints\t" << config::format_number(row.result.metrics.rms_tracking_error_m)
                 << " m RMS\n";
   }
   if (!args.common.quiet) std::cerr << "wrote " << out << "/summary.md\n";

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <string>
 
-#include "wayguide/io/guidance_registry.hpp"
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/scenario/guidance_registry.hpp"
+#include "wayguide/scenario/scenario.hpp"
 
 namespace wayguide::cli {
 
@@ -48,11 +48,11 @@ std::string folder_name(const std::string& text);
 std::string bash_completion(const CLI::App& app);
 
 /// Every guidance law the built targets provide.
-io::GuidanceRegistry make_registry();
+scenario::GuidanceRegistry make_registry();
 
 /// Hook run on every scenario before it flies: plans an unordered set of places into waypoints
 /// when the planners are built (src/cli/plan_hook.cpp), otherwise rejects such a scenario.
-void prepare_scenario(io::Scenario& scenario);
+void prepare_scenario(scenario::Scenario& scenario);
 
 void add_run_command(CLI::App& app);
 #ifdef WAYGUIDE_HAS_CAMPAIGN

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "wayguide/io/interrupt.hpp"
-#include "wayguide/io/yaml_util.hpp"
+#include "wayguide/app/interrupt.hpp"
+#include "wayguide/config/yaml_util.hpp"
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 #include "wayguide/estimators/flight_record.hpp"
 #endif
@@ -15,7 +15,7 @@
 
 int main(int argc, char** argv) {
   // Before any other thread starts: SIGINT and SIGTERM then end a command cleanly (exit 130/143).
-  wayguide::io::install_interrupt_handling();
+  wayguide::app::install_interrupt_handling();
   CLI::App app{
       "wayguide: waypoint guidance of multirotor aerial vehicles (AGSMC and baselines).\n"
       "Run `wayguide <command> --help` for the options of a command."};
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);  // prints the help, the version, or what is wrong
     return rc == 0 ? kExitOk : kExitUsage;
-  } catch (const wayguide::io::ConfigError& e) {
+  } catch (const wayguide::config::ConfigError& e) {
     std::cerr << "wayguide: error: " << e.what() << "\n";
     return kExitUsage;
   } catch (const std::invalid_argument& e) {

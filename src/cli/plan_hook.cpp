@@ -15,18 +15,18 @@ namespace {
 // planners built (without them, prepare_scenario() gives the clear error below instead of an
 // "unknown key"). Registered at start-up: the registry is a function-local static in io.
 const bool kPlanningKeysRegistered = [] {
-  io::allow_extra_scenario_key("places");
-  io::allow_extra_scenario_key("planning");
+  scenario::allow_extra_scenario_key("places");
+  scenario::allow_extra_scenario_key("planning");
   return true;
 }();
 
-bool has_places(const io::Scenario& scenario) {
+bool has_places(const scenario::Scenario& scenario) {
   return scenario.extra && scenario.extra.IsMap() && scenario.extra["places"].IsDefined();
 }
 
 }  // namespace
 
-void prepare_scenario(io::Scenario& scenario) {
+void prepare_scenario(scenario::Scenario& scenario) {
   (void)kPlanningKeysRegistered;
   if (!has_places(scenario)) return;
 #ifdef WAYGUIDE_HAS_PLANNERS
@@ -36,9 +36,9 @@ void prepare_scenario(io::Scenario& scenario) {
             << (result.exact ? "exact" : "heuristic") << " order, " << result.total_seconds
             << " s)\n";
 #else
-  throw io::ConfigError(scenario.file +
-                        ": the scenario gives places to plan, but this build has no planners "
-                        "(configure with -DWAYGUIDE_WITH_PLANNERS=ON and install libompl-dev)");
+  throw config::ConfigError(scenario.file +
+                            ": the scenario gives places to plan, but this build has no planners "
+                            "(configure with -DWAYGUIDE_WITH_PLANNERS=ON and install libompl-dev)");
 #endif
 }
 

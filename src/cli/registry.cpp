@@ -6,8 +6,8 @@
 
 namespace wayguide::cli {
 
-io::GuidanceRegistry make_registry() {
-  io::GuidanceRegistry registry = io::GuidanceRegistry::with_core_laws();
+scenario::GuidanceRegistry make_registry() {
+  scenario::GuidanceRegistry registry = scenario::GuidanceRegistry::with_core_laws();
 #ifdef WAYGUIDE_HAS_MPC
   mpc::register_mpc_guidance(registry);
 #endif

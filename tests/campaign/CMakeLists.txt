@@ -4,7 +4,7 @@
 add_executable(wayguide_campaign_tests
   guidance_contract_test.cpp disturbance_test.cpp campaign_test.cpp global_term_test.cpp
   shard_test.cpp)
-target_link_libraries(wayguide_campaign_tests PRIVATE wayguide_app GTest::gtest_main)
+target_link_libraries(wayguide_campaign_tests PRIVATE wayguide_cli GTest::gtest_main)
 target_compile_definitions(wayguide_campaign_tests PRIVATE
   WAYGUIDE_REPO_DIR="${PROJECT_SOURCE_DIR}"
   WAYGUIDE_BINARY="$<TARGET_FILE:wayguide>")

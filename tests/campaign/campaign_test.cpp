@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "wayguide/io/campaign.hpp"
-#include "wayguide/io/subprocess.hpp"
+#include "wayguide/app/campaign.hpp"
+#include "wayguide/config/subprocess.hpp"
 
 namespace wayguide {
 namespace {
@@ -75,21 +75,21 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   return rows;
 }
 
-io::CampaignOptions quiet(const fs::path& out, unsigned threads) {
-  io::CampaignOptions o;
+app::CampaignOptions quiet(const fs::path& out, unsigned threads) {
+  app::CampaignOptions o;
   o.out_dir = out;
   o.threads = threads;
-  o.progress = io::CampaignOptions::Progress::Never;
+  o.progress = app::CampaignOptions::Progress::Never;
   return o;
 }
 
 TEST(Campaign, RunsCsvIsByteIdenticalForOneAndTwoThreads) {
   const fs::path dir = temp_dir("j");
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
   ASSERT_EQ(c.runs.size(), 3u * 2u * 2u);
-  io::run_campaign(c, registry, quiet(dir / "j1", 1));
-  io::run_campaign(c, registry, quiet(dir / "j2", 2));
+  app::run_campaign(c, registry, quiet(dir / "j1", 1));
+  app::run_campaign(c, registry, quiet(dir / "j2", 2));
   const std::string a = read(dir / "j1" / "runs.csv");
   EXPECT_EQ(a, read(dir / "j2" / "runs.csv"));
   EXPECT_EQ(read(dir / "j1" / "trajectories" / "paper__phases__agsmc__seed3.csv"),
@@ -105,8 +105,8 @@ TEST(Campaign, RunsCsvIsByteIdenticalForOneAndTwoThreads) {
 TEST(Campaign, SeedsAndSettingsChangeTheResult) {
   const fs::path dir = temp_dir("vary");
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
-  io::run_campaign(c, registry, quiet(dir / "o", 2));
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
+  app::run_campaign(c, registry, quiet(dir / "o", 2));
   const auto rows = csv_rows(read(dir / "o" / "runs.csv"));
   const std::size_t rms = 11;  // rms_tracking_error_m
   ASSERT_EQ(rows[0][rms], "rms_tracking_error_m");
@@ -121,8 +121,8 @@ TEST(Campaign, SeedsAndSettingsChangeTheResult) {
 TEST(Campaign, ResumeKeepsFinishedRunsAndRedoesTheRest) {
   const fs::path dir = temp_dir("resume");
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
-  io::run_campaign(c, registry, quiet(dir / "full", 1));
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
+  app::run_campaign(c, registry, quiet(dir / "full", 1));
   const std::string full = read(dir / "full" / "runs.csv");
 
   // An interrupted attempt: a journal with five finished runs, the last line torn.
@@ -137,9 +137,9 @@ TEST(Campaign, ResumeKeepsFinishedRunsAndRedoesTheRest) {
   journal += "6,paper,pho";  // torn
   std::ofstream(part / "journal.csv") << journal;
 
-  io::CampaignOptions o = quiet(part, 2);
+  app::CampaignOptions o = quiet(part, 2);
   o.resume = true;
-  const io::CampaignSummary s = io::run_campaign(c, registry, o);
+  const app::CampaignSummary s = app::run_campaign(c, registry, o);
   EXPECT_EQ(s.reused, 5u);
   EXPECT_EQ(s.ran, c.runs.size() - 5);
   EXPECT_EQ(read(part / "runs.csv"), full);
@@ -148,8 +148,8 @@ TEST(Campaign, ResumeKeepsFinishedRunsAndRedoesTheRest) {
   std::string edited = read(dir / "campaign.yaml");
   edited.replace(edited.find("values: [1, 2]"), 14, "values: [1, 3]");
   std::ofstream(dir / "campaign.yaml") << edited;
-  const io::Campaign c2 = io::load_campaign((dir / "campaign.yaml").string(), false, registry);
-  const io::CampaignSummary s2 = io::run_campaign(c2, registry, o);
+  const app::Campaign c2 = app::load_campaign((dir / "campaign.yaml").string(), false, registry);
+  const app::CampaignSummary s2 = app::run_campaign(c2, registry, o);
   EXPECT_EQ(s2.reused, 8u);  // the 'phases' and 'pole=1' rows
   EXPECT_EQ(s2.ran, 4u);
   fs::remove_all(dir);
@@ -162,9 +162,9 @@ TEST(Campaign, ABadOverrideNamesTheSettingAndThePath) {
                                 << "methods: [agsmc]\n"
                                 << "settings:\n  - name: oops\n    set: {reference.pole.x: 2}\n";
   try {
-    io::load_campaign((dir / "c.yaml").string(), false, cli::make_registry());
+    app::load_campaign((dir / "c.yaml").string(), false, cli::make_registry());
     FAIL() << "no exception";
-  } catch (const io::ConfigError& e) {
+  } catch (const config::ConfigError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("oops"), std::string::npos) << msg;
     EXPECT_NE(msg.find("reference.pole.x"), std::string::npos) << msg;
@@ -172,13 +172,13 @@ TEST(Campaign, ABadOverrideNamesTheSettingAndThePath) {
   std::ofstream(dir / "c.yaml") << "scenarios: ["
                                 << (kRepo / "experiments/paper/scenario.yaml").string() << "]\n"
                                 << "methods: [agsmc, nonesuch]\n";
-  EXPECT_THROW(io::load_campaign((dir / "c.yaml").string(), false, cli::make_registry()),
-               io::ConfigError);
+  EXPECT_THROW(app::load_campaign((dir / "c.yaml").string(), false, cli::make_registry()),
+               config::ConfigError);
   std::ofstream(dir / "c.yaml")
       << "scenarios: [" << (kRepo / "experiments/paper/scenario.yaml").string() << "]\n"
       << "methods: [agsmc]\nsettings:\n  - name: neg\n    set: {reference.pole: -1}\n";
-  EXPECT_THROW(io::load_campaign((dir / "c.yaml").string(), false, cli::make_registry()),
-               io::ConfigError);
+  EXPECT_THROW(app::load_campaign((dir / "c.yaml").string(), false, cli::make_registry()),
+               config::ConfigError);
   fs::remove_all(dir);
 }
 
@@ -186,13 +186,13 @@ TEST(CampaignReport, TablesRecomputedFromTheCsvMatchIt) {
   if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
   const fs::path dir = temp_dir("report");
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
-  io::run_campaign(c, registry, quiet(dir / "o", 2));
-  io::SpawnOptions quiet_stderr;
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
+  app::run_campaign(c, registry, quiet(dir / "o", 2));
+  config::SpawnOptions quiet_stderr;
   quiet_stderr.stderr_file = "/dev/null";
-  ASSERT_EQ(io::run_program({"/usr/bin/python3", (kRepo / "tools/campaign_report.py").string(),
-                             (dir / "o").string(), "--no-figures"},
-                            quiet_stderr),
+  ASSERT_EQ(config::run_program({"/usr/bin/python3", (kRepo / "tools/campaign_report.py").string(),
+                                 (dir / "o").string(), "--no-figures"},
+                                quiet_stderr),
             0);
 
   // Recompute here, from runs.csv, what the script reports.
@@ -241,9 +241,9 @@ TEST_P(ShippedExperiment, QuickModeRunsEveryRowWithoutError) {
   if (GetParam() != "paper")  // experiments/paper/ is the lead's, README included
     ASSERT_TRUE(fs::exists(kRepo / "experiments" / GetParam() / "README.md")) << GetParam();
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(file.string(), true, registry);
+  const app::Campaign c = app::load_campaign(file.string(), true, registry);
   const fs::path dir = temp_dir("quick_" + GetParam());
-  const io::CampaignSummary s = io::run_campaign(c, registry, quiet(dir, 2));
+  const app::CampaignSummary s = app::run_campaign(c, registry, quiet(dir, 2));
   EXPECT_EQ(s.total, c.runs.size());
   const auto rows = csv_rows(read(dir / "runs.csv"));
   ASSERT_EQ(rows.size(), c.runs.size() + 1);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/measurement.hpp"
 #include "wayguide/sim/wind.hpp"
 
@@ -141,18 +141,18 @@ TEST(SumOfSines, DrawsPhasesFromTheSeedOnly) {
 TEST(DisturbanceConfig, BuildsDrydenAndSumOfSinesAndNamesABadKey) {
   YAML::Node ok =
       YAML::Load("{type: dryden, level: moderate, mean_wind: [3, 0, 0], drag: {drag_area: 0.02}}");
-  io::YamlMap m(ok, "test.yaml", "disturbances[0]");
-  EXPECT_NE(io::build_disturbance_term(m), nullptr);
+  config::YamlMap m(ok, "test.yaml", "disturbances[0]");
+  EXPECT_NE(scenario::build_disturbance_term(m), nullptr);
   YAML::Node sines = YAML::Load(
       "{type: sum_of_sines, random_phases: true, force: [{amplitude: 0.1, angular_frequency: 2}]}");
-  io::YamlMap s(sines, "test.yaml", "disturbances[0]");
-  EXPECT_NE(io::build_disturbance_term(s), nullptr);
+  config::YamlMap s(sines, "test.yaml", "disturbances[0]");
+  EXPECT_NE(scenario::build_disturbance_term(s), nullptr);
   YAML::Node bad = YAML::Load("{type: dryden, level: hurricane}");
-  io::YamlMap b(bad, "test.yaml", "disturbances[0]");
+  config::YamlMap b(bad, "test.yaml", "disturbances[0]");
   try {
-    io::build_disturbance_term(b);
+    scenario::build_disturbance_term(b);
     FAIL() << "no exception";
-  } catch (const io::ConfigError& e) {
+  } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("level"), std::string::npos) << e.what();
   }
 }

@@ -11,10 +11,10 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "wayguide/io/campaign.hpp"
-#include "wayguide/io/results.hpp"
-#include "wayguide/io/run.hpp"
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/app/campaign.hpp"
+#include "wayguide/app/results.hpp"
+#include "wayguide/app/run.hpp"
+#include "wayguide/scenario/scenario.hpp"
 
 namespace wayguide {
 namespace {
@@ -46,9 +46,9 @@ std::string with_simulation_line(const std::string& line, const std::string& dur
 
 void expect_error(const std::string& text, const std::string& pattern) {
   try {
-    io::parse_scenario(text, "bad.yaml");
+    scenario::parse_scenario(text, "bad.yaml");
     ADD_FAILURE() << "no error; expected " << pattern;
-  } catch (const io::ConfigError& e) {
+  } catch (const config::ConfigError& e) {
     EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
         << e.what() << "\n  expected: " << pattern;
   }
@@ -80,16 +80,16 @@ class FirstStep final : public StepObserver {
 };
 
 TEST(InitialConditions, ScenarioKeysSetTheFirstStateAndLeaveTheReferenceAtItsStart) {
-  const io::Scenario sc =
-      io::parse_scenario(with_simulation_line("  initial_velocity: [0.5, -0.5, 0.3]\n"
-                                              "  initial_position_offset: [0.1, 0.2, -0.05]\n"
-                                              "  initial_attitude: [0.1, -0.05, 0.2]\n"
-                                              "  initial_rates: [0.3, 0, -0.2]",
-                                              "0.5"),
-                         "ic.yaml");
+  const scenario::Scenario sc =
+      scenario::parse_scenario(with_simulation_line("  initial_velocity: [0.5, -0.5, 0.3]\n"
+                                                    "  initial_position_offset: [0.1, 0.2, -0.05]\n"
+                                                    "  initial_attitude: [0.1, -0.05, 0.2]\n"
+                                                    "  initial_rates: [0.3, 0, -0.2]",
+                                                    "0.5"),
+                               "ic.yaml");
   const auto registry = cli::make_registry();
   FirstStep first;
-  (void)io::run_guidance(sc, "agsmc", registry, &first);
+  (void)app::run_guidance(sc, "agsmc", registry, &first);
   ASSERT_TRUE(first.seen_);
   const PlantState& s = first.first_.state;
   EXPECT_EQ(s.v_g, Vector3(0.5, -0.5, 0.3));
@@ -106,7 +106,7 @@ TEST(InitialConditions, ScenarioKeysSetTheFirstStateAndLeaveTheReferenceAtItsSta
 }
 
 TEST(InitialConditions, DefaultsAreTheHoverStartOfThePaper) {
-  const io::Scenario sc = io::paper_scenario();
+  const scenario::Scenario sc = scenario::paper_scenario();
   EXPECT_EQ(sc.sim.initial_velocity, Vector3::Zero());
   EXPECT_EQ(sc.sim.initial_position_offset, Vector3::Zero());
   EXPECT_EQ(sc.sim.initial_rates, Vector3::Zero());
@@ -135,11 +135,11 @@ TEST(InitialConditions, BadValuesNameFileLineAndKey) {
 // which its gains, adapting from zero, are too small, and it ends differently: it diverges or
 // its RMS error is at least 20 % larger.
 TEST(GlobalTerm, AgsmcCompletesThePaperMissionStartedOffItsReferenceAndTheAsmcDoesWorse) {
-  const io::Scenario sc = io::parse_scenario(
+  const scenario::Scenario sc = scenario::parse_scenario(
       with_simulation_line("  initial_velocity: [0.5, -0.5, 0.3]"), "global_term.yaml");
   const auto registry = cli::make_registry();
-  const RunResult ag = io::run_guidance(sc, "agsmc", registry);
-  const RunResult as = io::run_guidance(sc, "asmc", registry);
+  const RunResult ag = app::run_guidance(sc, "agsmc", registry);
+  const RunResult as = app::run_guidance(sc, "asmc", registry);
   EXPECT_EQ(ag.status, MissionStatus::Completed) << ag.reason;
   EXPECT_EQ(ag.metrics.waypoints_reached, 5u);
   const bool asmc_diverged = as.status == MissionStatus::Diverged;
@@ -151,10 +151,10 @@ TEST(GlobalTerm, AgsmcCompletesThePaperMissionStartedOffItsReferenceAndTheAsmcDo
 }
 
 TEST(AdaptiveGain, SuperTwistingReportsAlphaAndItsCeilingNotKappa) {
-  const io::Scenario sc = io::paper_scenario();
+  const scenario::Scenario sc = scenario::paper_scenario();
   const auto registry = cli::make_registry();
-  const RunResult st = io::run_guidance(sc, "super_twisting", registry);
-  const RunResult ag = io::run_guidance(sc, "agsmc", registry);
+  const RunResult st = app::run_guidance(sc, "super_twisting", registry);
+  const RunResult ag = app::run_guidance(sc, "agsmc", registry);
   EXPECT_EQ(st.metrics.adaptive_gain, "alpha");
   EXPECT_EQ(ag.metrics.adaptive_gain, "kappa");
   // α of the x–y pair and of ψ end at α_max = 2 in the paper flight (golden: "kappa 2 1.12 2").
@@ -162,7 +162,7 @@ TEST(AdaptiveGain, SuperTwistingReportsAlphaAndItsCeilingNotKappa) {
   EXPECT_GT(st.metrics.adaptive_gain_time_at_cap_s, 1.0);
   EXPECT_EQ(ag.metrics.adaptive_gains_at_cap, 0u);  // κ has no ceiling
   EXPECT_EQ(ag.metrics.adaptive_gain_time_at_cap_s, 0.0);
-  const nlohmann::json j = io::metrics_json("paper", "super_twisting", 1, st, true);
+  const nlohmann::json j = app::metrics_json("paper", "super_twisting", 1, st, true);
   EXPECT_FALSE(j.contains("kappa_final"));
   ASSERT_TRUE(j.contains("alpha_final"));
   EXPECT_EQ(j["alpha_final"].size(), 3u);
@@ -170,10 +170,10 @@ TEST(AdaptiveGain, SuperTwistingReportsAlphaAndItsCeilingNotKappa) {
 }
 
 TEST(AdaptiveGain, TimeseriesKeepsAlphaOutOfTheKappaColumns) {
-  const io::Scenario sc =
-      io::parse_scenario(with_simulation_line("  initial_rates: [0, 0, 0]", "0.2"), "short.yaml");
-  io::TimeseriesRecorder recorder;
-  (void)io::run_guidance(sc, "super_twisting", cli::make_registry(), &recorder);
+  const scenario::Scenario sc = scenario::parse_scenario(
+      with_simulation_line("  initial_rates: [0, 0, 0]", "0.2"), "short.yaml");
+  app::TimeseriesRecorder recorder;
+  (void)app::run_guidance(sc, "super_twisting", cli::make_registry(), &recorder);
   std::istringstream csv(recorder.csv());
   std::string header, row;
   std::getline(csv, header);
@@ -217,15 +217,15 @@ fs::path campaign_file(const fs::path& dir, const std::string& initial_condition
 }
 
 std::size_t column(const std::string& name) {
-  const auto& c = io::campaign_columns();
+  const auto& c = app::campaign_columns();
   return static_cast<std::size_t>(std::find(c.begin(), c.end(), name) - c.begin());
 }
 
 TEST(RandomInitialConditions, DrawsDependOnlyOnTheSeedAndRespectTheirShape) {
-  io::InitialConditionDraws d;
-  d.velocity.shape = io::RandomVector::Shape::Sphere;
+  app::InitialConditionDraws d;
+  d.velocity.shape = app::RandomVector::Shape::Sphere;
   d.velocity.radius = 0.7;
-  d.position_offset.shape = io::RandomVector::Shape::Box;
+  d.position_offset.shape = app::RandomVector::Shape::Box;
   d.position_offset.half_width = Vector3(0.3, 0.2, 0.0);
   SimulationConfig a, b, c;
   d.apply(5, a);
@@ -247,17 +247,17 @@ TEST(RandomInitialConditions, DrawsDependOnlyOnTheSeedAndRespectTheirShape) {
 TEST(RandomInitialConditions, CampaignRecordsEachRunsDrawIdenticallyAtAnyThreadCount) {
   const fs::path dir = temp_dir("draws");
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(
+  const app::Campaign c = app::load_campaign(
       campaign_file(dir, "{velocity: {sphere: 0.5}, position_offset: {ball: 0.2}}").string(), false,
       registry);
-  io::CampaignOptions o;
-  o.progress = io::CampaignOptions::Progress::Never;
+  app::CampaignOptions o;
+  o.progress = app::CampaignOptions::Progress::Never;
   o.out_dir = dir / "one";
   o.threads = 1;
-  io::run_campaign(c, registry, o);
+  app::run_campaign(c, registry, o);
   o.out_dir = dir / "two";
   o.threads = 2;
-  io::run_campaign(c, registry, o);
+  app::run_campaign(c, registry, o);
   const std::string one = read(dir / "one" / "runs.csv");
   EXPECT_EQ(one, read(dir / "two" / "runs.csv"));
   std::istringstream in(one);
@@ -280,8 +280,8 @@ TEST(RandomInitialConditions, BadDrawsAreErrorsNamingTheKey) {
   const auto registry = cli::make_registry();
   const auto message = [&](const std::string& ic) -> std::string {
     try {
-      io::load_campaign(campaign_file(dir, ic).string(), false, registry);
-    } catch (const io::ConfigError& e) {
+      app::load_campaign(campaign_file(dir, ic).string(), false, registry);
+    } catch (const config::ConfigError& e) {
       return e.what();
     }
     return "no error";
@@ -307,11 +307,11 @@ TEST(QuickMode, KeepsTheFirstWaypointsSoThatAShortRunCanComplete) {
   std::ofstream(file) << "scenarios: [" << (kRepo / "experiments/paper/scenario.yaml").string()
                       << "]\nmethods: [agsmc]\nseeds: [1]\n"
                       << "quick: {duration: 8, waypoints: 1}\n";
-  const io::Campaign c = io::load_campaign(file.string(), true, registry);
+  const app::Campaign c = app::load_campaign(file.string(), true, registry);
   ASSERT_EQ(c.combinations.size(), 1u);
-  const io::Scenario sc = io::parse_scenario(c.combinations[0].yaml, "quick.yaml");
+  const scenario::Scenario sc = scenario::parse_scenario(c.combinations[0].yaml, "quick.yaml");
   EXPECT_EQ(sc.sim.waypoints.size(), 1u);
-  const io::CampaignRowResult r = io::run_campaign_entry(c, c.runs[0], registry);
+  const app::CampaignRowResult r = app::run_campaign_entry(c, c.runs[0], registry);
   const auto f = fields(r.row);
   EXPECT_EQ(f[7], "completed") << r.row;  // the first waypoint is reached at 5.22 s
   fs::remove_all(dir);

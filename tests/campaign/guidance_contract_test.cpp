@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "commands.hpp"
+#include "wayguide/app/run.hpp"
 #include "wayguide/guidance/super_twisting.hpp"
-#include "wayguide/io/run.hpp"
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/scenario/scenario.hpp"
 
 namespace wayguide {
 namespace {
@@ -34,12 +34,12 @@ GuidanceInput input_at(int k) {
 class EveryGuidanceLaw : public ::testing::TestWithParam<std::string> {
  protected:
   std::unique_ptr<Guidance> build() {
-    io::Scenario sc = io::paper_scenario();
+    scenario::Scenario sc = scenario::paper_scenario();
     YAML::Node params = sc.guidance_params[GetParam()];  // non-const: absent reads as empty
-    io::YamlMap map(params, sc.file, "guidance." + GetParam());
-    return registry_.build(GetParam(), map, io::guidance_context(sc));
+    config::YamlMap map(params, sc.file, "guidance." + GetParam());
+    return registry_.build(GetParam(), map, app::guidance_context(sc));
   }
-  io::GuidanceRegistry registry_ = cli::make_registry();
+  scenario::GuidanceRegistry registry_ = cli::make_registry();
 };
 
 TEST_P(EveryGuidanceLaw, GivesFiniteCommands) {
@@ -80,10 +80,10 @@ INSTANTIATE_TEST_SUITE_P(Registry, EveryGuidanceLaw,
 class NewLawOnPaperScenario : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(NewLawOnPaperScenario, VisitsEveryWaypointAndBeatsUnsupervisedAfterTheFirst) {
-  const io::Scenario sc = io::paper_scenario();
-  const io::GuidanceRegistry registry = cli::make_registry();
-  const RunResult law = io::run_guidance(sc, GetParam(), registry);
-  const RunResult open = io::run_guidance(sc, "unsupervised", registry);
+  const scenario::Scenario sc = scenario::paper_scenario();
+  const scenario::GuidanceRegistry registry = cli::make_registry();
+  const RunResult law = app::run_guidance(sc, GetParam(), registry);
+  const RunResult open = app::run_guidance(sc, "unsupervised", registry);
   EXPECT_EQ(law.status, MissionStatus::Completed) << law.reason;
   EXPECT_EQ(law.metrics.waypoints_reached, 5u);
   EXPECT_LT(law.metrics.rms_tracking_error_after_first_waypoint_m,
@@ -97,8 +97,8 @@ INSTANTIATE_TEST_SUITE_P(Paper, NewLawOnPaperScenario,
                          [](const auto& info) { return info.param; });
 
 TEST(FixedGainSmc, KeepsItsGainFromTheKnownBound) {
-  const io::Scenario sc = io::paper_scenario();
-  const RunResult r = io::run_guidance(sc, "smc_fixed", cli::make_registry());
+  const scenario::Scenario sc = scenario::paper_scenario();
+  const RunResult r = app::run_guidance(sc, "smc_fixed", cli::make_registry());
   // 1.2 × (√2·0.2/1, 0.2/1, 0.01/0.03): never adapted.
   EXPECT_NEAR(r.metrics.adaptive_gain_final[0], 1.2 * std::sqrt(2.0) * 0.2, 1e-12);
   EXPECT_NEAR(r.metrics.adaptive_gain_final[1], 1.2 * 0.2, 1e-12);
@@ -107,20 +107,20 @@ TEST(FixedGainSmc, KeepsItsGainFromTheKnownBound) {
 
 TEST(ConventionalAsmc, EqualsAgsmcWhenTheFlightStartsOnItsReference) {
   // From rest on the reference σ(0) = 0, so the global term e^{−λt}σ(0) vanishes identically.
-  const io::Scenario sc = io::paper_scenario();
+  const scenario::Scenario sc = scenario::paper_scenario();
   const auto registry = cli::make_registry();
-  const RunResult a = io::run_guidance(sc, "agsmc", registry);
-  const RunResult b = io::run_guidance(sc, "asmc", registry);
+  const RunResult a = app::run_guidance(sc, "agsmc", registry);
+  const RunResult b = app::run_guidance(sc, "asmc", registry);
   EXPECT_EQ(a.metrics.rms_tracking_error_m, b.metrics.rms_tracking_error_m);
 }
 
 TEST(SuperTwistingGuidance, CommandsAreContinuousWhereTheAgsmcSwitches) {
   // The z and heading commands of the AGSMC switch (sign); the super-twisting integrates the
   // discontinuity, so its total variation is far smaller.
-  const io::Scenario sc = io::paper_scenario();
+  const scenario::Scenario sc = scenario::paper_scenario();
   const auto registry = cli::make_registry();
-  const RunResult st = io::run_guidance(sc, "super_twisting", registry);
-  const RunResult ag = io::run_guidance(sc, "agsmc", registry);
+  const RunResult st = app::run_guidance(sc, "super_twisting", registry);
+  const RunResult ag = app::run_guidance(sc, "agsmc", registry);
   EXPECT_LT(st.metrics.command_total_variation[2], 0.2 * ag.metrics.command_total_variation[2]);
   EXPECT_LT(st.metrics.command_total_variation[3], 0.2 * ag.metrics.command_total_variation[3]);
 }

@@ -9,9 +9,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "wayguide/io/campaign.hpp"
-#include "wayguide/io/campaign_shards.hpp"
-#include "wayguide/io/subprocess.hpp"
+#include "wayguide/app/campaign.hpp"
+#include "wayguide/app/campaign_shards.hpp"
+#include "wayguide/config/subprocess.hpp"
 
 namespace wayguide {
 namespace {
@@ -56,11 +56,11 @@ fs::path small_campaign(const fs::path& dir, const std::string& seeds = "[3, 4, 
   return file;
 }
 
-io::CampaignOptions quiet(const fs::path& out, unsigned threads = 1) {
-  io::CampaignOptions o;
+app::CampaignOptions quiet(const fs::path& out, unsigned threads = 1) {
+  app::CampaignOptions o;
   o.out_dir = out;
   o.threads = threads;
-  o.progress = io::CampaignOptions::Progress::Never;
+  o.progress = app::CampaignOptions::Progress::Never;
   return o;
 }
 
@@ -76,38 +76,38 @@ std::string error_of(const std::function<void()>& f) {
 TEST(CampaignShards, ShardKOfNHoldsTheRunsWithIndexKMinusOneModN) {
   const fs::path dir = temp_dir("split");
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
   ASSERT_EQ(c.runs.size(), 12u);
   std::size_t total = 0;
   for (std::size_t k = 1; k <= 5; ++k) {
-    const io::Campaign s = io::campaign_shard(c, {k, 5});
+    const app::Campaign s = app::campaign_shard(c, {k, 5});
     total += s.runs.size();
-    for (const io::CampaignRun& r : s.runs) EXPECT_EQ(r.index % 5, k - 1);
+    for (const app::CampaignRun& r : s.runs) EXPECT_EQ(r.index % 5, k - 1);
   }
   EXPECT_EQ(total, c.runs.size());
-  EXPECT_EQ(io::campaign_hash(c), io::campaign_hash(c));
-  const io::Campaign quick = io::load_campaign(small_campaign(dir).string(), true, registry);
-  EXPECT_NE(io::campaign_hash(c), io::campaign_hash(quick));
+  EXPECT_EQ(app::campaign_hash(c), app::campaign_hash(c));
+  const app::Campaign quick = app::load_campaign(small_campaign(dir).string(), true, registry);
+  EXPECT_NE(app::campaign_hash(c), app::campaign_hash(quick));
   fs::remove_all(dir);
 }
 
 TEST(CampaignShards, ParseShardRejectsWhatIsNotKOfN) {
-  EXPECT_EQ(io::parse_shard("2/8").index, 2u);
-  EXPECT_EQ(io::parse_shard("2/8").count, 8u);
-  EXPECT_EQ(io::parse_shard("1/1").count, 1u);
+  EXPECT_EQ(app::parse_shard("2/8").index, 2u);
+  EXPECT_EQ(app::parse_shard("2/8").count, 8u);
+  EXPECT_EQ(app::parse_shard("1/1").count, 1u);
   for (const char* bad : {"0/2", "3/2", "2", "/2", "1/", "a/b", "1/2/3", "-1/2", " 1/2"})
-    EXPECT_THROW(io::parse_shard(bad), std::invalid_argument) << bad;
+    EXPECT_THROW(app::parse_shard(bad), std::invalid_argument) << bad;
 }
 
 TEST(CampaignShards, TwoShardsMergedGiveTheBytesOfOneRun) {
   const fs::path dir = temp_dir("merge");
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
-  io::run_campaign(c, registry, quiet(dir / "one", 2));
-  io::run_campaign_shard(c, {1, 2}, registry, quiet(dir / "s1"));
-  io::run_campaign_shard(c, {2, 2}, registry, quiet(dir / "s2", 2));
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
+  app::run_campaign(c, registry, quiet(dir / "one", 2));
+  app::run_campaign_shard(c, {1, 2}, registry, quiet(dir / "s1"));
+  app::run_campaign_shard(c, {2, 2}, registry, quiet(dir / "s2", 2));
   EXPECT_NE(read(dir / "s1" / "runs.csv"), read(dir / "one" / "runs.csv"));  // a share only
-  const io::MergeSummary m = io::merge_campaign_shards({dir / "s2", dir / "s1"}, dir / "merged");
+  const app::MergeSummary m = app::merge_campaign_shards({dir / "s2", dir / "s1"}, dir / "merged");
   EXPECT_EQ(m.total, 12u);
   EXPECT_EQ(m.shards, 2u);
   EXPECT_EQ(m.ran, 12u);
@@ -127,15 +127,15 @@ TEST(CampaignShards, TwoShardsMergedGiveTheBytesOfOneRun) {
 TEST(CampaignShards, MergeNamesMissingRunsAndRefusesMixedShards) {
   const fs::path dir = temp_dir("refuse");
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
-  io::run_campaign_shard(c, {1, 3}, registry, quiet(dir / "s1"));
-  io::run_campaign_shard(c, {2, 3}, registry, quiet(dir / "s2"));
-  io::run_campaign_shard(c, {3, 3}, registry, quiet(dir / "s3"));
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
+  app::run_campaign_shard(c, {1, 3}, registry, quiet(dir / "s1"));
+  app::run_campaign_shard(c, {2, 3}, registry, quiet(dir / "s2"));
+  app::run_campaign_shard(c, {3, 3}, registry, quiet(dir / "s3"));
   const fs::path out = dir / "out";
 
-  std::string e = error_of([&] { io::merge_campaign_shards({dir / "s1", dir / "s3"}, out); });
+  std::string e = error_of([&] { app::merge_campaign_shards({dir / "s1", dir / "s3"}, out); });
   EXPECT_NE(e.find("no folder for shard 2/3 (4 runs)"), std::string::npos) << e;
-  e = error_of([&] { io::merge_campaign_shards({dir / "s1", dir / "s1", dir / "s2"}, out); });
+  e = error_of([&] { app::merge_campaign_shards({dir / "s1", dir / "s1", dir / "s2"}, out); });
   EXPECT_NE(e.find("shard 1/3 is given twice"), std::string::npos) << e;
 
   // A shard that did not finish: a row gone from its runs.csv (run 4 is the 2nd row of 2/3).
@@ -145,32 +145,32 @@ TEST(CampaignShards, MergeNamesMissingRunsAndRefusesMixedShards) {
   ASSERT_NE(a, std::string::npos);
   cut.erase(a + 1, cut.find('\n', a + 1) - a);
   std::ofstream(dir / "s2" / "runs.csv") << cut;
-  e = error_of([&] { io::merge_campaign_shards({dir / "s1", dir / "s2", dir / "s3"}, out); });
+  e = error_of([&] { app::merge_campaign_shards({dir / "s1", dir / "s2", dir / "s3"}, out); });
   EXPECT_NE(e.find("run 4 (paper / phases / unsupervised / seed 4, shard 2/3 in"),
             std::string::npos)
       << e;
   fs::remove(dir / "s2" / "runs.csv");
-  e = error_of([&] { io::merge_campaign_shards({dir / "s1", dir / "s2", dir / "s3"}, out); });
+  e = error_of([&] { app::merge_campaign_shards({dir / "s1", dir / "s2", dir / "s3"}, out); });
   EXPECT_NE(e.find("4 runs missing"), std::string::npos) << e;
   std::ofstream(dir / "s2" / "runs.csv") << s2;
 
   // A shard of another campaign (other seeds), and one of the same split another way.
   fs::create_directories(dir / "other");
-  const io::Campaign other =
-      io::load_campaign(small_campaign(dir / "other", "[3, 4, 6]").string(), false, registry);
-  io::run_campaign_shard(other, {2, 3}, registry, quiet(dir / "o2"));
-  e = error_of([&] { io::merge_campaign_shards({dir / "s1", dir / "o2", dir / "s3"}, out); });
+  const app::Campaign other =
+      app::load_campaign(small_campaign(dir / "other", "[3, 4, 6]").string(), false, registry);
+  app::run_campaign_shard(other, {2, 3}, registry, quiet(dir / "o2"));
+  e = error_of([&] { app::merge_campaign_shards({dir / "s1", dir / "o2", dir / "s3"}, out); });
   EXPECT_NE(e.find("is a shard of another campaign"), std::string::npos) << e;
-  io::run_campaign_shard(c, {2, 2}, registry, quiet(dir / "half"));
-  e = error_of([&] { io::merge_campaign_shards({dir / "s1", dir / "half"}, out); });
+  app::run_campaign_shard(c, {2, 2}, registry, quiet(dir / "half"));
+  e = error_of([&] { app::merge_campaign_shards({dir / "s1", dir / "half"}, out); });
   EXPECT_NE(e.find("one campaign split two ways"), std::string::npos) << e;
   // A folder that is not a shard's.
-  io::run_campaign(c, registry, quiet(dir / "whole"));
-  e = error_of([&] { io::merge_campaign_shards({dir / "whole"}, out); });
+  app::run_campaign(c, registry, quiet(dir / "whole"));
+  e = error_of([&] { app::merge_campaign_shards({dir / "whole"}, out); });
   EXPECT_NE(e.find("not a shard's folder"), std::string::npos) << e;
 
   EXPECT_FALSE(fs::exists(out / "runs.csv"));  // nothing written while anything was wrong
-  io::merge_campaign_shards({dir / "s3", dir / "s1", dir / "s2"}, out);
+  app::merge_campaign_shards({dir / "s3", dir / "s1", dir / "s2"}, out);
   EXPECT_EQ(read(out / "runs.csv"), read(dir / "whole" / "runs.csv"));
   fs::remove_all(dir);
 }
@@ -178,8 +178,8 @@ TEST(CampaignShards, MergeNamesMissingRunsAndRefusesMixedShards) {
 TEST(CampaignShards, AnInterruptedShardResumes) {
   const fs::path dir = temp_dir("resume");
   const auto registry = cli::make_registry();
-  const io::Campaign c = io::load_campaign(small_campaign(dir).string(), false, registry);
-  io::run_campaign_shard(c, {2, 2}, registry, quiet(dir / "full"));
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
+  app::run_campaign_shard(c, {2, 2}, registry, quiet(dir / "full"));
   const std::string full = read(dir / "full" / "runs.csv");
 
   // The journal of an attempt stopped after two of its six runs, the last line torn.
@@ -191,17 +191,17 @@ TEST(CampaignShards, AnInterruptedShardResumes) {
   journal += "5,paper,pha";
   fs::create_directories(dir / "part");
   std::ofstream(dir / "part" / "journal.csv") << journal;
-  io::CampaignOptions o = quiet(dir / "part");
+  app::CampaignOptions o = quiet(dir / "part");
   o.resume = true;
-  const io::CampaignSummary s = io::run_campaign_shard(c, {2, 2}, registry, o);
+  const app::CampaignSummary s = app::run_campaign_shard(c, {2, 2}, registry, o);
   EXPECT_EQ(s.reused, 2u);
   EXPECT_EQ(s.ran, 4u);
   EXPECT_EQ(read(dir / "part" / "runs.csv"), full);
 
   // Resuming a shard from a whole campaign's folder keeps that shard's rows only.
-  io::run_campaign(c, registry, quiet(dir / "whole"));
-  const io::CampaignSummary w = io::run_campaign_shard(c, {1, 2}, registry, [&] {
-    io::CampaignOptions r = quiet(dir / "whole");
+  app::run_campaign(c, registry, quiet(dir / "whole"));
+  const app::CampaignSummary w = app::run_campaign_shard(c, {1, 2}, registry, [&] {
+    app::CampaignOptions r = quiet(dir / "whole");
     r.resume = true;
     return r;
   }());
@@ -214,16 +214,16 @@ TEST(CampaignProcesses, WorkerProcessesGiveTheBytesOfThreads) {
   const fs::path dir = temp_dir("processes");
   const fs::path file = small_campaign(dir);
   const std::string exe = WAYGUIDE_BINARY;
-  io::SpawnOptions quiet_stderr;
+  config::SpawnOptions quiet_stderr;
   quiet_stderr.stderr_file = dir / "log.txt";
-  ASSERT_EQ(io::run_program({exe, "campaign", file.string(), "-j", "1", "--progress", "never",
-                             "--no-plots", "-o", (dir / "threads").string()},
-                            quiet_stderr),
+  ASSERT_EQ(config::run_program({exe, "campaign", file.string(), "-j", "1", "--progress", "never",
+                                 "--no-plots", "-o", (dir / "threads").string()},
+                                quiet_stderr),
             0);
   ASSERT_EQ(
-      io::run_program({exe, "campaign", file.string(), "-j", "3", "--parallel", "processes",
-                       "--progress", "never", "--no-plots", "-o", (dir / "processes").string()},
-                      quiet_stderr),
+      config::run_program({exe, "campaign", file.string(), "-j", "3", "--parallel", "processes",
+                           "--progress", "never", "--no-plots", "-o", (dir / "processes").string()},
+                          quiet_stderr),
       0)
       << read(dir / "log.txt");
   EXPECT_NE(read(dir / "log.txt").find("3 worker processes"), std::string::npos);
@@ -235,18 +235,18 @@ TEST(CampaignProcesses, WorkerProcessesGiveTheBytesOfThreads) {
 
   // The CLI's merge joins the shards the CLI flew, and says what is missing.
   for (const char* k : {"1/2", "2/2"})
-    ASSERT_EQ(io::run_program({exe, "campaign", file.string(), "--shard", k, "--progress", "never",
-                               "-o", (dir / (std::string("s") + k[0])).string()},
-                              quiet_stderr),
+    ASSERT_EQ(config::run_program({exe, "campaign", file.string(), "--shard", k, "--progress",
+                                   "never", "-o", (dir / (std::string("s") + k[0])).string()},
+                                  quiet_stderr),
               0);
-  EXPECT_EQ(
-      io::run_program({exe, "campaign", "merge", (dir / "s1").string(), "-o", (dir / "m").string()},
-                      quiet_stderr),
-      1);
+  EXPECT_EQ(config::run_program(
+                {exe, "campaign", "merge", (dir / "s1").string(), "-o", (dir / "m").string()},
+                quiet_stderr),
+            1);
   EXPECT_NE(read(dir / "log.txt").find("no folder for shard 2/2"), std::string::npos);
-  ASSERT_EQ(io::run_program({exe, "campaign", "merge", "--no-plots", (dir / "s1").string(),
-                             (dir / "s2").string(), "-o", (dir / "m").string()},
-                            quiet_stderr),
+  ASSERT_EQ(config::run_program({exe, "campaign", "merge", "--no-plots", (dir / "s1").string(),
+                                 (dir / "s2").string(), "-o", (dir / "m").string()},
+                                quiet_stderr),
             0);
   EXPECT_EQ(read(dir / "m" / "runs.csv"), read(dir / "threads" / "runs.csv"));
   fs::remove_all(dir);

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "wayguide/io/results.hpp"
-#include "wayguide/io/run.hpp"
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/app/results.hpp"
+#include "wayguide/app/run.hpp"
+#include "wayguide/scenario/scenario.hpp"
 
 namespace wayguide {
 namespace {
@@ -18,10 +18,10 @@ class Recorder final : public StepObserver {
 
 struct PaperRuns {
   PaperRuns() {
-    const io::Scenario sc = io::paper_scenario();
-    const io::GuidanceRegistry registry = io::GuidanceRegistry::with_core_laws();
-    agsmc = io::run_guidance(sc, "agsmc", registry, &agsmc_log);
-    unsupervised = io::run_guidance(sc, "unsupervised", registry, &unsupervised_log);
+    const scenario::Scenario sc = scenario::paper_scenario();
+    const scenario::GuidanceRegistry registry = scenario::GuidanceRegistry::with_core_laws();
+    agsmc = app::run_guidance(sc, "agsmc", registry, &agsmc_log);
+    unsupervised = app::run_guidance(sc, "unsupervised", registry, &unsupervised_log);
   }
   RunResult agsmc, unsupervised;
   Recorder agsmc_log, unsupervised_log;
@@ -75,15 +75,15 @@ TEST(PaperScenario, HorizontalCommandsAreContinuousWhileAltitudeAndHeadingSwitch
 }
 
 TEST(PaperScenario, FasterReferenceMakesTheAgsmcDivergeAndTheFilesHoldNoNaN) {
-  io::Scenario sc = io::paper_scenario();
+  scenario::Scenario sc = scenario::paper_scenario();
   sc.sim.reference.pole = 2.0;
-  const io::GuidanceRegistry registry = io::GuidanceRegistry::with_core_laws();
-  io::TimeseriesRecorder recorder;
-  const RunResult r = io::run_guidance(sc, "agsmc", registry, &recorder);
+  const scenario::GuidanceRegistry registry = scenario::GuidanceRegistry::with_core_laws();
+  app::TimeseriesRecorder recorder;
+  const RunResult r = app::run_guidance(sc, "agsmc", registry, &recorder);
   EXPECT_EQ(r.status, MissionStatus::Diverged) << r.reason;
   EXPECT_LT(r.metrics.flight_time_s, 40.0);
   const std::string csv = recorder.csv();
-  const std::string json = io::metrics_json(sc.name, "agsmc", sc.sim.seed, r, false).dump();
+  const std::string json = app::metrics_json(sc.name, "agsmc", sc.sim.seed, r, false).dump();
   for (const std::string* text : {&csv, &json}) {
     EXPECT_EQ(text->find("nan"), std::string::npos);
     EXPECT_EQ(text->find("inf"), std::string::npos);
@@ -92,24 +92,24 @@ TEST(PaperScenario, FasterReferenceMakesTheAgsmcDivergeAndTheFilesHoldNoNaN) {
 }
 
 TEST(PaperScenario, DisturbanceBeyondTheVehicleEndsDiverged) {
-  io::Scenario sc = io::paper_scenario();
+  scenario::Scenario sc = scenario::paper_scenario();
   sc.disturbances =
       YAML::Load("[{type: constant, force: [0, 0, -30]}]");  // 3 g down, max thrust 32 N
-  const io::GuidanceRegistry registry = io::GuidanceRegistry::with_core_laws();
-  const RunResult r = io::run_guidance(sc, "agsmc", registry);
+  const scenario::GuidanceRegistry registry = scenario::GuidanceRegistry::with_core_laws();
+  const RunResult r = app::run_guidance(sc, "agsmc", registry);
   EXPECT_EQ(r.status, MissionStatus::Diverged) << r.reason;
   EXPECT_TRUE(std::isfinite(r.metrics.rms_tracking_error_m));
 }
 
 TEST(PaperScenario, SameSeedGivesBitIdenticalResults) {
-  const io::Scenario sc = io::paper_scenario();
-  const io::GuidanceRegistry registry = io::GuidanceRegistry::with_core_laws();
-  io::TimeseriesRecorder a, b;
-  const RunResult ra = io::run_guidance(sc, "agsmc", registry, &a);
-  const RunResult rb = io::run_guidance(sc, "agsmc", registry, &b);
+  const scenario::Scenario sc = scenario::paper_scenario();
+  const scenario::GuidanceRegistry registry = scenario::GuidanceRegistry::with_core_laws();
+  app::TimeseriesRecorder a, b;
+  const RunResult ra = app::run_guidance(sc, "agsmc", registry, &a);
+  const RunResult rb = app::run_guidance(sc, "agsmc", registry, &b);
   EXPECT_EQ(a.csv(), b.csv());
-  EXPECT_EQ(io::metrics_json(sc.name, "agsmc", 1, ra, true).dump(),
-            io::metrics_json(sc.name, "agsmc", 1, rb, true).dump());
+  EXPECT_EQ(app::metrics_json(sc.name, "agsmc", 1, ra, true).dump(),
+            app::metrics_json(sc.name, "agsmc", 1, rb, true).dump());
 }
 
 }  // namespace

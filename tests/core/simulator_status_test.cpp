@@ -5,7 +5,7 @@
 #include <string>
 
 #include "wayguide/guidance/agsmc.hpp"
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/disturbances.hpp"
 #include "wayguide/sim/simulator.hpp"
 
@@ -84,15 +84,15 @@ TEST(MissionStatus, ALawWithoutASolverIsNeverDegraded) {
 
 TEST(MissionStatus, TheScenarioReadsTheThresholdAndRejectsABadOneByLineAndKey) {
   const std::string base = "waypoints: {list: [[0, 0, 1, 0]]}\ndivergence:\n  max_tilt: 1.3\n";
-  EXPECT_EQ(io::parse_scenario(base, "ok.yaml").sim.divergence.max_fallback_fraction, 0.5);
-  EXPECT_EQ(io::parse_scenario(base + "  max_fallback_fraction: 0.25\n", "ok.yaml")
+  EXPECT_EQ(scenario::parse_scenario(base, "ok.yaml").sim.divergence.max_fallback_fraction, 0.5);
+  EXPECT_EQ(scenario::parse_scenario(base + "  max_fallback_fraction: 0.25\n", "ok.yaml")
                 .sim.divergence.max_fallback_fraction,
             0.25);
   for (const char* bad : {"1.5", "-0.1", ".nan"}) {
     try {
-      io::parse_scenario(base + "  max_fallback_fraction: " + bad + "\n", "bad.yaml");
+      scenario::parse_scenario(base + "  max_fallback_fraction: " + bad + "\n", "bad.yaml");
       ADD_FAILURE() << "no error for " << bad;
-    } catch (const io::ConfigError& e) {
+    } catch (const config::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find("bad.yaml:4: divergence.max_fallback_fraction"),
                 std::string::npos)
           << e.what();

@@ -9,5 +9,5 @@ target_compile_definitions(wayguide_estimators_tests PRIVATE
 include(GoogleTest)
 gtest_discover_tests(wayguide_estimators_tests DISCOVERY_TIMEOUT 60)
 # The closed-loop tests fly the 6-DOF simulator and log through io's timeseries writer;
-# The command test drives `wayguide identify` through wayguide_app (src/cli).
-target_link_libraries(wayguide_estimators_tests PRIVATE wayguide_io wayguide_app)
+# The command test drives `wayguide identify` through wayguide_cli (src/cli).
+target_link_libraries(wayguide_estimators_tests PRIVATE wayguide_cli)

@@ -3,10 +3,10 @@
 // disturbance), logged through the real timeseries.csv writer and read back with the
 // "wayguide" preset, as `wayguide run` + `wayguide identify` would do.
 
+#include "wayguide/app/results.hpp"
 #include "wayguide/estimators/log_readers.hpp"
 #include "wayguide/guidance/excitation.hpp"
-#include "wayguide/io/results.hpp"
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/simulator.hpp"
 
 namespace wayguide::estimators::testing {
@@ -22,7 +22,7 @@ struct ExcitationFlight {
 
 /// timeseries.csv text of one excitation flight around (0, 0, 1, 0).
 inline std::string excitation_flight_csv(const ExcitationFlight& f) {
-  io::Scenario sc = io::paper_scenario();
+  scenario::Scenario sc = scenario::paper_scenario();
   sc.sim.waypoints = {Waypoint{Vector3(0.0, 0.0, 1.0), 0.0}};
   sc.sim.end.mode = EndCondition::Mode::FixedDuration;
   sc.sim.end.duration = f.duration;
@@ -34,8 +34,8 @@ inline std::string excitation_flight_csv(const ExcitationFlight& f) {
   p.prbs_hold = f.prbs_hold;
   ExcitationGuidance guidance(p);
   std::unique_ptr<Disturbance> disturbance =
-      f.paper_disturbance ? io::build_disturbance(sc) : std::make_unique<NoDisturbance>();
-  io::TimeseriesRecorder recorder;
+      f.paper_disturbance ? scenario::build_disturbance(sc) : std::make_unique<NoDisturbance>();
+  app::TimeseriesRecorder recorder;
   const RunResult result = simulate(sc.sim, guidance, *disturbance, &recorder);
   if (result.status != MissionStatus::Completed && result.status != MissionStatus::TimedOut) {
     throw std::runtime_error("excitation flight failed: " + result.reason);

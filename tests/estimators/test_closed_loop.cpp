@@ -71,11 +71,11 @@ ReducedModelGains gains_of(const Identification& fit) {
 }
 
 RunResult fly_paper(const ReducedModelGains& model, const Eigen::Vector3d& kappa0) {
-  io::Scenario sc = io::paper_scenario();
+  scenario::Scenario sc = scenario::paper_scenario();
   AgsmcParams p;
   p.kappa0 = kappa0;
   AgsmcGuidance guidance(p, model);
-  auto disturbance = io::build_disturbance(sc);
+  auto disturbance = scenario::build_disturbance(sc);
   return simulate(sc.sim, guidance, *disturbance);
 }
 

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "wayguide/io/model_file.hpp"
+#include "wayguide/scenario/model_file.hpp"
 
 namespace wayguide::estimators {
 namespace {
@@ -94,7 +94,8 @@ TEST(IdentifyAndFly, TheMissionsOwnNoisyLogGivesAModelWithTheHeadingAtNominalGai
   EXPECT_LT(rho, 0.167 * 2.0);
 
   // The model as the guidance reads it: heading at the nominal gains, with a warning.
-  const io::IdentifiedModel m = io::load_model_file((dir / "ident" / "model.yaml").string());
+  const scenario::IdentifiedModel m =
+      scenario::load_model_file((dir / "ident" / "model.yaml").string());
   EXPECT_FALSE(m.identified[3]);
   EXPECT_DOUBLE_EQ(m.gains.stiffness[3], 3.0);
   EXPECT_LT(m.channel_rho[3], 0.0);

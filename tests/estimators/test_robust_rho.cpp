@@ -6,13 +6,13 @@
 #include <fstream>
 
 #include "synthetic.hpp"
+#include "wayguide/app/results.hpp"
+#include "wayguide/app/run.hpp"
 #include "wayguide/estimators/identify.hpp"
 #include "wayguide/estimators/log_readers.hpp"
 #include "wayguide/estimators/preprocess.hpp"
 #include "wayguide/estimators/report.hpp"
-#include "wayguide/io/results.hpp"
-#include "wayguide/io/run.hpp"
-#include "wayguide/io/scenario.hpp"
+#include "wayguide/scenario/scenario.hpp"
 
 namespace wayguide::estimators {
 namespace {
@@ -33,13 +33,13 @@ MeasurementParams base_noise() {
 /// timeseries.csv of the AGSMC on the paper scenario (its disturbance unless `calm`).
 std::string paper_flight_csv(const MeasurementParams& measurement, bool calm,
                              std::uint64_t seed = 1) {
-  io::Scenario sc = io::paper_scenario();
+  scenario::Scenario sc = scenario::paper_scenario();
   sc.measurement = measurement;
   sc.sim.seed = seed;
   if (calm) sc.disturbances = YAML::Node();
-  io::TimeseriesRecorder recorder;
+  app::TimeseriesRecorder recorder;
   const RunResult r =
-      io::run_guidance(sc, "agsmc", io::GuidanceRegistry::with_core_laws(), &recorder);
+      app::run_guidance(sc, "agsmc", scenario::GuidanceRegistry::with_core_laws(), &recorder);
   EXPECT_EQ(r.status, MissionStatus::Completed) << r.reason;
   return recorder.csv();
 }
@@ -127,14 +127,14 @@ TEST(RobustRho, NoiseFloorIsTheNoiseCarriedThroughTheChain) {
 
 /// timeseries.csv of a calm excitation flight (PRBS around (0, 0, 1, 0), 60 s) with the noise.
 std::string excitation_flight_csv(const MeasurementParams& measurement) {
-  io::Scenario sc = io::parse_scenario(
+  scenario::Scenario sc = scenario::parse_scenario(
       "seed: 1\nsimulation: {end: fixed_duration, duration: 60.0}\n"
       "waypoints:\n  list:\n    - [0, 0, 1, 0]\n"
       "guidance:\n  laws: [excitation]\n  excitation: {type: prbs, seed: 1}\n",
       "excitation.yaml");
   sc.measurement = measurement;
-  io::TimeseriesRecorder recorder;
-  io::run_guidance(sc, "excitation", io::GuidanceRegistry::with_core_laws(), &recorder);
+  app::TimeseriesRecorder recorder;
+  app::run_guidance(sc, "excitation", scenario::GuidanceRegistry::with_core_laws(), &recorder);
   return recorder.csv();
 }
 
@@ -178,9 +178,9 @@ TEST(IdentifyAndFly, NoisyPaperFlightGivesRhoNearTheTruthAndItsDesignFlies) {
       "heading_rate_noise: 0.02}\n"
       "guidance_model: {from_file: model.yaml}\n"
       "guidance:\n  laws: [agsmc]\n  agsmc:\n    kappa0_from_rho: {margin: 1.0}\n";
-  const io::Scenario sc = io::parse_scenario(yaml, (dir / "identified.yaml").string());
+  const scenario::Scenario sc = scenario::parse_scenario(yaml, (dir / "identified.yaml").string());
   EXPECT_TRUE((sc.channel_rho_hat.array() >= 0.0).all());
-  const RunResult r = io::run_guidance(sc, "agsmc", io::GuidanceRegistry::with_core_laws());
+  const RunResult r = app::run_guidance(sc, "agsmc", scenario::GuidanceRegistry::with_core_laws());
   EXPECT_EQ(r.status, MissionStatus::Completed) << r.reason;
   EXPECT_EQ(r.metrics.waypoints_reached, 5u);
   std::filesystem::remove_all(dir);

@@ -5,7 +5,7 @@
 #include "wayguide/estimators/preprocess.hpp"
 #include "wayguide/estimators/report.hpp"
 #include "wayguide/guidance/excitation.hpp"
-#include "wayguide/io/model_file.hpp"
+#include "wayguide/scenario/model_file.hpp"
 
 #include <filesystem>
 
@@ -145,7 +145,7 @@ TEST(ModelFile, WrittenModelReadsBackThroughTheScenarioReader) {
   const auto dir = std::filesystem::temp_directory_path() / "wayguide_model_file_test";
   std::filesystem::remove_all(dir);
   write_outputs(dir.string(), render_outputs(fit, {"synthetic.csv", "csv", ""}));
-  const io::IdentifiedModel m = io::load_model_file((dir / "model.yaml").string());
+  const scenario::IdentifiedModel m = scenario::load_model_file((dir / "model.yaml").string());
   for (int c = 0; c < 4; ++c) {
     EXPECT_NEAR(m.gains.stiffness[c], fit.channels[c].value[kStiffness], 1e-8);
     EXPECT_NEAR(m.gains.damping[c], fit.channels[c].value[kDamping], 1e-8);

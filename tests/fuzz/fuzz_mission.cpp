@@ -1,12 +1,12 @@
 /// libFuzzer harness: ground-station missions, QGroundControl .plan (JSON) and QGC WPL 110 text
-/// (io::parse_qgc_plan / parse_qgc_wpl); the first byte picks the reader. Bad input must be
+/// (scenario::parse_qgc_plan / parse_qgc_wpl); the first byte picks the reader. Bad input must be
 /// a MissionFileError.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "fuzz_common.hpp"
-#include "wayguide/io/mission_file.hpp"
+#include "wayguide/scenario/mission_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace wayguide::io;

@@ -1,4 +1,4 @@
-/// libFuzzer harness: the identified-model file (io::load_model_file). It reads only from a path,
+/// libFuzzer harness: the identified-model file (scenario::load_model_file). It reads only from a path,
 /// so each input is written to a per-process temporary file first.
 #include <unistd.h>
 
@@ -9,8 +9,8 @@
 #include <string>
 
 #include "fuzz_common.hpp"
-#include "wayguide/io/model_file.hpp"
-#include "wayguide/io/yaml_util.hpp"
+#include "wayguide/config/yaml_util.hpp"
+#include "wayguide/scenario/model_file.hpp"
 
 namespace {
 
@@ -29,8 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
   try {
-    (void)wayguide::io::load_model_file(temp_path());
-  } catch (const wayguide::io::ConfigError&) {
+    (void)wayguide::scenario::load_model_file(temp_path());
+  } catch (const wayguide::config::ConfigError&) {
   } catch (const std::exception& e) {
     wayguide::fuzz::unexpected_exception("load_model_file", e);
   }

@@ -303,12 +303,12 @@ def ulog_dict_raw():
 def dictionaries():
     yaml = [": ", "- ", "[", "]", "{", "}", ",", "? ", "&a ", "*a", "!!float ", "|", ">", "---",
             "\n  ", "#", "'", '"', "~", "null"] + NUMBERS
-    scenario_keys = source_names("src/io/scenario.cpp", "src/io/disturbance_config.cpp",
-                                 "src/io/guidance_registry.cpp", "src/io/yaml_util.cpp")
+    scenario_keys = source_names("src/scenario/scenario.cpp", "src/scenario/disturbance_config.cpp",
+                                 "src/scenario/guidance_registry.cpp", "src/config/yaml_util.cpp")
     write_dict("scenario", yaml + [k + ":" for k in scenario_keys] + list(scenario_keys))
-    campaign_keys = source_names("src/io/campaign.cpp") | scenario_keys
+    campaign_keys = source_names("src/app/campaign.cpp") | scenario_keys
     write_dict("campaign", yaml + [k + ":" for k in campaign_keys])
-    model_keys = source_names("src/io/model_file.cpp")
+    model_keys = source_names("src/scenario/model_file.cpp")
     write_dict("model_file", yaml + [k + ":" for k in model_keys] + ["x", "y", "z", "heading"])
     mapping_keys = source_names("estimators/src/log_readers.cpp")
     write_dict("column_mapping", yaml + [k + ":" for k in mapping_keys])
@@ -316,7 +316,7 @@ def dictionaries():
     write_dict("delimited_log", csv + list(mapping_keys))
     json_tokens = ["{", "}", "[", "]", ":", ",", '"', "true", "false", "null", "\\u0000",
                    "\\ud800", "QGC WPL 110", "\t"] + NUMBERS
-    mission_names = source_names("src/io/mission_file.cpp")
+    mission_names = source_names("src/scenario/mission_file.cpp")
     write_dict("mission", json_tokens + ['"%s"' % k for k in mission_names])
     ulog_tokens = ["int8_t", "uint8_t", "int16_t", "uint16_t", "int32_t", "uint32_t", "int64_t",
                    "uint64_t", "float", "double", "bool", "char", "[", "]", ";", ":", " ",

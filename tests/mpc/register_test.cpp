@@ -8,21 +8,21 @@
 namespace wayguide::mpc {
 namespace {
 
-io::GuidanceContext context() {
-  io::GuidanceContext ctx;
+scenario::GuidanceContext context() {
+  scenario::GuidanceContext ctx;
   ctx.max_total_thrust = 32.4;
   return ctx;
 }
 
 std::unique_ptr<Guidance> build(const std::string& name, const std::string& yaml) {
-  io::GuidanceRegistry registry;
+  scenario::GuidanceRegistry registry;
   register_mpc_guidance(registry);
-  io::YamlMap map(YAML::Load(yaml), "scenario.yaml", "guidance." + name);
+  config::YamlMap map(YAML::Load(yaml), "scenario.yaml", "guidance." + name);
   return registry.build(name, map, context());
 }
 
 TEST(MpcRegistry, AddsBothVariants) {
-  io::GuidanceRegistry registry;
+  scenario::GuidanceRegistry registry;
   register_mpc_guidance(registry);
   EXPECT_TRUE(registry.contains("mpc"));
   EXPECT_TRUE(registry.contains("mpc-do"));
@@ -82,7 +82,7 @@ TEST(MpcRegistry, ReadsTheAttitudeLagAndThePauses) {
     try {
       build("mpc", bad);
       ADD_FAILURE() << "no error for " << bad;
-    } catch (const io::ConfigError& e) {
+    } catch (const config::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find("scenario.yaml"), std::string::npos) << e.what();
     }
   }
@@ -92,24 +92,24 @@ TEST(MpcRegistry, RejectsAnUnknownKeyByName) {
   try {
     build("mpc", "weights: {tracking: 1, trackign: 2}\n");
     FAIL() << "no error for an unknown key";
-  } catch (const io::ConfigError& e) {
+  } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("trackign"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("scenario.yaml"), std::string::npos) << e.what();
   }
   // The observer belongs to mpc-do only.
-  EXPECT_THROW(build("mpc", "observer: {position_noise: 0.1}\n"), io::ConfigError);
+  EXPECT_THROW(build("mpc", "observer: {position_noise: 0.1}\n"), config::ConfigError);
 }
 
 TEST(MpcRegistry, RejectsBadValuesNamingTheField) {
   try {
     build("mpc", "step: 0.033\n");
     FAIL() << "no error for a step that is not a multiple of the guidance step";
-  } catch (const io::ConfigError& e) {
+  } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("mpc.step"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(build("mpc", "constraints: {max_thrust: 40}\n"), io::ConfigError);
-  EXPECT_THROW(build("mpc", "constraints: {max_tilt: 2.0}\n"), io::ConfigError);
-  EXPECT_THROW(build("mpc", "horizon: 0\n"), io::ConfigError);
+  EXPECT_THROW(build("mpc", "constraints: {max_thrust: 40}\n"), config::ConfigError);
+  EXPECT_THROW(build("mpc", "constraints: {max_tilt: 2.0}\n"), config::ConfigError);
+  EXPECT_THROW(build("mpc", "horizon: 0\n"), config::ConfigError);
 }
 
 }  // namespace

@@ -5,23 +5,23 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "wayguide/app/run.hpp"
 #include "wayguide/guidance/agsmc.hpp"
-#include "wayguide/io/run.hpp"
-#include "wayguide/io/scenario.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
+#include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/disturbances.hpp"
 
 namespace wayguide::planners {
 namespace {
 
-io::Scenario forest() {
+scenario::Scenario forest() {
   register_scenario_keys();
-  return io::load_scenario(WAYGUIDE_FOREST_SCENARIO);
+  return scenario::load_scenario(WAYGUIDE_FOREST_SCENARIO);
 }
 
 // Planned once for the whole suite: the flights below share it.
 struct PlannedForest {
-  io::Scenario scenario;
+  scenario::Scenario scenario;
   PlanResult result;
 };
 const PlannedForest& planned_forest() {
@@ -74,7 +74,7 @@ TEST(Forest, UnsupervisedFlightIsReportedWhateverHappens) {
 TEST(Forest, TheMissionFileLoadsBackWithTheSameWaypointsAndEnvironment) {
   const PlannedForest& f = planned_forest();
   const std::string yaml = mission_scenario_yaml(f.scenario, f.result);
-  const io::Scenario mission = io::parse_scenario(yaml, "mission.yaml");
+  const scenario::Scenario mission = scenario::parse_scenario(yaml, "mission.yaml");
   EXPECT_FALSE(has_places(mission));
   ASSERT_EQ(mission.sim.waypoints.size(), f.scenario.sim.waypoints.size());
   for (std::size_t k = 0; k < mission.sim.waypoints.size(); ++k) {
@@ -87,7 +87,7 @@ TEST(Forest, TheMissionFileLoadsBackWithTheSameWaypointsAndEnvironment) {
 }
 
 TEST(Forest, PrepareScenarioPlansBeforeTheRun) {
-  io::Scenario scenario = forest();
+  scenario::Scenario scenario = forest();
   EXPECT_TRUE(scenario.sim.waypoints.empty());
   cli::prepare_scenario(scenario);
   EXPECT_EQ(scenario.sim.waypoints.size(), planned_forest().result.sequence.size());
@@ -99,7 +99,7 @@ TEST(Forest, PrepareScenarioPlansBeforeTheRun) {
 std::string config_error(const std::string& yaml) {
   register_scenario_keys();
   try {
-    io::Scenario s = io::parse_scenario(yaml, "bad.yaml");
+    scenario::Scenario s = scenario::parse_scenario(yaml, "bad.yaml");
     cli::prepare_scenario(s);
   } catch (const std::exception& e) {
     return e.what();

@@ -11,15 +11,15 @@
 #include <regex>
 #include <string>
 
-#include "wayguide/io/mission_file.hpp"
-#include "wayguide/io/scenario.hpp"
 #include "wayguide/planners/plan.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
+#include "wayguide/scenario/mission_file.hpp"
+#include "wayguide/scenario/scenario.hpp"
 
 namespace wayguide::planners {
 
-using io::parse_qgc_plan;
-using io::parse_qgc_wpl;
+using scenario::parse_qgc_plan;
+using scenario::parse_qgc_wpl;
 namespace {
 
 namespace fs = std::filesystem;
@@ -122,7 +122,7 @@ TEST(MissionLimits, SplittingIntoTooManyWaypointsIsAnErrorBeforeAnyIsMade) {
 std::string scenario_error(const std::string& yaml, const std::string& file = "bad.yaml") {
   register_scenario_keys();
   return error_of([&] {
-    const io::Scenario s = io::parse_scenario(yaml, file);
+    const scenario::Scenario s = scenario::parse_scenario(yaml, file);
     PlanOptions options;
     (void)problem_from_scenario(s, options);
   });

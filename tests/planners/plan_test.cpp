@@ -213,13 +213,13 @@ TEST(PlanMission, PlannedSequenceRoundTripsThroughPlanAndWpl) {
   const PlanResult r = plan_mission(problem, options);
   const std::vector<Waypoint> planned = r.waypoints();
   ASSERT_GT(planned.size(), 3u);
-  const io::GroundStationMission plan =
-      io::parse_qgc_plan(io::write_qgc_plan(problem.home, planned), "mission.plan", 5e4, 100000,
-                         io::MissionReading::Flight);
-  const io::GroundStationMission wpl =
-      io::parse_qgc_wpl(io::write_qgc_wpl(problem.home, planned), "mission.waypoints", 5e4, 100000,
-                        io::MissionReading::Flight);
-  for (const io::GroundStationMission* m : {&plan, &wpl}) {
+  const scenario::GroundStationMission plan =
+      scenario::parse_qgc_plan(scenario::write_qgc_plan(problem.home, planned), "mission.plan", 5e4,
+                               100000, scenario::MissionReading::Flight);
+  const scenario::GroundStationMission wpl =
+      scenario::parse_qgc_wpl(scenario::write_qgc_wpl(problem.home, planned), "mission.waypoints",
+                              5e4, 100000, scenario::MissionReading::Flight);
+  for (const scenario::GroundStationMission* m : {&plan, &wpl}) {
     ASSERT_EQ(m->sequence.size(), planned.size());
     for (std::size_t i = 0; i < planned.size(); ++i)
       EXPECT_LE((m->sequence[i].position_g - planned[i].position_g).norm(), 1e-6) << i;

@@ -7,17 +7,17 @@
 /// mappings weights, constraints, solver (and observer for mpc-do); unknown keys are errors that
 /// name the file, line and key.
 
-#include "wayguide/io/guidance_registry.hpp"
 #include "wayguide/mpc/mpc_params.hpp"
+#include "wayguide/scenario/guidance_registry.hpp"
 
 namespace wayguide::mpc {
 
 /// Adds "mpc" and "mpc-do" to `registry`.
-void register_mpc_guidance(io::GuidanceRegistry& registry);
+void register_mpc_guidance(scenario::GuidanceRegistry& registry);
 
 /// Reads MpcParams from a guidance.<name> mapping, with thrust defaults from the context
-/// (min 0.2 m g, max 0.8 of the rotors' total); throws io::ConfigError naming file, line, key.
-MpcParams read_mpc_params(io::YamlMap& map, const io::GuidanceContext& context,
+/// (min 0.2 m g, max 0.8 of the rotors' total); throws config::ConfigError naming file, line, key.
+MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext& context,
                           bool disturbance_observer);
 
 }  // namespace wayguide::mpc

@@ -13,17 +13,17 @@
 
 #include <nlohmann/json.hpp>
 
-#include "wayguide/io/mission_file.hpp"
 #include "wayguide/planners/connector.hpp"
 #include "wayguide/planners/ordering.hpp"
+#include "wayguide/scenario/mission_file.hpp"
 
 namespace wayguide::planners {
 
 // The mission readers live in io (they need no OMPL); the planners use their types as their own.
-using io::GeodeticPoint;
-using io::GroundStationMission;
-using io::MissionFileError;
-using io::Place;
+using scenario::GeodeticPoint;
+using scenario::GroundStationMission;
+using scenario::MissionFileError;
+using scenario::Place;
 
 /// Heading of the waypoints where a leg bends.
 enum class IntermediateHeading {

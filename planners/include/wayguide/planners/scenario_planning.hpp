@@ -1,13 +1,13 @@
 #pragma once
 /// @file
 /// The scenario keys of the planners (docs/planning.md): `places:` (the unordered set, or a
-/// ground-station mission file) and `planning:` (the options), read from io::Scenario::extra, and
+/// ground-station mission file) and `planning:` (the options), read from scenario::Scenario::extra, and
 /// the mission file `wayguide plan` writes (the same scenario with `waypoints.list` planned).
 
 #include <string>
 
-#include "wayguide/io/scenario.hpp"
 #include "wayguide/planners/plan.hpp"
+#include "wayguide/scenario/scenario.hpp"
 
 namespace wayguide::planners {
 
@@ -15,22 +15,22 @@ namespace wayguide::planners {
 void register_scenario_keys();
 
 /// True when the scenario has a `places:` key.
-bool has_places(const io::Scenario& scenario);
+bool has_places(const scenario::Scenario& scenario);
 
-/// The problem and options a scenario states. Throws io::ConfigError naming file, line and key
+/// The problem and options a scenario states. Throws config::ConfigError naming file, line and key
 /// (unknown keys, wrong types, both `list` and `mission_file`, `places` beside `waypoints.list`).
-PlanProblem problem_from_scenario(const io::Scenario& scenario, PlanOptions& options);
+PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOptions& options);
 
 /// Plans the scenario's places and puts the waypoints into scenario.sim.waypoints.
-PlanResult plan_scenario(io::Scenario& scenario);
+PlanResult plan_scenario(scenario::Scenario& scenario);
 
 /// The same for a problem already read with problem_from_scenario() (which says its warnings;
 /// reading it once says them once).
-PlanResult plan_scenario(io::Scenario& scenario, const PlanProblem& problem,
+PlanResult plan_scenario(scenario::Scenario& scenario, const PlanProblem& problem,
                          const PlanOptions& options);
 
 /// The complete scenario YAML that `wayguide run` flies: the scenario file with `places` and
 /// `planning` removed and `waypoints.list` set to the planned sequence.
-std::string mission_scenario_yaml(const io::Scenario& scenario, const PlanResult& result);
+std::string mission_scenario_yaml(const scenario::Scenario& scenario, const PlanResult& result);
 
 }  // namespace wayguide::planners

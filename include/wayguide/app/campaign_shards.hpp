@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// Campaigns past one process: shards and worker processes (docs/campaigns.md §7).
+///
+/// Shard K of N flies the runs whose index i has i mod N = K − 1, into its own folder, resumable
+/// as any campaign; its `shard.json` names the campaign (a hash of every run's configuration),
+/// the shard and its runs. merge_campaign_shards() checks that the shards belong to one campaign
+/// and that every run is there, and writes a runs.csv byte-identical to a single run's. Worker
+/// processes are shards of one campaign flown side by side on this machine and merged, so each
+/// flight has a process (and its solver libraries) of its own.
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "wayguide/app/campaign.hpp"
+
+namespace wayguide::app {
+
+/// Shard `index` of `count` (1 ≤ index ≤ count).
+struct ShardSpec {
+  std::size_t index = 1;
+  std::size_t count = 1;
+};
+
+/// Reads "K/N" with 1 ≤ K ≤ N; throws std::invalid_argument naming the text otherwise.
+ShardSpec parse_shard(const std::string& text);
+
+/// Whether run index `run` belongs to `shard`.
+inline bool in_shard(std::size_t run, const ShardSpec& shard) {
+  return run % shard.count == shard.index - 1;
+}
+
+/// 16 hex digits over the campaign's name, its mode and every run's index and configuration
+/// hash: shards of one campaign agree, shards of different campaigns (or modes) do not.
+std::string campaign_hash(const Campaign& campaign);
+
+/// The campaign with only the runs of `shard` (their indices unchanged).
+Campaign campaign_shard(const Campaign& campaign, const ShardSpec& shard);
+
+/// Flies `shard` of `campaign` into options.out_dir (resumable with options.resume) and writes
+/// its `shard.json` there first.
+CampaignSummary run_campaign_shard(const Campaign& campaign, const ShardSpec& shard,
+                                   const scenario::GuidanceRegistry& registry,
+                                   const CampaignOptions& options);
+
+struct MergeSummary {
+  std::size_t total = 0;   ///< runs of the campaign
+  std::size_t shards = 0;  ///< shards merged
+  std::size_t ran = 0;     ///< flown by the shards' last attempts
+  std::size_t reused = 0;  ///< kept from earlier attempts by --resume
+  std::size_t failed = 0;  ///< status other than completed
+};
+
+/// Merges the shard folders `dirs` into `out`: runs.csv (byte-identical to a single run's),
+/// timing.csv, campaign.yaml and trajectories/. Checks everything before writing anything and
+/// throws std::runtime_error when a folder is not a finished shard, when shards of different
+/// campaigns or shard counts are mixed, when a shard is given twice, or when runs are missing
+/// (naming them).
+MergeSummary merge_campaign_shards(const std::vector<std::filesystem::path>& dirs,
+                                   const std::filesystem::path& out);
+
+/// Flies `campaign` in `processes` child processes, each `program campaign FILE ARGS --shard k/N
+/// -j 1` into DIR/.workers/shard-k-of-N (their stderr in log.txt there), then merges them into
+/// options.out_dir and removes DIR/.workers. `arguments` are the campaign command's options
+/// that select the runs (e.g. --quick); options.resume resumes the workers' folders, seeded with
+/// DIR's runs.csv, timing.csv and journal.csv of an earlier attempt. Results are byte-identical
+/// to run_campaign's for any number of processes. Throws std::runtime_error naming a worker that
+/// fails, with the end of its log.
+CampaignSummary run_campaign_in_processes(const Campaign& campaign,
+                                          const std::filesystem::path& program,
+                                          const std::vector<std::string>& arguments,
+                                          unsigned processes, const CampaignOptions& options);
+
+}  // namespace wayguide::app

@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// Running a scenario with one or more guidance laws and writing the results (`wayguide run`).
+
+#include <cstddef>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "wayguide/app/results.hpp"
+#include "wayguide/scenario/guidance_registry.hpp"
+#include "wayguide/scenario/scenario.hpp"
+
+namespace wayguide::app {
+
+/// The context a scenario gives its guidance builders.
+scenario::GuidanceContext guidance_context(const scenario::Scenario& scenario);
+
+/// Builds `guidance` for `scenario` (parameters from guidance.<name>) and flies it once.
+RunResult run_guidance(const scenario::Scenario& scenario, const std::string& guidance,
+                       const scenario::GuidanceRegistry& registry,
+                       StepObserver* observer = nullptr);
+
+struct RunOptions {
+  std::filesystem::path out_dir = "results/paper";
+  bool write_timeseries = true;
+  /// Write every N-th step of the time series (and the last); 1 writes every step.
+  std::size_t log_every = 1;
+  bool reproducible = false;  ///< no wall-clock fields in the files
+  bool plots = true;          ///< run tools/plot_run.py on the folder afterwards
+  bool progress = true;       ///< one line per guidance law on stderr
+  bool quiet = false;         ///< -q: the plotting script prints no progress either
+};
+
+/// Runs every named law on the scenario and writes DIR/<law>/{timeseries.csv,metrics.json},
+/// DIR/waypoints.csv, DIR/obstacles.json (a scenario with an environment), DIR/summary.{md,csv}
+/// and, with plots, DIR/figures/ and DIR/report.html, as one unit
+/// (io/result_folder.hpp): into a fresh folder beside DIR that takes DIR's place when every file
+/// is written. Throws for bad input before anything runs, ConfigError when DIR holds files that
+/// are not a run's results, and std::runtime_error (saying that DIR is as it was) when a file
+/// cannot be written.
+std::vector<SummaryRow> run_and_write(const scenario::Scenario& scenario,
+                                      const std::vector<std::string>& guidance,
+                                      const scenario::GuidanceRegistry& registry,
+                                      const RunOptions& options);
+
+/// The first entry of `dir` that `wayguide run` does not write, or an empty path when `dir`
+/// holds only a run's results (DIR/<law>/{metrics.json,timeseries.csv}, DIR/summary.{md,csv},
+/// DIR/waypoints.csv, DIR/obstacles.json, DIR/report.html, DIR/figures/, and temporaries of a killed writer).
+std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir);
+
+/// Runs the plotting script (tools/plot_run.py) on a results folder: the figures and
+/// report.html. `shown_as` is the folder's name in the script's messages (the run writes into a
+/// temporary folder renamed at the end); `quiet` silences its progress lines, not its errors.
+/// Returns false (with a warning on stderr) when /usr/bin/python3 or matplotlib is missing or
+/// the script fails.
+bool make_figures(const std::filesystem::path& results_dir,
+                  const std::filesystem::path& shown_as = {}, bool quiet = false);
+
+/// Runs tools/campaign_report.py on a campaign folder: DIR/report/ (tables.md, tables.tex,
+/// summary.csv, the figures) and DIR/report.html. Returns false (with a warning on stderr) when
+/// /usr/bin/python3 is missing or the script fails; `quiet` as for make_figures().
+bool make_campaign_report(const std::filesystem::path& campaign_dir, bool quiet = false);
+
+}  // namespace wayguide::app

@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// Reading YAML with errors that name the file, the line and the key.
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <initializer_list>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace wayguide::config {
+
+/// A user's file is wrong: the message names the file, the line and the key.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A YAML mapping being read, with where it came from. Every accessor names `path.key` and the
+/// line in its error. `finish()` rejects keys nobody asked for.
+class YamlMap {
+ public:
+  YamlMap(const YAML::Node& node, std::string file, std::string path);
+
+  bool has(const std::string& key) const;
+  double number(const std::string& key, double fallback);
+  double positive(const std::string& key, double fallback);     ///< > 0
+  double nonnegative(const std::string& key, double fallback);  ///< >= 0
+  bool boolean(const std::string& key, bool fallback);
+  /// Text, checked to be UTF-8 (it may reach JSON and CSV outputs).
+  std::string string(const std::string& key, const std::string& fallback);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     std::initializer_list<const char*> allowed);
+  std::uint64_t unsigned_integer(const std::string& key, std::uint64_t fallback);
+  /// A list of exactly `n` numbers (or one number, repeated).
+  Eigen::VectorXd vector(const std::string& key, const Eigen::VectorXd& fallback, int n);
+  Eigen::VectorXd positive_vector(const std::string& key, const Eigen::VectorXd& fallback, int n);
+  YamlMap map(const std::string& key);                       ///< a nested mapping (empty if absent)
+  YAML::Node node(const std::string& key);                   ///< raw access; marks the key as used
+  std::vector<YAML::Node> sequence(const std::string& key);  ///< a list (empty if absent)
+
+  /// Throws ConfigError for the first key that was never read.
+  void finish() const;
+
+  /// "file:line: path.key: message".
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+  /// "file:line: path: message" at this map's own position.
+  [[noreturn]] void fail_here(const std::string& message) const;
+  std::string where(const YAML::Node& node) const;
+
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+  const YAML::Node& yaml() const { return node_; }
+
+ private:
+  std::optional<YAML::Node> get(const std::string& key);
+  double to_number(const YAML::Node& value, const std::string& key) const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  std::vector<std::string> used_;
+};
+
+/// Loads a YAML file; a syntax error or a duplicate key names the file and line.
+YAML::Node load_yaml_file(const std::string& file);
+
+/// The offset of the first byte of `text` that does not belong to well-formed UTF-8, or npos.
+std::size_t first_invalid_utf8(const std::string& text);
+
+/// Parses YAML text (`file` names it in messages). A syntax error is a ConfigError with the
+/// line; so is a key given twice in one mapping (yaml-cpp would keep the first silently), with
+/// both lines and the key's path.
+YAML::Node parse_yaml_text(const std::string& text, const std::string& file);
+
+/// Throws ConfigError for the first mapping in the first document of `text` that has a key
+/// twice (file, both lines, the key's path); a syntax error is a YAML::Exception.
+void reject_duplicate_keys(const std::string& text, const std::string& file);
+
+/// Reads a number from a scalar node, accepting `pi`-expressions such as "pi/6" or "-2*pi/3".
+double parse_number(const YAML::Node& value, const std::string& where);
+
+}  // namespace wayguide::config

@@ -1,0 +1,51 @@
+#include "wayguide/app/helper_scripts.hpp"
+
+#include <iostream>
+#include <system_error>
+
+#include "wayguide/config/subprocess.hpp"
+
+namespace wayguide::app {
+
+std::filesystem::path helper_script(const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    fs::path installed = exe.parent_path().parent_path() / "share" / "wayguide" / "tools" / name;
+    if (fs::exists(installed, ec)) return installed;
+  }
+  fs::path source = fs::path(WAYGUIDE_SOURCE_DIR) / "tools" / name;
+  if (fs::exists(source, ec)) return source;
+  return {};
+}
+
+bool run_plotting_script(const std::string& name, const std::vector<std::string>& args,
+                         const std::string& complete, bool quiet) {
+  const std::filesystem::path script = helper_script(name);
+  if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) {
+    std::cerr << "wayguide: warning: no figures: /usr/bin/python3 or tools/" << name
+              << " is missing; " << complete << " are complete\n";
+    return false;
+  }
+  // An argument vector, never a shell command line: no path can be read as shell syntax.
+  std::vector<std::string> argv = {"/usr/bin/python3", script.string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  if (quiet) argv.emplace_back("--quiet");  // its progress only: its errors still show
+  int rc = 0;
+  try {
+    rc = config::run_program(argv);
+  } catch (const std::exception& e) {
+    std::cerr << "wayguide: warning: the figures were not drawn: " << e.what() << "; " << complete
+              << " are complete\n";
+    return false;
+  }
+  if (rc != 0) {
+    std::cerr << "wayguide: warning: the figures were not drawn (" << script << " exited with "
+              << rc << "); " << complete << " are complete\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace wayguide::app

@@ -1,0 +1,242 @@
+#include "wayguide/scenario/guidance_registry.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "wayguide/guidance/agsmc.hpp"
+#include "wayguide/guidance/excitation.hpp"
+#include "wayguide/guidance/super_twisting.hpp"
+
+namespace wayguide::scenario {
+
+using config::ConfigError;
+using config::YamlMap;
+namespace {
+
+// The identification flight (include/wayguide/guidance/excitation.hpp).
+ExcitationParams read_excitation(YamlMap& p) {
+  ExcitationParams e;
+  e.type = p.choice("type", "prbs", {"prbs", "chirp"}) == "chirp" ? ExcitationType::Chirp
+                                                                  : ExcitationType::Prbs;
+  e.amplitude = p.vector("amplitude", e.amplitude, 4);
+  if (p.has("centre")) {
+    e.centre = p.vector("centre", e.centre, 4);
+    e.centre_at_first_waypoint = false;
+  }
+  e.start_time = p.nonnegative("start_time", e.start_time);
+  e.prbs_hold = p.positive("prbs_hold", e.prbs_hold);
+  e.chirp_f0 = p.positive("chirp_f0", e.chirp_f0);
+  e.chirp_f1 = p.positive("chirp_f1", e.chirp_f1);
+  e.chirp_duration = p.positive("chirp_duration", e.chirp_duration);
+  e.seed = p.unsigned_integer("seed", e.seed);
+  try {
+    e.validate();
+  } catch (const std::invalid_argument& err) {
+    p.fail_here(err.what());
+  }
+  return e;
+}
+
+// κ(0) at the bound the log implies, so that the sliding mode holds from t = 0. The proof of
+// Prop. 1 needs κ1 > ‖B1 γ‖, κ2 > B2 |γz|, κ3 > B3 |β| with B1 = diag(K3,11, K3,22),
+// B2 = K3,33, B3 = K1,33. With each channel's own bound b (identify's disturbance_bound):
+// κ1 = m ‖(K3,11 b_x, K3,22 b_y)‖₂, κ2 = m K3,33 b_z, κ3 = m K1,33 b_ψ. With one bound ρ on the
+// whole vector: κ1 = m ‖B1‖ ρ (the induced 2-norm, max(K3,11, K3,22)), κ2 = m K3,33 ρ,
+// κ3 = m K1,33 ρ.
+Eigen::Vector3d kappa0_from_rho(YamlMap& p, const GuidanceContext& ctx) {
+  YamlMap k = p.map("kappa0_from_rho");
+  const double margin = k.positive("margin", 1.0);
+  const bool given = k.has("rho");
+  const double rho = given ? k.nonnegative("rho", 0.0) : ctx.rho_hat;
+  k.finish();
+  const Eigen::Vector4d& K = ctx.model.stiffness;
+  const Eigen::Vector4d& b = ctx.channel_rho_hat;
+  Eigen::Vector3d kappa = Eigen::Vector3d::Zero();
+  std::string source;
+  if (!given && (b.array() >= 0.0).any()) {
+    // A channel the model file could not identify has no bound: its κ(0) stays at zero, the
+    // adaptive law alone, as in the nominal design.
+    if (b[0] >= 0.0 && b[1] >= 0.0) kappa[0] = Eigen::Vector2d(K[0] * b[0], K[1] * b[1]).norm();
+    if (b[2] >= 0.0) kappa[1] = K[2] * b[2];
+    if (b[3] >= 0.0) kappa[2] = K[3] * b[3];
+    source = fmt::format(
+        "the per-channel bounds ({}, {}, {}, {}; negative: not identified, "
+        "kappa(0) = 0 there)",
+        b[0], b[1], b[2], b[3]);
+  } else if (rho >= 0.0) {
+    kappa << K.head<2>().maxCoeff() * rho, K[2] * rho, K[3] * rho;
+    source = fmt::format("rho = {}", rho);
+  } else {
+    p.fail("kappa0_from_rho",
+           "no disturbance bound known: give kappa0_from_rho.rho or guidance_model.from_file "
+           "with a rho");
+  }
+  kappa *= margin;
+  // What no vehicle can give is an error, not a flight: a lateral switching gain of g or more
+  // asks for a tilt of 45° or more from the switching term alone, and a vertical one beyond what
+  // the rotors can add to hover (or beyond g, which would cut the thrust to zero) cannot be met.
+  // Such a bound is almost always sensor noise left in d̂, not a disturbance.
+  const double g = ctx.gravity;
+  const double climb = ctx.max_total_thrust > 0.0 ? ctx.max_total_thrust / ctx.vehicle_mass - g
+                                                  : std::numeric_limits<double>::infinity();
+  const double vertical = std::min(g, climb);
+  const auto implausible = [&](const std::string& why) {
+    p.fail(
+        "kappa0_from_rho",
+        fmt::format("kappa(0) = ({:.4g}, {:.4g}, {:.4g}) from {} (margin {}) is implausible: {}; "
+                    "a bound this large is usually sensor noise left in the identified "
+                    "disturbance (identify with a lower --disturbance-cutoff, or give "
+                    "kappa0_from_rho.rho)",
+                    kappa[0], kappa[1], kappa[2], source, margin, why));
+  };
+  if (!kappa.allFinite()) implausible("it is not finite");
+  if (kappa[0] >= g)
+    implausible(
+        fmt::format("kappa1(0) = {:.4g} m/s^2 >= g = {} m/s^2 would ask for a tilt of "
+                    "45 deg or more from the switching term alone",
+                    kappa[0], g));
+  if (kappa[1] >= vertical)
+    implausible(
+        fmt::format("kappa2(0) = {:.4g} m/s^2 exceeds the {:.4g} m/s^2 the rotors can "
+                    "add to or take from hover",
+                    kappa[1], vertical));
+  return kappa;
+}
+
+AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
+  a.C1 = p.positive_vector("C1", a.C1, 2);
+  a.C2 = p.positive("C2", a.C2);
+  a.C3 = p.positive("C3", a.C3);
+  a.lambda = p.positive_vector("lambda", a.lambda, 3);
+  a.gamma = p.vector("gamma", a.gamma, 3);
+  a.kappa0 = p.vector("kappa0", a.kappa0, 3);
+  a.epsilon = p.positive_vector("epsilon", a.epsilon, 3);
+  const std::string sat = p.choice(
+      "saturation", a.saturation == SaturationMode::Componentwise ? "componentwise" : "unit_vector",
+      {"componentwise", "unit_vector"});
+  a.saturation =
+      sat == "componentwise" ? SaturationMode::Componentwise : SaturationMode::UnitVector;
+  a.global = p.boolean("global", a.global);
+  if (p.has("kappa0_from_rho")) a.kappa0 = kappa0_from_rho(p, ctx);
+  else p.node("kappa0_from_rho");
+  try {
+    a.validate();
+  } catch (const std::invalid_argument& e) {
+    p.fail_here(e.what());
+  }
+  return a;
+}
+
+SuperTwistingParams read_super_twisting(YamlMap& p) {
+  SuperTwistingParams a;
+  a.C1 = p.positive_vector("C1", a.C1, 2);
+  a.C2 = p.positive("C2", a.C2);
+  a.C3 = p.positive("C3", a.C3);
+  a.lambda = p.positive_vector("lambda", a.lambda, 3);
+  a.global = p.boolean("global", a.global);
+  a.alpha0 = p.vector("alpha0", a.alpha0, 3);
+  a.alpha_min = p.vector("alpha_min", a.alpha_min, 3);
+  a.alpha_max = p.vector("alpha_max", a.alpha_max, 3);
+  a.alpha_rate = p.vector("alpha_rate", a.alpha_rate, 3);
+  a.mu = p.vector("mu", a.mu, 3);
+  a.beta_epsilon = p.vector("beta_epsilon", a.beta_epsilon, 3);
+  a.beta_offset = p.vector("beta_offset", a.beta_offset, 3);
+  try {
+    a.validate();
+  } catch (const std::invalid_argument& e) {
+    p.fail_here(e.what());
+  }
+  return a;
+}
+
+// The fixed-gain SMC's κ from a known disturbance bound (docs/campaigns.md): a force bound F
+// (N per ground axis) and a torque bound τ (N m per body axis) give the bounds on σ̇ of
+// ‖(F, F)‖/m, F/m and τ/J33, times a margin; kappa0 or kappa0_from_rho still override.
+AgsmcParams fixed_gain_defaults(YamlMap& p, const GuidanceContext& ctx) {
+  YamlMap b = p.map("known_bound");
+  const double force = b.nonnegative("force", 0.2);
+  const double torque = b.nonnegative("torque", 0.01);
+  const double yaw_inertia = b.positive("yaw_inertia", 0.03);
+  const double margin = b.positive("margin", 1.2);
+  b.finish();
+  AgsmcParams a;
+  a.gamma.setZero();
+  a.kappa0 = margin * Eigen::Vector3d(std::sqrt(2.0) * force / ctx.vehicle_mass,
+                                      force / ctx.vehicle_mass, torque / yaw_inertia);
+  return a;
+}
+
+}  // namespace
+
+void GuidanceRegistry::add(const std::string& name, const std::string& description,
+                           GuidanceBuilder builder) {
+  builders_[name] = Entry{description, std::move(builder)};
+}
+
+std::vector<std::string> GuidanceRegistry::names() const {
+  std::vector<std::string> out;
+  for (const auto& [name, entry] : builders_) out.push_back(name);
+  return out;
+}
+
+const std::string& GuidanceRegistry::description(const std::string& name) const {
+  return builders_.at(name).description;
+}
+
+std::unique_ptr<Guidance> GuidanceRegistry::build(const std::string& name, YamlMap& params,
+                                                  const GuidanceContext& context) const {
+  const auto it = builders_.find(name);
+  if (it == builders_.end()) {
+    std::string known;
+    for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError("unknown guidance law '" + name + "' (known: " + known + ")");
+  }
+  std::unique_ptr<Guidance> g = it->second.builder(params, context);
+  params.finish();
+  return g;
+}
+
+GuidanceRegistry GuidanceRegistry::with_core_laws() {
+  GuidanceRegistry r;
+  r.add("agsmc", "adaptive global sliding-mode guidance (the paper, docs/model.md §5)",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, AgsmcParams{}), ctx.model,
+                                                 "agsmc");
+        });
+  // The AGSMC's design choices one at a time (docs/campaigns.md).
+  r.add("asmc",
+        "conventional adaptive SMC, s = sigma (Huang et al. 2008): AGSMC without the global term",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          AgsmcParams a;
+          a.global = false;
+          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, "asmc");
+        });
+  r.add("smc_fixed", "fixed-gain SMC (gamma = 0), kappa from the known disturbance bound",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          const AgsmcParams a = fixed_gain_defaults(p, ctx);
+          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, "smc_fixed");
+        });
+  r.add("agsmc_unit", "AGSMC with the unit-vector s/max(|s|, eps) in the x-y channel",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          AgsmcParams a;
+          a.saturation = SaturationMode::UnitVector;
+          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, "agsmc_unit");
+        });
+  r.add("super_twisting", "adaptive super-twisting (continuous second-order sliding mode)",
+        [](YamlMap& p, const GuidanceContext& ctx) {
+          return std::make_unique<SuperTwistingGuidance>(read_super_twisting(p), ctx.model);
+        });
+  r.add("excitation", "PRBS or chirp setpoint around the hover point, for identification flights",
+        [](YamlMap& p, const GuidanceContext&) {
+          return std::make_unique<ExcitationGuidance>(read_excitation(p));
+        });
+  r.add("unsupervised", "r̄ = η_{1:3}, ψ̄ = η4 (the paper's Fig. 4 baseline)",
+        [](YamlMap& /*p*/, const GuidanceContext& /*ctx*/) {
+          return std::make_unique<UnsupervisedGuidance>();
+        });
+  return r;
+}
+
+}  // namespace wayguide::scenario

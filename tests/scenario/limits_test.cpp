@@ -1,0 +1,288 @@
+// Fail closed: bounds on work and memory checked before anything runs, and duplicate keys in
+// any YAML the project reads. Each input is a regression test that must end in a clear error,
+// naming file, line and key, well within a second.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "wayguide/app/campaign.hpp"
+#include "wayguide/config/subprocess.hpp"
+#include "wayguide/config/yaml_util.hpp"
+#include "wayguide/scenario/guidance_registry.hpp"
+#include "wayguide/scenario/model_file.hpp"
+#include "wayguide/scenario/scenario.hpp"
+
+namespace wayguide::scenario {
+
+using app::Campaign;
+using app::load_campaign;
+using app::parse_campaign;
+using config::ConfigError;
+using config::parse_yaml_text;
+using config::run_program;
+using config::SpawnOptions;
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string paper_text() {
+  std::ifstream in(std::string(WAYGUIDE_SOURCE_DIR) + "/experiments/paper/scenario.yaml");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = paper_text();
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return text.replace(pos, from.size(), to);
+}
+
+// The 1-based line of the first occurrence of `needle` in `text`.
+int line_of(const std::string& text, const std::string& needle) {
+  const auto pos = text.find(needle);
+  EXPECT_NE(pos, std::string::npos) << needle;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+}
+
+// Parses and expects a ConfigError matching `pattern`, within a second.
+void expect_scenario_error(const std::string& text, const std::string& pattern) {
+  const auto start = Clock::now();
+  try {
+    parse_scenario(text, "bad.yaml");
+    ADD_FAILURE() << "no error; expected " << pattern;
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
+        << e.what() << "\n  expected: " << pattern;
+  }
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 1.0);
+}
+
+// ---- the number of steps ------------------------------------------------------------------
+
+TEST(ScenarioLimits, HugeDurationIsAnErrorNamingTheKeyAndTheLimit) {
+  const std::string text = edited("duration: 40.0", "duration: 1e300");
+  expect_scenario_error(text, "^bad\\.yaml:" + std::to_string(line_of(text, "duration: 1e300")) +
+                                  R"(: simulation\.duration: 1e\+300 s at a step of 0\.01 s is )"
+                                  R"(1e\+302 steps, more than limits\.max_steps = 1000000)");
+}
+
+TEST(ScenarioLimits, TinyStepIsAnErrorNamingTheStep) {
+  const std::string text = edited("step: 0.01", "step: 1e-300");
+  expect_scenario_error(text, "^bad\\.yaml:" + std::to_string(line_of(text, "step: 1e-300")) +
+                                  R"(: simulation\.step: .*limits\.max_steps)");
+}
+
+TEST(ScenarioLimits, TimeLimitCountsWhenTheFlightEndsAfterTheLastWaypoint) {
+  expect_scenario_error(
+      edited("end: fixed_duration", "end: after_last_waypoint\n  time_limit: 1e12"),
+      R"(simulation\.time_limit: 1000000000000 s at a step of 0\.01 s is 1e\+14 steps, .*limits\.max_steps)");
+}
+
+TEST(ScenarioLimits, MaxStepsIsRaisedOrLoweredInTheLimitsSection) {
+  // 40 s at 0.01 s: 4000 steps.
+  expect_scenario_error(paper_text() + "limits: {max_steps: 3999}\n",
+                        R"(simulation\.duration: 40 s .* 4e\+03 steps, .*max_steps = 3999)");
+  EXPECT_NO_THROW(parse_scenario(paper_text() + "limits: {max_steps: 4000}\n", "ok.yaml"));
+  const Scenario long_flight = parse_scenario(
+      edited("duration: 40.0", "duration: 20000") + "limits: {max_steps: 2000000}\n", "ok.yaml");
+  EXPECT_EQ(long_flight.limits.max_steps, 2000000u);
+  expect_scenario_error(paper_text() + "limits: {max_steps: 0}\n",
+                        R"(limits\.max_steps: must be >= 1)");
+  expect_scenario_error(paper_text() + "limits: {max_step: 10}\n", R"(limits\.max_step: unknown)");
+}
+
+TEST(ScenarioLimits, TheDefaultsLeaveThePaperScenarioAlone) {
+  const Scenario sc = paper_scenario();
+  EXPECT_EQ(sc.limits.max_steps, ScenarioLimits{}.max_steps);
+  EXPECT_EQ(sc.sim.end.duration, 40.0);
+  EXPECT_EQ(sc.sim.step, 0.01);
+}
+
+TEST(ScenarioLimits, TooManyWaypointsNameTheList) {
+  expect_scenario_error(paper_text() + "limits: {max_waypoints: 4}\n",
+                        R"(^bad\.yaml:\d+: waypoints\.list: 5 waypoints, more than )"
+                        R"(limits\.max_waypoints = 4)");
+  EXPECT_NO_THROW(parse_scenario(paper_text() + "limits: {max_waypoints: 5}\n", "ok.yaml"));
+}
+
+// `wayguide run` with a duration of 1e300 hung before; now it exits non-zero at once and
+// creates no output folder.
+TEST(ScenarioLimits, TheCommandExitsNonZeroAtOnceAndWritesNothing) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("wayguide_limits_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "long.yaml") << edited("duration: 40.0", "duration: 1e300");
+  SpawnOptions to_file;
+  to_file.stderr_file = dir / "err.txt";
+  const auto start = Clock::now();
+  const int rc = run_program({WAYGUIDE_BINARY, "run", (dir / "long.yaml").string(), "--no-plots",
+                              "--out", (dir / "out").string()},
+                             to_file);
+  // A process start on a loaded machine: generous, but a hang would take forever.
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 10.0);
+  EXPECT_NE(rc, 0);
+  std::ifstream err(dir / "err.txt");
+  std::stringstream s;
+  s << err.rdbuf();
+  EXPECT_NE(s.str().find("simulation.duration"), std::string::npos) << s.str();
+  EXPECT_NE(s.str().find("limits.max_steps"), std::string::npos) << s.str();
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+// ---- duplicate keys ---------------------------------------------------------------------------
+
+TEST(DuplicateKeys, ASecondMassIsAnErrorWithBothLines) {
+  const std::string text = edited("mass: 1.0", "mass: 1.0\n  mass: -5");
+  const int first = line_of(text, "mass: 1.0");
+  expect_scenario_error(text, "^bad\\.yaml:" + std::to_string(first + 1) +
+                                  R"(: vehicle\.mass: duplicate key \(first at line )" +
+                                  std::to_string(first) + R"(\))");
+}
+
+TEST(DuplicateKeys, ASecondDurationIsAnError) {
+  // First-wins would have kept 10 s and ignored 1e300 without a word.
+  expect_scenario_error(edited("duration: 40.0", "duration: 10\n  duration: 1e300"),
+                        R"(simulation\.duration: duplicate key)");
+}
+
+TEST(DuplicateKeys, TopLevelAndListItemsAreCheckedToo) {
+  expect_scenario_error(paper_text() + "seed: 3\nseed: 4\n", R"(:\d+: seed: duplicate key)");
+  expect_scenario_error(
+      edited("  - type: sinusoid", "  - {type: constant, force: 1, force: 2}\n  - type: sinusoid"),
+      R"(disturbances\[0\]\.force: duplicate key)");
+  // Equal text in different mappings is no duplicate.
+  EXPECT_NO_THROW(parse_yaml_text("a: {x: 1}\nb: {x: 2}\nc: [{x: 1}, {x: 2}]\n", "ok.yaml"));
+  // Quoting does not make a key different.
+  EXPECT_THROW(parse_yaml_text("x: 1\n\"x\": 2\n", "q.yaml"), ConfigError);
+}
+
+TEST(DuplicateKeys, AliasesAreCheckedAsWrittenNotExpanded) {
+  // Each level refers to the one below ten times: expanded, 10^8 nodes; as written, a few lines.
+  std::string text = "l0: &l0 {a: 1, b: 2}\n";
+  for (int i = 1; i <= 8; ++i) {
+    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) text += (k ? ", *l" : "*l") + std::to_string(i - 1);
+    text += "]\n";
+  }
+  const auto start = Clock::now();
+  EXPECT_NO_THROW(parse_yaml_text(text, "aliases.yaml"));
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 1.0);
+}
+
+TEST(DuplicateKeys, ModelFilesAndCampaignFilesAreChecked) {
+  const fs::path dir = fs::temp_directory_path() / ("wayguide_dup_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "model.yaml") << "channels:\n  x: {stiffness: 3, damping: 4.5}\n"
+                                    << "  y: {stiffness: 3, damping: 4.5}\n"
+                                    << "  z: {stiffness: 3, damping: 4.5, stiffness: 30}\n"
+                                    << "  heading: {stiffness: 3, damping: 4.5}\n";
+  try {
+    (void)load_model_file((dir / "model.yaml").string());
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.yaml:4: channels.z.stiffness: duplicate key "
+                                         "(first at line 4)"),
+              std::string::npos)
+        << e.what();
+  }
+  std::ofstream(dir / "campaign.yaml") << "scenarios: [a.yaml]\nmethods: [agsmc]\n"
+                                       << "methods: [unsupervised]\n";
+  try {
+    (void)load_campaign((dir / "campaign.yaml").string(), false,
+                        GuidanceRegistry::with_core_laws());
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("campaign.yaml:3: methods: duplicate key (first at "
+                                         "line 2)"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// ---- campaigns --------------------------------------------------------------------------------
+
+const std::string kCampaignFile =
+    std::string(WAYGUIDE_SOURCE_DIR) + "/experiments/paper/limits-test.yaml";
+
+void expect_campaign_error(const std::string& yaml, const std::string& pattern) {
+  const GuidanceRegistry registry = GuidanceRegistry::with_core_laws();
+  const auto start = Clock::now();
+  try {
+    (void)parse_campaign(parse_yaml_text(yaml, kCampaignFile), kCampaignFile, false, registry);
+    ADD_FAILURE() << "no error for:\n" << yaml;
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
+        << e.what() << "\n  expected: " << pattern;
+  }
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 1.0);
+}
+
+TEST(CampaignLimits, ATrillionSeedsIsAnErrorNotBadAlloc) {
+  expect_campaign_error(
+      "scenarios: [scenario.yaml]\nmethods: [agsmc]\n"
+      "seeds: {count: 1000000000000}\n",
+      R"(limits-test\.yaml:3: seeds\.count: 1000000000000 seeds, more than )"
+      R"(limits\.max_runs = 1000000)");
+  expect_campaign_error(
+      "scenarios: [scenario.yaml]\nmethods: [agsmc]\n"
+      "seeds: {first: 18446744073709551615, count: 2}\n",
+      R"(seeds\.first: first \+ count - 1 is past the largest seed)");
+}
+
+TEST(CampaignLimits, TheProductOfSettingsMethodsAndSeedsIsBounded) {
+  expect_campaign_error(
+      "scenarios: [scenario.yaml]\nmethods: [agsmc, unsupervised]\n"
+      "seeds: {count: 600000}\n",
+      R"(:3: seeds: 1 scenarios x 1 settings x 2 methods x 600000 seeds = )"
+      R"(1\.2e\+06 runs, more than limits\.max_runs = 1000000)");
+  expect_campaign_error(
+      "scenarios: [scenario.yaml]\nmethods: [agsmc]\nseeds: [1, 2, 3]\n"
+      "limits: {max_runs: 2}\n",
+      R"(seeds: .* = 3 runs, more than limits\.max_runs = 2)");
+  const GuidanceRegistry registry = GuidanceRegistry::with_core_laws();
+  const Campaign c = parse_campaign(
+      parse_yaml_text("scenarios: [scenario.yaml]\nmethods: [agsmc]\nseeds: [1, 2, 3]\n"
+                      "limits: {max_runs: 3}\n",
+                      kCampaignFile),
+      kCampaignFile, false, registry);
+  EXPECT_EQ(c.runs.size(), 3u);
+}
+
+TEST(CampaignLimits, AHugeListIndexInAPathIsAConfigErrorWithTheLine) {
+  expect_campaign_error(
+      "scenarios: [scenario.yaml]\nmethods: [agsmc]\nsettings:\n"
+      "  - name: far\n    set: {waypoints.list.99999999999999999999.0: 1}\n",
+      R"(limits-test\.yaml:4: setting 'far': override )"
+      R"('waypoints\.list\.99999999999999999999\.0': '99999999999999999999' is )"
+      R"(not an index of a list of 5)");
+  expect_campaign_error(
+      "scenarios: [scenario.yaml]\nmethods: [agsmc]\nsettings:\n"
+      "  - sweep: {name: s, paths: [waypoints.list.18446744073709551616.0], scale: [2]}\n",
+      R"(path 'waypoints\.list\.18446744073709551616\.0' does not exist)");
+}
+
+TEST(CampaignLimits, ALongFlightInASettingIsCheckedAgainstTheScenarioLimit) {
+  expect_campaign_error(
+      "scenarios: [scenario.yaml]\nmethods: [agsmc]\nsettings:\n"
+      "  - name: long\n    set: {simulation.duration: 1e300}\n",
+      R"(setting 'long' .*simulation\.duration: .*limits\.max_steps)");
+}
+
+}  // namespace
+}  // namespace wayguide::scenario
