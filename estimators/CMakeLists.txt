@@ -1,6 +1,6 @@
 # wayguide_estimators: closed-loop identification from flight logs.
-# The only target that links Ceres. It depends on the core (Eigen) and yaml-cpp (column mappings,
-# model files), never on io/ or cli/, so that the core keeps building with Eigen alone.
+# The only target that links Ceres. It depends on the core (Eigen), config (atomic writes, number
+# formatting) and yaml-cpp (column mappings), never on scenario/, app/ or cli/.
 find_package(Ceres 2.0 REQUIRED)
 
 file(GLOB WAYGUIDE_ESTIMATORS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -10,7 +10,7 @@ target_include_directories(wayguide_estimators PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(wayguide_estimators
   PUBLIC wayguide_core
-  PRIVATE Ceres::ceres yaml-cpp)
+  PRIVATE wayguide_config Ceres::ceres yaml-cpp)
 if(DEFINED WAYGUIDE_WARNINGS)
   target_compile_options(wayguide_estimators PRIVATE ${WAYGUIDE_WARNINGS})
 endif()

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "wayguide/config/atomic_file.hpp"
+#include "wayguide/config/number_format.hpp"
 
 namespace wayguide::estimators {
 namespace {
@@ -17,12 +17,9 @@ namespace {
 const char* kChannelNames[4] = {"x", "y", "z", "heading"};
 const char* kUnits[4] = {"m", "m", "m", "rad"};
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return ".nan";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+// The shortest text that reads back to the same double: model.yaml gives the guidance exactly
+// the gains identify found.
+std::string num(double v) { return std::isfinite(v) ? config::format_number(v) : ".nan"; }
 
 /// A CSV cell: empty where the value is unknown (an unidentified channel's prediction).
 std::string cell(double v) { return std::isfinite(v) ? num(v) : ""; }
@@ -316,23 +313,8 @@ std::map<std::string, std::string> selection_outputs(const StructureSelection& s
 }
 
 void write_outputs(const std::string& dir, const std::map<std::string, std::string>& outputs) {
-  namespace fs = std::filesystem;
-  for (const auto& [name, text] : outputs) {
-    const fs::path path = fs::path(dir) / name;
-    std::error_code ec;
-    fs::create_directories(path.parent_path(), ec);
-    if (ec) throw std::runtime_error(path.parent_path().string() + ": " + ec.message());
-    // Write beside and rename, so that a reader never sees half a model file.
-    const fs::path tmp = path.string() + ".tmp";
-    {
-      std::ofstream f(tmp, std::ios::binary);
-      if (!f) throw std::runtime_error(tmp.string() + ": cannot write");
-      f << text;
-      if (!f) throw std::runtime_error(tmp.string() + ": write failed");
-    }
-    fs::rename(tmp, path, ec);
-    if (ec) throw std::runtime_error(path.string() + ": " + ec.message());
-  }
+  // All files or none: a reader never sees half a model file, nor a model beside an older report.
+  config::write_files_together(dir, outputs);
 }
 
 }  // namespace wayguide::estimators

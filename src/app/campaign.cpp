@@ -27,6 +27,7 @@
 #include "wayguide/app/results.hpp"
 #include "wayguide/app/run.hpp"
 #include "wayguide/config/atomic_file.hpp"
+#include "wayguide/config/csv.hpp"
 #include "wayguide/math/rotation.hpp"
 
 namespace wayguide::app {
@@ -36,11 +37,15 @@ using config::format_number;
 using scenario::read_measurement;
 
 using config::ConfigError;
+using config::csv_field;
+using config::csv_number;
+using config::csv_quoted;
 using config::ensure_writable_directory;
 using config::load_yaml_file;
 using config::parse_number;
 using config::parse_yaml_text;
 using config::remove_stale_temporaries;
+using config::split_csv_line;
 using config::write_file_atomically;
 using config::WriteGuard;
 using config::YamlMap;
@@ -59,52 +64,6 @@ std::string fnv1a_hex(const std::string& text) {
     h *= 0x100000001b3ULL;
   }
   return fmt::format("{:016x}", h);
-}
-
-std::string number_cell(double v) { return std::isfinite(v) ? format_number(v) : std::string(); }
-
-std::string csv_quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += "\"\"";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
-  }
-  return out + "\"";
-}
-
-// A field needs quotes when it holds a comma, a quote or a line break.
-std::string text_cell(const std::string& text) {
-  return text.find_first_of(",\"\n\r") == std::string::npos ? text : csv_quoted(text);
-}
-
-// Splits one CSV line (RFC 4180 quoting, no embedded line breaks).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  bool in_quotes = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (in_quotes) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        in_quotes = false;
-      } else {
-        field += c;
-      }
-    } else if (c == '"') {
-      in_quotes = true;
-    } else if (c == ',') {
-      out.push_back(field);
-      field.clear();
-    } else {
-      field += c;
-    }
-  }
-  out.push_back(field);
-  return out;
 }
 
 std::vector<std::string> split_path(const std::string& path) {
@@ -424,7 +383,7 @@ class TrajectoryRecorder final : public StepObserver {
  public:
   void on_step(const StepRecord& r) override {
     out_ += format_number(r.t);
-    const auto put = [this](double v) { out_ += ',' + number_cell(v); };
+    const auto put = [this](double v) { out_ += ',' + csv_number(v); };
     for (int i = 0; i < 3; ++i) put(r.state.r_g[i]);
     put(angles123_from_dcm(r.state.D_bg).z());
     for (int i = 0; i < 4; ++i) put(r.reference.eta[i]);
@@ -607,8 +566,6 @@ std::size_t campaign_column(const std::string& name) {
   if (at == columns.end()) throw std::logic_error("runs.csv has no column '" + name + "'");
   return static_cast<std::size_t>(at - columns.begin());
 }
-
-std::vector<std::string> split_campaign_row(const std::string& line) { return split_csv(line); }
 
 Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool quick,
                         const GuidanceRegistry& registry) {
@@ -823,8 +780,8 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::string& row = out.row;
   row = std::to_string(run.index);
-  const auto text = [&row](const std::string& s) { row += ',' + text_cell(s); };
-  const auto num = [&row](double v) { row += ',' + number_cell(v); };
+  const auto text = [&row](const std::string& s) { row += ',' + csv_field(s); };
+  const auto num = [&row](double v) { row += ',' + csv_number(v); };
   text(combo.scenario);
   text(combo.setting);
   text(combo.parameter);
@@ -1029,7 +986,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       std::string line;
       std::getline(t, line);
       while (std::getline(t, line)) {
-        const auto f = split_csv(line);
+        const auto f = split_csv_line(line);
         if (f.size() == 2 && is_index(f[0]))
           timing[std::stoul(f[0])] = std::strtod(f[1].c_str(), nullptr);
       }
@@ -1051,7 +1008,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       std::string line;
       if (!std::getline(in, line)) continue;  // header
       while (std::getline(in, line)) {
-        std::vector<std::string> f = split_csv(line);
+        std::vector<std::string> f = split_csv_line(line);
         if (std::string(name) == "journal.csv") {
           // The journal's last field is the wall time; a torn last line has the wrong count.
           if (f.size() != columns + 1) continue;
@@ -1074,7 +1031,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   {
     std::string journal = header + ",wall_time_s\n";
     for (std::size_t i = 0; i < n; ++i)
-      if (rows[i]) journal += *rows[i] + "," + number_cell(wall[i]) + "\n";
+      if (rows[i]) journal += *rows[i] + "," + csv_number(wall[i]) + "\n";
     write_file_atomically(dir / "journal.csv", journal);
   }
   std::FILE* journal = std::fopen((dir / "journal.csv").c_str(), "a");
@@ -1152,7 +1109,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       success[i] = r.success;
       ++done;
       if (!r.success) ++failed_now;
-      const std::string line = r.row + "," + number_cell(r.wall_time_s) + "\n";
+      const std::string line = r.row + "," + csv_number(r.wall_time_s) + "\n";
       {
         const WriteGuard whole_line;
         std::fputs(line.c_str(), journal);
@@ -1207,7 +1164,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   summary.ran = done;
   for (std::size_t i = 0; i < n; ++i) {
     runs_csv += *rows[i] + "\n";
-    timing_csv += std::to_string(campaign.runs[i].index) + "," + number_cell(wall[i]) + "\n";
+    timing_csv += std::to_string(campaign.runs[i].index) + "," + csv_number(wall[i]) + "\n";
     if (!success[i]) ++summary.failed;
   }
   {

@@ -16,6 +16,7 @@
 #include "wayguide/app/manifest.hpp"
 #include "wayguide/app/results.hpp"
 #include "wayguide/config/atomic_file.hpp"
+#include "wayguide/config/csv.hpp"
 #include "wayguide/config/subprocess.hpp"
 
 namespace wayguide::app {
@@ -301,7 +302,7 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
   // A run failed unless its status column says it completed.
   const std::size_t status_column = campaign_column("status");
   for (std::size_t i = 0; i < total; ++i) {
-    const std::vector<std::string> fields = split_campaign_row(*rows[i]);
+    const std::vector<std::string> fields = config::split_csv_line(*rows[i]);
     if (fields.size() <= status_column || fields[status_column] != "completed") ++summary.failed;
   }
 

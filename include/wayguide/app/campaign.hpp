@@ -108,8 +108,6 @@ const std::vector<std::string>& campaign_columns();
 /// The position of column `name` in campaign_columns(); throws std::logic_error for a name that
 /// is not one (a programming error, not bad input).
 std::size_t campaign_column(const std::string& name);
-/// One runs.csv line split into its fields (RFC 4180 quotes; no line break inside a field).
-std::vector<std::string> split_campaign_row(const std::string& line);
 
 /// What one run produced: its runs.csv line (no newline) and its wall time.
 struct CampaignRowResult {
