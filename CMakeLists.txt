@@ -35,6 +35,7 @@ find_package(nlohmann_json 3.2 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+include(cmake/plugins.cmake)
 
 # ---- version and build provenance ------------------------------------------------------------
 set(WAYGUIDE_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -99,6 +100,14 @@ add_library(wayguide::scenario ALIAS wayguide_scenario)
 target_link_libraries(wayguide_scenario PUBLIC wayguide_core wayguide_config yaml-cpp
   nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(wayguide_scenario PRIVATE ${WAYGUIDE_WARNINGS})
+# The core's guidance laws and disturbances: the WAYGUIDE_GUIDANCE_LAW and WAYGUIDE_DISTURBANCE
+# lines of the scenario layer's sources.
+wayguide_plugin_list(wayguide_scenario FUNCTION wayguide_core_guidance_laws
+  REGISTRY ::wayguide::scenario::GuidanceRegistry MACRO WAYGUIDE_GUIDANCE_LAW
+  INCLUDE wayguide/scenario/guidance_registry.hpp SOURCES ${WAYGUIDE_SCENARIO_SOURCES})
+wayguide_plugin_list(wayguide_scenario FUNCTION wayguide_core_disturbances
+  REGISTRY ::wayguide::scenario::DisturbanceRegistry MACRO WAYGUIDE_DISTURBANCE
+  INCLUDE wayguide/scenario/disturbance_registry.hpp SOURCES ${WAYGUIDE_SCENARIO_SOURCES})
 # The paper's scenario file is built in as the default scenario, so the two cannot drift apart.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/experiments/paper/scenario.yaml WAYGUIDE_PAPER_YAML)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc.tmp
@@ -139,15 +148,41 @@ if(WAYGUIDE_WITH_ESTIMATORS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimators/CM
   add_subdirectory(estimators)
 endif()
 
-# ---- the commands (src/cli) and the `wayguide` executable --------------------------
-# src/cli/*.cpp except main.cpp form wayguide_cli, which the end-to-end tests link too. Command
-# files of optional targets guard their bodies with WAYGUIDE_HAS_<TARGET>.
-file(GLOB WAYGUIDE_APP_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+# ---- the commands (src/cli) and the `wayguide` executable ------------------------------------
+# src/cli/*.cpp except main.cpp form wayguide_cli, which the end-to-end tests link too. The files
+# of a command that needs an optional target are compiled only when that target is built; every
+# command, law and scenario step registers itself with one line (cmake/plugins.cmake).
+set(WAYGUIDE_CLI_NEEDS_estimators src/cli/cmd_identify.cpp)
+set(WAYGUIDE_CLI_NEEDS_planners src/cli/cmd_plan.cpp src/cli/plan_hook.cpp)
+# `run` first: the commands are added (and listed in --help) in the order of these files.
+set(WAYGUIDE_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/cmd_run.cpp)
+file(GLOB WAYGUIDE_APP_GLOB CONFIGURE_DEPENDS src/cli/*.cpp)
+list(APPEND WAYGUIDE_APP_SOURCES ${WAYGUIDE_APP_GLOB})
+list(REMOVE_DUPLICATES WAYGUIDE_APP_SOURCES)
 list(REMOVE_ITEM WAYGUIDE_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/main.cpp)
+foreach(ext IN ITEMS mpc planners estimators)
+  if(NOT TARGET wayguide_${ext})
+    foreach(file IN LISTS WAYGUIDE_CLI_NEEDS_${ext})
+      list(REMOVE_ITEM WAYGUIDE_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+    endforeach()
+  endif()
+endforeach()
 add_library(wayguide_cli ${WAYGUIDE_APP_SOURCES})
 target_include_directories(wayguide_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
 target_link_libraries(wayguide_cli PUBLIC wayguide_app CLI11::CLI11 Threads::Threads)
 target_compile_options(wayguide_cli PRIVATE ${WAYGUIDE_WARNINGS})
+wayguide_plugin_list(wayguide_cli FUNCTION wayguide_cli_commands
+  REGISTRY ::wayguide::cli::Commands MACRO WAYGUIDE_COMMAND
+  INCLUDE commands.hpp SOURCES ${WAYGUIDE_APP_SOURCES})
+wayguide_plugin_list(wayguide_cli FUNCTION wayguide_cli_scenario_steps
+  REGISTRY ::wayguide::cli::ScenarioSteps MACRO WAYGUIDE_SCENARIO_STEP
+  INCLUDE commands.hpp SOURCES ${WAYGUIDE_APP_SOURCES})
+wayguide_write_call_list(${WAYGUIDE_GENERATED}/wayguide_optional_guidance_laws.cpp
+  FUNCTION wayguide_optional_guidance_laws REGISTRY ::wayguide::scenario::GuidanceRegistry
+  INCLUDE wayguide/scenario/guidance_registry.hpp PROPERTY WAYGUIDE_GUIDANCE_LAW_LISTS)
+target_sources(wayguide_cli PRIVATE ${WAYGUIDE_GENERATED}/wayguide_optional_guidance_laws.cpp)
+# Only for the tests and the Python bindings, which have parts for each optional target; the
+# command's own code never asks.
 foreach(ext IN ITEMS mpc planners estimators)
   string(TOUPPER ${ext} ext_upper)
   if(TARGET wayguide_${ext})

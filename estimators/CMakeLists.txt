@@ -14,3 +14,7 @@ target_link_libraries(wayguide_estimators
 if(DEFINED WAYGUIDE_WARNINGS)
   target_compile_options(wayguide_estimators PRIVATE ${WAYGUIDE_WARNINGS})
 endif()
+# The log formats: the WAYGUIDE_LOG_FORMAT lines of the readers' sources.
+wayguide_plugin_list(wayguide_estimators FUNCTION wayguide_estimators_log_formats
+  REGISTRY ::wayguide::estimators::LogFormatRegistry MACRO WAYGUIDE_LOG_FORMAT
+  INCLUDE wayguide/estimators/log_formats.hpp SOURCES ${WAYGUIDE_ESTIMATORS_SOURCES})

@@ -12,3 +12,8 @@ target_include_directories(wayguide_mpc
 # include paths or its -DHAVE_CSTDDEF.
 target_link_libraries(wayguide_mpc PUBLIC wayguide_scenario wayguide_core PRIVATE PkgConfig::IPOPT)
 target_compile_options(wayguide_mpc PRIVATE ${WAYGUIDE_WARNINGS})
+# The MPC's guidance laws, listed from its sources and registered with the command's.
+wayguide_plugin_list(wayguide_mpc FUNCTION wayguide_mpc_guidance_laws
+  REGISTRY ::wayguide::scenario::GuidanceRegistry MACRO WAYGUIDE_GUIDANCE_LAW
+  INCLUDE wayguide/scenario/guidance_registry.hpp SOURCES ${WAYGUIDE_MPC_SOURCES})
+wayguide_add_guidance_laws(wayguide_mpc_guidance_laws)

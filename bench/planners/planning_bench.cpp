@@ -19,7 +19,6 @@ struct Forest {
 
 const Forest& forest() {
   static const Forest f = [] {
-    register_scenario_keys();
     const scenario::Scenario s = scenario::load_scenario(WAYGUIDE_FOREST_SCENARIO);
     Forest out;
     out.problem = problem_from_scenario(s, out.options);

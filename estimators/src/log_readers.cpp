@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "wayguide/estimators/log_formats.hpp"
 #include "wayguide/estimators/ulog.hpp"
 
 namespace wayguide::estimators {
@@ -546,7 +547,7 @@ bool log_has_measured_columns(const std::string& file) {
 }
 
 ColumnMapping preset_for_log(const std::string& format, const std::string& file) {
-  if (format == "wayguide" && log_has_measured_columns(file))
+  if (format == kDefaultLogFormat && log_has_measured_columns(file))
     return mapping_preset("wayguide_measured");
   return mapping_preset(format);
 }
@@ -554,28 +555,54 @@ ColumnMapping preset_for_log(const std::string& format, const std::string& file)
 FlightRecord read_flight_log(const std::string& file, const std::string& format,
                              const std::optional<ColumnMapping>& mapping,
                              std::uintmax_t max_bytes) {
-  if (format == "ulog") {
-    (void)log_file_size(file, max_bytes);
-    return flight_record_from_ulog(read_ulog(file), file);
-  }
-  if (format == "csv") {
-    if (!mapping) {
-      throw std::invalid_argument("--format csv needs a column mapping (--mapping FILE or --map)");
-    }
-    return read_delimited_log(file, *mapping, max_bytes);
-  }
-  if (format == "wayguide" || format == "acsl" || format == "nanobench") {
+  return log_formats().read(file, format, mapping, max_bytes);
+}
+
+namespace {
+
+// A delimited log read through its format's preset (preset_for_log), or the user's mapping;
+// `measured`: the preset has a variant for the measured columns, which it says it read.
+LogFormat preset_format(const std::string& name, const std::string& description, bool measured) {
+  LogFormat f{name, description, {}, {}, {}};
+  f.base_mapping = [name](const std::string& file) { return preset_for_log(name, file); };
+  f.read = [name, measured](const std::string& file, const std::optional<ColumnMapping>& mapping,
+                            std::uintmax_t max_bytes) {
     FlightRecord rec =
-        read_delimited_log(file, mapping ? *mapping : preset_for_log(format, file), max_bytes);
-    if (!mapping && format == "wayguide" && log_has_measured_columns(file)) {
+        read_delimited_log(file, mapping ? *mapping : preset_for_log(name, file), max_bytes);
+    if (!mapping && measured && log_has_measured_columns(file))
       rec.warnings.emplace_back(
           "fitted on the measured signals (meas_* columns: what the guidance saw), not the "
           "true state");
-    }
     return rec;
-  }
-  throw std::invalid_argument("unknown log format '" + format +
-                              "' (known: wayguide, csv, acsl, nanobench, ulog)");
+  };
+  return f;
 }
 
+FlightRecord read_csv(const std::string& file, const std::optional<ColumnMapping>& mapping,
+                      std::uintmax_t max_bytes) {
+  if (!mapping)
+    throw std::invalid_argument("--format csv needs a column mapping (--mapping FILE or --map)");
+  return read_delimited_log(file, *mapping, max_bytes);
+}
+
+FlightRecord read_ulog_log(const std::string& file, const std::optional<ColumnMapping>& /*mapping*/,
+                           std::uintmax_t max_bytes) {
+  (void)log_file_size(file, max_bytes);
+  return flight_record_from_ulog(read_ulog(file), file);
+}
+
+}  // namespace
 }  // namespace wayguide::estimators
+
+// ---- the formats, one registration line each -------------------------------------------------
+
+namespace west = wayguide::estimators;
+
+WAYGUIDE_LOG_FORMAT(wayguide, west::preset_format(west::kDefaultLogFormat,
+                                                  "timeseries.csv of `wayguide run`", true));
+WAYGUIDE_LOG_FORMAT(
+    csv, {"csv", "any delimited text log, with a column mapping", {}, west::read_csv, {}});
+WAYGUIDE_LOG_FORMAT(acsl, west::preset_format("acsl", "ACSL flight stack log", false));
+WAYGUIDE_LOG_FORMAT(nanobench,
+                    west::preset_format("nanobench", "NanoBench pid_aligned.csv", false));
+WAYGUIDE_LOG_FORMAT(ulog, {"ulog", "PX4 ULog", {".ulg"}, west::read_ulog_log, {}});

@@ -87,31 +87,45 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
   return p;
 }
 
-void register_mpc_guidance(scenario::GuidanceRegistry& registry) {
-  const auto builder = [](bool observer, const char* name) {
-    return [observer, name](config::YamlMap& map,
-                            const scenario::GuidanceContext& ctx) -> std::unique_ptr<Guidance> {
-      const MpcParams params = read_mpc_params(map, ctx, observer);
-      MpcVehicle vehicle;
-      vehicle.mass = ctx.vehicle_mass;
-      vehicle.gravity = ctx.gravity;
-      vehicle.guidance_step = ctx.step;
-      try {
-        return std::make_unique<MpcGuidance>(params, ctx.model, vehicle, ctx.environment, name);
-      } catch (const std::invalid_argument& e) {
-        map.fail_here(e.what());
-      }
-    };
+namespace {
+
+// Debian's MUMPS is not thread-safe: every Ipopt call holds one process-wide lock, so the laws
+// are marked process-serialized (campaigns then fly them in worker processes).
+scenario::GuidanceLaw mpc_law(const char* name, const char* description, bool observer) {
+  scenario::GuidanceBuilder build =
+      [observer, name](config::YamlMap& map,
+                       const scenario::GuidanceContext& ctx) -> std::unique_ptr<Guidance> {
+    const MpcParams params = read_mpc_params(map, ctx, observer);
+    MpcVehicle vehicle;
+    vehicle.mass = ctx.vehicle_mass;
+    vehicle.gravity = ctx.gravity;
+    vehicle.guidance_step = ctx.step;
+    try {
+      return std::make_unique<MpcGuidance>(params, ctx.model, vehicle, ctx.environment, name);
+    } catch (const std::invalid_argument& e) {
+      map.fail_here(e.what());
+    }
   };
-  registry.add("mpc",
-               "model predictive guidance on the reduced model, solved with Ipopt (docs/mpc.md)",
-               builder(false, "mpc"));
-  registry.add("mpc-do",
-               "offset-free MPC: the mpc with an input-disturbance Kalman filter (docs/mpc.md)",
-               builder(true, "mpc-do"));
-  // Debian's MUMPS is not thread-safe: every Ipopt call holds one process-wide lock.
-  registry.mark_process_serialized("mpc");
-  registry.mark_process_serialized("mpc-do");
+  return {name, description, std::move(build), true};
 }
 
+}  // namespace
 }  // namespace wayguide::mpc
+
+// The list of the lines below (generated; cmake/plugins.cmake).
+void wayguide_mpc_guidance_laws(wayguide::scenario::GuidanceRegistry& registry);
+
+void wayguide::mpc::register_mpc_guidance(scenario::GuidanceRegistry& registry) {
+  wayguide_mpc_guidance_laws(registry);
+}
+
+using wayguide::mpc::mpc_law;
+
+WAYGUIDE_GUIDANCE_LAW(mpc, mpc_law("mpc",
+                                   "model predictive guidance on the reduced model, solved with "
+                                   "Ipopt (docs/mpc.md)",
+                                   false));
+WAYGUIDE_GUIDANCE_LAW(mpc_do, mpc_law("mpc-do",
+                                      "offset-free MPC: the mpc with an input-disturbance Kalman "
+                                      "filter (docs/mpc.md)",
+                                      true));

@@ -42,18 +42,14 @@ Place read_place(const YAML::Node& item, const std::string& file, std::size_t in
 
 }  // namespace
 
-void register_scenario_keys() {
-  scenario::allow_extra_scenario_key("places");
-  scenario::allow_extra_scenario_key("planning");
-}
-
 bool has_places(const scenario::Scenario& scenario) {
-  return scenario.extra && scenario.extra.IsMap() && scenario.extra["places"].IsDefined();
+  return scenario.extra && scenario.extra.IsMap() &&
+         scenario.extra[scenario::kPlacesSection.key].IsDefined();
 }
 
 PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOptions& options) {
   const std::string& file = scenario.file;
-  YAML::Node places_node = scenario.extra["places"];
+  YAML::Node places_node = scenario.extra[scenario::kPlacesSection.key];
   config::YamlMap places(places_node, file, "places");
   if (!places_node.IsMap()) places.fail_here("expected a mapping with `list` or `mission_file`");
   if (!scenario.sim.waypoints.empty())
@@ -126,8 +122,8 @@ PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOption
   places.finish();
 
   // `extra` is const here: a missing key must not be looked up into an invalid node.
-  const YAML::Node planning_node = scenario.extra["planning"].IsDefined()
-                                       ? scenario.extra["planning"]
+  const YAML::Node planning_node = scenario.extra[scenario::kPlanningSection.key].IsDefined()
+                                       ? scenario.extra[scenario::kPlanningSection.key]
                                        : YAML::Node(YAML::NodeType::Map);
   config::YamlMap planning(planning_node, file, "planning");
   ConnectorParams& c = options.connector;
@@ -201,8 +197,9 @@ std::string mission_scenario_yaml(const scenario::Scenario& scenario, const Plan
   if (scenario.file == "<built-in>")
     throw std::invalid_argument("a mission file is written from a scenario file");
   YAML::Node root = config::load_yaml_file(scenario.file);
-  root.remove("places");
-  root.remove("planning");
+  for (const scenario::ScenarioSection& section :
+       {scenario::kPlacesSection, scenario::kPlanningSection})
+    root.remove(section.key);
   YAML::Node list(YAML::NodeType::Sequence);
   for (const SequenceWaypoint& w : result.sequence) {
     YAML::Node item(YAML::NodeType::Sequence);

@@ -36,6 +36,7 @@
 
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 #include "wayguide/estimators/identify.hpp"
+#include "wayguide/estimators/log_formats.hpp"
 #include "wayguide/estimators/log_readers.hpp"
 #include "wayguide/estimators/preprocess.hpp"
 #include "wayguide/estimators/report.hpp"
@@ -470,10 +471,7 @@ py::object identify(const std::string& log, const std::string& format_in, const 
   {
     py::gil_scoped_release release;
     std::string format = format_in;
-    if (format.empty()) {
-      const auto dot = log.rfind('.');
-      format = (dot != std::string::npos && log.substr(dot + 1) == "ulg") ? "ulog" : "wayguide";
-    }
+    if (format.empty()) format = est::log_formats().guess(log, est::kDefaultLogFormat);
     est::PreprocessOptions pre;
     pre.detect_motion = detect_motion;
     if (window) {

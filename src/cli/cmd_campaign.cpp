@@ -46,7 +46,7 @@ bool use_processes(const CampaignArgs& args, const app::Campaign& campaign,
   });
 }
 
-int run(const CampaignArgs& args) {
+int run(const CampaignArgs& args, const Plugins& plugins) {
   if (args.file.empty())
     throw CLI::RequiredError("file (a campaign YAML file, or the command `merge`)");
   std::optional<app::ShardSpec> shard;
@@ -55,7 +55,7 @@ int run(const CampaignArgs& args) {
     throw std::invalid_argument(
         "--shard flies one share of the runs in this process: give it -j N threads, or run "
         "several shards");
-  const scenario::GuidanceRegistry registry = make_registry();
+  const scenario::GuidanceRegistry& registry = plugins.guidance;
   const app::Campaign campaign = app::load_campaign(args.file, args.quick, registry);
   app::CampaignOptions options;
   options.out_dir = args.common.out.empty()
@@ -71,7 +71,7 @@ int run(const CampaignArgs& args) {
   options.progress = !args.common.show_progress()       ? app::CampaignOptions::Progress::Never
                      : args.common.progress == "always" ? app::CampaignOptions::Progress::Always
                                                         : app::CampaignOptions::Progress::Auto;
-  options.prepare = [](scenario::Scenario& sc) { prepare_scenario(sc); };
+  options.prepare = [&plugins](scenario::Scenario& sc) { plugins.prepare(sc); };
   const bool processes = !shard && use_processes(args, campaign, registry, options.threads);
   std::size_t runs = campaign.runs.size();
   if (shard)
@@ -133,7 +133,7 @@ int merge(const MergeArgs& args) {
 
 }  // namespace
 
-void add_campaign_command(CLI::App& app) {
+void add_campaign_command(CLI::App& app, const Plugins& plugins) {
   auto args = std::make_shared<CampaignArgs>();
   CLI::App* cmd = app.add_subcommand(
       "campaign",
@@ -176,9 +176,11 @@ void add_campaign_command(CLI::App& app) {
   add_common_options(merge_cmd, margs->common, "", true);
   merge_cmd->get_option("--out")->required();
   merge_cmd->callback([margs] { merge(*margs); });
-  cmd->callback([args, merge_cmd] {
-    if (!merge_cmd->parsed()) run(*args);
+  cmd->callback([args, merge_cmd, &plugins] {
+    if (!merge_cmd->parsed()) run(*args, plugins);
   });
 }
 
 }  // namespace wayguide::cli
+
+WAYGUIDE_COMMAND(campaign, wayguide::cli::add_campaign_command);

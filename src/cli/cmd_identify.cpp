@@ -1,8 +1,6 @@
 // `wayguide identify LOG [--format ...] [--model ...] [--validate OTHER_LOG] --out DIR`:
 // identify the reduced closed-loop model (eqs 6–7) and the disturbance bound ρ̂ from a flight log
 // and write DIR/model.yaml, which a scenario can take as `guidance_model: {from_file: ...}`.
-#ifdef WAYGUIDE_HAS_ESTIMATORS
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -21,6 +19,7 @@
 #include "wayguide/config/atomic_file.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/estimators/identify.hpp"
+#include "wayguide/estimators/log_formats.hpp"
 #include "wayguide/estimators/log_readers.hpp"
 #include "wayguide/estimators/preprocess.hpp"
 #include "wayguide/estimators/report.hpp"
@@ -58,18 +57,13 @@ struct IdentifyArgs {
   double max_log_mb = static_cast<double>(est::kDefaultMaxLogBytes) / (1024.0 * 1024.0);
 };
 
-std::string guess_format(const std::string& file) {
-  const auto dot = file.rfind('.');
-  const std::string ext = dot == std::string::npos ? "" : file.substr(dot + 1);
-  return ext == "ulg" ? "ulog" : "wayguide";
-}
-
 est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std::string& format) {
+  const est::LogFormatRegistry formats = est::log_formats();
+  const est::LogFormat* f = formats.find(format);
+  if (!f) throw std::invalid_argument("unknown log format '" + format + "'");
   std::optional<est::ColumnMapping> mapping;
   if (!a.mapping_file.empty() || !a.map.empty()) {
-    est::ColumnMapping m = (format == "csv" || format == "ulog")
-                               ? est::ColumnMapping{}
-                               : est::preset_for_log(format, file);
+    est::ColumnMapping m = f->base_mapping ? f->base_mapping(file) : est::ColumnMapping{};
     if (!a.mapping_file.empty()) {
       std::ifstream in(a.mapping_file);
       if (!in) throw std::runtime_error(a.mapping_file + ": cannot open the column mapping");
@@ -82,8 +76,8 @@ est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std
   }
   if (!(a.max_log_mb >= 0.0 && a.max_log_mb <= 1e12))
     throw std::invalid_argument("--max-log-mb must be between 0 and 1e12");
-  return est::read_flight_log(file, format, mapping,
-                              static_cast<std::uintmax_t>(a.max_log_mb * 1024.0 * 1024.0));
+  return formats.read(file, format, mapping,
+                      static_cast<std::uintmax_t>(a.max_log_mb * 1024.0 * 1024.0));
 }
 
 // DIR/figures/ from the files just written (tools/plot_identify.py); a warning when it cannot.
@@ -202,7 +196,8 @@ void print_selection(std::ostream& out, const est::StructureSelection& sel) {
 int identify(const IdentifyArgs& a, bool& writing) {
   if (a.list_topics) return list_topics(a);
   const std::vector<std::filesystem::path> earlier = earlier_identification(a.common.out);
-  const std::string format = a.format.empty() ? guess_format(a.log) : a.format;
+  const std::string format =
+      a.format.empty() ? est::log_formats().guess(a.log, est::kDefaultLogFormat) : a.format;
   est::PreprocessOptions pre;
   pre.step = a.step;
   pre.detect_motion = !a.no_motion_detect;
@@ -328,17 +323,22 @@ int identify(const IdentifyArgs& a, bool& writing) {
 
 }  // namespace
 
-void add_identify_command(CLI::App& app) {
+void add_identify_command(CLI::App& app, const Plugins& /*plugins*/) {
   auto a = std::make_shared<IdentifyArgs>();
   CLI::App* cmd = app.add_subcommand(
       "identify",
       "Identify the reduced closed-loop model (eqs 6-7) and the disturbance bound "
       "from a flight log; writes DIR/model.yaml for guidance_model.from_file");
   cmd->add_option("log", a->log, "Flight log")->required()->check(CLI::ExistingFile);
+  const est::LogFormatRegistry formats = est::log_formats();
+  std::string guessed;
+  for (const std::string& name : formats.names())
+    for (const std::string& ext : formats.find(name)->extensions)
+      guessed += name + " for " + ext + ", ";
   cmd->add_option(
          "-f,--format", a->format,
-         "wayguide | csv | acsl | nanobench | ulog (default: ulog for .ulg, else wayguide)")
-      ->check(CLI::IsMember({"wayguide", "csv", "acsl", "nanobench", "ulog"}));
+         formats.names_text() + " (default: " + guessed + "else " + est::kDefaultLogFormat + ")")
+      ->check(CLI::IsMember(formats.names()));
   cmd->add_option("--mapping", a->mapping_file,
                   "Column mapping (YAML: time, position, velocity, heading, setpoint, ..., "
                   "angles_in_degrees, z_down; 'preset: acsl' starts from a preset)")
@@ -417,4 +417,4 @@ void add_identify_command(CLI::App& app) {
 
 }  // namespace wayguide::cli
 
-#endif  // WAYGUIDE_HAS_ESTIMATORS
+WAYGUIDE_COMMAND(identify, wayguide::cli::add_identify_command);

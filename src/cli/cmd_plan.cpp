@@ -2,8 +2,6 @@
 // and write the mission that `wayguide run` flies, a table and figures (docs/planning.md).
 #include "commands.hpp"
 
-#ifdef WAYGUIDE_HAS_PLANNERS
-
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -42,7 +40,6 @@ std::filesystem::path foreign_to_plan(const std::filesystem::path& dir) {
 }
 
 void plan(const PlanArgs& args) {
-  planners::register_scenario_keys();
   scenario::Scenario scenario = scenario::load_scenario(args.scenario);
   if (!planners::has_places(scenario))
     throw config::ConfigError(scenario.file + ": the scenario has no `places:` to plan");
@@ -91,7 +88,7 @@ void plan(const PlanArgs& args) {
 
 }  // namespace
 
-void add_plan_command(CLI::App& app) {
+void add_plan_command(CLI::App& app, const Plugins& /*plugins*/) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = app.add_subcommand(
       "plan",
@@ -109,4 +106,4 @@ void add_plan_command(CLI::App& app) {
 
 }  // namespace wayguide::cli
 
-#endif  // WAYGUIDE_HAS_PLANNERS
+WAYGUIDE_COMMAND(plan, wayguide::cli::add_plan_command);

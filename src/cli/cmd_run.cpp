@@ -87,15 +87,15 @@ scenario::Scenario scenario_with_overrides(const RunArgs& args) {
   }
 }
 
-int run(const RunArgs& args) {
-  const scenario::GuidanceRegistry registry = make_registry();
+int run(const RunArgs& args, const Plugins& plugins) {
+  const scenario::GuidanceRegistry& registry = plugins.guidance;
   if (args.list) {
     for (const auto& name : registry.names())
       std::cout << name << "\t" << registry.description(name) << "\n";
     return kExitOk;
   }
   scenario::Scenario scenario = scenario_with_overrides(args);
-  prepare_scenario(scenario);
+  plugins.prepare(scenario);
   for (const auto& w : scenario.warnings) std::cerr << "warning: " << w << "\n";
   const std::vector<std::string> names =
       args.guidance.empty() ? scenario.guidance_names : args.guidance;
@@ -135,7 +135,7 @@ int run(const RunArgs& args) {
 
 }  // namespace
 
-void add_run_command(CLI::App& app) {
+void add_run_command(CLI::App& app, const Plugins& plugins) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand(
       "run",
@@ -145,8 +145,10 @@ void add_run_command(CLI::App& app) {
                   "Scenario YAML file (default: the built-in paper scenario)")
       ->check(CLI::ExistingFile);
   cmd->add_option("-g,--guidance", args->guidance,
-                  "Guidance laws to fly, comma-separated (default: the scenario's guidance.laws)")
-      ->delimiter(',');
+                  "Guidance laws to fly, comma-separated (default: the scenario's guidance.laws; "
+                  "--list-guidance describes each)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(plugins.guidance.names()));
   cmd->add_option("--set", args->set,
                   "Override a scenario key before it is checked: key.path=value, the value read "
                   "as YAML (e.g. --set reference.pole=2 --set waypoints.list.0=[1,0,1,0]); "
@@ -160,10 +162,12 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--reproducible", args->reproducible,
                 "Leave wall-clock fields out of the files, so two runs compare byte for byte");
   cmd->add_flag("--list-guidance", args->list, "List the guidance laws this build has and exit");
-  cmd->callback([args] {
-    const int rc = run(*args);
+  cmd->callback([args, &plugins] {
+    const int rc = run(*args, plugins);
     if (rc != kExitOk) throw CLI::RuntimeError(rc);
   });
 }
 
 }  // namespace wayguide::cli
+
+WAYGUIDE_COMMAND(run, wayguide::cli::add_run_command);

@@ -1,12 +1,16 @@
 #pragma once
 /// @file
-/// The subcommands of `wayguide`. Each lives in its own file (cmd_<name>.cpp); commands of
-/// optional targets exist only when that target is built.
+/// The subcommands of `wayguide` and what the built targets plug into them. Each command lives
+/// in its own file (cmd_<name>.cpp) and registers itself with one WAYGUIDE_COMMAND line; the
+/// files of a command that needs an optional target are compiled only when that target is built
+/// (CMakeLists.txt), so no code here asks which targets exist.
 
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "wayguide/scenario/guidance_registry.hpp"
 #include "wayguide/scenario/scenario.hpp"
@@ -47,22 +51,59 @@ std::string folder_name(const std::string& text);
 /// options that have a fixed set (src/cli/completion.cpp).
 std::string bash_completion(const CLI::App& app);
 
-/// Every guidance law the built targets provide.
+/// What the built targets plug into the command: every guidance law, and the steps that turn a
+/// scenario into one that flies (the planners' planning of `places`).
+using ScenarioSteps = std::vector<std::function<void(scenario::Scenario&)>>;
+struct Plugins {
+  scenario::GuidanceRegistry guidance;
+  ScenarioSteps scenario_steps;
+  /// Runs every scenario step on `scenario`; throws ConfigError when it still has no waypoints.
+  void prepare(scenario::Scenario& scenario) const;
+};
+
+/// The plug-ins of this build: the core's laws, those of the optional targets (listed by CMake),
+/// and the scenario steps of the command's own files.
+Plugins make_plugins();
+
+/// Every guidance law the built targets provide (make_plugins().guidance).
 scenario::GuidanceRegistry make_registry();
 
-/// Hook run on every scenario before it flies: plans an unordered set of places into waypoints
-/// when the planners are built (src/cli/plan_hook.cpp), otherwise rejects such a scenario.
+/// Runs the scenario steps of this build on `scenario` (make_plugins().prepare(scenario)).
 void prepare_scenario(scenario::Scenario& scenario);
 
-void add_run_command(CLI::App& app);
-#ifdef WAYGUIDE_HAS_CAMPAIGN
-void add_campaign_command(CLI::App& app);
-#endif
-#ifdef WAYGUIDE_HAS_ESTIMATORS
-void add_identify_command(CLI::App& app);
-#endif
-#ifdef WAYGUIDE_HAS_PLANNERS
-void add_plan_command(CLI::App& app);
-#endif
+/// Adds one subcommand to `app`; `plugins` outlives the parse.
+using CommandAdder = void (*)(CLI::App& app, const Plugins& plugins);
+
+/// The subcommands of this build, in the order of their files in CMakeLists.txt.
+struct Commands {
+  std::vector<CommandAdder> adders;
+  void add(CommandAdder adder) { adders.push_back(adder); }
+};
+Commands make_commands();
+
+/// The `wayguide` application: every command of this build added to `app`.
+void add_commands(CLI::App& app, const Plugins& plugins);
+
+void add_run_command(CLI::App& app, const Plugins& plugins);
+void add_campaign_command(CLI::App& app, const Plugins& plugins);
+/// Only in a build with the estimators (src/cli/cmd_identify.cpp).
+void add_identify_command(CLI::App& app, const Plugins& plugins);
+/// Only in a build with the planners (src/cli/cmd_plan.cpp).
+void add_plan_command(CLI::App& app, const Plugins& plugins);
 
 }  // namespace wayguide::cli
+
+/// Registers a subcommand: one line in its file, outside any namespace.
+#define WAYGUIDE_COMMAND(id, adder)                                                        \
+  void wayguide_command_##id(::wayguide::cli::Commands& registry);                         \
+  void wayguide_command_##id(::wayguide::cli::Commands& registry) { registry.add(adder); } \
+  static_assert(true, "WAYGUIDE_COMMAND ends with a semicolon")
+
+/// Registers a scenario step (`void step(scenario::Scenario&)`): one line in its file, outside any
+/// namespace.
+#define WAYGUIDE_SCENARIO_STEP(id, step)                                       \
+  void wayguide_scenario_step_##id(::wayguide::cli::ScenarioSteps& registry);  \
+  void wayguide_scenario_step_##id(::wayguide::cli::ScenarioSteps& registry) { \
+    registry.emplace_back(step);                                               \
+  }                                                                            \
+  static_assert(true, "WAYGUIDE_SCENARIO_STEP ends with a semicolon")

@@ -22,16 +22,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("wayguide ") + wayguide::version_string() + " (" +
                                         wayguide::build_commit() + ")");
   app.require_subcommand(1);
-  wayguide::cli::add_run_command(app);
-#ifdef WAYGUIDE_HAS_CAMPAIGN
-  wayguide::cli::add_campaign_command(app);
-#endif
-#ifdef WAYGUIDE_HAS_ESTIMATORS
-  wayguide::cli::add_identify_command(app);
-#endif
-#ifdef WAYGUIDE_HAS_PLANNERS
-  wayguide::cli::add_plan_command(app);
-#endif
+  // The plug-ins outlive the parse: the commands' callbacks run inside it.
+  const wayguide::cli::Plugins plugins = wayguide::cli::make_plugins();
+  wayguide::cli::add_commands(app, plugins);
   // One table of exit codes for every command (README.md): 0 done, 1 failed, 2 bad command line
   // or bad input, 130/143 stopped by a signal (io/interrupt.cpp ends the process itself).
   using wayguide::cli::kExitFailed;

@@ -1,9 +1,11 @@
-// Disturbance types as scenario files name them. Add a type: one branch here and its class in
-// sim/; docs/scenarios.md lists the keys.
+// Disturbance types as scenario files name them. Add a type: its class in sim/, its reader here
+// and one WAYGUIDE_DISTURBANCE line; docs/scenarios.md lists the keys.
+#include "wayguide/scenario/disturbance_registry.hpp"
 #include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/disturbances.hpp"
 #include "wayguide/sim/wind.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace wayguide::scenario {
@@ -69,34 +71,91 @@ std::unique_ptr<Disturbance> read_dryden(YamlMap& map) {
   }
 }
 
+std::unique_ptr<Disturbance> read_sinusoid(YamlMap& map) {
+  const SinusoidalDisturbance paper = SinusoidalDisturbance::paper();
+  return std::make_unique<SinusoidalDisturbance>(read_axes(map.map("force"), paper.force()),
+                                                 read_axes(map.map("torque"), paper.torque()));
+}
+
+std::unique_ptr<Disturbance> read_step(YamlMap& map) {
+  const double start = map.nonnegative("start_time", 0.0);
+  const double end = map.number("end_time", std::numeric_limits<double>::infinity());
+  if (!(end > start)) map.fail("end_time", "must be after start_time");
+  return std::make_unique<StepDisturbance>(start, end, read_wrench(map));
+}
+
+std::unique_ptr<Disturbance> read_sum_of_sines(YamlMap& map) {
+  const bool random_phases = map.boolean("random_phases", false);
+  return std::make_unique<SumOfSines>(read_sines(map, "force"), read_sines(map, "torque"),
+                                      random_phases);
+}
+
 }  // namespace
 
-std::unique_ptr<Disturbance> build_disturbance_term(YamlMap& map) {
-  const std::string type =
-      map.choice("type", "", {"none", "sinusoid", "constant", "step", "sum_of_sines", "dryden"});
-  std::unique_ptr<Disturbance> d;
-  if (type == "none") {
-    d = std::make_unique<NoDisturbance>();
-  } else if (type == "sinusoid") {
-    const SinusoidalDisturbance paper = SinusoidalDisturbance::paper();
-    d = std::make_unique<SinusoidalDisturbance>(read_axes(map.map("force"), paper.force()),
-                                                read_axes(map.map("torque"), paper.torque()));
-  } else if (type == "constant") {
-    d = std::make_unique<ConstantDisturbance>(read_wrench(map));
-  } else if (type == "step") {
-    const double start = map.nonnegative("start_time", 0.0);
-    const double end = map.number("end_time", std::numeric_limits<double>::infinity());
-    if (!(end > start)) map.fail("end_time", "must be after start_time");
-    d = std::make_unique<StepDisturbance>(start, end, read_wrench(map));
-  } else if (type == "sum_of_sines") {
-    const bool random_phases = map.boolean("random_phases", false);
-    d = std::make_unique<SumOfSines>(read_sines(map, "force"), read_sines(map, "torque"),
-                                     random_phases);
-  } else if (type == "dryden") {
-    d = read_dryden(map);
+void DisturbanceRegistry::add(DisturbanceType type) {
+  for (DisturbanceType& t : types_)
+    if (t.name == type.name) {
+      t = std::move(type);
+      return;
+    }
+  types_.push_back(std::move(type));
+}
+
+std::vector<std::string> DisturbanceRegistry::names() const {
+  std::vector<std::string> out;
+  for (const DisturbanceType& t : types_) out.push_back(t.name);
+  return out;
+}
+
+std::unique_ptr<Disturbance> DisturbanceRegistry::build(YamlMap& map) const {
+  const std::string type = map.string("type", "");
+  const auto it = std::find_if(types_.begin(), types_.end(),
+                               [&type](const DisturbanceType& t) { return t.name == type; });
+  if (it == types_.end()) {
+    std::string list;
+    for (const DisturbanceType& t : types_) list += (list.empty() ? "" : ", ") + t.name;
+    map.fail("type", "must be one of " + list + ", got '" + type + "'");
   }
+  std::unique_ptr<Disturbance> d = it->build(map);
   map.finish();
   return d;
 }
 
 }  // namespace wayguide::scenario
+
+// The list of this library's WAYGUIDE_DISTURBANCE lines (generated; cmake/plugins.cmake).
+void wayguide_core_disturbances(wayguide::scenario::DisturbanceRegistry& registry);
+
+namespace wayguide::scenario {
+
+DisturbanceRegistry DisturbanceRegistry::with_core_types() {
+  DisturbanceRegistry r;
+  wayguide_core_disturbances(r);
+  return r;
+}
+
+std::unique_ptr<Disturbance> build_disturbance_term(YamlMap& map) {
+  return DisturbanceRegistry::with_core_types().build(map);
+}
+
+}  // namespace wayguide::scenario
+
+// ---- the disturbance types, one registration line each --------------------------------------
+
+namespace ws = wayguide::scenario;
+
+WAYGUIDE_DISTURBANCE(none, {"none", "no disturbance", [](wayguide::config::YamlMap&) {
+                              return std::make_unique<wayguide::NoDisturbance>();
+                            }});
+WAYGUIDE_DISTURBANCE(sinusoid, {"sinusoid", "a sinusoid per axis (the paper's by default)",
+                                ws::read_sinusoid});
+WAYGUIDE_DISTURBANCE(constant, {"constant", "a constant force and torque",
+                                [](wayguide::config::YamlMap& map) {
+                                  return std::make_unique<wayguide::ConstantDisturbance>(
+                                      ws::read_wrench(map));
+                                }});
+WAYGUIDE_DISTURBANCE(step,
+                     {"step", "a constant wrench from start_time to end_time", ws::read_step});
+WAYGUIDE_DISTURBANCE(sum_of_sines,
+                     {"sum_of_sines", "a sum of sinusoids per axis", ws::read_sum_of_sines});
+WAYGUIDE_DISTURBANCE(dryden, {"dryden", "Dryden turbulence through drag", ws::read_dryden});

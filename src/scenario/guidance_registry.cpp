@@ -2,14 +2,19 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <stdexcept>
 
 #include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/guidance/excitation.hpp"
 #include "wayguide/guidance/super_twisting.hpp"
 
 namespace wayguide::scenario {
+
+using config::parse_yaml_text;
 
 using config::ConfigError;
 using config::YamlMap;
@@ -105,7 +110,23 @@ Eigen::Vector3d kappa0_from_rho(YamlMap& p, const GuidanceContext& ctx) {
   return kappa;
 }
 
+// The fixed-gain SMC's κ from a known disturbance bound (docs/campaigns.md): a force bound F
+// (N per ground axis) and a torque bound τ (N m per body axis) give the bounds on σ̇ of
+// ‖(F, F)‖/m, F/m and τ/J33, times a margin; kappa0 or kappa0_from_rho still override.
+Eigen::Vector3d kappa0_from_known_bound(YamlMap b, const GuidanceContext& ctx) {
+  const double force = b.nonnegative("force", 0.2);
+  const double torque = b.nonnegative("torque", 0.01);
+  const double yaw_inertia = b.positive("yaw_inertia", 0.03);
+  const double margin = b.positive("margin", 1.2);
+  b.finish();
+  return margin * Eigen::Vector3d(std::sqrt(2.0) * force / ctx.vehicle_mass,
+                                  force / ctx.vehicle_mass, torque / yaw_inertia);
+}
+
+// Reads one mapping of AGSMC parameters over `a`: a preset's, then the scenario's.
 AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
+  if (p.has("known_bound")) a.kappa0 = kappa0_from_known_bound(p.map("known_bound"), ctx);
+  else p.node("known_bound");
   a.C1 = p.positive_vector("C1", a.C1, 2);
   a.C2 = p.positive("C2", a.C2);
   a.C3 = p.positive("C3", a.C3);
@@ -127,6 +148,41 @@ AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
     p.fail_here(e.what());
   }
   return a;
+}
+
+// The AGSMC and its design choices one at a time (docs/campaigns.md) are one law with presets:
+// a preset is a mapping of AGSMC parameters read before the scenario's guidance.<name>, which
+// overrides it key by key. Add a variant: one row here and its registration line below.
+struct AgsmcPreset {
+  const char* name;
+  const char* description;
+  const char* parameters;  // YAML flow mapping
+};
+constexpr AgsmcPreset kAgsmcPresets[] = {
+    {"agsmc", "adaptive global sliding-mode guidance (the paper, docs/model.md §5)", "{}"},
+    {"asmc",
+     "conventional adaptive SMC, s = sigma (Huang et al. 2008): AGSMC without the global term",
+     "{global: false}"},
+    {"smc_fixed", "fixed-gain SMC (gamma = 0), kappa from the known disturbance bound",
+     "{gamma: [0, 0, 0], known_bound: {}}"},
+    {"agsmc_unit", "AGSMC with the unit-vector s/max(|s|, eps) in the x-y channel",
+     "{saturation: unit_vector}"},
+};
+
+GuidanceLaw agsmc_preset(const std::string& name) {
+  const auto* preset = std::find_if(std::begin(kAgsmcPresets), std::end(kAgsmcPresets),
+                                    [&name](const AgsmcPreset& p) { return name == p.name; });
+  if (preset == std::end(kAgsmcPresets))
+    throw std::logic_error("no AGSMC preset '" + name + "' in kAgsmcPresets");
+  const std::string parameters = preset->parameters;
+  return {name, preset->description,
+          [name, parameters](YamlMap& p, const GuidanceContext& ctx) -> std::unique_ptr<Guidance> {
+            const std::string where = "<preset " + name + ">";
+            YamlMap defaults(parse_yaml_text(parameters, where), where, "guidance." + name);
+            const AgsmcParams a = read_agsmc(defaults, ctx, AgsmcParams{});
+            defaults.finish();
+            return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, name);
+          }};
 }
 
 SuperTwistingParams read_super_twisting(YamlMap& p) {
@@ -151,92 +207,80 @@ SuperTwistingParams read_super_twisting(YamlMap& p) {
   return a;
 }
 
-// The fixed-gain SMC's κ from a known disturbance bound (docs/campaigns.md): a force bound F
-// (N per ground axis) and a torque bound τ (N m per body axis) give the bounds on σ̇ of
-// ‖(F, F)‖/m, F/m and τ/J33, times a margin; kappa0 or kappa0_from_rho still override.
-AgsmcParams fixed_gain_defaults(YamlMap& p, const GuidanceContext& ctx) {
-  YamlMap b = p.map("known_bound");
-  const double force = b.nonnegative("force", 0.2);
-  const double torque = b.nonnegative("torque", 0.01);
-  const double yaw_inertia = b.positive("yaw_inertia", 0.03);
-  const double margin = b.positive("margin", 1.2);
-  b.finish();
-  AgsmcParams a;
-  a.gamma.setZero();
-  a.kappa0 = margin * Eigen::Vector3d(std::sqrt(2.0) * force / ctx.vehicle_mass,
-                                      force / ctx.vehicle_mass, torque / yaw_inertia);
-  return a;
-}
-
 }  // namespace
 
-void GuidanceRegistry::add(const std::string& name, const std::string& description,
-                           GuidanceBuilder builder) {
-  builders_[name] = Entry{description, std::move(builder)};
+void GuidanceRegistry::add(GuidanceLaw law) {
+  const std::string name = law.name;
+  laws_[name] = std::move(law);
 }
 
 std::vector<std::string> GuidanceRegistry::names() const {
   std::vector<std::string> out;
-  for (const auto& [name, entry] : builders_) out.push_back(name);
+  for (const auto& [name, law] : laws_) out.push_back(name);
   return out;
 }
 
+std::string GuidanceRegistry::names_text() const {
+  std::string known;
+  for (const auto& [name, law] : laws_) known += (known.empty() ? "" : ", ") + name;
+  return known;
+}
+
 const std::string& GuidanceRegistry::description(const std::string& name) const {
-  return builders_.at(name).description;
+  return laws_.at(name).description;
 }
 
 std::unique_ptr<Guidance> GuidanceRegistry::build(const std::string& name, YamlMap& params,
                                                   const GuidanceContext& context) const {
-  const auto it = builders_.find(name);
-  if (it == builders_.end()) {
-    std::string known;
-    for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
-    throw ConfigError("unknown guidance law '" + name + "' (known: " + known + ")");
-  }
-  std::unique_ptr<Guidance> g = it->second.builder(params, context);
+  const auto it = laws_.find(name);
+  if (it == laws_.end())
+    throw ConfigError("unknown guidance law '" + name + "' (known: " + names_text() + ")");
+  std::unique_ptr<Guidance> g = it->second.build(params, context);
   params.finish();
   return g;
 }
 
+}  // namespace wayguide::scenario
+
+// The list of the io library's WAYGUIDE_GUIDANCE_LAW lines (generated; cmake/plugins.cmake).
+void wayguide_core_guidance_laws(wayguide::scenario::GuidanceRegistry& registry);
+
+namespace wayguide::scenario {
+
 GuidanceRegistry GuidanceRegistry::with_core_laws() {
   GuidanceRegistry r;
-  r.add("agsmc", "adaptive global sliding-mode guidance (the paper, docs/model.md §5)",
-        [](YamlMap& p, const GuidanceContext& ctx) {
-          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, AgsmcParams{}), ctx.model,
-                                                 "agsmc");
-        });
-  // The AGSMC's design choices one at a time (docs/campaigns.md).
-  r.add("asmc",
-        "conventional adaptive SMC, s = sigma (Huang et al. 2008): AGSMC without the global term",
-        [](YamlMap& p, const GuidanceContext& ctx) {
-          AgsmcParams a;
-          a.global = false;
-          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, "asmc");
-        });
-  r.add("smc_fixed", "fixed-gain SMC (gamma = 0), kappa from the known disturbance bound",
-        [](YamlMap& p, const GuidanceContext& ctx) {
-          const AgsmcParams a = fixed_gain_defaults(p, ctx);
-          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, "smc_fixed");
-        });
-  r.add("agsmc_unit", "AGSMC with the unit-vector s/max(|s|, eps) in the x-y channel",
-        [](YamlMap& p, const GuidanceContext& ctx) {
-          AgsmcParams a;
-          a.saturation = SaturationMode::UnitVector;
-          return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, "agsmc_unit");
-        });
-  r.add("super_twisting", "adaptive super-twisting (continuous second-order sliding mode)",
-        [](YamlMap& p, const GuidanceContext& ctx) {
-          return std::make_unique<SuperTwistingGuidance>(read_super_twisting(p), ctx.model);
-        });
-  r.add("excitation", "PRBS or chirp setpoint around the hover point, for identification flights",
-        [](YamlMap& p, const GuidanceContext&) {
-          return std::make_unique<ExcitationGuidance>(read_excitation(p));
-        });
-  r.add("unsupervised", "r̄ = η_{1:3}, ψ̄ = η4 (the paper's Fig. 4 baseline)",
-        [](YamlMap& /*p*/, const GuidanceContext& /*ctx*/) {
-          return std::make_unique<UnsupervisedGuidance>();
-        });
+  wayguide_core_guidance_laws(r);
   return r;
 }
 
 }  // namespace wayguide::scenario
+
+// ---- the core's laws, one registration line each ----------------------------------------------
+
+using wayguide::config::YamlMap;
+using wayguide::scenario::agsmc_preset;
+using wayguide::scenario::GuidanceContext;
+
+WAYGUIDE_GUIDANCE_LAW(agsmc, agsmc_preset("agsmc"));
+WAYGUIDE_GUIDANCE_LAW(asmc, agsmc_preset("asmc"));
+WAYGUIDE_GUIDANCE_LAW(smc_fixed, agsmc_preset("smc_fixed"));
+WAYGUIDE_GUIDANCE_LAW(agsmc_unit, agsmc_preset("agsmc_unit"));
+WAYGUIDE_GUIDANCE_LAW(super_twisting,
+                      {"super_twisting",
+                       "adaptive super-twisting (continuous second-order sliding mode)",
+                       [](YamlMap& p, const GuidanceContext& ctx) {
+                         return std::make_unique<wayguide::SuperTwistingGuidance>(
+                             wayguide::scenario::read_super_twisting(p), ctx.model);
+                       }});
+WAYGUIDE_GUIDANCE_LAW(excitation,
+                      {"excitation",
+                       "PRBS or chirp setpoint around the hover point, for identification flights",
+                       [](YamlMap& p, const GuidanceContext&) {
+                         return std::make_unique<wayguide::ExcitationGuidance>(
+                             wayguide::scenario::read_excitation(p));
+                       }});
+WAYGUIDE_GUIDANCE_LAW(unsupervised,
+                      {"unsupervised", "r̄ = η_{1:3}, ψ̄ = η4 (the paper's Fig. 4 baseline)",
+                       [](YamlMap& /*p*/, const GuidanceContext& /*ctx*/) {
+                         return std::make_unique<wayguide::UnsupervisedGuidance>();
+                       }});

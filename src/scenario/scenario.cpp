@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <mutex>
-#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -26,15 +24,6 @@ using config::YamlMap;
 namespace {
 
 #include "paper_scenario.inc"  // kPaperScenarioYaml: experiments/paper/scenario.yaml at build time
-
-std::mutex& extra_keys_mutex() {
-  static std::mutex m;
-  return m;
-}
-std::set<std::string>& extra_keys() {
-  static std::set<std::string> keys = {"places", "planning"};  // planners/ reads these
-  return keys;
-}
 
 Vector3 vec3(YamlMap& map, const std::string& key, const Vector3& fallback) {
   return map.vector(key, fallback, 3);
@@ -264,11 +253,6 @@ MeasurementParams read_measurement(YamlMap m) {
   return p;
 }
 
-void allow_extra_scenario_key(const std::string& key) {
-  std::lock_guard<std::mutex> lock(extra_keys_mutex());
-  extra_keys().insert(key);
-}
-
 Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   Scenario sc;
   sc.file = file;
@@ -354,7 +338,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     sc.sim.supervisor.acceptance_radius = w.positive("acceptance_radius", 0.10);
     sc.sim.supervisor.heading_tolerance = w.positive("heading_tolerance", 0.05);
     sc.sim.waypoints = read_waypoint_list(w, "list", sc.limits.max_waypoints);
-    const bool has_places = root["places"].IsDefined();
+    const bool has_places = root[kPlacesSection.key].IsDefined();
     if (w.has("from_mission")) {
       if (w.has("list"))
         w.fail("from_mission", "give waypoints.list or waypoints.from_mission, not both");
@@ -435,12 +419,11 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   }
 
   {
-    std::lock_guard<std::mutex> lock(extra_keys_mutex());
     YAML::Node extra(YAML::NodeType::Map);
-    for (const auto& key : extra_keys()) {
-      if (root[key]) {
-        extra[key] = root[key];
-        top.node(key);
+    for (const ScenarioSection& section : kExtensionSections) {
+      if (root[section.key]) {
+        extra[section.key] = root[section.key];
+        top.node(section.key);
       }
     }
     sc.extra = extra;
@@ -450,7 +433,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   try {
     sc.sim.validate();
   } catch (const std::invalid_argument& e) {
-    if (!(sc.sim.waypoints.empty() && sc.extra["places"]))
+    if (!(sc.sim.waypoints.empty() && sc.extra[kPlacesSection.key]))
       throw ConfigError(file + ": " + e.what());
   }
   return sc;

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <numeric>
 
+#include "wayguide/scenario/disturbance_registry.hpp"
 #include "wayguide/scenario/scenario.hpp"
+#include "wayguide/sim/disturbances.hpp"
 #include "wayguide/sim/measurement.hpp"
 #include "wayguide/sim/wind.hpp"
 
@@ -188,6 +190,33 @@ TEST(NoisyDelayedMeasurement, NoiseHasItsStandardDeviationAndFollowsTheSeed) {
   EXPECT_NEAR(std::sqrt(autocovariance(x, 0)), 0.01, 0.0003);
   EXPECT_NEAR(autocovariance(x, 1) / autocovariance(x, 0), 0.0, 0.03);  // white
   EXPECT_DOUBLE_EQ(out.v_g.x(), 0.0);  // no velocity noise asked for
+}
+
+// The types as a registry: one registration line each, in the order the unknown-type message
+// lists them; a type added to a registry is built like the core's.
+TEST(DisturbanceRegistry, ListsEveryTypeAndBuildsAnAddedOne) {
+  scenario::DisturbanceRegistry r = scenario::DisturbanceRegistry::with_core_types();
+  EXPECT_EQ(r.names(), (std::vector<std::string>{"none", "sinusoid", "constant", "step",
+                                                 "sum_of_sines", "dryden"}));
+  YAML::Node bad = YAML::Load("{type: gust}");
+  config::YamlMap m(bad, "test.yaml", "disturbances[0]");
+  try {
+    (void)r.build(m);
+    FAIL() << "no exception";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("disturbances[0].type: must be one of none, sinusoid, "
+                                         "constant, step, sum_of_sines, dryden, got 'gust'"),
+              std::string::npos)
+        << e.what();
+  }
+  r.add({"gust", "a test type", [](config::YamlMap& map) {
+           return std::make_unique<ConstantDisturbance>(
+               Wrench{map.vector("force", Eigen::Vector3d::Zero(), 3), Vector3::Zero()});
+         }});
+  YAML::Node gust = YAML::Load("{type: gust, force: [1, 2, 3]}");
+  config::YamlMap g(gust, "test.yaml", "disturbances[0]");
+  std::unique_ptr<Disturbance> d = r.build(g);
+  ASSERT_NE(d, nullptr);
 }
 
 }  // namespace

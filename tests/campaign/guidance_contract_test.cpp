@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "commands.hpp"
+#include "example_law/test_laws.hpp"
 #include "wayguide/app/run.hpp"
 #include "wayguide/guidance/super_twisting.hpp"
 #include "wayguide/scenario/scenario.hpp"
@@ -39,7 +40,7 @@ class EveryGuidanceLaw : public ::testing::TestWithParam<std::string> {
     config::YamlMap map(params, sc.file, "guidance." + GetParam());
     return registry_.build(GetParam(), map, app::guidance_context(sc));
   }
-  scenario::GuidanceRegistry registry_ = cli::make_registry();
+  scenario::GuidanceRegistry registry_ = testing::registry_with_test_laws();
 };
 
 TEST_P(EveryGuidanceLaw, GivesFiniteCommands) {
@@ -65,10 +66,27 @@ TEST_P(EveryGuidanceLaw, IsDeterministicAfterReset) {
   }
 }
 
+// The command stays within a bound of the reference while the vehicle is near it (the test
+// input is never more than 0.2 m and 0.2 m/s off): no law commands a point kilometres away.
+TEST_P(EveryGuidanceLaw, CommandsWithinABoundOfTheReference) {
+  auto g = build();
+  g->reset(input_at(0));
+  for (int k = 0; k < 500; ++k) {
+    const GuidanceInput in = input_at(k);
+    const GuidanceCommand c = g->update(in);
+    ASSERT_LT((c.position_g - in.reference.eta.head<3>()).norm(), 5.0)
+        << GetParam() << " at step " << k;
+    ASSERT_LT(std::abs(wrap_angle(c.heading - in.reference.eta[3])), 1.0)
+        << GetParam() << " at step " << k;
+  }
+}
+
 TEST_P(EveryGuidanceLaw, HasItsRegisteredName) { EXPECT_EQ(build()->name(), GetParam()); }
 
+// Every law of the build, and the one the test binary registers (example_law/).
 INSTANTIATE_TEST_SUITE_P(Registry, EveryGuidanceLaw,
-                         ::testing::ValuesIn(cli::make_registry().names()), [](const auto& info) {
+                         ::testing::ValuesIn(testing::registry_with_test_laws().names()),
+                         [](const auto& info) {
                            std::string name = info.param;  // "mpc-do" is no valid test name
                            for (char& c : name)
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';

@@ -22,8 +22,9 @@ namespace fs = std::filesystem;
 
 int run_cli(const std::vector<std::string>& args, std::string* err = nullptr) {
   CLI::App app("wayguide");
-  cli::add_run_command(app);
-  cli::add_identify_command(app);
+  static const cli::Plugins plugins = cli::make_plugins();  // outlives the parse
+  cli::add_run_command(app, plugins);
+  cli::add_identify_command(app, plugins);
   std::vector<std::string> argv = args;
   std::reverse(argv.begin(), argv.end());  // CLI11 takes a reversed vector
   ::testing::internal::CaptureStderr();

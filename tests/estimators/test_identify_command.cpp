@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 int run_cli(const std::vector<std::string>& args) {
   CLI::App app("wayguide");
-  cli::add_identify_command(app);
+  const cli::Plugins plugins = cli::make_plugins();
+  cli::add_identify_command(app, plugins);
   std::vector<std::string> argv = args;
   std::reverse(argv.begin(), argv.end());  // CLI11 takes a reversed vector
   try {

@@ -30,7 +30,8 @@ struct Cli {
 
 Cli run_cli(const std::vector<std::string>& args) {
   CLI::App app("wayguide");
-  cli::add_identify_command(app);
+  static const cli::Plugins plugins = cli::make_plugins();  // outlives the parse
+  cli::add_identify_command(app, plugins);
   std::vector<std::string> argv = args;
   std::reverse(argv.begin(), argv.end());  // CLI11 takes a reversed vector
   Cli r;

@@ -9,7 +9,7 @@
 #include "wayguide/scenario/mission_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace wayguide::io;
+  using namespace wayguide::scenario;
   if (size == 0) return 0;
   const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
   try {

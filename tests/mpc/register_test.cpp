@@ -26,6 +26,10 @@ TEST(MpcRegistry, AddsBothVariants) {
   register_mpc_guidance(registry);
   EXPECT_TRUE(registry.contains("mpc"));
   EXPECT_TRUE(registry.contains("mpc-do"));
+  // Ipopt's MUMPS holds one lock per process: campaigns fly these in worker processes.
+  EXPECT_TRUE(registry.process_serialized("mpc"));
+  EXPECT_TRUE(registry.process_serialized("mpc-do"));
+  EXPECT_FALSE(scenario::GuidanceRegistry::with_core_laws().process_serialized("agsmc"));
 }
 
 TEST(MpcRegistry, BuildsWithDefaultsFromAnEmptyMapping) {

@@ -14,10 +14,7 @@
 namespace wayguide::planners {
 namespace {
 
-scenario::Scenario forest() {
-  register_scenario_keys();
-  return scenario::load_scenario(WAYGUIDE_FOREST_SCENARIO);
-}
+scenario::Scenario forest() { return scenario::load_scenario(WAYGUIDE_FOREST_SCENARIO); }
 
 // Planned once for the whole suite: the flights below share it.
 struct PlannedForest {
@@ -97,7 +94,6 @@ TEST(Forest, PrepareScenarioPlansBeforeTheRun) {
 }
 
 std::string config_error(const std::string& yaml) {
-  register_scenario_keys();
   try {
     scenario::Scenario s = scenario::parse_scenario(yaml, "bad.yaml");
     cli::prepare_scenario(s);

@@ -120,7 +120,6 @@ TEST(MissionLimits, SplittingIntoTooManyWaypointsIsAnErrorBeforeAnyIsMade) {
 
 // The scenario side: a place list or a mission file, read through the scenario's limits.
 std::string scenario_error(const std::string& yaml, const std::string& file = "bad.yaml") {
-  register_scenario_keys();
   return error_of([&] {
     const scenario::Scenario s = scenario::parse_scenario(yaml, file);
     PlanOptions options;

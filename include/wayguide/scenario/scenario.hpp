@@ -93,7 +93,17 @@ std::unique_ptr<Disturbance> build_disturbance(const Scenario& scenario);
 /// src/scenario/disturbance_config.cpp: none, sinusoid, constant, step (and more as they land).
 std::unique_ptr<Disturbance> build_disturbance_term(config::YamlMap& map);
 
-/// Top-level keys that another target reads itself (e.g. "planning"); register before loading.
-void allow_extra_scenario_key(const std::string& key);
+/// A top-level section of a scenario file that the scenario keeps, unread, in Scenario::extra for
+/// the target that reads it.
+struct ScenarioSection {
+  const char* key;     ///< the top-level key
+  const char* reader;  ///< the target that reads it, for messages
+};
+/// The planners' unordered places to visit and their options (docs/planning.md).
+inline constexpr ScenarioSection kPlacesSection{"places", "planners"};
+inline constexpr ScenarioSection kPlanningSection{"planning", "planners"};
+/// Every section the schema keeps for another target: one table, read-only, known whichever
+/// targets are built (so a build without the planners says what is missing, not "unknown key").
+inline constexpr ScenarioSection kExtensionSections[] = {kPlacesSection, kPlanningSection};
 
 }  // namespace wayguide::scenario

@@ -12,7 +12,8 @@
 
 namespace wayguide::mpc {
 
-/// Adds "mpc" and "mpc-do" to `registry`.
+/// Adds the MPC's laws (the WAYGUIDE_GUIDANCE_LAW lines of mpc/src) to `registry`; the
+/// `wayguide` command gets them through CMake (cmake/plugins.cmake), not by calling this.
 void register_mpc_guidance(scenario::GuidanceRegistry& registry);
 
 /// Reads MpcParams from a guidance.<name> mapping, with thrust defaults from the context

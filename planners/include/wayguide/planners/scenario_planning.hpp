@@ -11,9 +11,6 @@
 
 namespace wayguide::planners {
 
-/// Registers `places` and `planning` as top-level scenario keys; call before loading scenarios.
-void register_scenario_keys();
-
 /// True when the scenario has a `places:` key.
 bool has_places(const scenario::Scenario& scenario);
 
