@@ -416,14 +416,18 @@ std::string trajectory_name(const CampaignCombination& c, const CampaignRun& r) 
          std::to_string(r.seed) + ".csv";
 }
 
-std::mutex& prepare_mutex() {
-  static std::mutex m;
-  return m;
-}
-
 }  // namespace
 
 // ---- public -----------------------------------------------------------------------------------
+
+Scenario SharedScenario::copy() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  Scenario out = scenario_;
+  // reset() rebinds the copy's handles; assigning would write into the shared trees.
+  for (YAML::Node* node : {&out.guidance_params, &out.disturbances, &out.extra})
+    if (node->IsDefined()) node->reset(YAML::Clone(*node));
+  return out;
+}
 
 double RandomVector::max_norm() const {
   switch (shape) {
@@ -698,15 +702,12 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
       try {
         sc = parse_scenario(combo.yaml, scenario_file);
         check_initial_draws(sc.sim, s.initial);
-        for (const std::string& m : methods) {
-          YAML::Node params = sc.guidance_params ? sc.guidance_params[m] : YAML::Node();
-          YamlMap map(params, scenario_file, "guidance." + m);
-          (void)registry.build(m, map, guidance_context(sc));
-        }
+        for (const std::string& m : methods) (void)build_guidance(sc, m, registry);
       } catch (const std::exception& e) {
         throw ConfigError(where + " on " + scenario_file + ": " + e.what());
       }
       combo.scenario = sc.name;
+      combo.resolved = std::make_shared<const SharedScenario>(std::move(sc));
       c.combinations.push_back(combo);
       const std::size_t ci = c.combinations.size() - 1;
       const bool traj_setting = std::find(trajectory_settings.begin(), trajectory_settings.end(),
@@ -738,7 +739,7 @@ Campaign load_campaign(const std::string& file, bool quick, const GuidanceRegist
 
 CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun& run,
                                      const GuidanceRegistry& registry,
-                                     const std::function<void(Scenario&)>& prepare) {
+                                     const PreparedScenario* prepared) {
   const CampaignCombination& combo = campaign.combinations.at(run.combination);
   const auto wall_start = std::chrono::steady_clock::now();
   RunResult result;
@@ -747,25 +748,18 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
   double initial_speed = std::nan("");
   double initial_offset = std::nan("");
   try {
-    Scenario sc = parse_scenario(combo.yaml, combo.scenario_file);
+    const SharedScenario* shared = prepared ? prepared->scenario.get() : combo.resolved.get();
+    // A combination made without load_campaign (no parsed scenario) is parsed here.
+    Scenario sc = shared ? shared->copy() : parse_scenario(combo.yaml, combo.scenario_file);
     sc.sim.seed = run.seed;
     combo.initial.apply(run.seed, sc.sim);
     initial_speed = sc.sim.initial_velocity.norm();
     initial_offset = sc.sim.initial_position_offset.norm();
-    if (prepare) {
-      std::lock_guard<std::mutex> lock(prepare_mutex());
-      prepare(sc);
-    }
-    YAML::Node params = sc.guidance_params ? sc.guidance_params[run.method] : YAML::Node();
-    YamlMap map(params, sc.file, "guidance." + run.method);
-    std::unique_ptr<Guidance> guidance = registry.build(run.method, map, guidance_context(sc));
-    std::unique_ptr<Disturbance> disturbance = build_disturbance(sc);
+    if (prepared && !prepared->error.empty()) throw std::runtime_error(prepared->error);
     // A setting's own measurement replaces the scenario's; without one the scenario's holds.
-    const MeasurementParams& seen = combo.measurement.ideal() ? sc.measurement : combo.measurement;
-    NoisyDelayedMeasurement measurement(seen);
-    result =
-        simulate(sc.sim, *guidance, *disturbance, run.record_trajectory ? &trajectory : nullptr,
-                 seen.ideal() ? nullptr : &measurement);
+    if (!combo.measurement.ideal()) sc.measurement = combo.measurement;
+    Flight flight(sc, run.method, registry);
+    result = flight.fly(run.record_trajectory ? &trajectory : nullptr);
     status = to_string(result.status);
   } catch (const std::exception& e) {
     result = RunResult{};
@@ -991,33 +985,44 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
           timing[std::stoul(f[0])] = std::strtod(f[1].c_str(), nullptr);
       }
     }
+    // Fields are found by their column's name. A file whose header is not this version's
+    // columns is not read at all: its rows could not be copied into runs.csv as they are.
+    const std::vector<std::string>& names = campaign_columns();
+    const std::size_t run_column = campaign_column("run");
     const std::size_t status_column = campaign_column("status");
+    const std::size_t hash_column = campaign_column("config_hash");
     const auto take = [&](const std::vector<std::string>& f, const std::string& row, double w) {
-      if (f.size() != columns || !is_index(f[0])) return;
-      const auto at = position.find(std::stoul(f[0]));
+      if (f.size() != columns || !is_index(f[run_column])) return;
+      const auto at = position.find(std::stoul(f[run_column]));
       if (at == position.end()) return;  // not a run of this campaign (or shard)
       const std::size_t i = at->second;
-      if (f.back() != campaign.runs[i].hash) return;  // another configuration: redo
+      if (f[hash_column] != campaign.runs[i].hash) return;  // another configuration: redo
       if (!rows[i]) ++reused;
       rows[i] = row;
       wall[i] = w;
       success[i] = f[status_column] == "completed";
     };
     for (const char* name : {"runs.csv", "journal.csv"}) {
+      const bool is_journal = std::string(name) == "journal.csv";
       std::ifstream in(dir / name);
       std::string line;
-      if (!std::getline(in, line)) continue;  // header
+      if (!std::getline(in, line)) continue;
+      std::vector<std::string> header = split_csv_line(line);
+      // The journal's last field is the wall time.
+      if (is_journal && !header.empty() && header.back() == "wall_time_s") header.pop_back();
+      if (header != names) continue;
       while (std::getline(in, line)) {
         std::vector<std::string> f = split_csv_line(line);
-        if (std::string(name) == "journal.csv") {
-          // The journal's last field is the wall time; a torn last line has the wrong count.
+        if (is_journal) {
+          // A torn last line has the wrong count.
           if (f.size() != columns + 1) continue;
           const double w = std::strtod(f.back().c_str(), nullptr);
           const std::string row = line.substr(0, line.rfind(','));
           f.pop_back();
           take(f, row, w);
         } else {
-          const std::size_t i = !f.empty() && is_index(f[0]) ? std::stoul(f[0]) : SIZE_MAX;
+          const std::size_t i =
+              f.size() == columns && is_index(f[run_column]) ? std::stoul(f[run_column]) : SIZE_MAX;
           take(f, line, timing.count(i) ? timing[i] : std::nan(""));
         }
       }
@@ -1052,6 +1057,26 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < n; ++i)
     if (!rows[i]) pending.push_back(i);
+
+  // Each combination that still has runs to fly is prepared (planned) once, here, before any
+  // run: its runs then fly copies of one prepared scenario, on any number of threads.
+  std::vector<PreparedScenario> prepared(campaign.combinations.size());
+  if (options.prepare) {
+    std::vector<char> needed(campaign.combinations.size(), 0);
+    for (const std::size_t i : pending) needed[campaign.runs[i].combination] = 1;
+    for (std::size_t c = 0; c < prepared.size(); ++c) {
+      if (!needed[c]) continue;
+      const CampaignCombination& combo = campaign.combinations[c];
+      try {
+        Scenario sc = combo.resolved ? combo.resolved->copy()
+                                     : parse_scenario(combo.yaml, combo.scenario_file);
+        options.prepare(sc);
+        prepared[c].scenario = std::make_shared<const SharedScenario>(std::move(sc));
+      } catch (const std::exception& e) {
+        prepared[c].error = e.what();
+      }
+    }
+  }
 
   // On a terminal one line redrawn in place; elsewhere (a log, `| tee`) plain lines, every 10 s
   // (auto) or every second (always).
@@ -1089,7 +1114,8 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       if (k >= pending.size()) return;
       const std::size_t i = pending[k];
       const CampaignRun& run = campaign.runs[i];
-      CampaignRowResult r = run_campaign_entry(campaign, run, registry, options.prepare);
+      CampaignRowResult r = run_campaign_entry(
+          campaign, run, registry, options.prepare ? &prepared[run.combination] : nullptr);
       std::string trajectory_error;
       if (!r.trajectory_csv.empty() && options.write_trajectories) {
         try {

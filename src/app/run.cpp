@@ -40,16 +40,33 @@ GuidanceContext guidance_context(const Scenario& scenario) {
   return ctx;
 }
 
-namespace {
-
 std::unique_ptr<Guidance> build_guidance(const Scenario& scenario, const std::string& name,
                                          const GuidanceRegistry& registry) {
-  // A non-const handle: on a const Node a missing key is an invalid node that throws when read.
-  YAML::Node all = scenario.guidance_params;
-  YAML::Node params = all ? all[name] : YAML::Node();
+  // The law's own mapping, found without operator[] on the shared tree: a non-const lookup of a
+  // missing key writes into the tree, and campaigns build laws from one tree on many threads.
+  YAML::Node params;
+  const YAML::Node& all = scenario.guidance_params;
+  if (all && all.IsMap())
+    for (const auto& item : all)
+      if (item.first.IsScalar() && item.first.Scalar() == name) params.reset(item.second);
   YamlMap map(params, scenario.file, "guidance." + name);
   return registry.build(name, map, guidance_context(scenario));
 }
+
+Flight::Flight(const Scenario& scenario, const std::string& guidance,
+               const GuidanceRegistry& registry)
+    : scenario_(scenario),
+      guidance_(build_guidance(scenario, guidance, registry)),
+      disturbance_(build_disturbance(scenario)) {
+  if (!scenario.measurement.ideal()) measurement_.emplace(scenario.measurement);
+}
+
+RunResult Flight::fly(StepObserver* observer) {
+  return simulate(scenario_.sim, *guidance_, *disturbance_, observer,
+                  measurement_ ? &*measurement_ : nullptr);
+}
+
+namespace {
 
 bool is_run_file(const std::filesystem::directory_entry& entry,
                  std::initializer_list<const char*> names) {
@@ -84,13 +101,7 @@ std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir) {
 
 RunResult run_guidance(const Scenario& scenario, const std::string& guidance,
                        const GuidanceRegistry& registry, StepObserver* observer) {
-  std::unique_ptr<Guidance> g = build_guidance(scenario, guidance, registry);
-  std::unique_ptr<Disturbance> d = build_disturbance(scenario);
-  // No measurement model at all when it is ideal: the default flight takes the same path as
-  // always, bit for bit.
-  NoisyDelayedMeasurement measurement(scenario.measurement);
-  return simulate(scenario.sim, *g, *d, observer,
-                  scenario.measurement.ideal() ? nullptr : &measurement);
+  return Flight(scenario, guidance, registry).fly(observer);
 }
 
 std::vector<SummaryRow> run_and_write(const Scenario& scenario,

@@ -155,6 +155,39 @@ TEST(Campaign, ResumeKeepsFinishedRunsAndRedoesTheRest) {
   fs::remove_all(dir);
 }
 
+TEST(Campaign, ResumeFindsFieldsByColumnNameAndSkipsAFileWithOtherColumns) {
+  const fs::path dir = temp_dir("columns");
+  const auto registry = cli::make_registry();
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
+  app::run_campaign(c, registry, quiet(dir / "full", 1));
+  const std::string full = read(dir / "full" / "runs.csv");
+
+  // The same rows under a header of another version (status and method swapped): no field can
+  // be trusted at its position, so nothing is kept and every run is flown again.
+  const fs::path other = dir / "other";
+  fs::create_directories(other);
+  std::string swapped = full;
+  const std::string header = full.substr(0, full.find('\n'));
+  std::string renamed = header;
+  renamed.replace(renamed.find(",method,"), 8, ",STATUS,");
+  renamed.replace(renamed.find(",status,"), 8, ",method,");
+  renamed.replace(renamed.find(",STATUS,"), 8, ",status,");
+  swapped.replace(0, header.size(), renamed);
+  std::ofstream(other / "runs.csv") << swapped;
+  app::CampaignOptions o = quiet(other, 2);
+  o.resume = true;
+  const app::CampaignSummary s = app::run_campaign(c, registry, o);
+  EXPECT_EQ(s.reused, 0u);
+  EXPECT_EQ(s.ran, c.runs.size());
+  EXPECT_EQ(read(other / "runs.csv"), full);
+
+  // Under this version's header the rows are kept.
+  const app::CampaignSummary again = app::run_campaign(c, registry, o);
+  EXPECT_EQ(again.reused, c.runs.size());
+  EXPECT_EQ(read(other / "runs.csv"), full);
+  fs::remove_all(dir);
+}
+
 TEST(Campaign, ABadOverrideNamesTheSettingAndThePath) {
   const fs::path dir = temp_dir("bad");
   std::ofstream(dir / "c.yaml") << "scenarios: ["

@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,6 +68,21 @@ struct CampaignRun {
   std::string hash;  ///< 16 hex digits of the run's configuration (for --resume)
 };
 
+/// A scenario parsed once and shared by the runs of one combination; each run flies a copy.
+class SharedScenario {
+ public:
+  explicit SharedScenario(scenario::Scenario sc) : scenario_(std::move(sc)) {}
+  const scenario::Scenario& get() const { return scenario_; }
+  /// A copy with YAML trees of its own: laws and disturbances are built from the copy's trees,
+  /// and yaml-cpp writes into a tree even to look a missing key up, so runs on several threads
+  /// never read one tree. Thread-safe.
+  scenario::Scenario copy() const;
+
+ private:
+  scenario::Scenario scenario_;
+  mutable std::mutex mutex_;
+};
+
 /// A scenario with one setting applied: what every run of it shares except law and seed.
 struct CampaignCombination {
   std::string scenario;           ///< the scenario's name
@@ -76,6 +93,8 @@ struct CampaignCombination {
   std::string yaml;               ///< the scenario after the overrides, as YAML text
   MeasurementParams measurement;  ///< what the guidance sees
   InitialConditionDraws initial;  ///< random initial conditions, drawn per run
+  /// `yaml` as parsed and validated when the campaign was read (once, not per run).
+  std::shared_ptr<const SharedScenario> resolved;
 };
 
 struct Campaign {
@@ -118,11 +137,20 @@ struct CampaignRowResult {
   std::string trajectory_units;  ///< its units sidecar (NAME.units.json)
 };
 
-/// Flies one run. Never throws for what happens in flight or for an unexpected error inside
-/// the run: the row then has status "error" and the reason.
+/// A combination's scenario after CampaignOptions::prepare (planning, once per combination), or
+/// why preparing it failed (its runs then have status "error" and this reason).
+struct PreparedScenario {
+  std::shared_ptr<const SharedScenario> scenario;
+  std::string error;
+};
+
+/// Flies one run through scenario::Flight, on a copy of its combination's scenario (`prepared`, or
+/// the combination's own when null) with the run's seed, initial draws and the setting's
+/// measurement. Never throws for what happens in flight or for an unexpected error inside the
+/// run: the row then has status "error" and the reason.
 CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun& run,
                                      const scenario::GuidanceRegistry& registry,
-                                     const std::function<void(scenario::Scenario&)>& prepare = {});
+                                     const PreparedScenario* prepared = nullptr);
 
 struct CampaignOptions {
   std::filesystem::path out_dir = "results/campaign";
@@ -132,7 +160,8 @@ struct CampaignOptions {
   /// Always: the same, a plain line every second; Never: none.
   enum class Progress { Auto, Always, Never } progress = Progress::Auto;
   bool write_trajectories = true;
-  std::function<void(scenario::Scenario&)> prepare;  ///< run on every scenario before it flies
+  /// Run once per combination before its runs fly (the planners' planning of places).
+  std::function<void(scenario::Scenario&)> prepare;
   /// Check the folder first (prepare_campaign_folder): off where the caller did it already.
   bool check_folder = true;
 };

@@ -4,7 +4,9 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,7 +19,40 @@ namespace wayguide::app {
 /// The context a scenario gives its guidance builders.
 scenario::GuidanceContext guidance_context(const scenario::Scenario& scenario);
 
-/// Builds `guidance` for `scenario` (parameters from guidance.<name>) and flies it once.
+/// One flight, assembled from a resolved scenario (as RotorPy's Environment): the vehicle and
+/// its inner loops (`scenario.sim`), the disturbance (`scenario.disturbances`), what the
+/// guidance sees (`scenario.measurement`: ideal, or noisy and delayed) and the guidance law with
+/// its `guidance.<name>` parameters. `wayguide run` and campaigns both fly through it; a
+/// campaign resolves each scenario/setting combination once and assembles one Flight per run.
+class Flight {
+ public:
+  /// Builds every part; throws ConfigError naming file, line and key for a bad law or parameter.
+  /// `scenario` must outlive the Flight.
+  Flight(const scenario::Scenario& scenario, const std::string& guidance,
+         const scenario::GuidanceRegistry& registry);
+
+  /// The guidance law as built (before the flight, e.g. to check it).
+  const Guidance& guidance() const { return *guidance_; }
+
+  /// Flies once from t = 0; `observer`, when given, sees every step.
+  RunResult fly(StepObserver* observer = nullptr);
+
+ private:
+  const scenario::Scenario& scenario_;
+  std::unique_ptr<Guidance> guidance_;
+  std::unique_ptr<Disturbance> disturbance_;
+  /// None when the measurement is ideal: the flight then takes the simulator's path without a
+  /// measurement model, bit for bit as it always has.
+  std::optional<NoisyDelayedMeasurement> measurement_;
+};
+
+/// Builds the law `guidance` for `scenario` from its guidance.<name> mapping (possibly absent);
+/// throws ConfigError naming file, line and key.
+std::unique_ptr<Guidance> build_guidance(const scenario::Scenario& scenario,
+                                         const std::string& guidance,
+                                         const scenario::GuidanceRegistry& registry);
+
+/// Flight(scenario, guidance, registry).fly(observer).
 RunResult run_guidance(const scenario::Scenario& scenario, const std::string& guidance,
                        const scenario::GuidanceRegistry& registry,
                        StepObserver* observer = nullptr);
