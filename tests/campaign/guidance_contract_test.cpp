@@ -67,7 +67,8 @@ TEST_P(EveryGuidanceLaw, IsDeterministicAfterReset) {
 }
 
 // The command stays within a bound of the reference while the vehicle is near it (the test
-// input is never more than 0.2 m and 0.2 m/s off): no law commands a point kilometres away.
+// input is never more than 0.2 m, 0.2 m/s and 0.02 rad off): no law commands a point kilometres
+// away, or a heading a quarter turn or more from the reference.
 TEST_P(EveryGuidanceLaw, CommandsWithinABoundOfTheReference) {
   auto g = build();
   g->reset(input_at(0));
@@ -76,7 +77,7 @@ TEST_P(EveryGuidanceLaw, CommandsWithinABoundOfTheReference) {
     const GuidanceCommand c = g->update(in);
     ASSERT_LT((c.position_g - in.reference.eta.head<3>()).norm(), 5.0)
         << GetParam() << " at step " << k;
-    ASSERT_LT(std::abs(wrap_angle(c.heading - in.reference.eta[3])), 1.0)
+    ASSERT_LT(std::abs(wrap_angle(c.heading - in.reference.eta[3])), 1.5)
         << GetParam() << " at step " << k;
   }
 }

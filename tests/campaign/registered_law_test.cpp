@@ -48,7 +48,9 @@ TEST(RegisteredLaw, IsAChoiceOfGuidanceAndAnUnregisteredNameIsNot) {
   CLI::App with("wayguide");
   cli::add_run_command(with, plugins);
   // Parsing alone: --list-guidance makes the callback list instead of flying.
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(parse(with, {"run", "--guidance", "proportional,agsmc", "--list-guidance"}), 0);
+  (void)::testing::internal::GetCapturedStdout();
   CLI::App without("wayguide");
   const cli::Plugins builtin = cli::make_plugins();
   cli::add_run_command(without, builtin);
