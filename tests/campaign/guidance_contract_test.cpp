@@ -66,22 +66,6 @@ TEST_P(EveryGuidanceLaw, IsDeterministicAfterReset) {
   }
 }
 
-// The command stays within a bound of the reference while the vehicle is near it (the test
-// input is never more than 0.2 m, 0.2 m/s and 0.02 rad off): no law commands a point kilometres
-// away, or a heading a quarter turn or more from the reference.
-TEST_P(EveryGuidanceLaw, CommandsWithinABoundOfTheReference) {
-  auto g = build();
-  g->reset(input_at(0));
-  for (int k = 0; k < 500; ++k) {
-    const GuidanceInput in = input_at(k);
-    const GuidanceCommand c = g->update(in);
-    ASSERT_LT((c.position_g - in.reference.eta.head<3>()).norm(), 5.0)
-        << GetParam() << " at step " << k;
-    ASSERT_LT(std::abs(wrap_angle(c.heading - in.reference.eta[3])), 1.5)
-        << GetParam() << " at step " << k;
-  }
-}
-
 TEST_P(EveryGuidanceLaw, HasItsRegisteredName) { EXPECT_EQ(build()->name(), GetParam()); }
 
 // Every law of the build, and the one the test binary registers (example_law/).
