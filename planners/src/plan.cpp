@@ -1,5 +1,4 @@
 #include "wayguide/planners/plan.hpp"
-#include "wayguide/scenario/environment_json.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <stdexcept>
 
 #include "wayguide/planners/clearance.hpp"
+#include "wayguide/scenario/environment_json.hpp"
 
 namespace wayguide::planners {
 namespace {

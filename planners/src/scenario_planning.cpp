@@ -1,5 +1,4 @@
 #include "wayguide/planners/scenario_planning.hpp"
-#include "wayguide/config/number_format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "wayguide/config/number_format.hpp"
 #include "wayguide/config/yaml_util.hpp"
 
 namespace wayguide::planners {

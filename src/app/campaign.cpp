@@ -1,5 +1,4 @@
 #include "wayguide/app/campaign.hpp"
-#include "wayguide/config/number_format.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -28,6 +27,7 @@
 #include "wayguide/app/run.hpp"
 #include "wayguide/config/atomic_file.hpp"
 #include "wayguide/config/csv.hpp"
+#include "wayguide/config/number_format.hpp"
 #include "wayguide/math/rotation.hpp"
 
 namespace wayguide::app {

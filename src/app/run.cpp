@@ -1,5 +1,4 @@
 #include "wayguide/app/run.hpp"
-#include "wayguide/scenario/environment_json.hpp"
 
 #include <fmt/format.h>
 
@@ -13,6 +12,7 @@
 #include "wayguide/app/manifest.hpp"
 #include "wayguide/app/result_folder.hpp"
 #include "wayguide/config/atomic_file.hpp"
+#include "wayguide/scenario/environment_json.hpp"
 
 namespace wayguide::app {
 
@@ -118,6 +118,9 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
   std::vector<SummaryRow> rows;
   try {
     for (const std::string& name : guidance) {
+      // Under the gate: an interrupt's clean-up removes the staging folder whole, never while
+      // a folder is being made in it (which would make it again, or leave part of it).
+      const config::WriteGuard guard;
       std::error_code ec;
       std::filesystem::create_directories(out / name, ec);
       if (ec)

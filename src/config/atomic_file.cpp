@@ -103,6 +103,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 
 StreamedFile::StreamedFile(std::filesystem::path path)
     : path_(std::move(path)), tmp_(temporary_for(path_)) {
+  // Under the gate: an interrupt's clean-up never removes a folder while a file appears in it.
+  const WriteGuard guard;
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) fail("create", tmp_, errno);
   buffer_.reserve(kStreamBuffer);

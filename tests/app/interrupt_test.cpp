@@ -506,7 +506,8 @@ TEST(RunSignals, SigintAndSigtermEndTheRunCleanlyWith130And143) {
         << err;
     EXPECT_NE(err.find("nothing was written"), std::string::npos) << err;
     EXPECT_EQ(snapshot(out), old_run);
-    EXPECT_TRUE(left_beside(out).empty());
+    const std::vector<std::string> left = left_beside(out);
+    EXPECT_TRUE(left.empty()) << "left beside the folder: " << left.front() << "; " << err;
   }
 }
 

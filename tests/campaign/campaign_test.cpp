@@ -162,15 +162,17 @@ TEST(Campaign, ResumeFindsFieldsByColumnNameAndSkipsAFileWithOtherColumns) {
   app::run_campaign(c, registry, quiet(dir / "full", 1));
   const std::string full = read(dir / "full" / "runs.csv");
 
-  // The same rows under a header of another version (status and method swapped): no field can
+  // The same rows under a header of another version (status and guidance swapped): no field can
   // be trusted at its position, so nothing is kept and every run is flown again.
   const fs::path other = dir / "other";
   fs::create_directories(other);
   std::string swapped = full;
   const std::string header = full.substr(0, full.find('\n'));
   std::string renamed = header;
-  renamed.replace(renamed.find(",method,"), 8, ",STATUS,");
-  renamed.replace(renamed.find(",status,"), 8, ",method,");
+  ASSERT_NE(renamed.find(",guidance,"), std::string::npos) << header;
+  ASSERT_NE(renamed.find(",status,"), std::string::npos) << header;
+  renamed.replace(renamed.find(",guidance,"), 10, ",STATUS,");
+  renamed.replace(renamed.find(",status,"), 8, ",guidance,");
   renamed.replace(renamed.find(",STATUS,"), 8, ",status,");
   swapped.replace(0, header.size(), renamed);
   std::ofstream(other / "runs.csv") << swapped;
