@@ -121,7 +121,7 @@ void wayguide::mpc::register_mpc_guidance(scenario::GuidanceRegistry& registry) 
 
 using wayguide::mpc::mpc_law;
 
-WAYGUIDE_GUIDANCE_LAW(mpc, mpc_law("mpc",
+WAYGUIDE_GUIDANCE_LAW(mpc, mpc_law(wayguide::mpc::MpcGuidance::kName,
                                    "model predictive guidance on the reduced model, solved with "
                                    "Ipopt (docs/mpc.md)",
                                    false));

@@ -159,7 +159,8 @@ struct AgsmcPreset {
   const char* parameters;  // YAML flow mapping
 };
 constexpr AgsmcPreset kAgsmcPresets[] = {
-    {"agsmc", "adaptive global sliding-mode guidance (the paper, docs/model.md §5)", "{}"},
+    {AgsmcGuidance::kName, "adaptive global sliding-mode guidance (the paper, docs/model.md §5)",
+     "{}"},
     {"asmc",
      "conventional adaptive SMC, s = sigma (Huang et al. 2008): AGSMC without the global term",
      "{global: false}"},
@@ -261,26 +262,26 @@ using wayguide::config::YamlMap;
 using wayguide::scenario::agsmc_preset;
 using wayguide::scenario::GuidanceContext;
 
-WAYGUIDE_GUIDANCE_LAW(agsmc, agsmc_preset("agsmc"));
+WAYGUIDE_GUIDANCE_LAW(agsmc, agsmc_preset(wayguide::AgsmcGuidance::kName));
 WAYGUIDE_GUIDANCE_LAW(asmc, agsmc_preset("asmc"));
 WAYGUIDE_GUIDANCE_LAW(smc_fixed, agsmc_preset("smc_fixed"));
 WAYGUIDE_GUIDANCE_LAW(agsmc_unit, agsmc_preset("agsmc_unit"));
 WAYGUIDE_GUIDANCE_LAW(super_twisting,
-                      {"super_twisting",
+                      {wayguide::SuperTwistingGuidance::kName,
                        "adaptive super-twisting (continuous second-order sliding mode)",
                        [](YamlMap& p, const GuidanceContext& ctx) {
                          return std::make_unique<wayguide::SuperTwistingGuidance>(
                              wayguide::scenario::read_super_twisting(p), ctx.model);
                        }});
 WAYGUIDE_GUIDANCE_LAW(excitation,
-                      {"excitation",
+                      {wayguide::ExcitationGuidance::kName,
                        "PRBS or chirp setpoint around the hover point, for identification flights",
                        [](YamlMap& p, const GuidanceContext&) {
                          return std::make_unique<wayguide::ExcitationGuidance>(
                              wayguide::scenario::read_excitation(p));
                        }});
-WAYGUIDE_GUIDANCE_LAW(unsupervised,
-                      {"unsupervised", "r̄ = η_{1:3}, ψ̄ = η4 (the paper's Fig. 4 baseline)",
-                       [](YamlMap& /*p*/, const GuidanceContext& /*ctx*/) {
-                         return std::make_unique<wayguide::UnsupervisedGuidance>();
-                       }});
+WAYGUIDE_GUIDANCE_LAW(unsupervised, {wayguide::UnsupervisedGuidance::kName,
+                                     "r̄ = η_{1:3}, ψ̄ = η4 (the paper's Fig. 4 baseline)",
+                                     [](YamlMap& /*p*/, const GuidanceContext& /*ctx*/) {
+                                       return std::make_unique<wayguide::UnsupervisedGuidance>();
+                                     }});

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/scenario/mission_file.hpp"
 #include "wayguide/scenario/model_file.hpp"
 #include "wayguide/sim/disturbances.hpp"
@@ -401,7 +402,8 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
       if (!law.IsScalar()) g.fail("laws", "expected a list of guidance names");
       sc.guidance_names.push_back(law.Scalar());
     }
-    if (sc.guidance_names.empty()) sc.guidance_names = {"agsmc", "unsupervised"};
+    if (sc.guidance_names.empty())
+      sc.guidance_names = {AgsmcGuidance::kName, UnsupervisedGuidance::kName};
     YAML::Node params(YAML::NodeType::Map);
     if (root["guidance"] && root["guidance"].IsMap()) {
       for (const auto& item : root["guidance"]) {

@@ -39,8 +39,11 @@ struct AgsmcParams {
 
 class AgsmcGuidance final : public Guidance {
  public:
+  /// The name it is registered and logged under (the only place the name is spelled).
+  static constexpr const char* kName = "agsmc";
+
   AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains& model,
-                std::string name = "agsmc");
+                std::string name = kName);
 
   void reset(const GuidanceInput& initial) override;
   GuidanceCommand update(const GuidanceInput& input) override;
@@ -69,9 +72,12 @@ class AgsmcGuidance final : public Guidance {
 /// The paper's unsupervised guidance (Fig. 4 baseline): r̄ = η_{1:3}, ψ̄ = η4.
 class UnsupervisedGuidance final : public Guidance {
  public:
+  /// The name it is registered and logged under (the only place the name is spelled).
+  static constexpr const char* kName = "unsupervised";
+
   void reset(const GuidanceInput& /*initial*/) override {}
   GuidanceCommand update(const GuidanceInput& input) override;
-  std::string name() const override { return "unsupervised"; }
+  std::string name() const override { return kName; }
 };
 
 }  // namespace wayguide

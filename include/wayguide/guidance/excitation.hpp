@@ -42,11 +42,14 @@ double excitation_signal(const ExcitationParams& params, int channel, double tau
 
 class ExcitationGuidance final : public Guidance {
  public:
+  /// The name it is registered and logged under (the only place the name is spelled).
+  static constexpr const char* kName = "excitation";
+
   explicit ExcitationGuidance(const ExcitationParams& params);
 
   void reset(const GuidanceInput& initial) override;
   GuidanceCommand update(const GuidanceInput& input) override;
-  std::string name() const override { return "excitation"; }
+  std::string name() const override { return kName; }
 
   const ExcitationParams& params() const { return params_; }
 

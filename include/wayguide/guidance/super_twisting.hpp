@@ -50,8 +50,11 @@ struct SuperTwistingParams {
 
 class SuperTwistingGuidance final : public Guidance {
  public:
+  /// The name it is registered and logged under (the only place the name is spelled).
+  static constexpr const char* kName = "super_twisting";
+
   SuperTwistingGuidance(const SuperTwistingParams& params, const ReducedModelGains& model,
-                        std::string name = "super_twisting");
+                        std::string name = kName);
 
   void reset(const GuidanceInput& initial) override;
   GuidanceCommand update(const GuidanceInput& input) override;

@@ -62,10 +62,13 @@ std::vector<KeepOut> keep_outs_from(const Environment& environment,
 
 class MpcGuidance final : public Guidance {
  public:
+  /// The name of the plain MPC (register.cpp registers the offset-free one as "mpc-do").
+  static constexpr const char* kName = "mpc";
+
   /// Throws std::invalid_argument for bad parameters, an MPC step that is not a multiple of the
   /// guidance step, or an obstacle the MPC cannot represent.
   MpcGuidance(const MpcParams& params, const ReducedModelGains& model, const MpcVehicle& vehicle,
-              const Environment& environment, std::string name = "mpc");
+              const Environment& environment, std::string name = kName);
   ~MpcGuidance() override;
 
   void reset(const GuidanceInput& initial) override;
