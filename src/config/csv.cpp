@@ -24,6 +24,10 @@ std::string csv_field(const std::string& text) {
   return text.find_first_of(",\"\n\r") == std::string::npos ? text : csv_quoted(text);
 }
 
+bool is_digits(const std::string& text) {
+  return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+}
+
 std::vector<std::string> split_csv_line(const std::string& line, char delimiter) {
   std::vector<std::string> out;
   std::string field;
