@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -12,6 +13,8 @@
 #include <optional>
 #include <sstream>
 #include <utility>
+
+#include "wayguide/math/rk4.hpp"
 
 namespace wayguide::estimators {
 namespace {
@@ -51,31 +54,38 @@ ChannelInput<T> input_at(const ChannelData& d, const T& s_sample) {
   return {lerp(d.u), lerp(d.u_dot), lerp(d.u_ddot)};
 }
 
-/// RK4 over samples [b, e) from `x0`; writes q at each sample into `q_out` (e − b values).
+/// RK4 (the core's rk4_step) over samples [b, e) from `x0`; writes q at each sample into `q_out`
+/// (e − b values).
 template <typename T>
 void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Index b, Eigen::Index e,
                       bool lag, T* q_out) {
-  T x[kStateCount], k1[kStateCount], k2[kStateCount], k3[kStateCount], k4[kStateCount],
-      xs[kStateCount];
+  using State = std::array<T, kStateCount>;
+  State x;
   for (int i = 0; i < kStateCount; ++i) x[i] = x0[i];
   const T delay_steps = p[kDelay] / d.dt;
   const T h = T(d.dt);
+  const auto advance = [](const State& s, const State& k, const T& a) {
+    State out;
+    for (int i = 0; i < kStateCount; ++i) out[i] = s[i] + a * k[i];
+    return out;
+  };
+  const auto weighted_sum = [](const State& k1, const State& k2, const State& k3, const State& k4) {
+    State out;
+    for (int i = 0; i < kStateCount; ++i) out[i] = k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i];
+    return out;
+  };
   q_out[0] = x[kQ];
   for (Eigen::Index k = b; k + 1 < e; ++k) {
     const T s0 = T(static_cast<double>(k)) - delay_steps;
-    const ChannelInput<T> in0 = input_at(d, s0);
-    const ChannelInput<T> in1 = input_at(d, T(s0 + 0.5));
-    const ChannelInput<T> in2 = input_at(d, T(s0 + 1.0));
-    channel_derivative(p, x, in0, lag, k1);
-    for (int i = 0; i < kStateCount; ++i) xs[i] = x[i] + 0.5 * h * k1[i];
-    channel_derivative(p, xs, in1, lag, k2);
-    for (int i = 0; i < kStateCount; ++i) xs[i] = x[i] + 0.5 * h * k2[i];
-    channel_derivative(p, xs, in1, lag, k3);
-    for (int i = 0; i < kStateCount; ++i) xs[i] = x[i] + h * k3[i];
-    channel_derivative(p, xs, in2, lag, k4);
-    for (int i = 0; i < kStateCount; ++i) {
-      x[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
+    // The setpoint at the stages' nodes 0, ½, ½, 1 of the step.
+    const ChannelInput<T> in[3] = {input_at(d, s0), input_at(d, T(s0 + 0.5)),
+                                   input_at(d, T(s0 + 1.0))};
+    const auto f = [&](int stage, const State& xs) {
+      State dx;
+      channel_derivative(p, xs.data(), in[(stage + 1) / 2], lag, dx.data());
+      return dx;
+    };
+    x = rk4_step(x, h, f, advance, weighted_sum);
     q_out[k + 1 - b] = x[kQ];
   }
 }
