@@ -15,11 +15,14 @@
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/run.hpp"
 #include "wayguide/config/csv.hpp"
+#include "wayguide/config/hash.hpp"
 #include "wayguide/config/number_format.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/math/rotation.hpp"
 
 namespace wayguide::app {
+
+using config::fnv1a_hex;
 
 using config::ConfigError;
 using config::format_number;
@@ -37,15 +40,6 @@ using scenario::Scenario;
 namespace {
 
 // ---- small helpers ------------------------------------------------------------------------
-
-std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return fmt::format("{:016x}", h);
-}
 
 std::vector<std::string> split_path(const std::string& path) {
   std::vector<std::string> parts;

@@ -17,9 +17,12 @@
 #include "wayguide/app/results.hpp"
 #include "wayguide/config/atomic_file.hpp"
 #include "wayguide/config/csv.hpp"
+#include "wayguide/config/hash.hpp"
 #include "wayguide/config/subprocess.hpp"
 
 namespace wayguide::app {
+
+using config::fnv1a_hex;
 
 using config::ensure_writable_directory;
 using config::run_program;
@@ -33,15 +36,6 @@ using nlohmann::json;
 
 constexpr const char* kManifest = "shard.json";
 constexpr const char* kFormat = "wayguide-campaign-shard-1";
-
-std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return fmt::format("{:016x}", h);
-}
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

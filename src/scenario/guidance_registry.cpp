@@ -243,7 +243,7 @@ std::unique_ptr<Guidance> GuidanceRegistry::build(const std::string& name, YamlM
 
 }  // namespace wayguide::scenario
 
-// The list of the io library's WAYGUIDE_GUIDANCE_LAW lines (generated; cmake/plugins.cmake).
+// The list of the scenario library's WAYGUIDE_GUIDANCE_LAW lines (generated; cmake/plugins.cmake).
 void wayguide_core_guidance_laws(wayguide::scenario::GuidanceRegistry& registry);
 
 namespace wayguide::scenario {
