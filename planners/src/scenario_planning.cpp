@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "wayguide/config/messages.hpp"
 #include "wayguide/config/number_format.hpp"
 #include "wayguide/config/yaml_util.hpp"
 
@@ -93,8 +94,7 @@ PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOption
                                       static_cast<std::size_t>(limits.max_waypoints));
       problem.places = std::move(m.places);
       problem.home = m.home;
-      for (const std::string& warning : m.warnings)
-        std::fprintf(stderr, "wayguide: warning: %s\n", warning.c_str());
+      for (const std::string& w : m.warnings) config::warning(w);
     } catch (const MissionFileError& e) {
       places.fail("mission_file", e.what());
     }

@@ -27,6 +27,7 @@
 #include "wayguide/app/run.hpp"
 #include "wayguide/config/atomic_file.hpp"
 #include "wayguide/config/csv.hpp"
+#include "wayguide/config/messages.hpp"
 #include "wayguide/config/number_format.hpp"
 #include "wayguide/math/rotation.hpp"
 
@@ -311,7 +312,7 @@ void prepare_campaign_folder(const std::filesystem::path& dir, bool resume,
                                "' of an earlier campaign: " + ec.message());
   }
   if (removed > 0)
-    std::cerr << "campaign: removed an earlier campaign's results from " << dir.string() << "\n";
+    config::note("campaign: removed an earlier campaign's results from " + dir.string());
 }
 
 std::string relocated_campaign_yaml(const std::string& text, const std::string& file,
@@ -372,8 +373,8 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   if (fs::is_directory(dir / "trajectories"))
     stale += remove_stale_temporaries(dir / "trajectories");
   if (stale > 0)
-    std::cerr << "campaign: removed " << stale << " unfinished temporar"
-              << (stale == 1 ? "y" : "ies") << " of a campaign that was killed\n";
+    config::note("campaign: removed " + std::to_string(stale) + " unfinished temporar" +
+                 (stale == 1 ? "y" : "ies") + " of a campaign that was killed");
 
   const std::size_t n = campaign.runs.size();
   std::vector<std::optional<std::string>> rows(n);
@@ -585,8 +586,9 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     try {
       pool.emplace_back(worker);
     } catch (const std::system_error& e) {
-      std::cerr << "campaign: warning: could start only " << pool.size() + 1 << " of " << threads
-                << " threads (" << e.what() << "); going on with " << pool.size() + 1 << "\n";
+      config::warning("campaign: could start only " + std::to_string(pool.size() + 1) + " of " +
+                      std::to_string(threads) + " threads (" + e.what() + "); going on with " +
+                      std::to_string(pool.size() + 1));
       break;
     }
   }

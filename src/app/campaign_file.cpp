@@ -16,6 +16,7 @@
 #include "wayguide/app/run.hpp"
 #include "wayguide/config/csv.hpp"
 #include "wayguide/config/hash.hpp"
+#include "wayguide/config/messages.hpp"
 #include "wayguide/config/number_format.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/math/rotation.hpp"
@@ -479,8 +480,8 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
     if (registry.contains(m)) {
       methods.push_back(m);
     } else {
-      std::cerr << "campaign " << file << ": '" << m
-                << "' is not in this build; left out of the campaign\n";
+      config::note("campaign " + file + ": '" + m +
+                   "' is not in this build; left out of the campaign");
     }
   }
   std::uint64_t max_runs = kDefaultMaxCampaignRuns;

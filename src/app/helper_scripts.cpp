@@ -3,6 +3,7 @@
 #include <iostream>
 #include <system_error>
 
+#include "wayguide/config/messages.hpp"
 #include "wayguide/config/subprocess.hpp"
 
 namespace wayguide::app {
@@ -24,8 +25,8 @@ bool run_plotting_script(const std::string& name, const std::vector<std::string>
                          const std::string& complete, bool quiet) {
   const std::filesystem::path script = helper_script(name);
   if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) {
-    std::cerr << "wayguide: warning: no figures: /usr/bin/python3 or tools/" << name
-              << " is missing; " << complete << " are complete\n";
+    config::warning("no figures: /usr/bin/python3 or tools/" + name + " is missing; " + complete +
+                    " are complete");
     return false;
   }
   // An argument vector, never a shell command line: no path can be read as shell syntax.
@@ -36,13 +37,13 @@ bool run_plotting_script(const std::string& name, const std::vector<std::string>
   try {
     rc = config::run_program(argv);
   } catch (const std::exception& e) {
-    std::cerr << "wayguide: warning: the figures were not drawn: " << e.what() << "; " << complete
-              << " are complete\n";
+    config::warning(std::string("the figures were not drawn: ") + e.what() + "; " + complete +
+                    " are complete");
     return false;
   }
   if (rc != 0) {
-    std::cerr << "wayguide: warning: the figures were not drawn (" << script << " exited with "
-              << rc << "); " << complete << " are complete\n";
+    config::warning("the figures were not drawn (" + script.string() + " exited with " +
+                    std::to_string(rc) + "); " + complete + " are complete");
     return false;
   }
   return true;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "wayguide/config/atomic_file.hpp"
+#include "wayguide/config/messages.hpp"
 #include "wayguide/config/yaml_util.hpp"
 
 namespace wayguide::app {
@@ -65,13 +66,12 @@ void clean_up_after_killed_runs(const fs::path& parent, const fs::path& resolved
     std::error_code rm;
     if (dead_owner(name, stem + ".partial.") != 0) {
       fs::remove_all(entry.path(), rm);
-      std::cerr << "wayguide: note: removed " << quoted(entry.path())
-                << ", the unfinished output of a " << command << " into " << quoted(target)
-                << " that was killed\n";
+      config::note("removed " + quoted(entry.path()) + ", the unfinished output of a " + command +
+                   " into " + quoted(target) + " that was killed");
     } else if (dead_owner(name, stem + ".old.") != 0) {
       if (!fs::exists(resolved) && std::rename(entry.path().c_str(), resolved.c_str()) == 0) {
-        std::cerr << "wayguide: note: put back the results of " << quoted(target)
-                  << " that a killed " << command << " had moved aside to replace them\n";
+        config::note("put back the results of " + quoted(target) + " that a killed " + command +
+                     " had moved aside to replace them");
       } else {
         fs::remove_all(entry.path(), rm);
       }
@@ -120,8 +120,8 @@ ResultFolder::ResultFolder(fs::path target, const ForeignEntryFinder& foreign, s
                         "another output folder, or move " +
                         quoted(entry) + " away");
     if (fs::exists(resolved_ / kIncompleteMarker))
-      std::cerr << "wayguide: note: " << quoted(target_) << " holds the results of a " << command_
-                << " that did not finish; they are replaced\n";
+      config::note(quoted(target_) + " holds the results of a " + command_ +
+                   " that did not finish; they are replaced");
   }
   clean_up_after_killed_runs(parent, resolved_, target_, command_);
   existed_ = fs::exists(resolved_);
@@ -185,9 +185,9 @@ ResultFolder::ResultFolder(fs::path target, const ForeignEntryFinder& foreign, s
       throw std::runtime_error("cannot remove " + quoted(entry.path()) +
                                " of the previous results: " + rm.message());
   }
-  std::cerr << "wayguide: note: " << quoted(target_)
-            << " cannot be replaced in one step (a mount point, or its parent is not writable); "
-               "it is written in place and marked incomplete until done\n";
+  config::note(quoted(target_) +
+               " cannot be replaced in one step (a mount point, or its parent is not writable); "
+               "it is written in place and marked incomplete until done");
 }
 
 ResultFolder::~ResultFolder() {

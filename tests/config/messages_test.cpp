@@ -1,0 +1,64 @@
+// Notes and warnings of the libraries reach the sink the program set, whole, and the default
+// (stderr) again once that sink's scope ends.
+#include "wayguide/config/messages.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "wayguide/app/helper_scripts.hpp"
+
+namespace wayguide::config {
+namespace {
+
+using Message = std::pair<MessageKind, std::string>;
+
+TEST(MessageSink, ASetSinkReceivesEveryNoteAndWarningWhole) {
+  std::vector<Message> got;
+  {
+    const ScopedMessageSink sink(
+        [&got](MessageKind k, const std::string& t) { got.emplace_back(k, t); });
+    note("removed a leftover");
+    warning("no figures");
+  }
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0], Message(MessageKind::Note, "removed a leftover"));
+  EXPECT_EQ(got[1], Message(MessageKind::Warning, "no figures"));
+  // Out of the scope: the default sink, stderr, with the kind as prefix.
+  ::testing::internal::CaptureStderr();
+  warning("to stderr");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "wayguide: warning: to stderr\n");
+  EXPECT_EQ(got.size(), 2u);
+}
+
+TEST(MessageSink, MessagesFromManyThreadsArriveOneAtATime) {
+  std::vector<std::string> got;
+  {
+    const ScopedMessageSink sink([&got](MessageKind, const std::string& t) { got.push_back(t); });
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 8; ++i)
+      threads.emplace_back([i] {
+        for (int k = 0; k < 100; ++k) note(std::to_string(i));
+      });
+    for (auto& t : threads) t.join();
+  }
+  EXPECT_EQ(got.size(), 800u);
+}
+
+TEST(MessageSink, AMissingPlottingScriptIsAWarningNotAnError) {
+  std::vector<Message> got;
+  const ScopedMessageSink sink(
+      [&got](MessageKind k, const std::string& t) { got.emplace_back(k, t); });
+  EXPECT_FALSE(app::run_plotting_script("no_such_script.py", {"folder"}, "the CSV files"));
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].first, MessageKind::Warning);
+  EXPECT_NE(got[0].second.find("tools/no_such_script.py is missing"), std::string::npos)
+      << got[0].second;
+  EXPECT_NE(got[0].second.find("the CSV files are complete"), std::string::npos) << got[0].second;
+}
+
+}  // namespace
+}  // namespace wayguide::config
