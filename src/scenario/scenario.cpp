@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "wayguide/config/field_reader.hpp"
 #include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/scenario/mission_file.hpp"
 #include "wayguide/scenario/model_file.hpp"
@@ -32,18 +33,7 @@ Vector3 vec3(YamlMap& map, const std::string& key, const Vector3& fallback) {
 
 VehicleParams read_vehicle(YamlMap map) {
   VehicleParams v;
-  v.mass = map.positive("mass", v.mass);
-  v.inertia_diagonal = map.positive_vector("inertia", v.inertia_diagonal, 3);
-  v.gravity = map.positive("gravity", v.gravity);
-  v.arm_length = map.positive("arm_length", v.arm_length);
-  v.half_frontal_angle = map.positive("half_frontal_angle", v.half_frontal_angle);
-  YamlMap rotor = map.map("rotor");
-  v.rotor.thrust_coefficient = rotor.positive("thrust_coefficient", v.rotor.thrust_coefficient);
-  v.rotor.drag_coefficient = rotor.positive("drag_coefficient", v.rotor.drag_coefficient);
-  v.rotor.min_speed = rotor.nonnegative("min_speed", v.rotor.min_speed);
-  v.rotor.max_speed = rotor.positive("max_speed", v.rotor.max_speed);
-  v.rotor.time_constant = rotor.positive("time_constant", v.rotor.time_constant);
-  rotor.finish();
+  config::read_fields(map, v);  // its field list: every key, rule and default
   map.finish();
   try {
     v.validate();

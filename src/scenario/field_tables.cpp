@@ -1,0 +1,15 @@
+#include "wayguide/scenario/field_tables.hpp"
+
+#include "wayguide/vehicle/params.hpp"
+
+namespace wayguide::scenario {
+
+std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_field_tables() {
+  using config::field_rows;
+  // A struct joins here once it has visit_fields (and its hand-written reader is gone).
+  return {
+      {"vehicle", field_rows<VehicleParams>("vehicle.")},
+  };
+}
+
+}  // namespace wayguide::scenario
