@@ -5,7 +5,7 @@ set(WAYGUIDE_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/wayguide)
 
 pybind11_add_module(_wayguide src/module.cpp)
 target_link_libraries(_wayguide PRIVATE wayguide_cli)
-# The paper's scenario text, generated for src/io (Scenario.set() on the built-in scenario).
+# The paper's scenario text, generated for src/scenario (Scenario.set() on the built-in scenario).
 target_include_directories(_wayguide PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_compile_options(_wayguide PRIVATE ${WAYGUIDE_WARNINGS})
 set_target_properties(_wayguide PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${WAYGUIDE_PYTHON_PACKAGE_DIR})
