@@ -34,9 +34,14 @@ endif()
 # neither Ceres nor OMPL (these files use neither) and works whatever WAYGUIDE_WITH_* say.
 set(est ${PROJECT_SOURCE_DIR}/estimators)
 if(EXISTS ${est}/src/ulog.cpp AND EXISTS ${est}/src/log_readers.cpp)
+  set(readers ${est}/src/ulog.cpp ${est}/src/log_readers.cpp)
   add_library(wayguide_fuzz_log_readers STATIC
-    ${est}/src/ulog.cpp ${est}/src/log_readers.cpp ${est}/src/flight_record.cpp)
+    ${readers} ${est}/src/log_formats.cpp ${est}/src/flight_record.cpp)
   target_include_directories(wayguide_fuzz_log_readers PUBLIC ${est}/include)
+  # The readers register their formats (WAYGUIDE_LOG_FORMAT), as in wayguide_estimators.
+  wayguide_plugin_list(wayguide_fuzz_log_readers FUNCTION wayguide_estimators_log_formats
+    REGISTRY ::wayguide::estimators::LogFormatRegistry MACRO WAYGUIDE_LOG_FORMAT
+    INCLUDE wayguide/estimators/log_formats.hpp SOURCES ${readers})
   target_link_libraries(wayguide_fuzz_log_readers PUBLIC wayguide_core yaml-cpp)
   foreach(t IN ITEMS ulog delimited_log column_mapping)
     wayguide_fuzz_target(fuzz_${t} fuzz_${t}.cpp)
