@@ -43,7 +43,7 @@ Eigen::VectorXd FieldReader::checked_vector(const FieldInfo& f, const Eigen::Vec
 }
 
 std::string FieldTableWriter::number_text(double value) {
-  const std::string plain = format_number(value);
+  std::string plain = format_number(value);
   // A multiple of pi/12 reads better as one: 0.7853981633974483 is pi/4.
   const double twelfths = value / 3.14159265358979323846 * 12.0;
   const double whole = std::round(twelfths);
