@@ -38,7 +38,7 @@ if(EXISTS /usr/bin/python3)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_html_test.py
       $<TARGET_FILE:wayguide> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_html_test)
   set_tests_properties(Report.HtmlDrawsEveryPlotInHeadlessChromium PROPERTIES
-    SKIP_RETURN_CODE 77 TIMEOUT 900)
+    SKIP_RETURN_CODE 77 TIMEOUT 1200)
 endif()
 
 # The result files as a user's script reads them (pandas, numpy), the manifests, exit codes,

@@ -15,6 +15,7 @@ Exits 77 (skipped, with the reason) only where /usr/bin/chromium is absent.
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -36,13 +37,28 @@ def run(argv, log):
     return open(log).read()
 
 
-def chromium(args, url, timeout=240):
-    argv = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
-            "--no-first-run", "--disable-extensions", "--disable-background-networking",
-            "--enable-logging=stderr", "--v=0", "--virtual-time-budget=60000",
-            "--user-data-dir=" + args["profile"]] + args["extra"] + [url]
-    p = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=timeout)
-    return p.returncode, p.stdout.decode("utf-8", "replace"), p.stderr.decode("utf-8", "replace")
+def chromium(args, url, timeout=240, attempts=2):
+    """Runs headless Chromium on `url`. A browser that has not exited after `timeout` s (it hangs
+    now and then on a loaded machine, before the page is even read) is killed with its whole
+    process group and started again with a fresh profile; the page's own failures are not
+    retried: they come back as the exit status and the log."""
+    for attempt in range(1, attempts + 1):
+        profile = args["profile"] + ("" if attempt == 1 else f"-attempt{attempt}")
+        argv = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
+                "--enable-unsafe-swiftshader", "--no-first-run", "--disable-extensions",
+                "--disable-background-networking", "--enable-logging=stderr", "--v=0",
+                "--virtual-time-budget=60000", "--user-data-dir=" + profile] + args["extra"] + [url]
+        p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             start_new_session=True)
+        try:
+            out, err = p.communicate(timeout=timeout)
+            return p.returncode, out.decode("utf-8", "replace"), err.decode("utf-8", "replace")
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+            print(f"note: chromium did not exit within {timeout} s (attempt {attempt} of "
+                  f"{attempts}); killed", file=sys.stderr)
+    fail(f"chromium did not exit within {timeout} s in {attempts} attempts: {url}")
 
 
 def console_errors(log):
