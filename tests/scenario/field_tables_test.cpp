@@ -5,13 +5,11 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "docs_block.hpp"
 #include "wayguide/config/field_reader.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/vehicle/params.hpp"
@@ -21,37 +19,20 @@ namespace {
 
 const std::string kDoc = std::string(WAYGUIDE_SOURCE_DIR) + "/docs/scenarios.md";
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(FieldTables, DocsTablesAreTheFieldLists) {
-  std::string doc = read_text(kDoc);
-  ASSERT_FALSE(doc.empty()) << kDoc;
-  const bool update = std::getenv("WAYGUIDE_UPDATE_DOCS") != nullptr;
-  std::set<std::string> seen;
+  std::set<std::string> known;
   for (const auto& [name, rows] : scenario::scenario_field_tables()) {
-    const std::string open = "<!-- fields: " + name + " -->\n";
-    const std::size_t begin = doc.find(open);
-    ASSERT_NE(begin, std::string::npos) << "docs/scenarios.md has no block " << open;
-    const std::size_t body = begin + open.size();
-    const std::size_t end = doc.find("<!-- end fields -->", body);
-    ASSERT_NE(end, std::string::npos) << "unterminated block " << name;
-    const std::string expected = config::field_table_markdown(rows);
-    if (update) doc.replace(body, end - body, expected);
-    else EXPECT_EQ(doc.substr(body, end - body), expected) << "block " << name;
-    seen.insert(name);
+    testing::expect_generated_block(kDoc, "<!-- fields: " + name + " -->\n", "<!-- end fields -->",
+                                    config::field_table_markdown(rows));
+    known.insert(name);
   }
   // Every block in the file is one the code knows.
+  const std::string doc = testing::read_file(kDoc);
   for (std::size_t at = doc.find("<!-- fields: "); at != std::string::npos;
        at = doc.find("<!-- fields: ", at + 1)) {
     const std::size_t close = doc.find(" -->", at);
-    EXPECT_EQ(seen.count(doc.substr(at + 13, close - at - 13)), 1u) << doc.substr(at, 40);
+    EXPECT_EQ(known.count(doc.substr(at + 13, close - at - 13)), 1u) << doc.substr(at, 40);
   }
-  if (update) std::ofstream(kDoc, std::ios::binary) << doc;
 }
 
 TEST(FieldTables, DefaultsComeFromTheStruct) {

@@ -4,12 +4,10 @@
 // for its row. WAYGUIDE_UPDATE_DOCS=1 rewrites the block instead (then review the diff).
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "commands.hpp"
+#include "docs_block.hpp"
 #include "wayguide/scenario/guidance_registry.hpp"
 
 namespace wayguide::scenario {
@@ -18,13 +16,6 @@ namespace {
 const std::string kDoc = std::string(WAYGUIDE_SOURCE_DIR) + "/docs/campaigns.md";
 const std::string kOpen = "<!-- guidance laws -->\n";
 const std::string kClose = "<!-- end guidance laws -->";
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A table cell: a '|' in the text would end the cell.
 std::string cell(const std::string& text) {
@@ -44,22 +35,7 @@ TEST(GuidanceTable, DocsListEveryRegisteredLawWithItsDescription) {
 #if !defined(WAYGUIDE_HAS_MPC)
   GTEST_SKIP() << "the docs list the laws of a full build; this one has no MPC";
 #else
-  std::string doc = read_text(kDoc);
-  ASSERT_FALSE(doc.empty()) << kDoc;
-  const std::size_t begin = doc.find(kOpen);
-  ASSERT_NE(begin, std::string::npos) << kDoc << " has no block " << kOpen;
-  const std::size_t body = begin + kOpen.size();
-  const std::size_t end = doc.find(kClose, body);
-  ASSERT_NE(end, std::string::npos) << kDoc << ": the block is not closed by " << kClose;
-  const std::string expected = table(cli::make_registry());
-  if (std::getenv("WAYGUIDE_UPDATE_DOCS") != nullptr) {
-    doc.replace(body, end - body, expected);
-    std::ofstream(kDoc, std::ios::binary) << doc;
-    return;
-  }
-  EXPECT_EQ(doc.substr(body, end - body), expected)
-      << "docs/campaigns.md's table of guidance laws is not the registry's; run this test with "
-         "WAYGUIDE_UPDATE_DOCS=1 to rewrite it";
+  testing::expect_generated_block(kDoc, kOpen, kClose, table(cli::make_registry()));
 #endif
 }
 
