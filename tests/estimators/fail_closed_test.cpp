@@ -12,7 +12,7 @@
 #include <regex>
 #include <sstream>
 
-#include "commands.hpp"
+#include "identify_cli.hpp"
 #include "six_dof_flight.hpp"
 #include "wayguide/estimators/identify.hpp"
 #include "wayguide/estimators/log_readers.hpp"
@@ -23,20 +23,6 @@ namespace wayguide::estimators {
 namespace {
 
 namespace fs = std::filesystem;
-
-int run_cli(const std::vector<std::string>& args) {
-  CLI::App app("wayguide");
-  const cli::Plugins plugins = cli::make_plugins();
-  cli::add_identify_command(app, plugins);
-  std::vector<std::string> argv = args;
-  std::reverse(argv.begin(), argv.end());  // CLI11 takes a reversed vector
-  try {
-    app.parse(argv);
-  } catch (const CLI::ParseError& e) {
-    return e.get_exit_code();
-  }
-  return 0;
-}
 
 std::string read(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

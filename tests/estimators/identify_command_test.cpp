@@ -9,27 +9,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "commands.hpp"
+#include "identify_cli.hpp"
 #include "six_dof_flight.hpp"
 
 namespace wayguide::estimators {
 namespace {
 
 namespace fs = std::filesystem;
-
-int run_cli(const std::vector<std::string>& args) {
-  CLI::App app("wayguide");
-  const cli::Plugins plugins = cli::make_plugins();
-  cli::add_identify_command(app, plugins);
-  std::vector<std::string> argv = args;
-  std::reverse(argv.begin(), argv.end());  // CLI11 takes a reversed vector
-  try {
-    app.parse(argv);
-  } catch (const CLI::ParseError& e) {
-    return e.get_exit_code();
-  }
-  return 0;
-}
 
 TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
   const fs::path dir = fs::temp_directory_path() / "wayguide_identify_cmd_ok";
