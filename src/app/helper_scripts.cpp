@@ -1,6 +1,5 @@
 #include "wayguide/app/helper_scripts.hpp"
 
-#include <iostream>
 #include <system_error>
 
 #include "wayguide/config/messages.hpp"
