@@ -169,6 +169,36 @@ def fig3(name, d, figures, formats):
     return names
 
 
+def own_signals(folder):
+    """[(column, unit)] of the signals a law declares beyond the file's fixed columns: those after
+    `alpha_psi` and the measured ones (docs/files.md), with the units of timeseries.units.json."""
+    path = os.path.join(folder, "timeseries.units.json")
+    if not os.path.isfile(path):
+        return []
+    with open(path, encoding="utf-8") as f:
+        units = json.load(f)
+    names = list(units)
+    if "alpha_psi" not in names:
+        return []
+    after = names[names.index("alpha_psi") + 1:]
+    return [(c, units[c]) for c in after if not c.startswith("measured_")]
+
+
+def fig_signals(name, d, signals, figures, formats):
+    colour = style.law_style(name)[0]
+    fig, axes = plt.subplots(len(signals), 1, figsize=(7, 1.2 + 1.8 * len(signals)), sharex=True,
+                             squeeze=False)
+    for ax, (key, unit) in zip(axes[:, 0], signals):
+        ax.plot(d["t"], column(d, key), color=colour, lw=1.1)
+        ax.set_ylabel(f"{key} [{unit}]")
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"{name}: the signals it logs")
+    fig.tight_layout()
+    names = style.save(fig, figures, f"signals_{name}", formats)
+    plt.close(fig)
+    return names
+
+
 def draw_obstacles_2d(ax, env):
     from matplotlib.patches import Circle, Rectangle
 
@@ -305,6 +335,10 @@ def main(argv):
             steps.append((f"fig2_{name}", lambda n=name, d=d: fig2(n, d, figures, formats)))
             if gain_kind(d) and defined(column(d, "s2")):
                 steps.append((f"fig3_{name}", lambda n=name, d=d: fig3(n, d, figures, formats)))
+            signals = own_signals(os.path.join(root, name))
+            if signals:
+                steps.append((f"signals_{name}", lambda n=name, d=d, s=signals:
+                              fig_signals(n, d, s, figures, formats)))
         steps.append(("fig4_paths", lambda: fig4(runs, waypoints, env, figures, formats)))
         steps.append(("tracking_error", lambda: tracking_error(runs, figures, formats)))
     if not args.no_html:

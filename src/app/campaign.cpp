@@ -66,6 +66,11 @@ std::string sanitize(const std::string& text) {
 class TrajectoryRecorder final : public StepObserver {
  public:
   void on_step(const StepRecord& r) override {
+    if (first_) {
+      first_ = false;
+      if (r.signal_info)
+        signals_ = SignalColumns(*r.signal_info, timeseries_signal_columns(), fixed_columns());
+    }
     out_ += format_number(r.t);
     const auto put = [this](double v) { out_ += ',' + csv_number(v); };
     for (int i = 0; i < 3; ++i) put(r.state.r_g[i]);
@@ -74,25 +79,44 @@ class TrajectoryRecorder final : public StepObserver {
     for (int i = 0; i < 3; ++i) put(r.command.position_g[i]);
     put(r.command.heading);
     // κ and the super-twisting's α: different gains in different units, each in its columns.
-    const bool gains = r.diagnostics.has_switching_gains;
-    const bool alpha = gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Alpha;
-    for (int i = 0; i < 3; ++i)
-      put(gains && !alpha ? r.diagnostics.switching_gain[i] : std::nan(""));
-    for (int i = 0; i < 3; ++i) put(alpha ? r.diagnostics.switching_gain[i] : std::nan(""));
+    for (std::size_t j = kFirstGain; j < timeseries_signal_columns().size(); ++j)
+      put(signals_.known(r.signals, j));
+    for (std::size_t j = 0; j < signals_.extra_names().size(); ++j)
+      put(signals_.extra(r.signals, j));
     out_ += '\n';
   }
-  static const std::vector<std::string>& columns() {
-    static const std::vector<std::string> c = {
-        "t",      "r_x",     "r_y",       "r_z",       "alpha3",    "eta_x",       "eta_y",
-        "eta_z",  "eta_psi", "command_x", "command_y", "command_z", "command_psi", "kappa1",
-        "kappa2", "kappa3",  "alpha_xy",  "alpha_z",   "alpha_psi"};
+  std::vector<std::string> columns() const {
+    std::vector<std::string> c = fixed_columns();
+    c.insert(c.end(), timeseries_signal_columns().begin() + kFirstGain,
+             timeseries_signal_columns().end());
+    c.insert(c.end(), signals_.extra_names().begin(), signals_.extra_names().end());
     return c;
   }
   std::string csv() const { return csv_header(columns()) + out_; }
-  std::string units_json() const { return app::units_json(columns()); }
+  std::string units_json() const {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (const std::string& c : fixed_columns()) j[c] = column_unit(c);
+    for (std::size_t i = kFirstGain; i < timeseries_signal_columns().size(); ++i)
+      j[timeseries_signal_columns()[i]] = column_unit(timeseries_signal_columns()[i]);
+    for (std::size_t i = 0; i < signals_.extra_names().size(); ++i)
+      j[signals_.extra_names()[i]] = signals_.extra_units()[i];
+    return j.dump(2) + "\n";
+  }
 
  private:
+  static const std::vector<std::string>& fixed_columns() {
+    static const std::vector<std::string> c = {
+        "t",     "r_x",     "r_y",       "r_z",       "alpha3",    "eta_x",      "eta_y",
+        "eta_z", "eta_psi", "command_x", "command_y", "command_z", "command_psi"};
+    return c;
+  }
+  // Of timeseries_signal_columns(), this compact file keeps the adaptive gains (κ, α) and
+  // leaves out the sliding variables; any other signal the law declares follows them.
+  static constexpr std::size_t kFirstGain = 4;
+
   std::string out_;
+  bool first_ = true;
+  SignalColumns signals_;
 };
 
 std::string trajectory_name(const CampaignCombination& c, const CampaignRun& r) {

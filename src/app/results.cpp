@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -147,20 +148,55 @@ const std::vector<std::string>& measured_timeseries_columns() {
   return columns;
 }
 
-std::vector<std::string> timeseries_column_names(bool measured) {
-  std::vector<std::string> c = timeseries_columns();
-  // The measured columns only when there was a measurement model: an ideal flight's file is
-  // what it always was.
-  if (measured)
-    c.insert(c.end(), measured_timeseries_columns().begin(), measured_timeseries_columns().end());
+const std::vector<std::string>& timeseries_signal_columns() {
+  static const std::vector<std::string> columns = {
+      "s1_x", "s1_y", "s2", "s3", "kappa1", "kappa2", "kappa3", "alpha_xy", "alpha_z", "alpha_psi"};
+  return columns;
+}
+
+namespace {
+
+// The columns of timeseries.csv that are not a law's signals.
+std::vector<std::string> fixed_columns() {
+  std::vector<std::string> c;
+  for (const auto* list : {&timeseries_columns(), &measured_timeseries_columns()})
+    for (const std::string& name : *list)
+      if (std::find(timeseries_signal_columns().begin(), timeseries_signal_columns().end(), name) ==
+          timeseries_signal_columns().end())
+        c.push_back(name);
   return c;
 }
 
-std::string timeseries_header(bool measured) {
-  return csv_header(timeseries_column_names(measured));
+}  // namespace
+
+TimeseriesLayout::TimeseriesLayout(const StepRecord& first)
+    : measured_(first.has_measurement),
+      signals_(first.signal_info
+                   ? SignalColumns(*first.signal_info, timeseries_signal_columns(), fixed_columns())
+                   : SignalColumns()) {}
+
+std::vector<std::string> TimeseriesLayout::columns() const {
+  std::vector<std::string> c = timeseries_columns();
+  // The measured columns only when there was a measurement model: an ideal flight's file is
+  // what it always was.
+  if (measured_)
+    c.insert(c.end(), measured_timeseries_columns().begin(), measured_timeseries_columns().end());
+  c.insert(c.end(), signals_.extra_names().begin(), signals_.extra_names().end());
+  return c;
 }
 
-void append_timeseries_row(std::string& line, const StepRecord& r, bool measured) {
+std::string TimeseriesLayout::header() const { return csv_header(columns()); }
+
+std::string TimeseriesLayout::units_json() const {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  const std::vector<std::string> c = columns();
+  const std::size_t fixed = c.size() - signals_.extra_names().size();
+  for (std::size_t i = 0; i < c.size(); ++i)
+    j[c[i]] = i < fixed ? column_unit(c[i]) : signals_.extra_units()[i - fixed];
+  return j.dump(2) + "\n";
+}
+
+void TimeseriesLayout::append_row(std::string& line, const StepRecord& r) const {
   line += fmt::format("{}", r.t);
   for (int i = 0; i < 3; ++i) put(line, r.state.r_g[i]);
   for (int i = 0; i < 3; ++i) put(line, r.state.v_g[i]);
@@ -171,47 +207,38 @@ void append_timeseries_row(std::string& line, const StepRecord& r, bool measured
   for (int i = 0; i < 4; ++i) put(line, r.reference.eta[i]);
   for (int i = 0; i < 4; ++i) put(line, r.reference.eta_dot[i]);
   for (int i = 0; i < 4; ++i) put(line, r.reference.eta_ddot[i]);
-  const double nan = std::nan("");
-  for (int i = 0; i < 4; ++i)
-    put(line, r.diagnostics.has_sliding_variables ? r.diagnostics.sliding_variable[i] : nan);
-  // κ and the super-twisting's α are different gains: each has its own columns.
-  const bool kappa =
-      r.diagnostics.has_switching_gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Kappa;
-  const bool alpha =
-      r.diagnostics.has_switching_gains && r.diagnostics.gain == GuidanceDiagnostics::Gain::Alpha;
-  for (int i = 0; i < 3; ++i) put(line, kappa ? r.diagnostics.switching_gain[i] : nan);
+  // timeseries_signal_columns(): s1_x..s3 and kappa1..3 here, alpha_* after the rotors.
+  for (std::size_t j = 0; j < 7; ++j) put(line, signals_.known(r.signals, j));
   line += fmt::format(",{}", r.active_waypoint + 1);
   for (double w : r.state.rotor_speed) put(line, w);
   for (bool s : r.rotors.saturated) line += s ? ",1" : ",0";
-  for (int i = 0; i < 3; ++i) put(line, alpha ? r.diagnostics.switching_gain[i] : nan);
-  if (measured) {
+  for (std::size_t j = 7; j < 10; ++j) put(line, signals_.known(r.signals, j));
+  if (measured_) {
     for (int i = 0; i < 3; ++i) put(line, r.measured_r_g[i]);
     for (int i = 0; i < 3; ++i) put(line, r.measured_v_g[i]);
     put(line, r.measured_heading);
     put(line, r.measured_heading_rate);
   }
+  for (std::size_t j = 0; j < signals_.extra_names().size(); ++j)
+    put(line, signals_.extra(r.signals, j));
   line += '\n';
 }
 
 void TimeseriesRecorder::on_step(const StepRecord& record) {
-  if (rows_ == 0) measured_ = record.has_measurement;
-  append_timeseries_row(body_, record, measured_);
+  if (rows_ == 0) layout_ = TimeseriesLayout(record);
+  layout_.append_row(body_, record);
   ++rows_;
 }
 
-std::string TimeseriesRecorder::csv() const { return timeseries_header(measured_) + body_; }
+std::string TimeseriesRecorder::csv() const { return layout_.header() + body_; }
 
-std::vector<std::string> TimeseriesRecorder::columns() const {
-  return timeseries_column_names(measured_);
-}
+std::vector<std::string> TimeseriesRecorder::columns() const { return layout_.columns(); }
 
-std::string TimeseriesRecorder::units_json() const { return app::units_json(columns()); }
+std::string TimeseriesRecorder::units_json() const { return layout_.units_json(); }
 
-std::vector<std::string> TimeseriesFileWriter::columns() const {
-  return timeseries_column_names(measured_);
-}
+std::vector<std::string> TimeseriesFileWriter::columns() const { return layout_.columns(); }
 
-std::string TimeseriesFileWriter::units_json() const { return app::units_json(columns()); }
+std::string TimeseriesFileWriter::units_json() const { return layout_.units_json(); }
 
 TimeseriesFileWriter::TimeseriesFileWriter(const std::filesystem::path& path, std::size_t log_every)
     : log_every_(log_every) {
@@ -223,11 +250,11 @@ TimeseriesFileWriter::~TimeseriesFileWriter() = default;
 
 void TimeseriesFileWriter::write_row(const StepRecord& record) {
   if (rows_ == 0) {
-    measured_ = record.has_measurement;
-    file_->write(timeseries_header(measured_));
+    layout_ = TimeseriesLayout(record);
+    file_->write(layout_.header());
   }
   line_.clear();
-  append_timeseries_row(line_, record, measured_);
+  layout_.append_row(line_, record);
   file_->write(line_);
   ++rows_;
 }
@@ -244,7 +271,7 @@ void TimeseriesFileWriter::on_step(const StepRecord& record) {
 void TimeseriesFileWriter::finish() {
   if (skipped_) write_row(*skipped_);
   skipped_.reset();
-  if (rows_ == 0) file_->write(timeseries_header(false));
+  if (rows_ == 0) file_->write(layout_.header());
   file_->commit();
 }
 

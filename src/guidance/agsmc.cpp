@@ -122,13 +122,22 @@ GuidanceCommand AgsmcGuidance::update(const GuidanceInput& in) {
   return cmd;
 }
 
-GuidanceDiagnostics AgsmcGuidance::diagnostics() const {
-  GuidanceDiagnostics d;
-  d.has_sliding_variables = true;
-  d.sliding_variable = s_;
-  d.has_switching_gains = true;
-  d.switching_gain = kappa_;
-  return d;
+const std::vector<SignalInfo>& AgsmcGuidance::signals() const {
+  static const std::vector<SignalInfo> signals = [] {
+    std::vector<SignalInfo> v = sliding_variable_signals();
+    v.push_back({"kappa1", "m/s^2", "switching gain κ1 of the x–y channel, eq (23)", "kappa"});
+    v.push_back({"kappa2", "m/s^2", "switching gain κ2 of z, eq (24)", "kappa"});
+    v.push_back({"kappa3", "rad/s^2", "switching gain κ3 of ψ, eq (25)", "kappa"});
+    return v;
+  }();
+  return signals;
+}
+
+SignalValues AgsmcGuidance::signal_values() const {
+  SignalValues v;
+  v.push(s_);
+  v.push(kappa_);
+  return v;
 }
 
 }  // namespace wayguide

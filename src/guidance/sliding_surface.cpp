@@ -38,4 +38,11 @@ SlidingSurfaceSample GlobalSlidingSurface::evaluate(const TrackingErrors& e, dou
   return out;
 }
 
+std::vector<SignalInfo> sliding_variable_signals() {
+  return {{"s1_x", "m/s", "sliding variable of x, eq (14)"},
+          {"s1_y", "m/s", "sliding variable of y, eq (14)"},
+          {"s2", "m/s", "sliding variable of z, eq (15)"},
+          {"s3", "rad/s", "sliding variable of ψ, eq (16)"}};
+}
+
 }  // namespace wayguide

@@ -54,7 +54,14 @@ SuperTwistingGuidance::SuperTwistingGuidance(const SuperTwistingParams& params,
       model_((model.validate(), model)),
       name_(std::move(name)),
       surface_({params_.C1.x(), params_.C1.y(), params_.C2, params_.C3}, params_.lambda,
-               params_.global, GlobalSlidingSurface::DecayEvaluation::PerChannel) {}
+               params_.global, GlobalSlidingSurface::DecayEvaluation::PerChannel),
+      signals_(sliding_variable_signals()) {
+  const char* doc[3] = {"adapted α of the x–y channel", "adapted α of z", "adapted α of ψ"};
+  const char* column[3] = {"alpha_xy", "alpha_z", "alpha_psi"};
+  for (int g = 0; g < 3; ++g)
+    signals_.push_back({column[g], g == 2 ? "rad^0.5/s^1.5" : "m^0.5/s^1.5", doc[g], "alpha",
+                        params_.alpha_max[g]});
+}
 
 Eigen::Vector3d SuperTwistingGuidance::beta() const {
   const Eigen::Vector3d& e = params_.beta_epsilon;
@@ -110,15 +117,13 @@ GuidanceCommand SuperTwistingGuidance::update(const GuidanceInput& in) {
   return cmd;
 }
 
-GuidanceDiagnostics SuperTwistingGuidance::diagnostics() const {
-  GuidanceDiagnostics d;
-  d.has_sliding_variables = true;
-  d.sliding_variable = s_;
-  d.has_switching_gains = true;
-  d.gain = GuidanceDiagnostics::Gain::Alpha;
-  d.switching_gain = alpha_;
-  d.switching_gain_max = params_.alpha_max;
-  return d;
+const std::vector<SignalInfo>& SuperTwistingGuidance::signals() const { return signals_; }
+
+SignalValues SuperTwistingGuidance::signal_values() const {
+  SignalValues v;
+  v.push(s_);
+  v.push(alpha_);
+  return v;
 }
 
 std::vector<std::pair<std::string, double>> SuperTwistingGuidance::statistics() const {

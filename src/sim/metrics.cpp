@@ -65,11 +65,14 @@ bool at_ceiling(double gain, double ceiling) {
 
 }  // namespace
 
-void MetricsAccumulator::add_gains(const GuidanceDiagnostics& d, double dt) {
-  if (!d.has_switching_gains) return;
-  bool any = false;
-  for (int i = 0; i < 3; ++i) any = any || at_ceiling(d.switching_gain[i], d.switching_gain_max[i]);
-  if (any) m_.adaptive_gain_time_at_cap_s += dt;
+void MetricsAccumulator::add_gains(const std::vector<SignalInfo>& signals,
+                                   const SignalValues& values, double dt) {
+  for (std::size_t i = 0; i < signals.size() && i < values.size; ++i) {
+    if (!signals[i].gain_family.empty() && at_ceiling(values.value[i], signals[i].cap)) {
+      m_.adaptive_gain_time_at_cap_s += dt;
+      return;
+    }
+  }
 }
 
 RunMetrics MetricsAccumulator::finish(const std::vector<double>& reach_times,
@@ -88,12 +91,13 @@ RunMetrics MetricsAccumulator::finish(const std::vector<double>& reach_times,
         std::sqrt(sum_sq_after_ / static_cast<double>(count_after_));
   m.waypoint_reach_time_s = reach_times;
   m.waypoints_reached = reach_times.size();
-  const GuidanceDiagnostics d = guidance.diagnostics();
-  if (d.has_switching_gains) {
-    m.adaptive_gain_final.assign(d.switching_gain.data(), d.switching_gain.data() + 3);
-    m.adaptive_gain = to_string(d.gain);
-    for (int i = 0; i < 3; ++i)
-      if (at_ceiling(d.switching_gain[i], d.switching_gain_max[i])) ++m.adaptive_gains_at_cap;
+  const std::vector<SignalInfo>& signals = guidance.signals();
+  const SignalValues values = guidance.signal_values();
+  for (std::size_t i = 0; i < signals.size() && i < values.size; ++i) {
+    if (signals[i].gain_family.empty()) continue;
+    m.adaptive_gain_final.push_back(values.value[i]);
+    m.adaptive_gain = signals[i].gain_family;
+    if (at_ceiling(values.value[i], signals[i].cap)) ++m.adaptive_gains_at_cap;
   }
   m.guidance_statistics = guidance.statistics();
   for (double& d : m.min_distance_to_waypoint_m)

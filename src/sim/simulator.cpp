@@ -172,6 +172,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
   sensor.reset(config.seed);
 
   MetricsAccumulator metrics(config.waypoints);
+  const std::vector<SignalInfo>& signal_info = guidance.signals();
   const bool check_clearance = !config.environment.obstacles.empty();
   const double cos_max_tilt = std::cos(config.divergence.max_tilt);
 
@@ -226,7 +227,8 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     metrics.add_step(t, state.r_g, heading, state.D_bg(2, 2), input.reference, command, saturated,
                      supervisor.reached_count() > 0, supervisor.active_index());
     if (check_clearance) metrics.add_clearance(config.environment.clearance(state.r_g));
-    metrics.add_gains(guidance.diagnostics(), T);
+    const SignalValues signals = guidance.signal_values();
+    metrics.add_gains(signal_info, signals, T);
 
     if (observer) {
       record.t = t;
@@ -234,7 +236,8 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
       record.euler = angles123_from_dcm(state.D_bg);
       record.command = command;
       record.reference = input.reference;
-      record.diagnostics = guidance.diagnostics();
+      record.signal_info = &signal_info;
+      record.signals = signals;
       record.active_waypoint = supervisor.active_index();
       record.rotors = inner.rotors;
       record.has_measurement = measurement != nullptr;

@@ -102,7 +102,9 @@ TEST(InitialConditions, ScenarioKeysSetTheFirstStateAndLeaveTheReferenceAtItsSta
   EXPECT_EQ(first.first_.reference.eta, Eigen::Vector4d::Zero());
   EXPECT_EQ(first.first_.reference.eta_dot, Eigen::Vector4d::Zero());
   // σ(0) ≠ 0, and the AGSMC's s(0) = σ(0) − σ(0) = 0: the global term removes the reaching phase.
-  EXPECT_EQ(first.first_.diagnostics.sliding_variable, Eigen::Vector4d::Zero());
+  ASSERT_NE(first.first_.signal_info, nullptr);  // the AGSMC's list: static, outlives the flight
+  for (const char* s : {"s1_x", "s1_y", "s2", "s3"})
+    EXPECT_EQ(signal_value(*first.first_.signal_info, first.first_.signals, s), 0.0) << s;
 }
 
 TEST(InitialConditions, DefaultsAreTheHoverStartOfThePaper) {

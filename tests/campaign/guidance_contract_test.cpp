@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "example_law/test_laws.hpp"
 #include "wayguide/app/run.hpp"
+#include "wayguide/app/signal_columns.hpp"
 #include "wayguide/guidance/super_twisting.hpp"
 #include "wayguide/scenario/scenario.hpp"
 
@@ -67,6 +68,39 @@ TEST_P(EveryGuidanceLaw, IsDeterministicAfterReset) {
 }
 
 TEST_P(EveryGuidanceLaw, HasItsRegisteredName) { EXPECT_EQ(build()->name(), GetParam()); }
+
+TEST_P(EveryGuidanceLaw, DeclaresSignalsTheResultFilesCanHoldAndGivesAValueForEach) {
+  auto g = build();
+  EXPECT_NO_THROW(app::check_signals(GetParam(), g->signals()));
+  g->reset(input_at(0));
+  for (int k = 0; k < 100; ++k) {
+    (void)g->update(input_at(k));
+    const SignalValues v = g->signal_values();
+    ASSERT_EQ(v.size, g->signals().size()) << GetParam() << " at step " << k;
+    for (std::size_t i = 0; i < v.size; ++i)
+      ASSERT_TRUE(std::isfinite(v.value[i])) << GetParam() << " " << g->signals()[i].name;
+  }
+}
+
+TEST(CheckSignals, RefusesASignalTheFilesCannotHoldNamingTheLawAndTheSignal) {
+  const auto refused = [](const std::vector<SignalInfo>& signals, const std::string& part) {
+    try {
+      app::check_signals("mine", signals);
+      ADD_FAILURE() << "no exception for " << part;
+    } catch (const std::logic_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("guidance law 'mine'"), std::string::npos) << what;
+      EXPECT_NE(what.find(part), std::string::npos) << what;
+    }
+  };
+  refused({{"r_x", "m", "clashes with the position"}}, "'r_x' has the name of a fixed column");
+  refused({{"kappa1", "m", "κ in the wrong unit"}}, "'kappa1' is in 'm'");
+  refused({{"a", "m", "one"}, {"a", "m", "two"}}, "'a' is declared twice");
+  refused({{"a", "", "no unit"}}, "needs a name, a unit and a doc line");
+  refused({{"g", "1", "a gain capped at 0", "beta", 0.0}}, "needs a cap > 0");
+  EXPECT_NO_THROW(app::check_signals(
+      "mine", {{"kappa1", "m/s^2", "κ1", "kappa"}, {"own", "rad", "a signal of its own"}}));
+}
 
 // Every law of the build, and the one the test binary registers (example_law/).
 INSTANTIATE_TEST_SUITE_P(Registry, EveryGuidanceLaw,

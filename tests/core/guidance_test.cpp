@@ -87,7 +87,7 @@ TEST(AgsmcGuidance, SlidingVariableStartsAtZero) {
   const GuidanceInput in = testing::reduced_input(0.0, s, ref.sample());
   g.reset(in);
   g.update(in);
-  EXPECT_LT(g.diagnostics().sliding_variable.norm(), 1e-15);
+  EXPECT_LT(g.sliding_variables().norm(), 1e-15);
 }
 
 TEST(AgsmcGuidance, StaysInItsBoundaryLayerWithoutDisturbance) {
@@ -98,7 +98,7 @@ TEST(AgsmcGuidance, StaysInItsBoundaryLayerWithoutDisturbance) {
   flight.run(
       10.0, Eigen::Vector4d(1.0, -1.0, 1.0, 0.5), [](double) { return Eigen::Vector4d::Zero(); },
       [&](double, const AgsmcGuidance& g, const Eigen::Vector4d&, const Eigen::Vector4d&) {
-        const Eigen::Vector4d s = g.diagnostics().sliding_variable;
+        const Eigen::Vector4d s = g.sliding_variables();
         worst1 = std::max({worst1, std::abs(s[0]), std::abs(s[1])});
         worst2 = std::max(worst2, std::abs(s[2]));
         worst3 = std::max(worst3, std::abs(s[3]));
@@ -139,7 +139,7 @@ TEST(AgsmcGuidance, SlidingDynamicsMatchTheDesign) {
   int checked = 0;
   flight.run(3.0, Eigen::Vector4d(1.0, 0.5, 1.0, 0.5), paper_like_disturbance,
              [&](double, const AgsmcGuidance& g, const Eigen::Vector4d&, const Eigen::Vector4d& d) {
-               const Eigen::Vector4d s = g.diagnostics().sliding_variable;
+               const Eigen::Vector4d s = g.sliding_variables();
                const Eigen::Vector3d k = g.switching_gain();
                const auto sat = [&](double x) {
                  return std::abs(x) <= p.epsilon[0] ? x / p.epsilon[0] : (x > 0 ? 1.0 : -1.0);

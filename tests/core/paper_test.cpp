@@ -40,13 +40,19 @@ TEST(PaperScenario, BothGuidanceLawsReachAllFiveWaypoints) {
   }
 }
 
+// κ of a step of the AGSMC's flight (its signal list is static: it outlives the flight).
+Eigen::Vector3d kappa(const StepRecord& r) {
+  return {signal_value(*r.signal_info, r.signals, "kappa1"),
+          signal_value(*r.signal_info, r.signals, "kappa2"),
+          signal_value(*r.signal_info, r.signals, "kappa3")};
+}
+
 TEST(PaperScenario, SwitchingGainsSettle) {
   const auto& rows = runs().agsmc_log.rows;
   const StepRecord& at30 = rows[3000];
   const StepRecord& last = rows.back();
-  EXPECT_EQ(at30.diagnostics.switching_gain,
-            last.diagnostics.switching_gain);                  // no change in the last 10 s
-  EXPECT_GT(last.diagnostics.switching_gain.minCoeff(), 0.0);  // but they did adapt
+  EXPECT_EQ(kappa(at30), kappa(last));     // no change in the last 10 s
+  EXPECT_GT(kappa(last).minCoeff(), 0.0);  // but they did adapt
 }
 
 TEST(PaperScenario, AgsmcTracksAtLeastThreeTimesBetterAfterTheFirstWaypoint) {
@@ -68,10 +74,10 @@ TEST(PaperScenario, HorizontalCommandsAreContinuousWhileAltitudeAndHeadingSwitch
   }
   // Switching of sign(s) moves r̄3 by 2κ2/K3,33 and ψ̄ by 2κ3/K1,33 in one step; r̄1,2 move
   // by no more than the smooth reference does plus the boundary-layer slope.
-  const Eigen::Vector3d kappa = rows.back().diagnostics.switching_gain;
+  const Eigen::Vector3d k = kappa(rows.back());
   EXPECT_LT(max_jump_xy, 0.01);
-  EXPECT_GT(max_jump_z, 0.9 * 2.0 * kappa[1] / 3.0);
-  EXPECT_GT(max_jump_psi, 0.9 * 2.0 * kappa[2] / 3.0);
+  EXPECT_GT(max_jump_z, 0.9 * 2.0 * k[1] / 3.0);
+  EXPECT_GT(max_jump_psi, 0.9 * 2.0 * k[2] / 3.0);
 }
 
 TEST(PaperScenario, FasterReferenceMakesTheAgsmcDivergeAndTheFilesHoldNoNaN) {

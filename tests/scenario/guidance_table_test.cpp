@@ -1,5 +1,5 @@
 // The table of guidance laws in docs/campaigns.md is the registry's: every law this build has,
-// with its one-line description, between `<!-- guidance laws -->` and `<!-- end guidance laws -->`.
+// with its one-line description and the signals it declares, between `<!-- guidance laws -->` and `<!-- end guidance laws -->`.
 // A new law's registration line puts it in the command's choices and list; this test then asks
 // for its row. WAYGUIDE_UPDATE_DOCS=1 rewrites the block instead (then review the diff).
 #include <gtest/gtest.h>
@@ -8,7 +8,9 @@
 
 #include "commands.hpp"
 #include "docs_block.hpp"
+#include "wayguide/app/run.hpp"
 #include "wayguide/scenario/guidance_registry.hpp"
+#include "wayguide/scenario/scenario.hpp"
 
 namespace wayguide::scenario {
 namespace {
@@ -24,10 +26,26 @@ std::string cell(const std::string& text) {
   return out;
 }
 
-std::string table(const GuidanceRegistry& registry) {
-  std::string out = "| law | what it is (`wayguide run --list-guidance`) |\n| --- | --- |\n";
-  for (const std::string& name : registry.names())
-    out += "| `" + name + "` | " + cell(registry.description(name)) + " |\n";
+// The signals a law logs (Guidance::signals()), as built for the paper scenario.
+std::string signals(const GuidanceRegistry& registry, const std::string& name) {
+  Scenario sc = paper_scenario();
+  YAML::Node params = sc.guidance_params[name];  // non-const: absent reads as empty
+  config::YamlMap map(params, sc.file, "guidance." + name);
+  std::string out;
+  const std::unique_ptr<Guidance> law = registry.build(name, map, app::guidance_context(sc));
+  for (const SignalInfo& s : law->signals())
+    out += (out.empty() ? "`" : ", `") + s.name + "` (" + s.unit + ")";
+  return out.empty() ? "–" : out;
+}
+
+std::string table(const GuidanceRegistry& registry, bool with_signals = true) {
+  std::string out = "| law | what it is (`wayguide run --list-guidance`) |";
+  out += with_signals ? " signals it logs (timeseries.csv) |\n| --- | --- | --- |\n"
+                      : "\n| --- | --- |\n";
+  for (const std::string& name : registry.names()) {
+    out += "| `" + name + "` | " + cell(registry.description(name)) + " |";
+    out += with_signals ? " " + cell(signals(registry, name)) + " |\n" : "\n";
+  }
   return out;
 }
 
@@ -42,7 +60,8 @@ TEST(GuidanceTable, DocsListEveryRegisteredLawWithItsDescription) {
 TEST(GuidanceTable, APipeInADescriptionIsEscaped) {
   GuidanceRegistry r;
   r.add("x", "s/max(|s|, eps)", {});
-  EXPECT_NE(table(r).find("| `x` | s/max(\\|s\\|, eps) |"), std::string::npos) << table(r);
+  EXPECT_NE(table(r, false).find("| `x` | s/max(\\|s\\|, eps) |"), std::string::npos)
+      << table(r, false);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "wayguide/app/signal_columns.hpp"
 #include "wayguide/sim/simulator.hpp"
 
 namespace wayguide::config {
@@ -25,14 +26,31 @@ class StreamedFile;
 
 namespace wayguide::app {
 
+/// The columns of one flight's timeseries.csv, fixed by its first step: timeseries_columns()
+/// (the law's sliding variables, κ and α among them, by name), then measured_timeseries_columns()
+/// when the flight had a measurement model, then the law's other declared signals.
+class TimeseriesLayout {
+ public:
+  TimeseriesLayout() = default;  ///< no measurement, no law signals
+  explicit TimeseriesLayout(const StepRecord& first);
+  std::vector<std::string> columns() const;
+  std::string header() const;  ///< newline included
+  std::string units_json() const;
+  /// Appends the row of `record`, newline included.
+  void append_row(std::string& out, const StepRecord& record) const;
+
+ private:
+  bool measured_ = false;
+  SignalColumns signals_;
+};
+
 /// Collects the time series of one run in memory, as CSV text (about 1 kB a step), for callers
 /// that want it whole (the Python bindings, tests). `wayguide run` streams it to disk instead
 /// (TimeseriesFileWriter), in memory bounded whatever the duration.
 class TimeseriesRecorder final : public StepObserver {
  public:
   void on_step(const StepRecord& record) override;
-  /// Header (with units) and one row per step. When the flight had a measurement model, the
-  /// columns of measured_timeseries_columns() follow: what the guidance saw.
+  /// Header and one row per step (the columns of TimeseriesLayout).
   std::string csv() const;
   /// The column names of csv(), and its units sidecar (units_json of them).
   std::vector<std::string> columns() const;
@@ -42,7 +60,7 @@ class TimeseriesRecorder final : public StepObserver {
  private:
   std::string body_;
   std::size_t rows_ = 0;
-  bool measured_ = false;
+  TimeseriesLayout layout_;
 };
 
 /// Streams the time series of one run to `path` as it is flown, the same CSV as
@@ -69,19 +87,10 @@ class TimeseriesFileWriter final : public StepObserver {
   std::size_t log_every_;
   std::size_t step_ = 0;
   std::size_t rows_ = 0;
-  bool measured_ = false;
+  TimeseriesLayout layout_;
   std::optional<StepRecord> skipped_;  ///< the latest step not written
   std::string line_;
 };
-
-/// The column names of timeseries.csv (with the measured columns when `measured`).
-std::vector<std::string> timeseries_column_names(bool measured);
-/// The header line of timeseries.csv (with the measured columns when `measured`), newline
-/// included.
-std::string timeseries_header(bool measured);
-
-/// Appends one row of timeseries.csv for `record`, newline included.
-void append_timeseries_row(std::string& out, const StepRecord& record, bool measured);
 
 /// The unit of a column name of any CSV that io writes ("" for text, "1" for counts, flags and
 /// indices). Throws std::logic_error for a name that has none: every column is documented.
@@ -93,8 +102,12 @@ std::filesystem::path units_path(const std::filesystem::path& csv);
 /// The header line (with its newline) of a CSV with these columns.
 std::string csv_header(const std::vector<std::string>& columns);
 
-/// The column names of timeseries.csv (units: column_unit()).
+/// The fixed column names of timeseries.csv (units: column_unit()).
 const std::vector<std::string>& timeseries_columns();
+
+/// Those of timeseries_columns() that hold a law's declared signals, by name: s1_x, s1_y, s2,
+/// s3, kappa1..3, alpha_xy, alpha_z, alpha_psi.
+const std::vector<std::string>& timeseries_signal_columns();
 
 /// The columns added after timeseries_columns() when the flight had a measurement model
 /// (scenario key `measurement`): the position, velocity, heading and heading rate the guidance

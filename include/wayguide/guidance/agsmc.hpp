@@ -48,9 +48,13 @@ class AgsmcGuidance final : public Guidance {
   void reset(const GuidanceInput& initial) override;
   GuidanceCommand update(const GuidanceInput& input) override;
   std::string name() const override { return name_; }
-  GuidanceDiagnostics diagnostics() const override;
+  /// s1_x, s1_y, s2, s3 (the sliding variables) and kappa1..3 (the switching gains).
+  const std::vector<SignalInfo>& signals() const override;
+  SignalValues signal_values() const override;
 
   const Eigen::Vector3d& switching_gain() const { return kappa_; }
+  /// (s1x, s1y, s2, s3) of the last update.
+  const Eigen::Vector4d& sliding_variables() const { return s_; }
   const AgsmcParams& params() const { return params_; }
 
  private:

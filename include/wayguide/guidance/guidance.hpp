@@ -4,9 +4,11 @@
 /// vehicle state and the reference η to position and heading commands for the inner loops.
 
 #include <Eigen/Core>
+#include <array>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -40,27 +42,39 @@ struct GuidanceInput {
   Vector3 w_b = Vector3::Zero();       ///< body rates as measured (no noise is added), rad/s
 };
 
-/// Internal signals worth logging; empty for laws without them.
-struct GuidanceDiagnostics {
-  /// Which adaptive gain `switching_gain` holds.
-  enum class Gain {
-    Kappa,  ///< the switching gains κ of eqs (23)–(25), m/s², m/s², rad/s²
-    Alpha,  ///< super-twisting's α, m^{1/2} s^{-3/2} (rad^{1/2} s^{-3/2} for ψ)
-  };
-  bool has_sliding_variables = false;
-  Eigen::Vector4d sliding_variable = Eigen::Vector4d::Zero();  ///< (s1x, s1y, s2, s3)
-  bool has_switching_gains = false;
-  Gain gain = Gain::Kappa;
-  Eigen::Vector3d switching_gain = Eigen::Vector3d::Zero();  ///< of (x–y, z, ψ)
-  /// Ceiling of each adaptive gain (infinite where it is unbounded).
-  Eigen::Vector3d switching_gain_max =
-      Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+/// A signal a law logs every step (docs/architecture.md, "Signals"): its column in
+/// timeseries.csv, its unit as the units sidecar writes it, and one line of meaning. A signal
+/// with a `gain_family` is an adaptive gain: the summaries report its final value, how many
+/// gains end at their `cap` and how long any sat there.
+struct SignalInfo {
+  std::string name;         ///< column name, e.g. "kappa1"; unique within a law
+  std::string unit;         ///< e.g. "m/s^2"; "1" for a count or flag
+  std::string doc;          ///< what it is, e.g. "switching gain κ1 of the x–y channel"
+  std::string gain_family;  ///< "kappa", "alpha", ...: an adaptive gain; empty otherwise
+  double cap = std::numeric_limits<double>::infinity();  ///< an adaptive gain's ceiling
 };
 
-/// "kappa" or "alpha".
-inline const char* to_string(GuidanceDiagnostics::Gain gain) {
-  return gain == GuidanceDiagnostics::Gain::Alpha ? "alpha" : "kappa";
-}
+/// The values of a law's signals at one step, in the order Guidance::signals() declares them.
+/// Fixed capacity, so that reading them every step allocates nothing.
+struct SignalValues {
+  static constexpr std::size_t kCapacity = 16;
+  std::array<double, kCapacity> value{};
+  std::size_t size = 0;
+
+  void push(double v) {
+    if (size == kCapacity) throw std::logic_error("a guidance law logs more than 16 signals");
+    value[size++] = v;
+  }
+  template <class Derived>
+  void push(const Eigen::MatrixBase<Derived>& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) push(v(i));
+  }
+};
+
+/// The value of the signal `name` among `info`/`values`; throws std::out_of_range naming it
+/// when the law declares no such signal.
+double signal_value(const std::vector<SignalInfo>& info, const SignalValues& values,
+                    std::string_view name);
 
 /// How often a law with its own solver fell back instead of using a solution. Laws without a
 /// solver report zero decisions; the simulator then never calls a run degraded.
@@ -89,7 +103,11 @@ class Guidance {
   /// Short name, as on the command line ("agsmc", "unsupervised", ...).
   virtual std::string name() const = 0;
 
-  virtual GuidanceDiagnostics diagnostics() const { return {}; }
+  /// The signals this law logs (none by default); the same list for the law's whole life.
+  virtual const std::vector<SignalInfo>& signals() const;
+
+  /// Their values now, in the order of signals().
+  virtual SignalValues signal_values() const { return {}; }
 
   /// Per-run statistics to add to metrics.json; a key "a.b" nests as {"a": {"b": ...}}.
   virtual std::vector<std::pair<std::string, double>> statistics() const { return {}; }

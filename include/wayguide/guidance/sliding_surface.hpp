@@ -10,7 +10,9 @@
 /// switching gain.
 
 #include <Eigen/Core>
+#include <vector>
 
+#include "wayguide/guidance/guidance.hpp"
 #include "wayguide/guidance/tracking_errors.hpp"
 
 namespace wayguide {
@@ -52,5 +54,8 @@ class GlobalSlidingSurface {
   DecayEvaluation decay_;
   Eigen::Vector4d sigma0_ = Eigen::Vector4d::Zero();
 };
+
+/// The signals a law on this surface logs for it: s1_x, s1_y, s2, s3 (in that order).
+std::vector<SignalInfo> sliding_variable_signals();
 
 }  // namespace wayguide

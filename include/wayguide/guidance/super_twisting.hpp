@@ -59,8 +59,10 @@ class SuperTwistingGuidance final : public Guidance {
   void reset(const GuidanceInput& initial) override;
   GuidanceCommand update(const GuidanceInput& input) override;
   std::string name() const override { return name_; }
-  /// Sliding variables (s1x, s1y, s2, s3) and the adapted α of (x–y, z, ψ) as switching gains.
-  GuidanceDiagnostics diagnostics() const override;
+  /// s1_x, s1_y, s2, s3 (the sliding variables) and alpha_xy, alpha_z, alpha_psi (the adapted
+  /// α of each channel, capped at alpha_max).
+  const std::vector<SignalInfo>& signals() const override;
+  SignalValues signal_values() const override;
   /// "alpha_peak.{xy,z,heading}": the largest α of the flight.
   std::vector<std::pair<std::string, double>> statistics() const override;
 
@@ -71,6 +73,7 @@ class SuperTwistingGuidance final : public Guidance {
   SuperTwistingParams params_;
   ReducedModelGains model_;
   std::string name_;
+  std::vector<SignalInfo> signals_;
   GlobalSlidingSurface surface_;
   Eigen::Vector4d v_ = Eigen::Vector4d::Zero();  ///< integral terms v_j
   Eigen::Vector3d alpha_ = Eigen::Vector3d::Zero();

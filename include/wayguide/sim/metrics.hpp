@@ -19,11 +19,11 @@ struct RunMetrics {
   std::size_t waypoints_total = 0;
   std::size_t waypoints_reached = 0;
   std::vector<double> waypoint_reach_time_s;
-  /// The adaptive gains at the end, of (x–y, z, ψ): κ, or super-twisting's α (see
-  /// adaptive_gain); empty for laws without adaptive gains.
+  /// The adaptive gains at the end, in the order the law declares them (SignalInfo with a
+  /// gain_family): κ of (x–y, z, ψ), or super-twisting's α; empty for laws without them.
   std::vector<double> adaptive_gain_final;
-  std::string adaptive_gain;  ///< "kappa", "alpha", or empty
-  /// Channel groups whose gain ends at its ceiling (0–3): the adaptation wanted more.
+  std::string adaptive_gain;  ///< their gain_family: "kappa", "alpha", or empty
+  /// Adaptive gains that end at their ceiling: the adaptation wanted more.
   std::size_t adaptive_gains_at_cap = 0;
   double adaptive_gain_time_at_cap_s = 0.0;  ///< time with some gain at its ceiling, s
   double rms_tracking_error_m = std::numeric_limits<double>::quiet_NaN();
@@ -56,8 +56,9 @@ class MetricsAccumulator {
                 const ReferenceSample& reference, const GuidanceCommand& command,
                 bool rotor_saturated, bool after_first_waypoint, std::size_t active_waypoint);
   void add_clearance(double clearance);
-  /// The guidance's adaptive gains over one step of `dt` s.
-  void add_gains(const GuidanceDiagnostics& diagnostics, double dt);
+  /// The guidance's adaptive gains over one step of `dt` s: `signals` as the law declares them,
+  /// `values` theirs now.
+  void add_gains(const std::vector<SignalInfo>& signals, const SignalValues& values, double dt);
 
   /// Completes the metrics: reach times, κ, guidance statistics.
   RunMetrics finish(const std::vector<double>& reach_times, const Guidance& guidance,

@@ -105,7 +105,10 @@ struct StepRecord {
   Vector3 euler = Vector3::Zero();  ///< 1-2-3 angles of D^{b/g}, rad
   GuidanceCommand command;
   ReferenceSample reference;
-  GuidanceDiagnostics diagnostics;
+  /// The guidance law's signals (Guidance::signals(), valid while the flight runs) and their
+  /// values.
+  const std::vector<SignalInfo>* signal_info = nullptr;
+  SignalValues signals;
   std::size_t active_waypoint = 0;
   RotorCommand rotors;
   /// What the guidance saw at t (its measurement model's output); set only when the flight has a

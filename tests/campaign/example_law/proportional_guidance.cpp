@@ -20,7 +20,20 @@ GuidanceCommand ProportionalGuidance::update(const GuidanceInput& input) {
   const Vector3 target = input.reference.eta.head<3>();
   cmd.position_g = target + params_.gain * (target - input.r_g);
   cmd.heading = input.reference.eta[3];
+  correction_ = (cmd.position_g - target).norm();
   return cmd;
+}
+
+const std::vector<SignalInfo>& ProportionalGuidance::signals() const {
+  static const std::vector<SignalInfo> signals = {
+      {"correction", "m", "size of the proportional correction, ‖r̄ − η_{1:3}‖"}};
+  return signals;
+}
+
+SignalValues ProportionalGuidance::signal_values() const {
+  SignalValues v;
+  v.push(correction_);
+  return v;
 }
 
 namespace {
