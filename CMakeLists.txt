@@ -259,7 +259,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wayguideConfig.cmake
 if(WAYGUIDE_PYTHON)
   # The extension links the static libraries, so they are compiled position-independent (the
   # executables are not; the golden test shows that -fPIC leaves the paper's flights bit-identical).
-  foreach(lib IN ITEMS core config scenario app cli mpc planners estimators)
+  foreach(lib IN ITEMS core config scenario app cli mpc planners_algorithms planners estimators)
     if(TARGET wayguide_${lib})
       set_target_properties(wayguide_${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     endif()

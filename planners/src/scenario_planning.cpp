@@ -11,6 +11,8 @@
 #include "wayguide/config/messages.hpp"
 #include "wayguide/config/number_format.hpp"
 #include "wayguide/config/yaml_util.hpp"
+#include "wayguide/scenario/environment_json.hpp"
+#include "wayguide/scenario/mission_file.hpp"
 
 namespace wayguide::planners {
 namespace {
@@ -88,13 +90,13 @@ PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOption
     std::filesystem::path mission = places.string("mission_file", "");
     if (mission.is_relative()) mission = std::filesystem::path(scenario.directory) / mission;
     try {
-      GroundStationMission m =
+      scenario::GroundStationMission m =
           scenario::read_mission_file(mission.string(), limits.max_place_distance,
                                       static_cast<std::size_t>(limits.max_waypoints));
       problem.places = std::move(m.places);
       problem.home = m.home;
       for (const std::string& w : m.warnings) config::warning(w);
-    } catch (const MissionFileError& e) {
+    } catch (const scenario::MissionFileError& e) {
       places.fail("mission_file", e.what());
     }
   }
@@ -226,6 +228,55 @@ std::string mission_scenario_yaml(const scenario::Scenario& scenario, const Plan
        << " m).\n# Fly it with `wayguide run <this file>`.\n"
        << out.c_str() << "\n";
   return text.str();
+}
+
+nlohmann::json plan_json(const PlanProblem& problem, const PlanResult& result, bool reproducible) {
+  using nlohmann::json;
+  const auto vec = [](const Vector3& p) { return json::array({p.x(), p.y(), p.z()}); };
+  // The environment as a run's obstacles.json holds it, then the plan's own keys.
+  json j = scenario::environment_json(problem.environment);
+  j["start"] = {{"position", vec(problem.start.position_g)}, {"heading", problem.start.heading}};
+  json places = json::array();
+  for (std::size_t i = 0; i < problem.places.size(); ++i) {
+    const Place& p = problem.places[i];
+    places.push_back({{"name", p.name.empty() ? std::to_string(i + 1) : p.name},
+                      {"position", vec(p.pose.position_g)},
+                      {"heading", p.pose.heading}});
+  }
+  j["places"] = places;
+  j["order"] = result.order;
+  json legs = json::array();
+  for (const Leg& leg : result.legs) {
+    json path = json::array();
+    for (const Vector3& p : leg.path) path.push_back(vec(p));
+    legs.push_back({{"length", leg.length}, {"min_clearance", leg.min_clearance}, {"path", path}});
+  }
+  j["legs"] = legs;
+  json waypoints = json::array();
+  for (const SequenceWaypoint& w : result.sequence) {
+    json item = {{"position", vec(w.waypoint.position_g)}, {"heading", w.waypoint.heading}};
+    item["place"] = w.place ? json(*w.place) : json(nullptr);
+    waypoints.push_back(item);
+  }
+  j["waypoints"] = waypoints;
+  j["total_length_m"] = result.total_length;
+  j["straight_length_in_order_m"] = result.straight_length_in_order;
+  j["straight_lower_bound_m"] = result.straight_lower_bound;
+  j["min_segment_clearance_m"] = result.min_segment_clearance;
+  j["required_clearance_m"] = result.required_clearance;
+  j["exact"] = result.exact;
+  j["planner"] = result.planner;
+  j["seed"] = result.seed;
+  j["roadmap_milestones"] = result.roadmap_milestones;
+  j["cut_by_time_budget"] = result.cut_by_time_budget;
+  if (reproducible) {
+    j["planning_time_s"] = nullptr;
+  } else {
+    j["planning_time_s"] = {{"total", result.total_seconds},
+                            {"connect", result.connect_seconds},
+                            {"order", result.order_seconds}};
+  }
+  return j;
 }
 
 }  // namespace wayguide::planners

@@ -1,10 +1,17 @@
-# Tests of wayguide_planners: ordering against brute force, exact segment clearance, planned
-# sequences written as missions, connecting and its errors, and the forest flown by the AGSMC.
+# Tests of the planners. wayguide_planner_algorithm_tests (ordering against brute force, exact
+# segment clearance, planned sequences, connecting and its errors) links the algorithms alone:
+# that it links at all shows they need nothing of the scenario, config or app layers.
+# wayguide_planner_tests: the scenario keys, limits, missions written and read back, and the
+# forest flown by the AGSMC.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-file(GLOB WAYGUIDE_PLANNER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(wayguide_planner_tests ${WAYGUIDE_PLANNER_TESTS})
+add_executable(wayguide_planner_algorithm_tests clearance_test.cpp ordering_test.cpp plan_test.cpp)
+target_link_libraries(wayguide_planner_algorithm_tests PRIVATE wayguide_planners_algorithms
+  GTest::gtest_main)
+gtest_discover_tests(wayguide_planner_algorithm_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(wayguide_planner_tests forest_test.cpp limits_test.cpp mission_roundtrip_test.cpp)
 target_link_libraries(wayguide_planner_tests PRIVATE wayguide_planners wayguide_cli GTest::gtest_main)
 target_compile_definitions(wayguide_planner_tests PRIVATE
   WAYGUIDE_FOREST_SCENARIO="${PROJECT_SOURCE_DIR}/experiments/forest/scenario.yaml")

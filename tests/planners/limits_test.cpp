@@ -83,7 +83,7 @@ TEST(MissionLimits, TheDistanceLimitCanBeRaised) {
   EXPECT_EQ(parse_qgc_plan(plan_with(47.412742, 8.545594), "near.plan").places.size(), 2u);
   EXPECT_NE(error_of([] { (void)parse_qgc_plan(plan_with(47.412742, 8.545594), "p", 1000.0); }),
             "");
-  const GroundStationMission far = parse_qgc_plan(plan_with(0, 0), "far.plan", 1e7);
+  const scenario::GroundStationMission far = parse_qgc_plan(plan_with(0, 0), "far.plan", 1e7);
   // Thousands of kilometres east and north, and still 10 m above home: heights are heights
   // above home, not ENU's up (which put this point 7,651 km below the ground).
   EXPECT_GT(far.places.back().pose.position_g.norm(), 4e6);

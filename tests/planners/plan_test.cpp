@@ -201,30 +201,3 @@ TEST(PlanMission, HonoursAFixedFinalPlace) {
 
 }  // namespace
 }  // namespace wayguide::planners
-
-namespace wayguide::planners {
-namespace {
-
-// `wayguide plan` writes the planned sequence for QGroundControl: read back as a mission, the
-// .plan and the WPL file give the same waypoints, in the same order, to 1e-6 m.
-TEST(PlanMission, PlannedSequenceRoundTripsThroughPlanAndWpl) {
-  const PlanProblem problem = wall_problem();
-  PlanOptions options;
-  const PlanResult r = plan_mission(problem, options);
-  const std::vector<Waypoint> planned = r.waypoints();
-  ASSERT_GT(planned.size(), 3u);
-  const scenario::GroundStationMission plan =
-      scenario::parse_qgc_plan(scenario::write_qgc_plan(problem.home, planned), "mission.plan", 5e4,
-                               100000, scenario::MissionReading::Flight);
-  const scenario::GroundStationMission wpl =
-      scenario::parse_qgc_wpl(scenario::write_qgc_wpl(problem.home, planned), "mission.waypoints",
-                              5e4, 100000, scenario::MissionReading::Flight);
-  for (const scenario::GroundStationMission* m : {&plan, &wpl}) {
-    ASSERT_EQ(m->sequence.size(), planned.size());
-    for (std::size_t i = 0; i < planned.size(); ++i)
-      EXPECT_LE((m->sequence[i].position_g - planned[i].position_g).norm(), 1e-6) << i;
-  }
-}
-
-}  // namespace
-}  // namespace wayguide::planners

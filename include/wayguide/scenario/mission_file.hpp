@@ -17,25 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "wayguide/guidance/place.hpp"
 #include "wayguide/guidance/waypoint_supervisor.hpp"
 
 namespace wayguide::scenario {
 
-/// Latitude and longitude in degrees, altitude in metres.
-struct GeodeticPoint {
-  double latitude_deg = 0.0;
-  double longitude_deg = 0.0;
-  double altitude_m = 0.0;
-};
+using wayguide::GeodeticPoint;
+using wayguide::Place;
 
 /// East-north-up coordinates (m) of `point` about `home` (x east, y north, z up).
 Vector3 geodetic_to_enu(const GeodeticPoint& home, const GeodeticPoint& point);
-
-/// A place to visit: a name for messages and tables, and the pose to reach there.
-struct Place {
-  std::string name;
-  Waypoint pose;
-};
 
 /// A mission file read two ways: as places to visit in the best order (`places.mission_file`:
 /// its navigation waypoints) and as the mission to fly in the file's order

@@ -11,19 +11,11 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "wayguide/guidance/place.hpp"
 #include "wayguide/planners/connector.hpp"
 #include "wayguide/planners/ordering.hpp"
-#include "wayguide/scenario/mission_file.hpp"
 
 namespace wayguide::planners {
-
-// The mission readers live in io (they need no OMPL); the planners use their types as their own.
-using scenario::GeodeticPoint;
-using scenario::GroundStationMission;
-using scenario::MissionFileError;
-using scenario::Place;
 
 /// Heading of the waypoints where a leg bends.
 enum class IntermediateHeading {
@@ -116,9 +108,5 @@ std::vector<SequenceWaypoint> split_long_steps(
 /// planning time, exact or heuristic (Markdown).
 std::string plan_table_markdown(const PlanProblem& problem, const PlanResult& result,
                                 bool reproducible = false);
-
-/// Everything tools/plot_plan.py draws: bounds, obstacles, start, places, legs, waypoints.
-nlohmann::json plan_json(const PlanProblem& problem, const PlanResult& result,
-                         bool reproducible = false);
 
 }  // namespace wayguide::planners

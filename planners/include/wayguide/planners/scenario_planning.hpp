@@ -1,9 +1,12 @@
 #pragma once
 /// @file
-/// The scenario keys of the planners (docs/planning.md): `places:` (the unordered set, or a
-/// ground-station mission file) and `planning:` (the options), read from scenario::Scenario::extra, and
-/// the mission file `wayguide plan` writes (the same scenario with `waypoints.list` planned).
+/// The planners' side of the scenario file (docs/planning.md), the one place where the planners
+/// meet the scenario schema: `places:` (the unordered set, or a ground-station mission file) and
+/// `planning:` (the options), read from scenario::Scenario::extra into the typed PlanProblem and
+/// PlanOptions that the planning algorithms (plan.hpp, library wayguide_planners_algorithms)
+/// take; and what `wayguide plan` writes (the mission scenario, plan.json).
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "wayguide/planners/plan.hpp"
@@ -29,5 +32,9 @@ PlanResult plan_scenario(scenario::Scenario& scenario, const PlanProblem& proble
 /// The complete scenario YAML that `wayguide run` flies: the scenario file with `places` and
 /// `planning` removed and `waypoints.list` set to the planned sequence.
 std::string mission_scenario_yaml(const scenario::Scenario& scenario, const PlanResult& result);
+
+/// Everything tools/plot_plan.py draws: bounds, obstacles, start, places, legs, waypoints.
+nlohmann::json plan_json(const PlanProblem& problem, const PlanResult& result,
+                         bool reproducible = false);
 
 }  // namespace wayguide::planners
