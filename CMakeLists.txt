@@ -124,10 +124,6 @@ add_library(wayguide::app ALIAS wayguide_app)
 target_link_libraries(wayguide_app PUBLIC wayguide_scenario nlohmann_json::nlohmann_json
   Threads::Threads)
 target_compile_options(wayguide_app PRIVATE ${WAYGUIDE_WARNINGS})
-# Only the file that finds the helper scripts knows the source tree's path, so nothing else is
-# rebuilt (or cached apart) for a checkout at another place.
-set_source_files_properties(src/app/helper_scripts.cpp PROPERTIES
-  COMPILE_DEFINITIONS WAYGUIDE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # wayguide::io, the one library these three were, stays as their sum for projects that link it.
 add_library(wayguide_io INTERFACE)
@@ -171,6 +167,10 @@ add_library(wayguide_cli ${WAYGUIDE_APP_SOURCES})
 target_include_directories(wayguide_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
 target_link_libraries(wayguide_cli PUBLIC wayguide_app CLI11::CLI11 Threads::Threads)
 target_compile_options(wayguide_cli PRIVATE ${WAYGUIDE_WARNINGS})
+# Only the file that finds the helper scripts knows the source tree's path, so nothing else is
+# rebuilt (or cached apart) for a checkout at another place.
+set_source_files_properties(src/cli/helper_scripts.cpp PROPERTIES
+  COMPILE_DEFINITIONS WAYGUIDE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 wayguide_plugin_list(wayguide_cli FUNCTION wayguide_cli_commands
   REGISTRY ::wayguide::cli::Commands MACRO WAYGUIDE_COMMAND
   INCLUDE commands.hpp SOURCES ${WAYGUIDE_APP_SOURCES})
@@ -240,7 +240,7 @@ install(FILES ${WAYGUIDE_SHARE_BUILD}/bash-completion/completions/wayguide
 if(WAYGUIDE_HELP2MAN)
   install(FILES ${WAYGUIDE_SHARE_BUILD}/man/man1/wayguide.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 endif()
-# The binary finds these as ../share/wayguide/tools beside itself (app::helper_script).
+# The binary finds these as ../share/wayguide/tools beside itself (cli::helper_script).
 install(DIRECTORY tools/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wayguide/tools
   FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/wayguide)

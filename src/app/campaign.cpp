@@ -1,15 +1,11 @@
 #include "wayguide/app/campaign.hpp"
 
-#include <fmt/format.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -492,11 +488,10 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
     }
   }
 
-  // On a terminal one line redrawn in place; elsewhere (a log, `| tee`) plain lines, every 10 s
-  // (auto) or every second (always).
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const bool show = options.progress != CampaignOptions::Progress::Never;
-  const auto interval = tty ? std::chrono::milliseconds(200)
+  // Redrawn in place (a terminal): often; plain lines (a log, `| tee`): every 10 s (auto) or
+  // every second (always).
+  const bool show = options.progress != CampaignOptions::Progress::Never && options.on_progress;
+  const auto interval = options.progress_in_place ? std::chrono::milliseconds(200)
                         : options.progress == CampaignOptions::Progress::Always
                             ? std::chrono::milliseconds(1000)
                             : std::chrono::milliseconds(10000);
@@ -509,17 +504,13 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   std::exception_ptr fatal;
   auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(20);
 
-  const auto print_progress = [&](bool final_line) {
+  const auto report_progress = [&](bool final_report) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double left =
         done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(pending.size() - done)
                  : 0.0;
-    std::cerr << fmt::format(
-        "{}campaign '{}': {}/{} runs, {} failed, {:.1f} s elapsed, ~{:.0f} s left{}",
-        tty ? "\r\033[K" : "", campaign.name, reused + done, n, failed_now, elapsed, left,
-        final_line || !tty ? "\n" : "");
-    std::cerr.flush();
+    options.on_progress({reused + done, n, failed_now, elapsed, left, final_report});
   };
 
   const auto work = [&] {
@@ -558,7 +549,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
       }
       if (show && std::chrono::steady_clock::now() - last_print > interval) {
         last_print = std::chrono::steady_clock::now();
-        print_progress(false);
+        report_progress(false);
       }
     }
   };
@@ -628,7 +619,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   }
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (show) print_progress(true);
+  if (show) report_progress(true);
   return summary;
 }
 

@@ -4,11 +4,9 @@
 
 #include <algorithm>
 #include <initializer_list>
-#include <iostream>
 #include <optional>
 #include <variant>
 
-#include "wayguide/app/helper_scripts.hpp"
 #include "wayguide/app/manifest.hpp"
 #include "wayguide/app/result_folder.hpp"
 #include "wayguide/config/atomic_file.hpp"
@@ -144,12 +142,10 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
           metrics_json(scenario.name, name, scenario.sim.seed, result, options.reproducible)
                   .dump(2) +
               "\n");
-      if (options.progress) {
-        std::cerr << fmt::format(
-            "[{}/{}] {:<14} {:<10} {}/{} waypoints, RMS error {:.4f} m, {:.2f} s\n", index,
-            guidance.size(), name, to_string(result.status), result.metrics.waypoints_reached,
-            result.metrics.waypoints_total, result.metrics.rms_tracking_error_m,
-            result.metrics.wall_time_s);
+      if (options.on_progress) {
+        const RunMetrics& m = result.metrics;
+        options.on_progress({index, guidance.size(), name, result.status, m.waypoints_reached,
+                             m.waypoints_total, m.rms_tracking_error_m, m.wall_time_s});
       }
       rows.push_back({name, result});
     }
@@ -171,24 +167,12 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
     manifest.seeds = {scenario.sim.seed};
     manifest.guidance = guidance;
     write_file_atomically(out / "manifest.json", manifest_json(manifest));
-    if (options.plots) make_figures(out, options.out_dir, options.quiet);
+    if (options.draw_figures) options.draw_figures(out, options.out_dir);
     folder.commit();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());
   }
   return rows;
-}
-
-bool make_figures(const std::filesystem::path& results_dir, const std::filesystem::path& shown_as,
-                  bool quiet) {
-  std::vector<std::string> args = {results_dir.string()};
-  if (!shown_as.empty()) args.insert(args.end(), {"--shown-as", shown_as.string()});
-  return run_plotting_script("plot_run.py", args, "the CSV and JSON results", quiet);
-}
-
-bool make_campaign_report(const std::filesystem::path& campaign_dir, bool quiet) {
-  return run_plotting_script("campaign_report.py", {campaign_dir.string()},
-                             "the CSV and JSON results", quiet);
 }
 
 }  // namespace wayguide::app

@@ -1,6 +1,9 @@
 // `wayguide campaign FILE [-j N] [--out DIR] [--quick] [--resume] [--shard K/N]`: fly every
 // combination of a campaign file's scenarios, settings, guidance laws and seeds; one CSV row per
 // run. `wayguide campaign merge DIR... -o DIR` joins the shards of one campaign.
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -11,9 +14,9 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "helper_scripts.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/campaign_shards.hpp"
-#include "wayguide/app/run.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -46,6 +49,19 @@ bool use_processes(const CampaignArgs& args, const app::Campaign& campaign,
   });
 }
 
+// The campaign's progress on stderr: on a terminal one line redrawn in place, elsewhere (a log,
+// `| tee`) plain lines.
+std::function<void(const app::CampaignProgress&)> progress_printer(const std::string& name,
+                                                                   bool tty) {
+  return [name, tty](const app::CampaignProgress& p) {
+    std::cerr << fmt::format(
+        "{}campaign '{}': {}/{} runs, {} failed, {:.1f} s elapsed, ~{:.0f} s left{}",
+        tty ? "\r\033[K" : "", name, p.done, p.total, p.failed, p.elapsed_s, p.left_s,
+        p.final || !tty ? "\n" : "");
+    std::cerr.flush();
+  };
+}
+
 int run(const CampaignArgs& args, const Plugins& plugins) {
   if (args.file.empty())
     throw CLI::RequiredError("file (a campaign YAML file, or the command `merge`)");
@@ -71,6 +87,8 @@ int run(const CampaignArgs& args, const Plugins& plugins) {
   options.progress = !args.common.show_progress()       ? app::CampaignOptions::Progress::Never
                      : args.common.progress == "always" ? app::CampaignOptions::Progress::Always
                                                         : app::CampaignOptions::Progress::Auto;
+  options.progress_in_place = ::isatty(STDERR_FILENO) != 0;
+  options.on_progress = progress_printer(campaign.name, options.progress_in_place);
   options.prepare = [&plugins](scenario::Scenario& sc) { plugins.prepare(sc); };
   const bool processes = !shard && use_processes(args, campaign, registry, options.threads);
   std::size_t runs = campaign.runs.size();
@@ -114,7 +132,7 @@ int run(const CampaignArgs& args, const Plugins& plugins) {
               << (options.out_dir / "runs.csv").string() << "\n";
   // A shard holds a share of the runs: its tables would mislead; the merged folder gets them.
   if (!shard && !args.common.no_plots) {
-    app::make_campaign_report(options.out_dir, args.common.quiet);
+    make_campaign_report(options.out_dir, args.common.quiet);
   }
   return 0;
 }
@@ -127,7 +145,7 @@ int merge(const MergeArgs& args) {
     std::cout << "merged " << s.shards << " shard" << (s.shards == 1 ? "" : "s") << ": " << s.total
               << " runs, " << s.failed << " not completed; "
               << (std::filesystem::path(args.common.out) / "runs.csv").string() << "\n";
-  if (!args.common.no_plots) app::make_campaign_report(args.common.out, args.common.quiet);
+  if (!args.common.no_plots) make_campaign_report(args.common.out, args.common.quiet);
   return 0;
 }
 

@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "wayguide/app/helper_scripts.hpp"
+#include "helper_scripts.hpp"
 #include "wayguide/app/manifest.hpp"
 #include "wayguide/app/result_folder.hpp"
 #include "wayguide/config/atomic_file.hpp"
@@ -315,8 +315,7 @@ int identify(const IdentifyArgs& a, bool& writing) {
     std::cerr << "wrote " << out << "/model.yaml\n";
   }
   if (!a.common.no_plots)
-    app::run_plotting_script("plot_identify.py", {out}, "model.yaml and the CSV files",
-                             a.common.quiet);
+    run_plotting_script("plot_identify.py", {out}, "model.yaml and the CSV files", a.common.quiet);
   report_written(a.common, out);
   return 0;
 }

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <memory>
 
-#include "wayguide/app/helper_scripts.hpp"
+#include "helper_scripts.hpp"
 #include "wayguide/app/manifest.hpp"
 #include "wayguide/app/result_folder.hpp"
 #include "wayguide/config/atomic_file.hpp"
@@ -72,9 +72,9 @@ void plan(const PlanArgs& args) {
     manifest.seeds = {scenario.sim.seed};
     config::write_file_atomically(out / "manifest.json", app::manifest_json(manifest));
     if (!args.common.no_plots)
-      app::run_plotting_script("plot_plan.py",
-                               {(out / "plan.json").string(), "--out", (out / "figures").string()},
-                               "the plan files");
+      run_plotting_script("plot_plan.py",
+                          {(out / "plan.json").string(), "--out", (out / "figures").string()},
+                          "the plan files");
     folder.commit();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());

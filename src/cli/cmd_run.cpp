@@ -1,10 +1,13 @@
 // `wayguide run [SCENARIO] [--guidance a,b] [--set key.path=value] [--out DIR]`: fly a scenario
 // with each named law.
+#include <fmt/format.h>
+
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "commands.hpp"
+#include "helper_scripts.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/run.hpp"
 #include "wayguide/config/number_format.hpp"
@@ -87,6 +90,13 @@ scenario::Scenario scenario_with_overrides(const RunArgs& args) {
   }
 }
 
+// The line of one flown law on stderr.
+void print_flight_progress(const app::FlightProgress& p) {
+  std::cerr << fmt::format("[{}/{}] {:<14} {:<10} {}/{} waypoints, RMS error {:.4f} m, {:.2f} s\n",
+                           p.index, p.count, p.guidance, to_string(p.status), p.waypoints_reached,
+                           p.waypoints_total, p.rms_tracking_error_m, p.wall_time_s);
+}
+
 int run(const RunArgs& args, const Plugins& plugins) {
   const scenario::GuidanceRegistry& registry = plugins.guidance;
   if (args.list) {
@@ -103,12 +113,16 @@ int run(const RunArgs& args, const Plugins& plugins) {
       args.common.out.empty() ? "results/" + folder_name(scenario.name) : args.common.out;
   app::RunOptions options;
   options.out_dir = out;
-  options.plots = !args.common.no_plots;
   options.write_timeseries = !args.no_timeseries;
   options.log_every = args.log_every;
   options.reproducible = args.reproducible;
-  options.progress = args.common.show_progress();
-  options.quiet = args.common.quiet;
+  if (args.common.show_progress()) options.on_progress = print_flight_progress;
+  // Drawn in the staging folder, before it takes the output folder's place.
+  if (!args.common.no_plots)
+    options.draw_figures = [quiet = args.common.quiet](const std::filesystem::path& dir,
+                                                       const std::filesystem::path& shown_as) {
+      make_figures(dir, shown_as, quiet);
+    };
   if (!args.common.quiet)
     std::cerr << "scenario '" << scenario.name << "' (" << scenario.file << "), "
               << scenario.sim.waypoints.size() << " waypoints, writing to " << out << "\n";

@@ -80,8 +80,8 @@ TEST(RunAndWrite, LogEveryOneWritesThePapersTimeseriesUnchanged) {
   testing::TempDir dir("run-log-every");
   RunOptions options;
   options.out_dir = dir.path() / "out";
-  options.plots = false;
-  options.progress = false;
+  options.draw_figures = nullptr;  // no figures, no progress: the files alone
+  options.on_progress = nullptr;
   options.reproducible = true;
   run_and_write(scenario, {"agsmc"}, registry, options);
   TimeseriesRecorder recorder;

@@ -190,6 +190,40 @@ TEST(Campaign, ResumeFindsFieldsByColumnNameAndSkipsAFileWithOtherColumns) {
   fs::remove_all(dir);
 }
 
+TEST(Campaign, ReportsProgressThroughItsCallbackAndEndsWithTheFinalReport) {
+  const fs::path dir = temp_dir("progress");
+  const auto registry = cli::make_registry();
+  const app::Campaign c = app::load_campaign(small_campaign(dir).string(), false, registry);
+  const std::size_t n = c.runs.size();
+  std::vector<app::CampaignProgress> reports;
+  app::CampaignOptions o = quiet(dir / "o", 2);
+  o.progress = app::CampaignOptions::Progress::Always;
+  o.on_progress = [&reports](const app::CampaignProgress& p) { reports.push_back(p); };
+  const app::CampaignSummary s = app::run_campaign(c, registry, o);
+  ASSERT_FALSE(reports.empty());
+  for (std::size_t i = 0; i + 1 < reports.size(); ++i) {
+    EXPECT_FALSE(reports[i].final);
+    EXPECT_EQ(reports[i].total, n);
+    EXPECT_LE(reports[i].done, n);
+  }
+  EXPECT_TRUE(reports.back().final);
+  EXPECT_EQ(reports.back().done, n);
+  EXPECT_EQ(reports.back().total, n);
+  EXPECT_EQ(reports.back().failed, s.failed);
+  EXPECT_EQ(reports.back().left_s, 0.0);
+  // Never: the callback is not called. Runs kept by --resume count as done.
+  reports.clear();
+  o.resume = true;
+  o.progress = app::CampaignOptions::Progress::Never;
+  app::run_campaign(c, registry, o);
+  EXPECT_TRUE(reports.empty());
+  o.progress = app::CampaignOptions::Progress::Auto;
+  app::run_campaign(c, registry, o);
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_TRUE(reports[0].final);
+  EXPECT_EQ(reports[0].done, n);
+}
+
 TEST(Campaign, ABadOverrideNamesTheSettingAndThePath) {
   const fs::path dir = temp_dir("bad");
   std::ofstream(dir / "c.yaml") << "scenarios: ["

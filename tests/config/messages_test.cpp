@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "wayguide/app/helper_scripts.hpp"
+#include "helper_scripts.hpp"
 
 namespace wayguide::config {
 namespace {
@@ -52,7 +52,7 @@ TEST(MessageSink, AMissingPlottingScriptIsAWarningNotAnError) {
   std::vector<Message> got;
   const ScopedMessageSink sink(
       [&got](MessageKind k, const std::string& t) { got.emplace_back(k, t); });
-  EXPECT_FALSE(app::run_plotting_script("no_such_script.py", {"folder"}, "the CSV files"));
+  EXPECT_FALSE(cli::run_plotting_script("no_such_script.py", {"folder"}, "the CSV files"));
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0].first, MessageKind::Warning);
   EXPECT_NE(got[0].second.find("tools/no_such_script.py is missing"), std::string::npos)

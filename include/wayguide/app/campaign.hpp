@@ -152,13 +152,28 @@ CampaignRowResult run_campaign_entry(const Campaign& campaign, const CampaignRun
                                      const scenario::GuidanceRegistry& registry,
                                      const PreparedScenario* prepared = nullptr);
 
+/// Where a campaign stands (CampaignOptions::on_progress).
+struct CampaignProgress {
+  std::size_t done = 0;    ///< finished runs, those kept from before (--resume) included
+  std::size_t total = 0;   ///< the campaign's (or shard's) runs
+  std::size_t failed = 0;  ///< finished runs whose status is not completed
+  double elapsed_s = 0.0;
+  double left_s = 0.0;  ///< estimated from the runs flown so far (0 before the first)
+  bool final = false;   ///< the last report, once every file is written
+};
+
 struct CampaignOptions {
   std::filesystem::path out_dir = "results/campaign";
   unsigned threads = 1;
   bool resume = false;  ///< keep finished runs of DIR whose configuration hash matches
-  /// Progress on stderr. Auto: a line redrawn in place on a terminal, else a plain line every 10 s;
-  /// Always: the same, a plain line every second; Never: none.
+  /// How often on_progress is called while runs finish: every 0.2 s where progress_in_place,
+  /// else every 10 s (Auto) or every second (Always); Never: not at all. Once more at the end.
   enum class Progress { Auto, Always, Never } progress = Progress::Auto;
+  /// The reports redraw one line in place (a terminal): they may come often.
+  bool progress_in_place = false;
+  /// Receives the reports, one call at a time, from the threads that fly the runs; none: nothing
+  /// is reported. `wayguide campaign` prints "campaign 'NAME': k/n runs, ..." on stderr.
+  std::function<void(const CampaignProgress&)> on_progress;
   bool write_trajectories = true;
   /// Run once per combination before its runs fly (the planners' planning of places).
   std::function<void(scenario::Scenario&)> prepare;

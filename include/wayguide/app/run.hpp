@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -57,20 +58,38 @@ RunResult run_guidance(const scenario::Scenario& scenario, const std::string& gu
                        const scenario::GuidanceRegistry& registry,
                        StepObserver* observer = nullptr);
 
+/// What a run reports after each law it has flown (RunOptions::on_progress).
+struct FlightProgress {
+  std::size_t index = 0;  ///< 1 for the first law
+  std::size_t count = 0;  ///< laws in the run
+  std::string guidance;
+  MissionStatus status = MissionStatus::Completed;
+  std::size_t waypoints_reached = 0;
+  std::size_t waypoints_total = 0;
+  double rms_tracking_error_m = 0.0;
+  double wall_time_s = 0.0;
+};
+
 struct RunOptions {
   std::filesystem::path out_dir = "results/paper";
   bool write_timeseries = true;
   /// Write every N-th step of the time series (and the last); 1 writes every step.
   std::size_t log_every = 1;
   bool reproducible = false;  ///< no wall-clock fields in the files
-  bool plots = true;          ///< run tools/plot_run.py on the folder afterwards
-  bool progress = true;       ///< one line per guidance law on stderr
-  bool quiet = false;         ///< -q: the plotting script prints no progress either
+  /// Called after each law is flown and its files are written (`wayguide run` prints a line on
+  /// stderr); none: nothing is reported.
+  std::function<void(const FlightProgress&)> on_progress;
+  /// Draws the figures into `dir`, the staging folder, once every result file is in it and before
+  /// it takes out_dir's place, so that the folder appears whole, figures included; `shown_as`
+  /// is out_dir, the folder's name in messages. `wayguide run` runs tools/plot_run.py
+  /// (cli::make_figures); none: no figures.
+  std::function<void(const std::filesystem::path& dir, const std::filesystem::path& shown_as)>
+      draw_figures;
 };
 
 /// Runs every named law on the scenario and writes DIR/<law>/{timeseries.csv,metrics.json},
 /// DIR/waypoints.csv, DIR/obstacles.json (a scenario with an environment), DIR/summary.{md,csv}
-/// and, with plots, DIR/figures/ and DIR/report.html, as one unit
+/// and what options.draw_figures draws (DIR/figures/, DIR/report.html), as one unit
 /// (io/result_folder.hpp): into a fresh folder beside DIR that takes DIR's place when every file
 /// is written. Throws for bad input before anything runs, ConfigError when DIR holds files that
 /// are not a run's results, and std::runtime_error (saying that DIR is as it was) when a file
@@ -84,18 +103,5 @@ std::vector<SummaryRow> run_and_write(const scenario::Scenario& scenario,
 /// holds only a run's results (DIR/<law>/{metrics.json,timeseries.csv}, DIR/summary.{md,csv},
 /// DIR/waypoints.csv, DIR/obstacles.json, DIR/report.html, DIR/figures/, and temporaries of a killed writer).
 std::filesystem::path foreign_to_run_results(const std::filesystem::path& dir);
-
-/// Runs the plotting script (tools/plot_run.py) on a results folder: the figures and
-/// report.html. `shown_as` is the folder's name in the script's messages (the run writes into a
-/// temporary folder renamed at the end); `quiet` silences its progress lines, not its errors.
-/// Returns false (with a warning on stderr) when /usr/bin/python3 or matplotlib is missing or
-/// the script fails.
-bool make_figures(const std::filesystem::path& results_dir,
-                  const std::filesystem::path& shown_as = {}, bool quiet = false);
-
-/// Runs tools/campaign_report.py on a campaign folder: DIR/report/ (tables.md, tables.tex,
-/// summary.csv, the figures) and DIR/report.html. Returns false (with a warning on stderr) when
-/// /usr/bin/python3 is missing or the script fails; `quiet` as for make_figures().
-bool make_campaign_report(const std::filesystem::path& campaign_dir, bool quiet = false);
 
 }  // namespace wayguide::app

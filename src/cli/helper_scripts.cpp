@@ -1,11 +1,11 @@
-#include "wayguide/app/helper_scripts.hpp"
+#include "helper_scripts.hpp"
 
 #include <system_error>
 
 #include "wayguide/config/messages.hpp"
 #include "wayguide/config/subprocess.hpp"
 
-namespace wayguide::app {
+namespace wayguide::cli {
 
 std::filesystem::path helper_script(const std::string& name) {
   namespace fs = std::filesystem;
@@ -48,4 +48,16 @@ bool run_plotting_script(const std::string& name, const std::vector<std::string>
   return true;
 }
 
-}  // namespace wayguide::app
+bool make_figures(const std::filesystem::path& results_dir, const std::filesystem::path& shown_as,
+                  bool quiet) {
+  std::vector<std::string> args = {results_dir.string()};
+  if (!shown_as.empty()) args.insert(args.end(), {"--shown-as", shown_as.string()});
+  return run_plotting_script("plot_run.py", args, "the CSV and JSON results", quiet);
+}
+
+bool make_campaign_report(const std::filesystem::path& campaign_dir, bool quiet) {
+  return run_plotting_script("campaign_report.py", {campaign_dir.string()},
+                             "the CSV and JSON results", quiet);
+}
+
+}  // namespace wayguide::cli
