@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/campaign_shards.hpp"
+#include "wayguide/config/subprocess.hpp"
 
 namespace {
 
@@ -89,7 +90,8 @@ void BM_CampaignMpcWorkers(benchmark::State& state) {
   for (auto _ : state) {
     const auto summary = jobs == 1 ? wayguide::app::run_campaign(campaign, registry, options)
                                    : wayguide::app::run_campaign_in_processes(
-                                         campaign, WAYGUIDE_BINARY, {}, jobs, options);
+                                         campaign, WAYGUIDE_BINARY, {}, jobs, options,
+                                         wayguide::config::run_program);
     benchmark::DoNotOptimize(summary.failed);
   }
   if (jobs > 1 && fs::exists(dir / "j1" / "runs.csv") &&

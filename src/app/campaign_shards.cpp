@@ -18,14 +18,12 @@
 #include "wayguide/config/atomic_file.hpp"
 #include "wayguide/config/csv.hpp"
 #include "wayguide/config/hash.hpp"
-#include "wayguide/config/subprocess.hpp"
 
 namespace wayguide::app {
 
 using config::fnv1a_hex;
 
 using config::ensure_writable_directory;
-using config::run_program;
 using config::SpawnOptions;
 using config::write_file_atomically;
 using scenario::GuidanceRegistry;
@@ -341,7 +339,8 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
 
 CampaignSummary run_campaign_in_processes(const Campaign& campaign, const fs::path& program,
                                           const std::vector<std::string>& arguments,
-                                          unsigned processes, const CampaignOptions& options) {
+                                          unsigned processes, const CampaignOptions& options,
+                                          const WorkerLauncher& launch) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = std::max<std::size_t>(
       1, std::min<std::size_t>(processes, std::max<std::size_t>(campaign.runs.size(), 1)));
@@ -384,7 +383,7 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, const fs::pa
           SpawnOptions spawn;
           spawn.stderr_file = dirs[k] / "log.txt";
           spawn.stdout_file = dirs[k] / "stdout.txt";
-          status[k] = run_program(argvs[k], spawn);
+          status[k] = launch(argvs[k], spawn);
         } catch (const std::exception& e) {
           errors[k] = e.what();
           status[k] = -1;

@@ -17,6 +17,7 @@
 #include "helper_scripts.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/campaign_shards.hpp"
+#include "wayguide/config/subprocess.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -120,7 +121,7 @@ int run(const CampaignArgs& args, const Plugins& plugins) {
     std::vector<std::string> selection;
     if (args.quick) selection.emplace_back("--quick");
     s = app::run_campaign_in_processes(campaign, std::filesystem::read_symlink("/proc/self/exe"),
-                                       selection, options.threads, options);
+                                       selection, options.threads, options, config::run_program);
   } else {
     s = app::run_campaign(campaign, registry, options);
   }

@@ -11,10 +11,12 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "wayguide/app/campaign.hpp"
+#include "wayguide/config/subprocess.hpp"
 
 namespace wayguide::app {
 
@@ -61,8 +63,14 @@ struct MergeSummary {
 MergeSummary merge_campaign_shards(const std::vector<std::filesystem::path>& dirs,
                                    const std::filesystem::path& out);
 
+/// Starts one worker process, `argv` with its stderr and stdout in the files of `spawn`, waits
+/// for it and returns its exit status (as config::run_program does); throws when it cannot start.
+using WorkerLauncher =
+    std::function<int(const std::vector<std::string>& argv, const config::SpawnOptions& spawn)>;
+
 /// Flies `campaign` in `processes` child processes, each `program campaign FILE ARGS --shard k/N
-/// -j 1` into DIR/.workers/shard-k-of-N (their stderr in log.txt there), then merges them into
+/// -j 1` started by `launch` (from as many threads at once) into DIR/.workers/shard-k-of-N
+/// (their stderr in log.txt there), then merges them into
 /// options.out_dir and removes DIR/.workers. `arguments` are the campaign command's options
 /// that select the runs (e.g. --quick); options.resume resumes the workers' folders, seeded with
 /// DIR's runs.csv, timing.csv and journal.csv of an earlier attempt. Results are byte-identical
@@ -71,6 +79,7 @@ MergeSummary merge_campaign_shards(const std::vector<std::filesystem::path>& dir
 CampaignSummary run_campaign_in_processes(const Campaign& campaign,
                                           const std::filesystem::path& program,
                                           const std::vector<std::string>& arguments,
-                                          unsigned processes, const CampaignOptions& options);
+                                          unsigned processes, const CampaignOptions& options,
+                                          const WorkerLauncher& launch);
 
 }  // namespace wayguide::app
