@@ -10,10 +10,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "campaign_workers.hpp"
 #include "commands.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/campaign_shards.hpp"
-#include "wayguide/config/subprocess.hpp"
 
 namespace {
 
@@ -88,10 +88,11 @@ void BM_CampaignMpcWorkers(benchmark::State& state) {
   options.progress = wayguide::app::CampaignOptions::Progress::Never;
   options.write_trajectories = false;
   for (auto _ : state) {
-    const auto summary = jobs == 1 ? wayguide::app::run_campaign(campaign, registry, options)
-                                   : wayguide::app::run_campaign_in_processes(
-                                         campaign, WAYGUIDE_BINARY, {}, jobs, options,
-                                         wayguide::config::run_program);
+    const auto summary = jobs == 1
+                             ? wayguide::app::run_campaign(campaign, registry, options)
+                             : wayguide::app::run_campaign_in_processes(
+                                   campaign, jobs, options,
+                                   wayguide::cli::campaign_worker_launcher(WAYGUIDE_BINARY, {}));
     benchmark::DoNotOptimize(summary.failed);
   }
   if (jobs > 1 && fs::exists(dir / "j1" / "runs.csv") &&

@@ -337,9 +337,8 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
   return summary;
 }
 
-CampaignSummary run_campaign_in_processes(const Campaign& campaign, const fs::path& program,
-                                          const std::vector<std::string>& arguments,
-                                          unsigned processes, const CampaignOptions& options,
+CampaignSummary run_campaign_in_processes(const Campaign& campaign, unsigned processes,
+                                          const CampaignOptions& options,
                                           const WorkerLauncher& launch) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = std::max<std::size_t>(
@@ -350,7 +349,7 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, const fs::pa
   ensure_writable_directory(workers);
 
   std::vector<fs::path> dirs;
-  std::vector<std::vector<std::string>> argvs;
+  std::vector<WorkerJob> jobs;
   for (std::size_t k = 1; k <= n; ++k) {
     const fs::path dir = workers / fmt::format("shard-{}-of-{}", k, n);
     ensure_writable_directory(dir);
@@ -359,17 +358,15 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, const fs::pa
       for (const char* name : {"runs.csv", "timing.csv", "journal.csv"})
         if (fs::exists(out / name)) write_file_atomically(dir / name, read_text(out / name));
     }
-    std::vector<std::string> argv = {program.string(), "campaign", campaign.file};
-    argv.insert(argv.end(), arguments.begin(), arguments.end());
-    for (const std::string& a :
-         {std::string("--shard"), shard_text(k, n), std::string("-j"), std::string("1"),
-          std::string("--parallel"), std::string("threads"), std::string("--progress"),
-          std::string("never"), std::string("-o"), dir.string()})
-      argv.push_back(a);
-    if (options.resume) argv.emplace_back("--resume");
-    if (!options.write_trajectories) argv.emplace_back("--no-trajectories");
+    WorkerJob job;
+    job.campaign_file = campaign.file;
+    job.index = k;
+    job.count = n;
+    job.out_dir = dir;
+    job.resume = options.resume;
+    job.write_trajectories = options.write_trajectories;
     dirs.push_back(dir);
-    argvs.push_back(std::move(argv));
+    jobs.push_back(std::move(job));
   }
 
   // One thread per child, each only waiting for it.
@@ -383,7 +380,7 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, const fs::pa
           SpawnOptions spawn;
           spawn.stderr_file = dirs[k] / "log.txt";
           spawn.stdout_file = dirs[k] / "stdout.txt";
-          status[k] = launch(argvs[k], spawn);
+          status[k] = launch(jobs[k], spawn);
         } catch (const std::exception& e) {
           errors[k] = e.what();
           status[k] = -1;
@@ -393,13 +390,13 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, const fs::pa
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (!errors[k].empty())
-      throw std::runtime_error(fmt::format("worker {}: cannot start {}: {}", shard_text(k + 1, n),
-                                           program.string(), errors[k]));
+      throw std::runtime_error(
+          fmt::format("worker {}: cannot start: {}", shard_text(k + 1, n), errors[k]));
     if (status[k] != 0)
       throw std::runtime_error(fmt::format(
-          "worker {} ({} campaign ... --shard {}) ended with status {}; its folder {} is kept "
-          "(rerun with --resume); the end of its log:{}",
-          shard_text(k + 1, n), program.string(), shard_text(k + 1, n), status[k], dirs[k].string(),
+          "worker {} (shard {} of the campaign) ended with status {}; its folder {} is kept, and "
+          "resuming the campaign flies only what it lacks; the end of its log:{}",
+          shard_text(k + 1, n), shard_text(k + 1, n), status[k], dirs[k].string(),
           log_tail(dirs[k] / "log.txt")));
   }
 

@@ -242,7 +242,7 @@ std::string TimeseriesFileWriter::units_json() const { return layout_.units_json
 
 TimeseriesFileWriter::TimeseriesFileWriter(const std::filesystem::path& path, std::size_t log_every)
     : log_every_(log_every) {
-  if (log_every == 0) throw std::invalid_argument("--log-every must be >= 1, got 0");
+  if (log_every == 0) throw std::invalid_argument("log_every must be >= 1, got 0");
   file_ = std::make_unique<StreamedFile>(path);
 }
 

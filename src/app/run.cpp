@@ -106,7 +106,7 @@ std::vector<SummaryRow> run_and_write(const Scenario& scenario,
                                       const std::vector<std::string>& guidance,
                                       const GuidanceRegistry& registry, const RunOptions& options) {
   if (guidance.empty()) throw ConfigError("no guidance law to run");
-  if (options.log_every == 0) throw ConfigError("--log-every must be >= 1, got 0");
+  if (options.log_every == 0) throw ConfigError("log_every must be >= 1, got 0");
   // Everything that can be wrong with the input is found before the first flight.
   for (const std::string& name : guidance) (void)build_guidance(scenario, name, registry);
   // The outputs are written into a fresh folder beside the target and put in its place when all

@@ -13,11 +13,11 @@
 #include <thread>
 #include <vector>
 
+#include "campaign_workers.hpp"
 #include "commands.hpp"
 #include "helper_scripts.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/campaign_shards.hpp"
-#include "wayguide/config/subprocess.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -120,8 +120,9 @@ int run(const CampaignArgs& args, const Plugins& plugins) {
   } else if (processes) {
     std::vector<std::string> selection;
     if (args.quick) selection.emplace_back("--quick");
-    s = app::run_campaign_in_processes(campaign, std::filesystem::read_symlink("/proc/self/exe"),
-                                       selection, options.threads, options, config::run_program);
+    s = app::run_campaign_in_processes(
+        campaign, options.threads, options,
+        campaign_worker_launcher(std::filesystem::read_symlink("/proc/self/exe"), selection));
   } else {
     s = app::run_campaign(campaign, registry, options);
   }

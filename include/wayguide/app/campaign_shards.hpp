@@ -63,23 +63,30 @@ struct MergeSummary {
 MergeSummary merge_campaign_shards(const std::vector<std::filesystem::path>& dirs,
                                    const std::filesystem::path& out);
 
-/// Starts one worker process, `argv` with its stderr and stdout in the files of `spawn`, waits
-/// for it and returns its exit status (as config::run_program does); throws when it cannot start.
-using WorkerLauncher =
-    std::function<int(const std::vector<std::string>& argv, const config::SpawnOptions& spawn)>;
+/// One worker process's share of a campaign: shard `index`/`count` of `campaign_file`, flown on
+/// one thread without progress into `out_dir`; `resume` keeps the rows already there.
+struct WorkerJob {
+  std::string campaign_file;
+  std::size_t index = 1;
+  std::size_t count = 1;
+  std::filesystem::path out_dir;
+  bool resume = false;
+  bool write_trajectories = true;
+};
 
-/// Flies `campaign` in `processes` child processes, each `program campaign FILE ARGS --shard k/N
-/// -j 1` started by `launch` (from as many threads at once) into DIR/.workers/shard-k-of-N
-/// (their stderr in log.txt there), then merges them into
-/// options.out_dir and removes DIR/.workers. `arguments` are the campaign command's options
-/// that select the runs (e.g. --quick); options.resume resumes the workers' folders, seeded with
-/// DIR's runs.csv, timing.csv and journal.csv of an earlier attempt. Results are byte-identical
-/// to run_campaign's for any number of processes. Throws std::runtime_error naming a worker that
-/// fails, with the end of its log.
-CampaignSummary run_campaign_in_processes(const Campaign& campaign,
-                                          const std::filesystem::path& program,
-                                          const std::vector<std::string>& arguments,
-                                          unsigned processes, const CampaignOptions& options,
+/// Starts the worker for `job`, its stderr and stdout in the files of `spawn`, waits for it and
+/// returns its exit status (as config::run_program does); throws when it cannot start. The
+/// command gives one that starts itself (`wayguide campaign FILE --shard K/N ...`).
+using WorkerLauncher = std::function<int(const WorkerJob& job, const config::SpawnOptions& spawn)>;
+
+/// Flies `campaign` in `processes` child processes, each flying one shard (WorkerJob), started by
+/// `launch` (from as many threads at once) into DIR/.workers/shard-k-of-N (their stderr in
+/// log.txt there), then merges them into options.out_dir and removes DIR/.workers.
+/// options.resume resumes the workers' folders, seeded with DIR's runs.csv, timing.csv and
+/// journal.csv of an earlier attempt. Results are byte-identical to run_campaign's for any number
+/// of processes. Throws std::runtime_error naming a worker that fails, with the end of its log.
+CampaignSummary run_campaign_in_processes(const Campaign& campaign, unsigned processes,
+                                          const CampaignOptions& options,
                                           const WorkerLauncher& launch);
 
 }  // namespace wayguide::app
