@@ -57,8 +57,8 @@ FlightRecord resample(const FlightRecord& record, double step) {
     msg << record.source << ": resampling " << record.duration() << " s at a step of " << step
         << " s would make " << samples << " samples from " << record.size()
         << " (more than 16 times as many): the time stamps span far more than the samples do (a "
-           "time stamp far in the future, or a long gap); choose a time window (--window) or a "
-           "step (--step)";
+           "time stamp far in the future, or a long gap); choose a time window or a coarser "
+           "step";
     throw LogError(msg.str());
   }
   const auto n = static_cast<Eigen::Index>(samples);

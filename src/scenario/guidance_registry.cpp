@@ -92,7 +92,7 @@ Eigen::Vector3d kappa0_from_rho(YamlMap& p, const GuidanceContext& ctx) {
         "kappa0_from_rho",
         fmt::format("kappa(0) = ({:.4g}, {:.4g}, {:.4g}) from {} (margin {}) is implausible: {}; "
                     "a bound this large is usually sensor noise left in the identified "
-                    "disturbance (identify with a lower --disturbance-cutoff, or give "
+                    "disturbance (identify with a lower disturbance cutoff, or give "
                     "kappa0_from_rho.rho)",
                     kappa[0], kappa[1], kappa[2], source, margin, why));
   };
