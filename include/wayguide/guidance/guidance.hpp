@@ -47,10 +47,10 @@ struct GuidanceInput {
 /// with a `gain_family` is an adaptive gain: the summaries report its final value, how many
 /// gains end at their `cap` and how long any sat there.
 struct SignalInfo {
-  std::string name;         ///< column name, e.g. "kappa1"; unique within a law
-  std::string unit;         ///< e.g. "m/s^2"; "1" for a count or flag
-  std::string doc;          ///< what it is, e.g. "switching gain κ1 of the x–y channel"
-  std::string gain_family;  ///< "kappa", "alpha", ...: an adaptive gain; empty otherwise
+  std::string name{};         ///< column name, e.g. "kappa1"; unique within a law
+  std::string unit{};         ///< e.g. "m/s^2"; "1" for a count or flag
+  std::string doc{};          ///< what it is, e.g. "switching gain κ1 of the x–y channel"
+  std::string gain_family{};  ///< "kappa", "alpha", ...: an adaptive gain; empty otherwise
   double cap = std::numeric_limits<double>::infinity();  ///< an adaptive gain's ceiling
 };
 

@@ -73,8 +73,8 @@ class SuperTwistingGuidance final : public Guidance {
   SuperTwistingParams params_;
   ReducedModelGains model_;
   std::string name_;
-  std::vector<SignalInfo> signals_;
   GlobalSlidingSurface surface_;
+  std::vector<SignalInfo> signals_;
   Eigen::Vector4d v_ = Eigen::Vector4d::Zero();  ///< integral terms v_j
   Eigen::Vector3d alpha_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d alpha_peak_ = Eigen::Vector3d::Zero();
