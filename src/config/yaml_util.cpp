@@ -308,11 +308,16 @@ std::string YamlMap::string(const std::string& key, const std::string& fallback)
 
 std::string YamlMap::choice(const std::string& key, const std::string& fallback,
                             std::initializer_list<const char*> allowed) {
+  return choice(key, fallback, std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+std::string YamlMap::choice(const std::string& key, const std::string& fallback,
+                            const std::vector<std::string>& allowed) {
   std::string s = string(key, fallback);
-  for (const char* a : allowed)
+  for (const std::string& a : allowed)
     if (s == a) return s;
   std::string list;
-  for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+  for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
   fail(key, "must be one of " + list + ", got '" + s + "'");
 }
 

@@ -2,30 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
 
 namespace wayguide {
-namespace {
 
-void require_positive_gain(const char* name, const Vector3& k) {
-  for (int i = 0; i < 3; ++i) {
-    if (!(std::isfinite(k[i]) && k[i] > 0.0)) {
-      std::ostringstream msg;
-      msg << "inner_loop." << name << "(" << i + 1 << "," << i + 1 << ") must be > 0, got " << k[i];
-      throw std::invalid_argument(msg.str());
-    }
-  }
-}
-
-}  // namespace
-
-void InnerLoopGains::validate() const {
-  require_positive_gain("K1", K1);
-  require_positive_gain("K2", K2);
-  require_positive_gain("K3", K3);
-  require_positive_gain("K4", K4);
-}
+void InnerLoopGains::validate() const { validate_fields(*this, "inner_loop"); }
 
 CascadedInnerLoop::CascadedInnerLoop(const VehicleParams& vehicle, const InnerLoopGains& gains)
     : vehicle_((vehicle.validate(), vehicle)),

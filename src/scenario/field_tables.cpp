@@ -1,5 +1,6 @@
 #include "wayguide/scenario/field_tables.hpp"
 
+#include "wayguide/control/inner_loop.hpp"
 #include "wayguide/vehicle/params.hpp"
 
 namespace wayguide::scenario {
@@ -9,6 +10,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
   // A struct joins here once it has visit_fields (and its hand-written reader is gone).
   return {
       {"vehicle", field_rows<VehicleParams>("vehicle.")},
+      {"inner_loop", field_rows<InnerLoopGains>("inner_loop.")},
   };
 }
 

@@ -45,13 +45,7 @@ VehicleParams read_vehicle(YamlMap map) {
 
 InnerLoopGains read_inner_loop(YamlMap map) {
   InnerLoopGains g;
-  g.K1 = map.positive_vector("K1", g.K1, 3);
-  g.K2 = map.positive_vector("K2", g.K2, 3);
-  g.K3 = map.positive_vector("K3", g.K3, 3);
-  g.K4 = map.positive_vector("K4", g.K4, 3);
-  g.thrust_mode = map.choice("thrust", "norm", {"norm", "projection"}) == "norm"
-                      ? ThrustMode::Norm
-                      : ThrustMode::Projection;
+  config::read_fields(map, g);  // its field list: every key, rule and default
   map.finish();
   return g;
 }

@@ -82,6 +82,15 @@ TEST(Scenario, RejectsANonPositiveGain) {
                R"(inner_loop\.K3: entry 1 must be > 0, got 0)");
 }
 
+TEST(Scenario, ReadsTheThrustModeAndRejectsAnUnknownOne) {
+  EXPECT_EQ(parse_scenario(edited("thrust: norm", "thrust: projection"), "ok.yaml")
+                .sim.inner_loop.thrust_mode,
+            ThrustMode::Projection);
+  expect_error(
+      edited("thrust: norm", "thrust: both"),
+      R"(^bad\.yaml:\d+: inner_loop\.thrust: must be one of norm, projection, got 'both')");
+}
+
 TEST(Scenario, RejectsAnEmptyWaypointList) {
   std::string text = paper_text();
   const auto start = text.find("  list:");

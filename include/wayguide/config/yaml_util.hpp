@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace wayguide::config {
 
@@ -33,6 +34,8 @@ class YamlMap {
   std::string string(const std::string& key, const std::string& fallback);
   std::string choice(const std::string& key, const std::string& fallback,
                      std::initializer_list<const char*> allowed);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& allowed);
   std::uint64_t unsigned_integer(const std::string& key, std::uint64_t fallback);
   /// A list of exactly `n` numbers (or one number, repeated).
   Eigen::VectorXd vector(const std::string& key, const Eigen::VectorXd& fallback, int n);

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "wayguide/fields.hpp"
 #include "wayguide/vehicle/mixer.hpp"
 #include "wayguide/vehicle/params.hpp"
 #include "wayguide/vehicle/state.hpp"
@@ -32,6 +33,25 @@ struct InnerLoopGains {
   Vector3 K3{3.0, 3.0, 3.0};    ///< position stiffness, 1/s²
   Vector3 K4{4.5, 4.5, 4.5};    ///< position damping, 1/s
   ThrustMode thrust_mode = ThrustMode::Norm;
+
+  /// The fields, once (wayguide/fields.hpp): file keys, units, rules and meanings, from which
+  /// validate(), the scenario reader and the table in docs/scenarios.md follow. The gains are
+  /// diagonal matrices: a message names entry i as "(i+1,i+1)".
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    static const FieldChoices<ThrustMode> thrust_modes = {{"norm", ThrustMode::Norm},
+                                                          {"projection", ThrustMode::Projection}};
+    v.field({"K1", "1/s²", "attitude stiffness of eq. (4), diagonal", FieldRule::Positive, true},
+            self.K1);
+    v.field({"K2", "1/s", "attitude damping of eq. (4), diagonal", FieldRule::Positive, true},
+            self.K2);
+    v.field({"K3", "1/s²", "position stiffness of eq. (5), diagonal", FieldRule::Positive, true},
+            self.K3);
+    v.field({"K4", "1/s", "position damping of eq. (5), diagonal", FieldRule::Positive, true},
+            self.K4);
+    v.choice({"thrust", "", "`norm`: T = ‖f̄‖; `projection`: T = f̄·z_b"}, self.thrust_mode,
+             thrust_modes);
+  }
 
   /// Throws std::invalid_argument naming the gain and the bad value.
   void validate() const;
