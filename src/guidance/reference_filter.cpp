@@ -14,11 +14,8 @@ bool ReferenceFilterParams::limited() const {
 }
 
 void ReferenceFilterParams::validate() const {
-  if (!(std::isfinite(pole) && pole > 0.0)) {
-    std::ostringstream msg;
-    msg << "reference.pole must be > 0, got " << pole;
-    throw std::invalid_argument(msg.str());
-  }
+  validate_fields(*this, "reference");
+  // The limits: each > 0 and, when one is finite, all finite.
   const std::pair<const char*, double> limits[] = {
       {"max_speed", max_speed}, {"max_acceleration", max_acceleration}, {"max_jerk", max_jerk}};
   for (const auto& [key, value] : limits) {

@@ -1,16 +1,18 @@
 #include "wayguide/scenario/field_tables.hpp"
 
 #include "wayguide/control/inner_loop.hpp"
+#include "wayguide/guidance/reference_filter.hpp"
 #include "wayguide/vehicle/params.hpp"
 
 namespace wayguide::scenario {
 
 std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_field_tables() {
   using config::field_rows;
-  // A struct joins here once it has visit_fields (and its hand-written reader is gone).
+  // A struct joins here once it has visit_fields and its section is read through them.
   return {
       {"vehicle", field_rows<VehicleParams>("vehicle.")},
       {"inner_loop", field_rows<InnerLoopGains>("inner_loop.")},
+      {"reference", field_rows<ReferenceFilterParams>("reference.")},
   };
 }
 

@@ -304,7 +304,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   sc.sim.inner_loop = read_inner_loop(top.map("inner_loop"));
   {
     YamlMap r = top.map("reference");
-    sc.sim.reference.pole = r.positive("pole", 1.0);
+    config::read_fields(r, sc.sim.reference);  // the pole
     // Limits are given together; one given, the others take these defaults.
     if (r.has("max_speed") || r.has("max_acceleration") || r.has("max_jerk")) {
       sc.sim.reference.max_speed = r.positive("max_speed", kDefaultMaxSpeed);

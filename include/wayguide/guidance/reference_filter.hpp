@@ -16,6 +16,8 @@
 #include <array>
 #include <limits>
 
+#include "wayguide/fields.hpp"
+
 namespace wayguide {
 
 /// η and its first two derivatives for the four channels (x, y, z, heading).
@@ -32,6 +34,17 @@ struct ReferenceFilterParams {
   double max_speed = std::numeric_limits<double>::infinity();
   double max_acceleration = std::numeric_limits<double>::infinity();
   double max_jerk = std::numeric_limits<double>::infinity();
+
+  /// The fields, once (wayguide/fields.hpp), from which validate(), the scenario reader and the
+  /// table in docs/scenarios.md follow. The pole only: the limits are infinite unless given and
+  /// are given together, which no FieldRule says, so validate() and the scenario reader check
+  /// them by hand.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"pole", "rad/s", "p: the reference filter's triple pole", FieldRule::Positive},
+            self.pole);
+  }
+
   bool limited() const;
   /// Throws std::invalid_argument naming the key (reference.pole, reference.max_speed, ...).
   void validate() const;
