@@ -6,18 +6,7 @@
 
 namespace wayguide {
 
-void SupervisorParams::validate() const {
-  if (!(std::isfinite(acceptance_radius) && acceptance_radius > 0.0)) {
-    std::ostringstream msg;
-    msg << "waypoints.acceptance_radius must be > 0, got " << acceptance_radius;
-    throw std::invalid_argument(msg.str());
-  }
-  if (!(std::isfinite(heading_tolerance) && heading_tolerance > 0.0)) {
-    std::ostringstream msg;
-    msg << "waypoints.heading_tolerance must be > 0, got " << heading_tolerance;
-    throw std::invalid_argument(msg.str());
-  }
-}
+void SupervisorParams::validate() const { validate_fields(*this, "waypoints"); }
 
 WaypointSupervisor::WaypointSupervisor(std::vector<Waypoint> waypoints,
                                        const SupervisorParams& params)

@@ -2,6 +2,7 @@
 
 #include "wayguide/control/inner_loop.hpp"
 #include "wayguide/guidance/reference_filter.hpp"
+#include "wayguide/guidance/waypoint_supervisor.hpp"
 #include "wayguide/vehicle/params.hpp"
 
 namespace wayguide::scenario {
@@ -13,6 +14,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"vehicle", field_rows<VehicleParams>("vehicle.")},
       {"inner_loop", field_rows<InnerLoopGains>("inner_loop.")},
       {"reference", field_rows<ReferenceFilterParams>("reference.")},
+      {"waypoints", field_rows<SupervisorParams>("waypoints.")},
   };
 }
 

@@ -320,8 +320,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   }
   {
     YamlMap w = top.map("waypoints");
-    sc.sim.supervisor.acceptance_radius = w.positive("acceptance_radius", 0.10);
-    sc.sim.supervisor.heading_tolerance = w.positive("heading_tolerance", 0.05);
+    config::read_fields(w, sc.sim.supervisor);  // acceptance_radius, heading_tolerance
     sc.sim.waypoints = read_waypoint_list(w, "list", sc.limits.max_waypoints);
     const bool has_places = root[kPlacesSection.key].IsDefined();
     if (w.has("from_mission")) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "wayguide/fields.hpp"
 #include "wayguide/math/rotation.hpp"
 
 namespace wayguide {
@@ -25,6 +26,20 @@ struct Waypoint {
 struct SupervisorParams {
   double acceptance_radius = 0.10;  ///< m
   double heading_tolerance = 0.05;  ///< rad
+
+  /// The fields, once (wayguide/fields.hpp): file keys, units, rules and meanings, from which
+  /// validate(), the scenario reader and the table in docs/scenarios.md follow.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"acceptance_radius", "m",
+             "a waypoint is reached with the vehicle within this distance", FieldRule::Positive},
+            self.acceptance_radius);
+    v.field({"heading_tolerance", "rad", "and with its heading within this of the waypoint's",
+             FieldRule::Positive},
+            self.heading_tolerance);
+  }
+
+  /// Throws std::invalid_argument naming the key (waypoints.acceptance_radius, ...).
   void validate() const;
 };
 
