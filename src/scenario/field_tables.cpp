@@ -3,6 +3,7 @@
 #include "wayguide/control/inner_loop.hpp"
 #include "wayguide/guidance/reference_filter.hpp"
 #include "wayguide/guidance/waypoint_supervisor.hpp"
+#include "wayguide/sim/simulator.hpp"
 #include "wayguide/vehicle/params.hpp"
 
 namespace wayguide::scenario {
@@ -11,6 +12,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
   using config::field_rows;
   // A struct joins here once it has visit_fields and its section is read through them.
   return {
+      {"divergence", field_rows<DivergenceParams>("divergence.")},
       {"vehicle", field_rows<VehicleParams>("vehicle.")},
       {"inner_loop", field_rows<InnerLoopGains>("inner_loop.")},
       {"reference", field_rows<ReferenceFilterParams>("reference.")},

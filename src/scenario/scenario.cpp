@@ -277,13 +277,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     if (sc.sim.step > 0.1) s.fail("step", "must be <= 0.1 s for the inner loops to be stable");
     check_step_count(s, sc.sim.end, sc.sim.step, sc.limits.max_steps);
     YamlMap d = top.map("divergence");
-    sc.sim.divergence.max_tracking_error =
-        d.positive("max_tracking_error", sc.sim.divergence.max_tracking_error);
-    sc.sim.divergence.max_tilt = d.positive("max_tilt", sc.sim.divergence.max_tilt);
-    sc.sim.divergence.max_fallback_fraction =
-        d.nonnegative("max_fallback_fraction", sc.sim.divergence.max_fallback_fraction);
-    if (sc.sim.divergence.max_fallback_fraction > 1.0)
-      d.fail("max_fallback_fraction", "must be in [0, 1]");
+    config::read_fields(d, sc.sim.divergence);  // its field list: every key, rule and default
     d.finish();
     // A start beyond a divergence bound would end the flight at its first step.
     if (!(sc.sim.initial_position_offset.norm() < sc.sim.divergence.max_tracking_error))

@@ -102,14 +102,7 @@ void SimulationConfig::validate() const {
   if (end.mode == EndCondition::Mode::AfterLastWaypoint &&
       (!positive(end.time_limit) || !(std::isfinite(end.hold_time) && end.hold_time >= 0.0)))
     fail("simulation.time_limit must be > 0 and simulation.hold_time >= 0");
-  if (!positive(divergence.max_tracking_error)) fail("divergence.max_tracking_error must be > 0");
-  if (!positive(divergence.max_tilt)) fail("divergence.max_tilt must be > 0");
-  if (!(divergence.max_fallback_fraction >= 0.0 && divergence.max_fallback_fraction <= 1.0)) {
-    std::ostringstream msg;
-    msg << "divergence.max_fallback_fraction must be in [0, 1], got "
-        << divergence.max_fallback_fraction;
-    fail(msg.str());
-  }
+  validate_fields(divergence, "divergence");
   // A flight that starts beyond a divergence bound would end at its first step.
   if (!(initial_position_offset.norm() < divergence.max_tracking_error)) {
     std::ostringstream msg;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "wayguide/control/inner_loop.hpp"
+#include "wayguide/fields.hpp"
 #include "wayguide/guidance/guidance.hpp"
 #include "wayguide/sim/environment.hpp"
 #include "wayguide/sim/metrics.hpp"
@@ -52,6 +53,23 @@ struct DivergenceParams {
   /// A run that ends completed or timed out is reported degraded instead when its guidance fell
   /// back on more than this fraction of its solver decisions (Guidance::health()), in [0, 1].
   double max_fallback_fraction = 0.5;
+
+  /// The fields, once (wayguide/fields.hpp): file keys, units, rules and meanings, from which
+  /// SimulationConfig::validate(), the scenario reader and the table in docs/scenarios.md follow.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"max_tracking_error", "m", "`‖r − η_{1:3}‖` past this ends the run `diverged`",
+             FieldRule::Positive},
+            self.max_tracking_error);
+    v.field({"max_tilt", "rad", "the same for the angle between z_b and z_g", FieldRule::Positive},
+            self.max_tilt);
+    v.field({"max_fallback_fraction", "",
+             "a run that would end `completed` or `timed_out` ends `degraded` when its "
+             "guidance's solver (the MPC's Ipopt) fell back on more than this fraction of its "
+             "decisions; laws without a solver are never degraded",
+             FieldRule::Fraction},
+            self.max_fallback_fraction);
+  }
 };
 
 /// What the guidance sees: the true state, or a corrupted one (noise, delay).
