@@ -229,11 +229,7 @@ void fly_mission_file(Scenario& sc, YamlMap& w, bool end_given, bool time_limit_
 
 MeasurementParams read_measurement(YamlMap m) {
   MeasurementParams p;
-  p.position_noise = m.nonnegative("position_noise", p.position_noise);
-  p.velocity_noise = m.nonnegative("velocity_noise", p.velocity_noise);
-  p.heading_noise = m.nonnegative("heading_noise", p.heading_noise);
-  p.heading_rate_noise = m.nonnegative("heading_rate_noise", p.heading_rate_noise);
-  p.delay = m.nonnegative("delay", p.delay);
+  config::read_fields(m, p);  // its field list: every key, rule and default
   m.finish();
   return p;
 }

@@ -1,30 +1,10 @@
 #include "wayguide/sim/measurement.hpp"
 
-#include <cmath>
-#include <sstream>
-#include <stdexcept>
-
 #include "wayguide/math/rotation.hpp"
 
 namespace wayguide {
 
-void MeasurementParams::validate() const {
-  const struct {
-    const char* name;
-    double value;
-  } fields[] = {{"measurement.position_noise", position_noise},
-                {"measurement.velocity_noise", velocity_noise},
-                {"measurement.heading_noise", heading_noise},
-                {"measurement.heading_rate_noise", heading_rate_noise},
-                {"measurement.delay", delay}};
-  for (const auto& f : fields) {
-    if (!(std::isfinite(f.value) && f.value >= 0.0)) {
-      std::ostringstream msg;
-      msg << f.name << " must be >= 0, got " << f.value;
-      throw std::invalid_argument(msg.str());
-    }
-  }
-}
+void MeasurementParams::validate() const { validate_fields(*this, "measurement"); }
 
 bool MeasurementParams::ideal() const {
   return position_noise == 0.0 && velocity_noise == 0.0 && heading_noise == 0.0 &&

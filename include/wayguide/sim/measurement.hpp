@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 
+#include "wayguide/fields.hpp"
 #include "wayguide/sim/random.hpp"
 #include "wayguide/sim/simulator.hpp"
 
@@ -21,6 +22,26 @@ struct MeasurementParams {
   double heading_noise = 0.0;       ///< σ of ψ, rad
   double heading_rate_noise = 0.0;  ///< σ of ψ̇, rad/s
   double delay = 0.0;  ///< s; rounded to whole guidance steps by when measure() is called
+
+  /// The fields, once (wayguide/fields.hpp): file keys, units, rules and meanings, from which
+  /// validate(), the scenario and campaign readers and the table in docs/scenarios.md follow.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"position_noise", "m", "σ of the noise on each position component",
+             FieldRule::NonNegative},
+            self.position_noise);
+    v.field({"velocity_noise", "m/s", "σ of the noise on each velocity component",
+             FieldRule::NonNegative},
+            self.velocity_noise);
+    v.field({"heading_noise", "rad", "σ of the noise on ψ", FieldRule::NonNegative},
+            self.heading_noise);
+    v.field({"heading_rate_noise", "rad/s", "σ of the noise on ψ̇", FieldRule::NonNegative},
+            self.heading_rate_noise);
+    v.field({"delay", "s",
+             "the guidance at t sees the newest sample taken at or before t − delay (whole steps)",
+             FieldRule::NonNegative},
+            self.delay);
+  }
 
   /// Throws std::invalid_argument naming the field and the bad value.
   void validate() const;
