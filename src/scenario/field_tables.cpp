@@ -3,6 +3,7 @@
 #include "wayguide/control/inner_loop.hpp"
 #include "wayguide/guidance/reference_filter.hpp"
 #include "wayguide/guidance/waypoint_supervisor.hpp"
+#include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/measurement.hpp"
 #include "wayguide/sim/simulator.hpp"
 #include "wayguide/vehicle/params.hpp"
@@ -19,6 +20,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"reference", field_rows<ReferenceFilterParams>("reference.")},
       {"waypoints", field_rows<SupervisorParams>("waypoints.")},
       {"measurement", field_rows<MeasurementParams>("measurement.")},
+      {"limits", field_rows<ScenarioLimits>("limits.")},
   };
 }
 

@@ -43,11 +43,14 @@ VehicleParams read_vehicle(YamlMap map) {
   return v;
 }
 
-InnerLoopGains read_inner_loop(YamlMap map) {
-  InnerLoopGains g;
-  config::read_fields(map, g);  // its field list: every key, rule and default
+// A section that is one parameter struct, read through its field list (every key, rule and
+// default); a key the list does not name is an error.
+template <class T>
+T read_section(YamlMap map) {
+  T value;
+  config::read_fields(map, value);
   map.finish();
-  return g;
+  return value;
 }
 
 std::vector<Waypoint> read_waypoint_list(YamlMap& map, const std::string& key,
@@ -102,22 +105,6 @@ Obstacle read_obstacle(YamlMap map, std::size_t index) {
     map.fail_here(e.what());
   }
   return o;
-}
-
-ScenarioLimits read_limits(YamlMap map) {
-  ScenarioLimits l;
-  const auto at_least_one = [&map](const char* key, std::uint64_t fallback) {
-    const std::uint64_t v = map.unsigned_integer(key, fallback);
-    if (v == 0) map.fail(key, "must be >= 1");
-    return v;
-  };
-  l.max_steps = at_least_one("max_steps", l.max_steps);
-  l.max_waypoints = at_least_one("max_waypoints", l.max_waypoints);
-  l.max_places = at_least_one("max_places", l.max_places);
-  l.max_place_distance = map.positive("max_place_distance", l.max_place_distance);
-  l.max_altitude = map.positive("max_altitude", l.max_altitude);
-  map.finish();
-  return l;
 }
 
 // The number of steps is known before anything flies: a duration of 1e300 s or a step of
@@ -227,12 +214,7 @@ void fly_mission_file(Scenario& sc, YamlMap& w, bool end_given, bool time_limit_
 
 }  // namespace
 
-MeasurementParams read_measurement(YamlMap m) {
-  MeasurementParams p;
-  config::read_fields(m, p);  // its field list: every key, rule and default
-  m.finish();
-  return p;
-}
+MeasurementParams read_measurement(YamlMap m) { return read_section<MeasurementParams>(m); }
 
 Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   Scenario sc;
@@ -245,7 +227,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
 
   sc.name = top.string("name", std::filesystem::path(file).stem().string());
   sc.sim.seed = top.unsigned_integer("seed", 1);
-  if (top.has("limits")) sc.limits = read_limits(top.map("limits"));
+  if (top.has("limits")) sc.limits = read_section<ScenarioLimits>(top.map("limits"));
   else top.node("limits");
 
   bool end_given = false;
@@ -272,9 +254,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     s.finish();
     if (sc.sim.step > 0.1) s.fail("step", "must be <= 0.1 s for the inner loops to be stable");
     check_step_count(s, sc.sim.end, sc.sim.step, sc.limits.max_steps);
-    YamlMap d = top.map("divergence");
-    config::read_fields(d, sc.sim.divergence);  // its field list: every key, rule and default
-    d.finish();
+    sc.sim.divergence = read_section<DivergenceParams>(top.map("divergence"));
     // A start beyond a divergence bound would end the flight at its first step.
     if (!(sc.sim.initial_position_offset.norm() < sc.sim.divergence.max_tracking_error))
       s.fail(
@@ -291,7 +271,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   if (top.has("controller_vehicle"))
     sc.sim.controller_vehicle = read_vehicle(top.map("controller_vehicle"));
   else top.node("controller_vehicle");
-  sc.sim.inner_loop = read_inner_loop(top.map("inner_loop"));
+  sc.sim.inner_loop = read_section<InnerLoopGains>(top.map("inner_loop"));
   {
     YamlMap r = top.map("reference");
     config::read_fields(r, sc.sim.reference);  // the pole

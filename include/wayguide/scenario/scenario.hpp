@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "wayguide/config/yaml_util.hpp"
+#include "wayguide/fields.hpp"
 #include "wayguide/guidance/reduced_model.hpp"
 #include "wayguide/sim/measurement.hpp"
 #include "wayguide/sim/simulator.hpp"
@@ -29,6 +30,30 @@ struct ScenarioLimits {
   std::uint64_t max_places = 1000;       ///< places to plan a route through (the order is n²)
   double max_place_distance = 50000.0;   ///< m, the farthest a place may lie from home
   double max_altitude = 5000.0;  ///< m, the largest |height above home| of a mission's waypoint
+
+  /// The fields, once (wayguide/fields.hpp): file keys, units, rules and meanings, from which
+  /// the scenario reader and the table in docs/scenarios.md follow.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"max_steps", "", "most simulation steps: `duration` (or `time_limit`) / `step`",
+             FieldRule::Positive},
+            self.max_steps);
+    v.field({"max_waypoints", "", "most waypoints, listed or planned (after splitting long steps)",
+             FieldRule::Positive},
+            self.max_waypoints);
+    v.field(
+        {"max_places", "", "most places to plan a route through (the order looks at every pair)",
+         FieldRule::Positive},
+        self.max_places);
+    v.field({"max_place_distance", "m",
+             "the farthest a place may lie from the start (a mission file's waypoint from home)",
+             FieldRule::Positive},
+            self.max_place_distance);
+    v.field({"max_altitude", "m",
+             "the largest height above (or below) home of a mission file's waypoint",
+             FieldRule::Positive},
+            self.max_altitude);
+  }
 };
 
 /// The reference limits a scenario gets when it gives some of them (or flies a mission file)
