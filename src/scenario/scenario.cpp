@@ -43,17 +43,14 @@ VehicleParams read_vehicle(YamlMap map) {
   return v;
 }
 
-InnerLoopGains read_inner_loop(YamlMap map) {
-  InnerLoopGains g;
-  g.K1 = map.positive_vector("K1", g.K1, 3);
-  g.K2 = map.positive_vector("K2", g.K2, 3);
-  g.K3 = map.positive_vector("K3", g.K3, 3);
-  g.K4 = map.positive_vector("K4", g.K4, 3);
-  g.thrust_mode = map.choice("thrust", "norm", {"norm", "projection"}) == "norm"
-                      ? ThrustMode::Norm
-                      : ThrustMode::Projection;
+// A section that is one parameter struct, read through its field list (every key, rule and
+// default); a key the list does not name is an error.
+template <class T>
+T read_section(YamlMap map) {
+  T value;
+  config::read_fields(map, value);
   map.finish();
-  return g;
+  return value;
 }
 
 std::vector<Waypoint> read_waypoint_list(YamlMap& map, const std::string& key,
@@ -108,22 +105,6 @@ Obstacle read_obstacle(YamlMap map, std::size_t index) {
     map.fail_here(e.what());
   }
   return o;
-}
-
-ScenarioLimits read_limits(YamlMap map) {
-  ScenarioLimits l;
-  const auto at_least_one = [&map](const char* key, std::uint64_t fallback) {
-    const std::uint64_t v = map.unsigned_integer(key, fallback);
-    if (v == 0) map.fail(key, "must be >= 1");
-    return v;
-  };
-  l.max_steps = at_least_one("max_steps", l.max_steps);
-  l.max_waypoints = at_least_one("max_waypoints", l.max_waypoints);
-  l.max_places = at_least_one("max_places", l.max_places);
-  l.max_place_distance = map.positive("max_place_distance", l.max_place_distance);
-  l.max_altitude = map.positive("max_altitude", l.max_altitude);
-  map.finish();
-  return l;
 }
 
 // The number of steps is known before anything flies: a duration of 1e300 s or a step of
@@ -233,16 +214,7 @@ void fly_mission_file(Scenario& sc, YamlMap& w, bool end_given, bool time_limit_
 
 }  // namespace
 
-MeasurementParams read_measurement(YamlMap m) {
-  MeasurementParams p;
-  p.position_noise = m.nonnegative("position_noise", p.position_noise);
-  p.velocity_noise = m.nonnegative("velocity_noise", p.velocity_noise);
-  p.heading_noise = m.nonnegative("heading_noise", p.heading_noise);
-  p.heading_rate_noise = m.nonnegative("heading_rate_noise", p.heading_rate_noise);
-  p.delay = m.nonnegative("delay", p.delay);
-  m.finish();
-  return p;
-}
+MeasurementParams read_measurement(YamlMap m) { return read_section<MeasurementParams>(m); }
 
 Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   Scenario sc;
@@ -255,7 +227,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
 
   sc.name = top.string("name", std::filesystem::path(file).stem().string());
   sc.sim.seed = top.unsigned_integer("seed", 1);
-  if (top.has("limits")) sc.limits = read_limits(top.map("limits"));
+  if (top.has("limits")) sc.limits = read_section<ScenarioLimits>(top.map("limits"));
   else top.node("limits");
 
   bool end_given = false;
@@ -282,15 +254,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     s.finish();
     if (sc.sim.step > 0.1) s.fail("step", "must be <= 0.1 s for the inner loops to be stable");
     check_step_count(s, sc.sim.end, sc.sim.step, sc.limits.max_steps);
-    YamlMap d = top.map("divergence");
-    sc.sim.divergence.max_tracking_error =
-        d.positive("max_tracking_error", sc.sim.divergence.max_tracking_error);
-    sc.sim.divergence.max_tilt = d.positive("max_tilt", sc.sim.divergence.max_tilt);
-    sc.sim.divergence.max_fallback_fraction =
-        d.nonnegative("max_fallback_fraction", sc.sim.divergence.max_fallback_fraction);
-    if (sc.sim.divergence.max_fallback_fraction > 1.0)
-      d.fail("max_fallback_fraction", "must be in [0, 1]");
-    d.finish();
+    sc.sim.divergence = read_section<DivergenceParams>(top.map("divergence"));
     // A start beyond a divergence bound would end the flight at its first step.
     if (!(sc.sim.initial_position_offset.norm() < sc.sim.divergence.max_tracking_error))
       s.fail(
@@ -307,10 +271,10 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   if (top.has("controller_vehicle"))
     sc.sim.controller_vehicle = read_vehicle(top.map("controller_vehicle"));
   else top.node("controller_vehicle");
-  sc.sim.inner_loop = read_inner_loop(top.map("inner_loop"));
+  sc.sim.inner_loop = read_section<InnerLoopGains>(top.map("inner_loop"));
   {
     YamlMap r = top.map("reference");
-    sc.sim.reference.pole = r.positive("pole", 1.0);
+    config::read_fields(r, sc.sim.reference);  // the pole
     // Limits are given together; one given, the others take these defaults.
     if (r.has("max_speed") || r.has("max_acceleration") || r.has("max_jerk")) {
       sc.sim.reference.max_speed = r.positive("max_speed", kDefaultMaxSpeed);
@@ -326,8 +290,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   }
   {
     YamlMap w = top.map("waypoints");
-    sc.sim.supervisor.acceptance_radius = w.positive("acceptance_radius", 0.10);
-    sc.sim.supervisor.heading_tolerance = w.positive("heading_tolerance", 0.05);
+    config::read_fields(w, sc.sim.supervisor);  // acceptance_radius, heading_tolerance
     sc.sim.waypoints = read_waypoint_list(w, "list", sc.limits.max_waypoints);
     const bool has_places = root[kPlacesSection.key].IsDefined();
     if (w.has("from_mission")) {
