@@ -349,7 +349,7 @@ ColumnMapping parse_column_mapping(const std::string& yaml_text, const std::stri
 void apply_mapping_override(ColumnMapping& mapping, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos) {
-    throw std::invalid_argument("--map '" + assignment + "': expected key=value");
+    throw std::invalid_argument("mapping override '" + assignment + "': expected key=value");
   }
   const std::string key = trim(assignment.substr(0, eq));
   const std::string value = assignment.substr(eq + 1);
@@ -358,7 +358,7 @@ void apply_mapping_override(ColumnMapping& mapping, const std::string& assignmen
   std::string part;
   while (std::getline(in, part, ':')) values.push_back(trim(part));
   if (values.empty()) values.emplace_back();
-  set_field(mapping, key, values, "--map " + key);
+  set_field(mapping, key, values, "mapping override " + key);
 }
 
 FlightRecord parse_delimited_log(const std::string& text, const std::string& name,
@@ -581,7 +581,8 @@ LogFormat preset_format(const std::string& name, const std::string& description,
 FlightRecord read_csv(const std::string& file, const std::optional<ColumnMapping>& mapping,
                       std::uintmax_t max_bytes) {
   if (!mapping)
-    throw std::invalid_argument("--format csv needs a column mapping (--mapping FILE or --map)");
+    throw std::invalid_argument(
+        "the csv format needs a column mapping (a mapping file or key=value overrides)");
   return read_delimited_log(file, *mapping, max_bytes);
 }
 

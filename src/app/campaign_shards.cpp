@@ -89,8 +89,8 @@ ShardFolder read_shard_folder(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": no such folder");
   if (!fs::exists(file))
     throw std::runtime_error(dir.string() + ": no " + kManifest +
-                             ": not a shard's folder (fly one with `wayguide campaign FILE "
-                             "--shard K/N -o DIR`)");
+                             ": not a shard's folder (a campaign flown as shard K of N writes "
+                             "one)");
   try {
     s.manifest = json::parse(read_text(file));
     if (s.manifest.at("format").get<std::string>() != kFormat)
@@ -129,7 +129,7 @@ std::string log_tail(const fs::path& file, std::size_t max_lines = 10) {
 
 ShardSpec parse_shard(const std::string& text) {
   const auto bad = [&text] {
-    return std::invalid_argument("--shard '" + text +
+    return std::invalid_argument("shard '" + text +
                                  "': expected K/N with whole numbers 1 <= K <= N, e.g. 2/8");
   };
   const std::size_t slash = text.find('/');
@@ -188,7 +188,7 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
     if (s.hash != first.hash)
       throw std::runtime_error(fmt::format(
           "merge: {} is a shard of another campaign ('{}', hash {}) than {} ('{}', hash {}): a "
-          "changed campaign file, scenario, build's laws or --quick",
+          "changed campaign file, scenario, build's laws or quick mode",
           s.dir.string(), s.manifest.value("campaign", ""), s.hash, first.dir.string(),
           first.manifest.value("campaign", ""), first.hash));
     if (s.spec.count != first.spec.count)
@@ -280,8 +280,8 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
                       std::to_string(total) + " runs) is incomplete:";
     if (!absent_shards.empty()) msg += "\n  no folder for shard " + list_some(absent_shards, 20);
     if (!missing.empty())
-      msg += fmt::format("\n  {} runs missing (an unfinished shard: rerun it with --resume): {}",
-                         missing.size(), list_some(missing));
+      msg += fmt::format("\n  {} runs missing (an unfinished shard: resume it): {}", missing.size(),
+                         list_some(missing));
     throw std::runtime_error(msg);
   }
 
