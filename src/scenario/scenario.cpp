@@ -6,8 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
-
-#include <fmt/format.h>
+#include <utility>
 
 #include "wayguide/config/field_reader.hpp"
 #include "wayguide/guidance/agsmc.hpp"
@@ -214,7 +213,9 @@ void fly_mission_file(Scenario& sc, YamlMap& w, bool end_given, bool time_limit_
 
 }  // namespace
 
-MeasurementParams read_measurement(YamlMap m) { return read_section<MeasurementParams>(m); }
+MeasurementParams read_measurement(YamlMap m) {
+  return read_section<MeasurementParams>(std::move(m));
+}
 
 Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   Scenario sc;
