@@ -65,10 +65,16 @@ bool at_ceiling(double gain, double ceiling) {
 
 }  // namespace
 
-void MetricsAccumulator::add_gains(const std::vector<SignalInfo>& signals,
-                                   const SignalValues& values, double dt) {
-  for (std::size_t i = 0; i < signals.size() && i < values.size; ++i) {
-    if (!signals[i].gain_family.empty() && at_ceiling(values.value[i], signals[i].cap)) {
+void MetricsAccumulator::declare_signals(const std::vector<SignalInfo>& signals) {
+  capped_gains_.clear();
+  for (std::size_t i = 0; i < signals.size(); ++i)
+    if (!signals[i].gain_family.empty() && std::isfinite(signals[i].cap))
+      capped_gains_.emplace_back(i, signals[i].cap);
+}
+
+void MetricsAccumulator::add_gains(const SignalValues& values, double dt) {
+  for (const auto& [i, cap] : capped_gains_) {
+    if (i < values.size && at_ceiling(values.value[i], cap)) {
       m_.adaptive_gain_time_at_cap_s += dt;
       return;
     }

@@ -166,6 +166,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
 
   MetricsAccumulator metrics(config.waypoints);
   const std::vector<SignalInfo>& signal_info = guidance.signals();
+  metrics.declare_signals(signal_info);
   const bool check_clearance = !config.environment.obstacles.empty();
   const double cos_max_tilt = std::cos(config.divergence.max_tilt);
 
@@ -220,8 +221,10 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     metrics.add_step(t, state.r_g, heading, state.D_bg(2, 2), input.reference, command, saturated,
                      supervisor.reached_count() > 0, supervisor.active_index());
     if (check_clearance) metrics.add_clearance(config.environment.clearance(state.r_g));
-    const SignalValues signals = guidance.signal_values();
-    metrics.add_gains(signal_info, signals, T);
+    // The law's signals, read only where something uses them (a capped gain, an observer).
+    SignalValues signals;
+    if (metrics.watches_gains() || observer) signals = guidance.signal_values();
+    if (metrics.watches_gains()) metrics.add_gains(signals, T);
 
     if (observer) {
       record.t = t;

@@ -56,9 +56,13 @@ class MetricsAccumulator {
                 const ReferenceSample& reference, const GuidanceCommand& command,
                 bool rotor_saturated, bool after_first_waypoint, std::size_t active_waypoint);
   void add_clearance(double clearance);
-  /// The guidance's adaptive gains over one step of `dt` s: `signals` as the law declares them,
-  /// `values` theirs now.
-  void add_gains(const std::vector<SignalInfo>& signals, const SignalValues& values, double dt);
+  /// The law's signals (Guidance::signals()), once before the first add_gains(): which of them
+  /// are adaptive gains with a ceiling.
+  void declare_signals(const std::vector<SignalInfo>& signals);
+  /// The guidance's adaptive gains over one step of `dt` s: `values` in the declared order.
+  void add_gains(const SignalValues& values, double dt);
+  /// Whether the law declared an adaptive gain with a ceiling (else add_gains() has nothing to do).
+  bool watches_gains() const { return !capped_gains_.empty(); }
 
   /// Completes the metrics: reach times, κ, guidance statistics.
   RunMetrics finish(const std::vector<double>& reach_times, const Guidance& guidance,
@@ -73,6 +77,7 @@ class MetricsAccumulator {
   double sum_sq_heading_ = 0.0;
   double min_cos_tilt_ = 1.0;
   bool have_previous_ = false;
+  std::vector<std::pair<std::size_t, double>> capped_gains_;  ///< (signal index, ceiling)
   Eigen::Vector4d previous_command_ = Eigen::Vector4d::Zero();
 };
 
