@@ -75,7 +75,7 @@ class TrajectoryRecorder final : public StepObserver {
     for (int i = 0; i < 3; ++i) put(r.command.position_g[i]);
     put(r.command.heading);
     // κ and the super-twisting's α: different gains in different units, each in its columns.
-    for (std::size_t j = kFirstGain; j < timeseries_signal_columns().size(); ++j)
+    for (std::size_t j = kFirstGainColumn; j < timeseries_signal_columns().size(); ++j)
       put(signals_.known(r.signals, j));
     for (std::size_t j = 0; j < signals_.extra_names().size(); ++j)
       put(signals_.extra(r.signals, j));
@@ -83,21 +83,13 @@ class TrajectoryRecorder final : public StepObserver {
   }
   std::vector<std::string> columns() const {
     std::vector<std::string> c = fixed_columns();
-    c.insert(c.end(), timeseries_signal_columns().begin() + kFirstGain,
+    c.insert(c.end(), timeseries_signal_columns().begin() + kFirstGainColumn,
              timeseries_signal_columns().end());
     c.insert(c.end(), signals_.extra_names().begin(), signals_.extra_names().end());
     return c;
   }
   std::string csv() const { return csv_header(columns()) + out_; }
-  std::string units_json() const {
-    nlohmann::ordered_json j = nlohmann::ordered_json::object();
-    for (const std::string& c : fixed_columns()) j[c] = column_unit(c);
-    for (std::size_t i = kFirstGain; i < timeseries_signal_columns().size(); ++i)
-      j[timeseries_signal_columns()[i]] = column_unit(timeseries_signal_columns()[i]);
-    for (std::size_t i = 0; i < signals_.extra_names().size(); ++i)
-      j[signals_.extra_names()[i]] = signals_.extra_units()[i];
-    return j.dump(2) + "\n";
-  }
+  std::string units_json() const { return signals_.units_json(columns()); }
 
  private:
   static const std::vector<std::string>& fixed_columns() {
@@ -106,9 +98,8 @@ class TrajectoryRecorder final : public StepObserver {
         "eta_z", "eta_psi", "command_x", "command_y", "command_z", "command_psi"};
     return c;
   }
-  // Of timeseries_signal_columns(), this compact file keeps the adaptive gains (κ, α) and
-  // leaves out the sliding variables; any other signal the law declares follows them.
-  static constexpr std::size_t kFirstGain = 4;
+  // Of timeseries_signal_columns(), this compact file keeps the adaptive gains (κ, α, from
+  // kFirstGainColumn) and leaves out the sliding variables; the law's own signals follow them.
 
   std::string out_;
   bool first_ = true;

@@ -154,26 +154,23 @@ const std::vector<std::string>& timeseries_signal_columns() {
   return columns;
 }
 
-namespace {
-
-// The columns of timeseries.csv that are not a law's signals.
-std::vector<std::string> fixed_columns() {
-  std::vector<std::string> c;
-  for (const auto* list : {&timeseries_columns(), &measured_timeseries_columns()})
-    for (const std::string& name : *list)
-      if (std::find(timeseries_signal_columns().begin(), timeseries_signal_columns().end(), name) ==
-          timeseries_signal_columns().end())
-        c.push_back(name);
-  return c;
+const std::vector<std::string>& timeseries_fixed_columns() {
+  static const std::vector<std::string> columns = [] {
+    const std::vector<std::string>& signals = timeseries_signal_columns();
+    std::vector<std::string> c;
+    for (const auto* list : {&timeseries_columns(), &measured_timeseries_columns()})
+      for (const std::string& name : *list)
+        if (std::find(signals.begin(), signals.end(), name) == signals.end()) c.push_back(name);
+    return c;
+  }();
+  return columns;
 }
-
-}  // namespace
 
 TimeseriesLayout::TimeseriesLayout(const StepRecord& first)
     : measured_(first.has_measurement),
-      signals_(first.signal_info
-                   ? SignalColumns(*first.signal_info, timeseries_signal_columns(), fixed_columns())
-                   : SignalColumns()) {}
+      signals_(first.signal_info ? SignalColumns(*first.signal_info, timeseries_signal_columns(),
+                                                 timeseries_fixed_columns())
+                                 : SignalColumns()) {}
 
 std::vector<std::string> TimeseriesLayout::columns() const {
   std::vector<std::string> c = timeseries_columns();
@@ -187,14 +184,7 @@ std::vector<std::string> TimeseriesLayout::columns() const {
 
 std::string TimeseriesLayout::header() const { return csv_header(columns()); }
 
-std::string TimeseriesLayout::units_json() const {
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  const std::vector<std::string> c = columns();
-  const std::size_t fixed = c.size() - signals_.extra_names().size();
-  for (std::size_t i = 0; i < c.size(); ++i)
-    j[c[i]] = i < fixed ? column_unit(c[i]) : signals_.extra_units()[i - fixed];
-  return j.dump(2) + "\n";
-}
+std::string TimeseriesLayout::units_json() const { return signals_.units_json(columns()); }
 
 void TimeseriesLayout::append_row(std::string& line, const StepRecord& r) const {
   line += fmt::format("{}", r.t);
@@ -208,11 +198,12 @@ void TimeseriesLayout::append_row(std::string& line, const StepRecord& r) const 
   for (int i = 0; i < 4; ++i) put(line, r.reference.eta_dot[i]);
   for (int i = 0; i < 4; ++i) put(line, r.reference.eta_ddot[i]);
   // timeseries_signal_columns(): s1_x..s3 and kappa1..3 here, alpha_* after the rotors.
-  for (std::size_t j = 0; j < 7; ++j) put(line, signals_.known(r.signals, j));
+  for (std::size_t j = 0; j < kFirstAlphaColumn; ++j) put(line, signals_.known(r.signals, j));
   line += fmt::format(",{}", r.active_waypoint + 1);
   for (double w : r.state.rotor_speed) put(line, w);
   for (bool s : r.rotors.saturated) line += s ? ",1" : ",0";
-  for (std::size_t j = 7; j < 10; ++j) put(line, signals_.known(r.signals, j));
+  for (std::size_t j = kFirstAlphaColumn; j < timeseries_signal_columns().size(); ++j)
+    put(line, signals_.known(r.signals, j));
   if (measured_) {
     for (int i = 0; i < 3; ++i) put(line, r.measured_r_g[i]);
     for (int i = 0; i < 3; ++i) put(line, r.measured_v_g[i]);

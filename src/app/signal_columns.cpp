@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "wayguide/app/results.hpp"
@@ -50,6 +51,16 @@ double SignalColumns::extra(const SignalValues& values, std::size_t j) const {
   return i < values.size ? values.value[i] : std::numeric_limits<double>::quiet_NaN();
 }
 
+std::string SignalColumns::units_json(const std::vector<std::string>& columns) const {
+  if (columns.size() < extra_names_.size())
+    throw std::logic_error("a file's columns lack the law's own signals");
+  const std::size_t fixed = columns.size() - extra_names_.size();
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    j[columns[i]] = i < fixed ? column_unit(columns[i]) : extra_units_[i - fixed];
+  return j.dump(2) + "\n";
+}
+
 void check_signals(const std::string& law, const std::vector<SignalInfo>& signals) {
   try {
     for (const SignalInfo& s : signals) {
@@ -60,17 +71,7 @@ void check_signals(const std::string& law, const std::vector<SignalInfo>& signal
     }
     if (signals.size() > SignalValues::kCapacity)
       throw std::logic_error("more than " + std::to_string(SignalValues::kCapacity) + " signals");
-    std::vector<std::string> taken = timeseries_columns();
-    taken.insert(taken.end(), measured_timeseries_columns().begin(),
-                 measured_timeseries_columns().end());
-    const std::vector<std::string>& known = timeseries_signal_columns();
-    taken.erase(std::remove_if(taken.begin(), taken.end(),
-                               [&](const std::string& c) {
-                                 return std::find(known.begin(), known.end(), c) != known.end();
-                               }),
-                taken.end());
-    const SignalColumns columns(signals, known, taken);
-    (void)columns;
+    (void)SignalColumns(signals, timeseries_signal_columns(), timeseries_fixed_columns());
   } catch (const std::logic_error& e) {
     throw std::logic_error("guidance law '" + law + "': " + e.what());
   }

@@ -106,8 +106,15 @@ std::string csv_header(const std::vector<std::string>& columns);
 const std::vector<std::string>& timeseries_columns();
 
 /// Those of timeseries_columns() that hold a law's declared signals, by name: s1_x, s1_y, s2,
-/// s3, kappa1..3, alpha_xy, alpha_z, alpha_psi.
+/// s3 (the sliding variables), kappa1..3 (from index kFirstGainColumn) and alpha_xy, alpha_z,
+/// alpha_psi (from kFirstAlphaColumn).
 const std::vector<std::string>& timeseries_signal_columns();
+inline constexpr std::size_t kFirstGainColumn = 4;
+inline constexpr std::size_t kFirstAlphaColumn = 7;
+
+/// The columns of timeseries.csv, measured ones included, that no law signal may take: every
+/// name of timeseries_columns() and measured_timeseries_columns() but the signal columns.
+const std::vector<std::string>& timeseries_fixed_columns();
 
 /// The columns added after timeseries_columns() when the flight had a measurement model
 /// (scenario key `measurement`): the position, velocity, heading and heading rate the guidance

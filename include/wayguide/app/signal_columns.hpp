@@ -31,6 +31,9 @@ class SignalColumns {
   const std::vector<std::string>& extra_names() const { return extra_names_; }
   const std::vector<std::string>& extra_units() const { return extra_units_; }
   double extra(const SignalValues& values, std::size_t j) const;
+  /// The units sidecar of a file with these `columns`, which end with extra_names(): the units of
+  /// column_unit() for the others, the declared ones for the law's own.
+  std::string units_json(const std::vector<std::string>& columns) const;
 
  private:
   std::vector<int> known_index_;  ///< per known column, the law's signal index or -1
