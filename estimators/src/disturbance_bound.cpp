@@ -120,6 +120,70 @@ double two_sided_normal_quantile(double level) {
 
 }  // namespace
 
+std::vector<double> detail::disturbance_lines(const Eigen::VectorXd& t, const Eigen::VectorXd& y,
+                                              const Eigen::MatrixXd& x, int count, double w_min,
+                                              double w_max) {
+  const Eigen::Index n = t.size();
+  const Eigen::Index fixed = x.cols();
+  std::vector<double> found;  // angular frequencies
+  // The least-squares fit of y on x, an offset and a sine and cosine at each of `w`.
+  const auto fit = [&](const std::vector<double>& w, Eigen::VectorXd& theta) {
+    Eigen::MatrixXd a(n, fixed + 1 + 2 * static_cast<Eigen::Index>(w.size()));
+    a.leftCols(fixed) = x;
+    a.col(fixed).setOnes();
+    for (std::size_t j = 0; j < w.size(); ++j) {
+      const auto col = fixed + 1 + 2 * static_cast<Eigen::Index>(j);
+      a.col(col) = (w[j] * t.array()).sin().matrix();
+      a.col(col + 1) = (w[j] * t.array()).cos().matrix();
+    }
+    theta = a.colPivHouseholderQr().solve(y);
+    return (a * theta - y).squaredNorm();
+  };
+  const double span = std::max(t(n - 1) - t(0), 1e-3);
+  // Two lines closer than 2π/T (one cycle apart over the record) are one line whose amplitude
+  // drifts (Rayleigh's criterion).
+  const double resolution = 2.0 * M_PI / span;
+  const double grid_step = resolution / 8.0;
+  Eigen::VectorXd theta;
+  for (int line = 0; line < count && w_min < w_max; ++line) {
+    std::vector<double> trial = found;
+    trial.push_back(w_min);
+    const auto cost = [&](double w) {
+      trial.back() = w;
+      return fit(trial, theta);
+    };
+    double best_w = std::numeric_limits<double>::quiet_NaN();
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (double w = w_min; w <= w_max; w += grid_step) {
+      // A line closer than the resolution to one already found is that line.
+      const bool taken = std::any_of(found.begin(), found.end(),
+                                     [&](double f) { return std::abs(f - w) < resolution; });
+      if (taken) continue;
+      const double c = cost(w);
+      if (c < best_cost) {
+        best_cost = c;
+        best_w = w;
+      }
+    }
+    if (!std::isfinite(best_w)) break;
+    double lo = std::max(w_min, best_w - grid_step), hi = std::min(w_max, best_w + grid_step);
+    const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+    for (int it = 0; it < 30; ++it) {
+      const double c1 = hi - g * (hi - lo), c2 = lo + g * (hi - lo);
+      if (cost(c1) < cost(c2)) hi = c2;
+      else lo = c1;
+    }
+    found.push_back(0.5 * (lo + hi));
+  }
+  fit(found, theta);
+  std::vector<double> out(theta.data(), theta.data() + fixed + 1);
+  for (std::size_t j = 0; j < found.size(); ++j) {
+    const auto col = fixed + 1 + 2 * static_cast<Eigen::Index>(j);
+    out.insert(out.end(), {theta(col), theta(col + 1), found[j]});
+  }
+  return out;
+}
+
 void detail::summarise_disturbance(Identification& out, const FlightRecord& record, double level,
                                    bool sinusoid, double confidence, double cutoff_hz) {
   const Eigen::VectorXd& t = record.t;

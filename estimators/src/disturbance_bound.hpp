@@ -4,6 +4,8 @@
 // the sensor noise's share removed, and the confidence of the quantile that bounds it
 // (docs/identification.md, "A ρ̂ that survives noise").
 
+#include <vector>
+
 #include "wayguide/estimators/flight_record.hpp"
 #include "wayguide/estimators/identify.hpp"
 
@@ -15,5 +17,16 @@ namespace wayguide::estimators::detail {
 /// also fits each channel's d̂ with a sinusoid.
 void summarise_disturbance(Identification& out, const FlightRecord& record, double level,
                            bool sinusoid, double confidence, double cutoff_hz);
+
+/// The `count` strongest lines of `y(t)` beside the regressors `x`, with angular frequencies in
+/// [w_min, w_max], found one after another: each the frequency whose sinusoid, fitted by least
+/// squares together with `x`, an offset and the lines found before, leaves the least residual (a
+/// grid finer than the record's resolution 2π/T, each at least that far from the others, then
+/// golden-section refinement). Returns that
+/// fit as `[θ_x…, offset, a_1, b_1, ω_1, …, a_N, b_N, ω_N]`,
+/// `y ≈ x θ_x + offset + Σ a_j sin(ω_j t) + b_j cos(ω_j t)`.
+std::vector<double> disturbance_lines(const Eigen::VectorXd& t, const Eigen::VectorXd& y,
+                                      const Eigen::MatrixXd& x, int count, double w_min,
+                                      double w_max);
 
 }  // namespace wayguide::estimators::detail

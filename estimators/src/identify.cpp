@@ -55,11 +55,26 @@ ChannelInput<T> input_at(const ChannelData& d, const T& s_sample) {
   return {lerp(d.u), lerp(d.u_dot), lerp(d.u_ddot)};
 }
 
+/// The disturbance model `[a, a_1, b_1, ω_1, …]` at `tau` s after the record's start:
+/// `a + Σ a_j sin(ω_j τ) + b_j cos(ω_j τ)`.
+template <typename T>
+T disturbance_at(const T* w, int sinusoids, const T& tau) {
+  using std::cos;
+  using std::sin;
+  T out = w[0];
+  for (int j = 0; j < sinusoids; ++j) {
+    const T* line = w + 1 + 3 * j;
+    out += line[0] * sin(line[2] * tau) + line[1] * cos(line[2] * tau);
+  }
+  return out;
+}
+
 /// RK4 (the core's rk4_step) over samples [b, e) from `x0`; writes q at each sample into `q_out`
-/// (e − b values).
+/// (e − b values). With `disturbance` (IdentifyOptions::disturbance_sinusoids lines), `k d(t)`
+/// acts on the acceleration (through the lag, when there is one).
 template <typename T>
 void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Index b, Eigen::Index e,
-                      bool lag, T* q_out) {
+                      bool lag, T* q_out, const T* disturbance = nullptr, int sinusoids = 0) {
   using State = std::array<T, kStateCount>;
   State x;
   for (int i = 0; i < kStateCount; ++i) x[i] = x0[i];
@@ -84,6 +99,12 @@ void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Inde
     const auto f = [&](int stage, const State& xs) {
       State dx;
       channel_derivative(p, xs.data(), in[(stage + 1) / 2], lag, dx.data());
+      if (disturbance != nullptr) {
+        const double tau = d.t(k) - d.t(0) + 0.5 * static_cast<double>((stage + 1) / 2) * d.dt;
+        const T kd = p[kStiffness] * disturbance_at(disturbance, sinusoids, T(tau));
+        if (lag) dx[kA] += kd / p[kLag];
+        else dx[kQDot] += kd;
+      }
       return dx;
     };
     x = rk4_step(x, h, f, advance, weighted_sum);
@@ -97,10 +118,12 @@ struct SegmentCost {
   Eigen::Index begin;
   Eigen::Index end;
   bool lag;
+  int sinusoids = -1;  ///< the disturbance model's lines (parameter block 2); -1: no model
 
   template <typename T>
   bool operator()(T const* const* parameters, T* residuals) const {
-    simulate_segment(parameters[0], parameters[1], *data, begin, end, lag, residuals);
+    simulate_segment(parameters[0], parameters[1], *data, begin, end, lag, residuals,
+                     sinusoids < 0 ? nullptr : parameters[2], std::max(sinusoids, 0));
     for (Eigen::Index k = begin; k < end; ++k) residuals[k - begin] -= data->q(k);
     return true;
   }
@@ -176,6 +199,42 @@ struct EquationErrorFit {
   double cost = std::numeric_limits<double>::infinity();
 };
 
+/// The equation error's regressors of the structure at delay `tau_d`, rows [trim, n − trim):
+/// columns k, c, (k_i, bias), (f_v, f_a).
+Eigen::MatrixXd equation_error_regressors(const ChannelData& d, const ModelOptions& m,
+                                          const IdentifyOptions& o, double tau_d,
+                                          Eigen::Index trim) {
+  const auto free = free_parameters(m);
+  const bool integral = free[kIntegral];
+  const bool ff = free[kVelocityFeedforward];
+  const int cols = 2 + (integral ? 2 : 0) + (ff ? 2 : 0);
+  const Eigen::Index rows = d.n - 2 * trim;
+  const double steps = tau_d / d.dt + d.hold_shift;
+  const Eigen::VectorXd u = zero_phase_lowpass(delayed(d.u, steps), d.dt, o.smoothing_cutoff_hz);
+  const Eigen::VectorXd ud = delayed(d.u_dot, steps);
+  const Eigen::VectorXd udd = delayed(d.u_ddot, steps);
+  Eigen::MatrixXd A(rows, cols);
+  const Eigen::VectorXd err = u - d.q_f;
+  const Eigen::VectorXd z = cumulative_integral(err, d.dt);
+  int c = 0;
+  A.col(c++) = err.segment(trim, rows);
+  A.col(c++) = -d.qd_f.segment(trim, rows);
+  if (integral) {
+    A.col(c++) = z.segment(trim, rows);
+    A.col(c++) = Eigen::VectorXd::Ones(rows);
+  }
+  if (ff) {
+    A.col(c++) = ud.segment(trim, rows);
+    A.col(c++) = udd.segment(trim, rows);
+  }
+  return A;
+}
+
+/// The ends of a record where the smoothing and differences are one-sided.
+Eigen::Index one_sided_ends(const ChannelData& d) {
+  return std::min<Eigen::Index>(d.n / 10, static_cast<Eigen::Index>(0.5 / d.dt));
+}
+
 /// Least squares of q̈ (+ τ_l q⃛) on the structure's regressors, grid over delay and lag.
 EquationErrorFit equation_error(const ChannelData& d, const ModelOptions& m,
                                 const IdentifyOptions& o) {
@@ -190,33 +249,13 @@ EquationErrorFit equation_error(const ChannelData& d, const ModelOptions& m,
     lags.clear();
     for (double tau = 0.02; tau <= 0.4 + 1e-12; tau += 0.02) lags.push_back(tau);
   }
-  // Columns: k, c, (k_i, bias), (f_v, f_a).
   const bool integral = free[kIntegral];
   const bool ff = free[kVelocityFeedforward];
-  const int cols = 2 + (integral ? 2 : 0) + (ff ? 2 : 0);
   EquationErrorFit best;
-  // Trim the ends where the smoothing and differences are one-sided.
-  const Eigen::Index trim = std::min<Eigen::Index>(d.n / 10, static_cast<Eigen::Index>(0.5 / d.dt));
+  const Eigen::Index trim = one_sided_ends(d);
   const Eigen::Index rows = d.n - 2 * trim;
   for (double tau_d : delays) {
-    const double steps = tau_d / d.dt + d.hold_shift;
-    const Eigen::VectorXd u = zero_phase_lowpass(delayed(d.u, steps), d.dt, o.smoothing_cutoff_hz);
-    const Eigen::VectorXd ud = delayed(d.u_dot, steps);
-    const Eigen::VectorXd udd = delayed(d.u_ddot, steps);
-    Eigen::MatrixXd A(rows, cols);
-    const Eigen::VectorXd err = u - d.q_f;
-    const Eigen::VectorXd z = cumulative_integral(err, d.dt);
-    int c = 0;
-    A.col(c++) = err.segment(trim, rows);
-    A.col(c++) = -d.qd_f.segment(trim, rows);
-    if (integral) {
-      A.col(c++) = z.segment(trim, rows);
-      A.col(c++) = Eigen::VectorXd::Ones(rows);
-    }
-    if (ff) {
-      A.col(c++) = ud.segment(trim, rows);
-      A.col(c++) = udd.segment(trim, rows);
-    }
+    const Eigen::MatrixXd A = equation_error_regressors(d, m, o, tau_d, trim);
     for (double tau_l : lags) {
       Eigen::VectorXd y = d.qdd_f.segment(trim, rows);
       if (m.lag) y += tau_l * d.qddd_f.segment(trim, rows);
@@ -396,8 +435,12 @@ Eigen::Matrix<double, kParameterCount, kParameterCount> newey_west(
   return s;
 }
 
+/// The output-error fit of one channel. With `disturbance` (`[a, a_1, b_1, ω_1, …]`, the start
+/// of the disturbance model), the model's parameters are fitted with the gains, each ω_j within
+/// half the record's resolution, π/T, of its start (so that two lines never merge).
 ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
-                       std::vector<std::string>& warnings, double& z0_out) {
+                       std::vector<std::string>& warnings, double& z0_out,
+                       std::vector<double> disturbance = {}) {
   ChannelFit fit;
   fit.name = kChannelNames[c];
   const ModelOptions& m = o.model;
@@ -441,6 +484,18 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     problem.SetParameterLowerBound(theta.data(), i, b.lower);
     problem.SetParameterUpperBound(theta.data(), i, b.upper);
   }
+  const int sinusoids = disturbance.empty() ? -1 : static_cast<int>((disturbance.size() - 1) / 3);
+  if (sinusoids >= 0) {
+    problem.AddParameterBlock(disturbance.data(), static_cast<int>(disturbance.size()));
+    const double half_resolution = M_PI / std::max(d.t(d.n - 1) - d.t(0), d.dt);
+    for (int j = 0; j < sinusoids; ++j) {
+      const int at = 3 + 3 * j;
+      const double w = disturbance[static_cast<std::size_t>(at)];
+      problem.SetParameterLowerBound(disturbance.data(), at,
+                                     std::max(0.5 * w, w - half_resolution));
+      problem.SetParameterUpperBound(disturbance.data(), at, w + half_resolution);
+    }
+  }
   const auto used = used_states(m);
   std::vector<int> constant_x;
   for (int i = 0; i < kStateCount; ++i) {
@@ -452,13 +507,18 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     x0[j] = {d.q(b), d.qd_f(b), z0 + z_path(b), d.qdd_f(b)};
     if (!used[kZ]) x0[j][kZ] = 0.0;
     if (!used[kA]) x0[j][kA] = 0.0;
-    auto* cost =
-        new ceres::DynamicAutoDiffCostFunction<SegmentCost, 4>(new SegmentCost{&d, b, e, m.lag});
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<SegmentCost, 4>(
+        new SegmentCost{&d, b, e, m.lag, sinusoids});
     cost->AddParameterBlock(kParameterCount);
     cost->AddParameterBlock(kStateCount);
+    std::vector<double*> blocks{theta.data(), x0[j].data()};
+    if (sinusoids >= 0) {
+      cost->AddParameterBlock(static_cast<int>(disturbance.size()));
+      blocks.push_back(disturbance.data());
+    }
     cost->SetNumResiduals(static_cast<int>(e - b));
     const double a = o.robust_loss_scale * std::sqrt(static_cast<double>(e - b));
-    problem.AddResidualBlock(cost, new ceres::HuberLoss(a), theta.data(), x0[j].data());
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(a), blocks);
     costs.push_back(cost);
     if (!constant_x.empty()) {
       problem.SetManifold(x0[j].data(), new ceres::SubsetManifold(kStateCount, constant_x));
@@ -515,7 +575,9 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     Eigen::VectorXd r;
     Eigen::Matrix<double, Eigen::Dynamic, kParameterCount, Eigen::RowMajor> j_theta;
     Eigen::Matrix<double, Eigen::Dynamic, kStateCount, Eigen::RowMajor> j_x;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j_d;
   };
+  const auto n_disturbance = static_cast<Eigen::Index>(disturbance.size());
   std::vector<SegmentEval> evals(segments.size());
   double ssr = 0.0;
   Eigen::Index count = 0;
@@ -525,8 +587,9 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     ev.r.resize(e - b);
     ev.j_theta.resize(e - b, kParameterCount);
     ev.j_x.resize(e - b, kStateCount);
-    const double* params[2] = {theta.data(), x0[j].data()};
-    double* jac[2] = {ev.j_theta.data(), ev.j_x.data()};
+    ev.j_d.resize(e - b, n_disturbance);
+    const double* params[3] = {theta.data(), x0[j].data(), disturbance.data()};
+    double* jac[3] = {ev.j_theta.data(), ev.j_x.data(), ev.j_d.data()};
     costs[j]->Evaluate(params, ev.r.data(), jac);
     ssr += ev.r.squaredNorm();
     count += e - b;
@@ -544,7 +607,8 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
   }
   const auto n_free = static_cast<Eigen::Index>(std::count(free.begin(), free.end(), true) +
                                                 static_cast<long>(segments.size()) *
-                                                    std::count(used.begin(), used.end(), true));
+                                                    std::count(used.begin(), used.end(), true) +
+                                                static_cast<long>(disturbance.size()));
   const double sigma2 = ssr / static_cast<double>(std::max<Eigen::Index>(count - n_free, 1));
   fit.standard_error.fill(kNaN);
   fit.standard_error_white.fill(kNaN);
@@ -557,12 +621,19 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks = {{theta.data(), theta.data()}};
     for (const auto& x : x0) blocks.emplace_back(theta.data(), x.data());
+    if (sinusoids >= 0) blocks.emplace_back(theta.data(), disturbance.data());
     if (covariance.Compute(blocks, &problem)) {
       Eigen::Matrix<double, kParameterCount, kParameterCount, Eigen::RowMajor> c_tt;
       covariance.GetCovarianceBlock(theta.data(), theta.data(), c_tt.data());
       // The influence of each sample on θ̂ (unit-variance covariance C of Ceres):
       // w_t = C_θθ J_θ,tᵀ r_t + C_θx J_x,tᵀ r_t. Newey–West with a Bartlett kernel over w_t
       // gives a covariance that holds for correlated residuals; for white ones it is σ² C_θθ.
+      // With a disturbance model, + C_θd J_d,tᵀ r_t.
+      Eigen::Matrix<double, kParameterCount, Eigen::Dynamic, Eigen::RowMajor> c_td(kParameterCount,
+                                                                                   n_disturbance);
+      if (sinusoids >= 0) {
+        covariance.GetCovarianceBlock(theta.data(), disturbance.data(), c_td.data());
+      }
       std::vector<Eigen::Matrix<double, kParameterCount, 1>> w;
       w.reserve(static_cast<std::size_t>(count));
       for (std::size_t j = 0; j < segments.size(); ++j) {
@@ -570,8 +641,10 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
         covariance.GetCovarianceBlock(theta.data(), x0[j].data(), c_tx.data());
         const SegmentEval& ev = evals[j];
         for (Eigen::Index k = 0; k < ev.r.size(); ++k) {
-          w.emplace_back(ev.r(k) *
-                         (c_tt * ev.j_theta.row(k).transpose() + c_tx * ev.j_x.row(k).transpose()));
+          Eigen::Matrix<double, kParameterCount, 1> g =
+              c_tt * ev.j_theta.row(k).transpose() + c_tx * ev.j_x.row(k).transpose();
+          if (sinusoids >= 0) g += c_td * ev.j_d.row(k).transpose();
+          w.emplace_back(ev.r(k) * g);
         }
       }
       const auto segment_samples = segments.front().second - segments.front().first;
@@ -597,6 +670,19 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     }
   }
   z0_out = x0.front()[kZ];
+  if (sinusoids >= 0) {
+    DisturbanceModel model;
+    model.offset = disturbance[0];
+    for (int j = 0; j < sinusoids; ++j) {
+      const double* line = disturbance.data() + 1 + 3 * j;
+      Sinusoid s;
+      s.amplitude = std::hypot(line[0], line[1]);
+      s.angular_frequency = line[2];
+      s.phase = std::atan2(line[1], line[0]);
+      model.sinusoids.push_back(s);
+    }
+    fit.disturbance_model = model;
+  }
   // A stiffness the log leaves this uncertain (its 95 % interval reaches zero) is no input gain
   // to design on, nor to divide d̂ by.
   if (std::isfinite(fit.standard_error[kStiffness]) &&
@@ -637,6 +723,65 @@ Eigen::VectorXd disturbance_channel(const ChannelData& d, const ParameterVector&
     out(k) = (actual - commanded) / p[kStiffness];
   }
   return out;
+}
+
+/// The fit of a channel with a disturbance model. The model's lines are found by the equation
+/// error (q̈ on the structure's regressors at the delay and lag of a first fit of the gains alone,
+/// plus an offset and the lines, between one cycle over the record and the disturbance cutoff):
+/// there the lines are fitted beside the gains, so that the disturbance cancelled in the setpoint
+/// does not hide them. Then the output error fits the gains, the initial states and the lines
+/// together.
+ChannelFit fit_with_disturbance_model(const FlightRecord& record, const ChannelData& d, int c,
+                                      const IdentifyOptions& o, std::vector<std::string>& warnings,
+                                      double& z0) {
+  // The gains alone, for comparison and for the delay and lag the lines are searched at; a
+  // channel they cannot identify may still be identified with the disturbance.
+  ChannelFit first;
+  std::string first_failed;
+  {
+    std::vector<std::string> ignored;
+    try {
+      first = fit_channel(d, c, o, ignored, z0);
+    } catch (const IdentificationError& e) {
+      first_failed = e.what();
+      first.value = equation_error(d, o.model, o).p;
+      first.value[kStiffness] = first.value[kDamping] = kNaN;
+    }
+  }
+  // Every signal smoothed at the disturbance cutoff, which the lines lie below: the same filter
+  // on every term keeps the equation, and keeps the differentiated noise out of the search.
+  IdentifyOptions low = o;
+  low.smoothing_cutoff_hz = o.disturbance_cutoff_hz;
+  const ChannelData dd = channel_data(record, c, o.disturbance_cutoff_hz);
+  const Eigen::Index trim = one_sided_ends(dd);
+  const Eigen::Index rows = dd.n - 2 * trim;
+  const Eigen::MatrixXd x = equation_error_regressors(dd, o.model, low, first.value[kDelay], trim);
+  Eigen::VectorXd y = dd.qdd_f.segment(trim, rows);
+  if (o.model.lag) y += first.value[kLag] * dd.qddd_f.segment(trim, rows);
+  const Eigen::VectorXd tau = d.t.segment(trim, rows).array() - d.t(0);
+  const double span = d.t(d.n - 1) - d.t(0);
+  const double w_min = 2.0 * M_PI / span;
+  const double w_max = 2.0 * M_PI * o.disturbance_cutoff_hz;
+  const std::vector<double> lines =
+      detail::disturbance_lines(tau, y, x, o.disturbance_sinusoids, w_min, w_max);
+  const auto fixed = static_cast<std::size_t>(x.cols());
+  if (lines.size() < fixed + 4) {
+    throw IdentificationError("no disturbance line between one cycle over the record (" +
+                              std::to_string(w_min) + " rad/s) and the disturbance cutoff (" +
+                              std::to_string(w_max) +
+                              " rad/s): the record is too short for the disturbance model");
+  }
+  // The lines are k d in the equation error; the output error's model is input-referred.
+  const double k = lines[0] > 0.05 ? lines[0] : 1.0;
+  std::vector<double> start(lines.begin() + static_cast<std::ptrdiff_t>(fixed), lines.end());
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    if (i == 0 || i % 3 != 0) start[i] /= k;  // the offset and the a_j, b_j, not the ω_j
+  }
+  ChannelFit fit = fit_channel(d, c, o, warnings, z0, start);
+  fit.disturbance_model->stiffness_without = first.value[kStiffness];
+  fit.disturbance_model->damping_without = first.value[kDamping];
+  fit.disturbance_model->without_failed = first_failed;
+  return fit;
 }
 
 ChannelFit unidentified_channel(int c, const std::string& reason) {
@@ -694,6 +839,11 @@ void IdentifyOptions::validate() const {
                                 std::to_string(rho_confidence));
   }
   positive(disturbance_cutoff_hz, "disturbance_cutoff_hz");
+  if (disturbance_sinusoids < 0 || disturbance_sinusoids > kMaxDisturbanceSinusoids) {
+    throw std::invalid_argument("identify: disturbance_sinusoids must be in [0, " +
+                                std::to_string(kMaxDisturbanceSinusoids) + "], got " +
+                                std::to_string(disturbance_sinusoids));
+  }
 }
 
 Eigen::VectorXd zero_phase_lowpass(const Eigen::VectorXd& y, double step, double cutoff_hz) {
@@ -840,7 +990,12 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
         throw IdentificationError("its setpoint does not move (RMS " + std::to_string(excitation) +
                                   "): nothing in the log determines its gains");
       }
-      out.channels[c] = fit_channel(d, c, options, out.warnings, z0);
+      if (options.disturbance_sinusoids > 0) {
+        out.channels[c] =
+            fit_with_disturbance_model(identification, d, c, options, out.warnings, z0);
+      } else {
+        out.channels[c] = fit_channel(d, c, options, out.warnings, z0);
+      }
     } catch (const IdentificationError& e) {
       // This channel only: its warnings give way to the reason, the others stand.
       out.warnings.resize(warnings_before);

@@ -147,6 +147,13 @@ void require_finite(const Identification& fit) {
       for (const double v : {s.offset, s.amplitude, s.angular_frequency, s.phase})
         check.value(channel, "disturbance_sinusoid", v);
     }
+    if (ch.disturbance_model) {
+      check.value(channel, "disturbance_model offset", ch.disturbance_model->offset);
+      for (const Sinusoid& s : ch.disturbance_model->sinusoids) {
+        for (const double v : {s.amplitude, s.angular_frequency, s.phase})
+          check.value(channel, "disturbance_model sinusoid", v);
+      }
+    }
     check.series(channel, "d^", fit.disturbance.t, fit.disturbance.d_hat.col(c));
   }
   check.value("model", "rho", fit.disturbance.rho);
@@ -231,6 +238,26 @@ std::string model_yaml(const Identification& fit, const ReportContext& ctx) {
         << ", amplitude: " << num(s.amplitude)
         << ", angular_frequency: " << num(s.angular_frequency) << ", phase: " << num(s.phase)
         << "}\n";
+    }
+    if (ch.disturbance_model) {
+      const DisturbanceModel& dm = *ch.disturbance_model;
+      o << "    disturbance_model:  # fitted with the gains: offset + sum of amplitude sin(w t + "
+           "phase)\n"
+        << "      offset: " << num(dm.offset) << "\n"
+        << "      sinusoids:\n";
+      for (const Sinusoid& s : dm.sinusoids) {
+        o << "        - {amplitude: " << num(s.amplitude)
+          << ", angular_frequency: " << num(s.angular_frequency) << ", phase: " << num(s.phase)
+          << "}\n";
+      }
+      if (dm.without_failed.empty()) {
+        o << "      stiffness_without: " << num(dm.stiffness_without)
+          << "  # the gains fitted alone, without it\n"
+          << "      damping_without: " << num(dm.damping_without) << "\n";
+      } else {
+        o << "      without: " << quoted(dm.without_failed)
+          << "  # the gains fitted alone, without it\n";
+      }
     }
   }
   const DisturbanceEstimate& d = fit.disturbance;

@@ -80,12 +80,13 @@ def main():
         path = os.path.join(tmp, "hover.yaml")
         with open(path, "w") as f:
             yaml.safe_dump(sc, f)
-        p = subprocess.run([a.wayguide, "run", path, "--out", tmp, "--no-plots",
+        out = os.path.join(tmp, "run")  # beside the scenario: run writes only a folder of its own
+        p = subprocess.run([a.wayguide, "run", path, "--out", out, "--no-plots",
                             "--reproducible"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            text=True)
         if p.returncode != 0:
             sys.exit(p.stderr)
-        norm, per = bound(os.path.join(tmp, "unsupervised", "timeseries.csv"), a.t0)
+        norm, per = bound(os.path.join(out, "unsupervised", "timeseries.csv"), a.t0)
     print(f"hover, t >= {a.t0:g} s: max ||d|| = {norm:.4f}; per channel max |d_i| "
           f"(x, y, z, heading) = " + ", ".join(f"{v:.4f}" for v in per))
     if a.log:

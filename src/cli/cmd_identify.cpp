@@ -52,6 +52,7 @@ struct IdentifyArgs {
   double confidence = 0.90;
   double disturbance_cutoff = 1.0;
   bool sinusoid = false;
+  int disturbance_sinusoids = 0;
   bool list_topics = false;
   std::vector<double> validate_window;
   double max_log_mb = static_cast<double>(est::kDefaultMaxLogBytes) / (1024.0 * 1024.0);
@@ -110,6 +111,17 @@ void print_channel(std::ostream& out, const est::ChannelFit& ch, bool has_errors
       << ch.validation.nrmse_tracking_error;
   if (!ch.whiteness.white()) out << "; residuals not white (lag-1 " << ch.whiteness.lag1 << ")";
   out << "\n";
+  if (ch.disturbance_model) {
+    out << "     disturbance fitted with the gains: offset " << ch.disturbance_model->offset;
+    for (const est::Sinusoid& s : ch.disturbance_model->sinusoids)
+      out << ", " << s.amplitude << " at " << s.angular_frequency << " rad/s";
+    if (ch.disturbance_model->without_failed.empty()) {
+      out << " (the gains alone: stiffness " << ch.disturbance_model->stiffness_without
+          << ", damping " << ch.disturbance_model->damping_without << ")\n";
+    } else {
+      out << " (the gains alone: " << ch.disturbance_model->without_failed << ")\n";
+    }
+  }
 }
 
 /// `--list-topics`: what a ULog holds, one topic a line (name, instance, samples, rate, fields).
@@ -226,6 +238,7 @@ int identify(const IdentifyArgs& a, bool& writing) {
   opt.rho_confidence = a.confidence;
   opt.disturbance_cutoff_hz = a.disturbance_cutoff;
   opt.fit_disturbance_sinusoid = a.sinusoid;
+  opt.disturbance_sinusoids = a.disturbance_sinusoids;
   opt.verbose = a.common.verbose;
   est::set_solver_logging(a.common.verbose);
 
@@ -387,6 +400,11 @@ void add_identify_command(CLI::App& app, const Plugins& /*plugins*/) {
                   "Smoothing cutoff of the signals d^ is computed from, Hz")
       ->capture_default_str();
   cmd->add_flag("--sinusoid", a->sinusoid, "Fit a sinusoid to each channel of d^(t)");
+  cmd->add_option("--disturbance-sinusoids", a->disturbance_sinusoids,
+                  "Fit the gains together with a disturbance of an offset and N sinusoids "
+                  "(for a closed-loop log whose guidance rejects a periodic disturbance)")
+      ->check(CLI::Range(0, est::kMaxDisturbanceSinusoids))
+      ->capture_default_str();
   cmd->add_option("--max-log-mb", a->max_log_mb,
                   "Largest log file to read, MiB (a larger one is refused before it is read)")
       ->capture_default_str();

@@ -1,9 +1,9 @@
 // The loop the paper's premise asks for, from the command line, on the mission's own log: fly
 // the paper scenario with sensor noise, identify on that flight's timeseries.csv (what the
-// guidance saw), fly again on the identified model with κ(0) from ρ̂. The heading setpoint holds
-// π/6, so the heading is not identified: the guidance keeps its nominal gains there, with a
-// warning. (The flight itself does not complete: the mission's log is closed-loop data, and its
-// x gains come out biased low; docs/identification.md, "Identify and fly on the mission's log".)
+// guidance saw), fly again on the identified model with κ(0) from ρ̂. The log is closed-loop
+// data: the AGSMC's command cancels the disturbance, so the gains fitted alone come out biased,
+// and the fit estimates the disturbance with them (`--disturbance-sinusoids`)
+// (docs/identification.md, "Identify and fly on the mission's own log").
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -66,54 +66,84 @@ double number_after(const std::string& text, const std::string& key) {
   return std::stod(text.substr(at + key.size()));
 }
 
-TEST(IdentifyAndFly, TheMissionsOwnNoisyLogGivesAModelWithTheHeadingAtNominalGains) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("wayguide_identify_and_fly_" + std::to_string(::getpid()));
+fs::path fresh_directory(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  return dir;
+}
+
+// The x gains on one log, fitted with or without the disturbance model.
+std::vector<std::string> identify_args(const fs::path& dir, const std::string& out) {
+  return {"identify",
+          (dir / "run" / "agsmc" / "timeseries.csv").string(),
+          "--model",
+          "paper",
+          "--disturbance-cutoff",
+          "0.5",
+          "--no-plots",
+          "--out",
+          (dir / out).string()};
+}
+
+TEST(IdentifyAndFly, TheMissionsOwnNoisyLogGivesAModelThatCompletesTheMission) {
+  const fs::path dir = fresh_directory("wayguide_identify_and_fly");
   std::ofstream(dir / "noisy.yaml") << paper_scenario("name: noisy\nseed: 1\n", "");
   ASSERT_EQ(run_cli({"run", (dir / "noisy.yaml").string(), "--out", (dir / "run").string(),
                      "--no-plots"}),
             0);
 
+  // The gains alone: the x stiffness comes out near a third of what an excitation flight gives
+  // (3.13, docs/identification.md), because the command holds the cancelled disturbance.
   std::string err;
-  ASSERT_EQ(
-      run_cli({"identify", (dir / "run" / "agsmc" / "timeseries.csv").string(), "--model", "paper",
-               "--disturbance-cutoff", "0.5", "--no-plots", "--out", (dir / "ident").string()},
-              &err),
-      0)
-      << err;
+  ASSERT_EQ(run_cli(identify_args(dir, "alone"), &err), 0) << err;
+  const scenario::IdentifiedModel alone =
+      scenario::load_model_file((dir / "alone" / "model.yaml").string());
+  EXPECT_LT(alone.gains.stiffness[0], 1.5);
+
+  std::vector<std::string> args = identify_args(dir, "ident");
+  args.insert(args.end(), {"--disturbance-sinusoids", "2"});
+  ASSERT_EQ(run_cli(args, &err), 0) << err;
   const std::string model = read(dir / "ident" / "model.yaml");
-  // The heading setpoint holds π/6 (the AGSMC's ψ̄ barely moves): not identified, said why.
-  EXPECT_NE(model.find("  heading:\n    identified: false\n    reason: "), std::string::npos)
+  // Every channel, the heading too: its setpoint barely moves (it holds π/6), which left the
+  // gains alone undetermined, but it holds the image of the yaw torque the guidance rejects.
+  EXPECT_NE(model.find("identified_channels: [x, y, z, heading]"), std::string::npos) << model;
+  EXPECT_NE(model.find("    disturbance_model:  # fitted with the gains"), std::string::npos)
       << model;
-  EXPECT_NE(model.find("identified_channels: [x, y, z]"), std::string::npos) << model;
   // ρ̂ within a factor 2 of the effective truth, max ‖d‖ = 0.167 (docs/identification.md).
   const double rho = number_after(model, "\nrho: ");
   std::cout << "rho^ on the mission's own log: " << rho << "\n";
   EXPECT_GT(rho, 0.167 / 2.0);
   EXPECT_LT(rho, 0.167 * 2.0);
 
-  // The model as the guidance reads it: heading at the nominal gains, with a warning.
+  // The model as the guidance reads it: every channel near the excitation flight's gains (3.13,
+  // 3.28, 3.09, 3.08), each bound within a factor 2 of its channel's effective truth (0.110,
+  // 0.110, 0.067, 0.114; docs/identification.md, "The effective truth").
   const scenario::IdentifiedModel m =
       scenario::load_model_file((dir / "ident" / "model.yaml").string());
-  EXPECT_FALSE(m.identified[3]);
-  EXPECT_DOUBLE_EQ(m.gains.stiffness[3], 3.0);
-  EXPECT_LT(m.channel_rho[3], 0.0);
-  ASSERT_EQ(m.warnings.size(), 1u);
-  EXPECT_NE(m.warnings[0].find("channel heading was not identified"), std::string::npos);
+  const double truth[4] = {0.110, 0.110, 0.067, 0.114};
+  for (int c = 0; c < 4; ++c) {
+    SCOPED_TRACE(c);
+    EXPECT_TRUE(m.identified[c]);
+    EXPECT_GT(m.gains.stiffness[c], 2.0);
+    EXPECT_LT(m.gains.stiffness[c], 4.5);
+    EXPECT_GT(m.channel_rho[c], truth[c] / 2.0);
+    EXPECT_LT(m.channel_rho[c], truth[c] * 2.0);
+  }
+  EXPECT_TRUE(m.warnings.empty());
 
   std::ofstream(dir / "ident.yaml") << paper_scenario(
       "name: identified\nseed: 1001\nguidance_model: {from_file: ident/model.yaml}\n",
       "kappa0_from_rho: {margin: 1.0}");
-  // The flight runs (exit 1 when it does not complete every waypoint, 0 when it does): on this
-  // closed-loop log the fit is biased and the flight is not asserted to complete.
-  const int code = run_cli(
-      {"run", (dir / "ident.yaml").string(), "--out", (dir / "run2").string(), "--no-plots"}, &err);
-  EXPECT_TRUE(code == 0 || code == 1) << err;
-  EXPECT_NE(err.find("warning: "), std::string::npos) << err;
-  EXPECT_NE(err.find("channel heading was not identified"), std::string::npos) << err;
-  EXPECT_TRUE(fs::exists(dir / "run2" / "agsmc" / "metrics.json"));
+  // Exit 0: every waypoint reached, no divergence.
+  ASSERT_EQ(run_cli({"run", (dir / "ident.yaml").string(), "--out", (dir / "run2").string(),
+                     "--no-plots"},
+                    &err),
+            0)
+      << err;
+  const std::string metrics = read(dir / "run2" / "agsmc" / "metrics.json");
+  EXPECT_NE(metrics.find("\"status\": \"completed\""), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("\"reason\": \"every waypoint reached\""), std::string::npos) << metrics;
   fs::remove_all(dir);
 }
 

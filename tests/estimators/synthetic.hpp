@@ -24,7 +24,10 @@ struct SyntheticFlight {
   ExcitationType excitation = ExcitationType::Prbs;
   /// Adds `amplitude sin(ω t)` to the input of each channel (the input-referred d of eqs 6–7).
   double disturbance_amplitude = 0.0;
-  double disturbance_frequency = 1.0;             ///< rad/s
+  double disturbance_frequency = 1.0;  ///< rad/s
+  /// The share of that disturbance the logged setpoint cancels, as a guidance that rejects it
+  /// does: the setpoint logged is the excitation − rejection · d, the plant's input that plus d.
+  double disturbance_rejection = 0.0;
   Eigen::Vector4d amplitude{0.5, 0.5, 0.5, 0.5};  ///< of the excitation, m or rad
 };
 
@@ -63,7 +66,9 @@ inline FlightRecord make_synthetic_flight(const SyntheticFlight& s) {
       // The setpoint is computed at the log's samples and held between them, as a digital
       // controller holds it.
       const double t_held = static_cast<double>(k / sub) * s.step;
-      uf(k) = centre[c] + ex.amplitude[c] * excitation_signal(ex, c, t_held - ex.start_time) +
+      uf(k) = centre[c] + ex.amplitude[c] * excitation_signal(ex, c, t_held - ex.start_time) -
+              s.disturbance_rejection * s.disturbance_amplitude *
+                  std::sin(s.disturbance_frequency * t_held) +
               s.disturbance_amplitude * std::sin(s.disturbance_frequency * tf(k));
     }
     const std::array<double, kStateCount> x0{centre[c], 0.0, 0.0, 0.0};
@@ -77,8 +82,10 @@ inline FlightRecord make_synthetic_flight(const SyntheticFlight& s) {
       if (k > 0) noise = phi * noise + std::sqrt(1.0 - phi * phi) * s.position_noise * gauss(rng);
       r.position(k, c) = qf(j) + noise;
       r.velocity(k, c) = vf(j) + s.velocity_noise * gauss(rng);
-      r.setpoint(k, c) =
-          centre[c] + ex.amplitude[c] * excitation_signal(ex, c, r.t(k) - ex.start_time);
+      r.setpoint(k, c) = centre[c] +
+                         ex.amplitude[c] * excitation_signal(ex, c, r.t(k) - ex.start_time) -
+                         s.disturbance_rejection * s.disturbance_amplitude *
+                             std::sin(s.disturbance_frequency * r.t(k));
     }
   }
   return r;

@@ -53,7 +53,14 @@ struct IdentifyOptions {
   /// `smoothing_cutoff_hz`, since d̂ (an acceleration residual) amplifies the sensor noise.
   double disturbance_cutoff_hz = 1.0;
   bool fit_disturbance_sinusoid = false;  ///< fit a + A sin(ω t + φ) to each d̂_i
-  double max_delay_s = 0.3;               ///< upper bound of τ_d, s
+  /// Sinusoids in the output-error fit's disturbance model. 0 (the default) fits the gains
+  /// alone. N > 0 estimates with them, per channel, an input-referred disturbance
+  /// `d(t) = a + Σ_j A_j sin(ω_j t + φ_j)` (`q̈ = a_c + k d`) shared by the shooting segments,
+  /// each ω_j started from the strongest lines of a first fit's d̂ (at most
+  /// `kMaxDisturbanceSinusoids`). For closed-loop logs whose guidance rejects a periodic
+  /// disturbance: its setpoint holds the disturbance's image, and the gains alone come out biased.
+  int disturbance_sinusoids = 0;
+  double max_delay_s = 0.3;  ///< upper bound of τ_d, s
   bool compute_covariance = true;
   /// Keep Ceres' full report per channel (ChannelFit::solver_report) and let its log through
   /// (set_solver_logging); otherwise only the brief report is kept.
@@ -63,12 +70,28 @@ struct IdentifyOptions {
   void validate() const;
 };
 
+/// The most sinusoids IdentifyOptions::disturbance_sinusoids may ask for.
+inline constexpr int kMaxDisturbanceSinusoids = 8;
+
 /// A sinusoid fitted to one channel of d̂: offset + amplitude sin(ω t + phase).
 struct Sinusoid {
   double offset = 0.0;
   double amplitude = 0.0;
   double angular_frequency = 0.0;  ///< rad/s
   double phase = 0.0;              ///< rad, at the record's t = 0
+};
+
+/// The disturbance the output-error fit estimated with a channel's gains
+/// (IdentifyOptions::disturbance_sinusoids): `offset + Σ amplitude sin(ω t + phase)`, m or rad,
+/// input-referred; each sinusoid's own `offset` is 0.
+struct DisturbanceModel {
+  double offset = 0.0;
+  std::vector<Sinusoid> sinusoids;
+  /// The gains fitted alone, without the disturbance model, for comparison (NaN when that fit
+  /// failed, and `without_failed` says why).
+  double stiffness_without = 0.0;
+  double damping_without = 0.0;
+  std::string without_failed;
 };
 
 /// Fit quality of a channel on one record.
@@ -125,6 +148,7 @@ struct ChannelFit {
   /// b_i: the bound on |d_i| (confidence bound of the p-quantile, noise removed), m or rad
   double disturbance_bound = 0.0;
   std::optional<Sinusoid> disturbance_sinusoid;
+  std::optional<DisturbanceModel> disturbance_model;  ///< with disturbance_sinusoids > 0
 };
 
 /// The input-referred disturbance the fitted model leaves unexplained.
