@@ -9,7 +9,10 @@ For each noise level and seed:
      d̂ and ρ̂ (both fitted on the measured columns);
   3. a new mission flight (another seed, the same noise) with four designs: the nominal one, the
      identified gains with κ(0) = 0, the identified gains with κ(0) from ρ̂
-     (`kappa0_from_rho: {margin: 1.0}`), and, for comparison, κ(0) from the raw max ‖d̂‖.
+     (`kappa0_from_rho: {margin: 1.0}`), and, for comparison, κ(0) from the raw max ‖d̂‖;
+  4. without the excitation flight: `wayguide identify` the mission log itself, the gains fitted
+     with a disturbance of two sinusoids (`--disturbance-sinusoids 2`), and the new flight on
+     that model with κ(0) from its ρ̂.
 
 Writes OUT/runs.csv (one row per flight) and OUT/tables.md (the tables of docs/results.md).
 Runs `wayguide` as a program with an argument list (no shell).
@@ -25,6 +28,7 @@ import sys
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+OWN = "own log, disturbance model, kappa0 from rho"
 ROOT = os.path.dirname(os.path.dirname(HERE))
 BASE_NOISE = {"position_noise": 0.01, "velocity_noise": 0.02, "heading_noise": 0.01,
               "heading_rate_noise": 0.02}
@@ -63,8 +67,9 @@ def excitation(level, seed):
 
 
 def fly(wayguide, sc, out, law="agsmc"):
-    os.makedirs(out, exist_ok=True)
-    path = os.path.join(out, "scenario.yaml")
+    # The scenario beside the output folder: `wayguide run` replaces only a folder of its own.
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    path = out + ".yaml"
     with open(path, "w") as f:
         yaml.safe_dump(sc, f, sort_keys=False)
     rc, text = run([wayguide, "run", path, "-g", law, "--out", out, "--no-plots",
@@ -96,7 +101,7 @@ def main():
             rows = list(csv.DictReader(f))
         for r in rows:
             r["noise_level"] = float(r["noise_level"])
-            for k in ("rho", "rho_old", "rms", "first5"):
+            for k in ("rho", "rho_old", "rms", "first5", "rho_own"):
                 r[k] = float(r[k]) if r.get(k) not in (None, "") else None
         levels = sorted({r["noise_level"] for r in rows})
         with open(os.path.join(a.out, "tables.md"), "w") as f:
@@ -147,9 +152,30 @@ def main():
                 rows.append(dict(base, design=name, **r))
                 print(f"noise x{level:g} seed {seed}: {name:32s} {r['status']:10s} "
                       f"rho {model['rho']:.4f} (old: max at 4 Hz {model['rho_old']:.4f})", file=sys.stderr)
+            # The mission's own log, with the disturbance model.
+            own = os.path.join(d, "ident_own_log")
+            rc, text = run([a.wayguide, "identify", log, "--model", "paper",
+                            "--disturbance-cutoff", "0.5", "--disturbance-sinusoids", "2",
+                            "--out", own, "-q"])
+            if rc != 0:
+                rows.append(dict(base, design=OWN, status="identify_failed", reason=text.strip()))
+                continue
+            own_file = os.path.join(own, "model.yaml")
+            with open(own_file) as f:
+                own_model = yaml.safe_load(f)
+            och = own_model["channels"]
+            r = fly(a.wayguide, scenario(level, second, own_file, {"margin": 1.0}),
+                    os.path.join(d, "own_log_kappa0_from_rho"))
+            rows.append(dict(base, design=OWN, rho_own=own_model["rho"],
+                             k_own=" ".join(f"{och[c]['stiffness']:.3f}"
+                                            if och[c].get("identified", True) else "-"
+                                            for c in ("x", "y", "z", "heading")), **r))
+            print(f"noise x{level:g} seed {seed}: {OWN:32s} {r['status']:10s} "
+                  f"rho {own_model['rho']:.4f}", file=sys.stderr)
     os.makedirs(a.out, exist_ok=True)
     keys = ["noise_level", "seed", "design", "status", "rms", "first5", "reached", "rho",
-            "rho_max", "rho_old", "bounds", "k_x", "c_x", "log_flight", "reason"]
+            "rho_max", "rho_old", "bounds", "k_x", "c_x", "rho_own", "k_own", "log_flight",
+            "reason"]
     with open(os.path.join(a.out, "runs.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
@@ -193,6 +219,23 @@ def tables(rows, levels):
             out.append(f"| {level:g} | " + " | ".join(
                 f"{mean([b[i] for b in bs]):.3f}" for i in range(4)) + " |")
     out.append("| truth | 0.110 | 0.110 | 0.067 | 0.114 |")
+    out += ["", "Without the excitation flight: identified on the mission's own log with a "
+            "disturbance of two sinusoids, κ(0) from that ρ̂ (truth: ρ = 0.167; gains of an "
+            "excitation flight 3.13, 3.28, 3.09, 3.08):", "",
+            "| noise | ρ̂ (mean) | stiffness x, y, z, ψ (mean) | completed | RMS error [m] "
+            "(completed) | max error first 5 s [m] (completed) |",
+            "|---|---|---|---|---|---|"]
+    for level in levels:
+        rs = [r for r in rows if r["noise_level"] == level and r["design"] == OWN]
+        if not rs:
+            continue
+        ok = [r for r in rs if r["status"] == "completed"]
+        ks = [r["k_own"].split() for r in rs if r.get("k_own")]
+        k_mean = ", ".join(
+            f"{mean([float(k[i]) for k in ks if k[i] != '-']):.2f}" for i in range(4)) if ks else "-"
+        out.append(f"| {level:g} | {mean([r.get('rho_own') for r in rs]):.3f} | {k_mean} | "
+                   f"{len(ok)}/{len(rs)} | {mean([r['rms'] for r in ok]):.4f} | "
+                   f"{mean([r['first5'] for r in ok]):.3f} |")
     return "\n".join(out) + "\n"
 
 
