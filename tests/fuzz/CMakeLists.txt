@@ -34,7 +34,8 @@ endif()
 # neither Ceres nor OMPL (these files use neither) and works whatever WAYGUIDE_WITH_* say.
 set(est ${PROJECT_SOURCE_DIR}/estimators)
 if(EXISTS ${est}/src/ulog.cpp AND EXISTS ${est}/src/log_readers.cpp)
-  set(readers ${est}/src/ulog.cpp ${est}/src/log_readers.cpp ${est}/src/column_mapping.cpp)
+  set(readers ${est}/src/ulog.cpp ${est}/src/ulog_record.cpp ${est}/src/log_readers.cpp
+              ${est}/src/column_mapping.cpp)
   add_library(wayguide_fuzz_log_readers STATIC
     ${readers} ${est}/src/log_formats.cpp ${est}/src/flight_record.cpp)
   target_include_directories(wayguide_fuzz_log_readers PUBLIC ${est}/include)
