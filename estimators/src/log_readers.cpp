@@ -124,9 +124,8 @@ std::uintmax_t log_file_size(const std::string& file, std::uintmax_t max_bytes) 
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   if (ec) throw LogError(file + ": cannot open the log (" + ec.message() + ")");
   if (size > max_bytes) {
-    throw LogError(file + ": " + std::to_string(size) + " bytes, more than the limit of " +
-                   std::to_string(max_bytes) +
-                   " bytes for a log (raise it with wayguide identify --max-log-mb)");
+    throw LogTooLargeError(file + ": " + std::to_string(size) + " bytes, more than the limit of " +
+                           std::to_string(max_bytes) + " bytes for a log");
   }
   return size;
 }

@@ -77,8 +77,12 @@ est::FlightRecord read(const std::string& file, const IdentifyArgs& a, const std
   }
   if (!(a.max_log_mb >= 0.0 && a.max_log_mb <= 1e12))
     throw std::invalid_argument("--max-log-mb must be between 0 and 1e12");
-  return formats.read(file, format, mapping,
-                      static_cast<std::uintmax_t>(a.max_log_mb * 1024.0 * 1024.0));
+  try {
+    return formats.read(file, format, mapping,
+                        static_cast<std::uintmax_t>(a.max_log_mb * 1024.0 * 1024.0));
+  } catch (const est::LogTooLargeError& e) {
+    throw est::LogTooLargeError(std::string(e.what()) + " (raise it with --max-log-mb)");
+  }
 }
 
 // DIR/figures/ from the files just written (tools/plot_identify.py); a warning when it cannot.

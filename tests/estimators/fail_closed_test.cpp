@@ -242,15 +242,22 @@ TEST(LogSizeLimit, ALogLargerThanTheLimitIsRefusedBeforeItIsRead) {
     const std::string what = e.what();
     EXPECT_NE(what.find("timeseries.csv: " + std::to_string(size) + " bytes"), std::string::npos)
         << what;
-    EXPECT_NE(what.find("--max-log-mb"), std::string::npos) << what;
+    EXPECT_NE(what.find("more than the limit of " + std::to_string(size - 1) + " bytes"),
+              std::string::npos)
+        << what;
+    // The library names no command-line flag; the command does (below).
+    EXPECT_EQ(what.find("--max-log-mb"), std::string::npos) << what;
   }
   EXPECT_GT(read_delimited_log((dir / "timeseries.csv").string(), mapping_preset("wayguide"), size)
                 .size(),
             1000);
   // Through the command: a limit of 0 MB refuses any log, exit non-zero, nothing written.
+  std::string err;
   EXPECT_NE(run_cli({"identify", (dir / "timeseries.csv").string(), "--max-log-mb", "0", "-q",
-                     "--out", (dir / "out").string()}),
+                     "--out", (dir / "out").string()},
+                    &err),
             0);
+  EXPECT_NE(err.find("bytes for a log (raise it with --max-log-mb)"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }

@@ -20,6 +20,12 @@ class LogError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A log file larger than the reader's limit (its `max_bytes`), refused before it is read.
+class LogTooLargeError : public LogError {
+ public:
+  using LogError::LogError;
+};
+
 using ChannelMatrix = Eigen::Matrix<double, Eigen::Dynamic, 4>;
 
 struct FlightRecord {
