@@ -29,6 +29,7 @@
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/results.hpp"
 #include "wayguide/app/run.hpp"
+#include "wayguide/config/yaml_path.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/math/rotation.hpp"
 #include "wayguide/scenario/guidance_registry.hpp"
@@ -130,7 +131,7 @@ struct ScenarioHandle {
   YAML::Node tree() const {
     YAML::Node root = YAML::Load(text);
     for (const auto& [path, value] : overrides)
-      app::set_yaml_path(root, path, YAML::Clone(value), scenario.file);
+      config::set_yaml_path(root, path, YAML::Clone(value), scenario.file);
     return root;
   }
 };

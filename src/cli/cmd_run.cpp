@@ -11,6 +11,7 @@
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/run.hpp"
 #include "wayguide/config/number_format.hpp"
+#include "wayguide/config/yaml_path.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -67,7 +68,7 @@ scenario::Scenario scenario_with_overrides(const RunArgs& args) {
       throw config::ConfigError(where + ": expected key.path=value (a YAML value)");
     const std::string path = assignment.substr(0, eq);
     const YAML::Node value = config::parse_yaml_text(assignment.substr(eq + 1), where);
-    app::set_yaml_path(root, path, without_marks(value), where);
+    config::set_yaml_path(root, path, without_marks(value), where);
   }
   try {
     scenario::Scenario sc = scenario::parse_scenario_node(root, file);

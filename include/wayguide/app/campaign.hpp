@@ -114,14 +114,6 @@ Campaign load_campaign(const std::string& file, bool quick,
 Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool quick,
                         const scenario::GuidanceRegistry& registry);
 
-/// Applies `value` at the dotted `path` of `tree` (map keys, or indices into lists), creating
-/// maps as needed; throws ConfigError naming `where` and the path when a step is impossible.
-void set_yaml_path(YAML::Node tree, const std::string& path, const YAML::Node& value,
-                   const std::string& where);
-/// Multiplies every number under `path` by `factor`.
-void scale_yaml_path(YAML::Node tree, const std::string& path, double factor,
-                     const std::string& where);
-
 /// The columns of runs.csv, in order.
 const std::vector<std::string>& campaign_columns();
 /// The position of column `name` in campaign_columns(); throws std::logic_error for a name that
