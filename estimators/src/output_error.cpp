@@ -186,7 +186,16 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
   const auto free = free_parameters(m);
   fit.estimated = free;
   const EquationErrorFit ee = equation_error(d, m, o);
-  ParameterVector theta = ee.p;
+  // θ and the disturbance model's parameters in one object, in that order, on this frame (the
+  // segments' initial states are on the heap, below it): Ceres orders the covariance's blocks by
+  // address, and an order that followed the allocator's or the linker's choices would change the
+  // standard errors' last bits from one program to another.
+  struct Blocks {
+    ParameterVector theta;
+    std::array<double, 1 + 3 * kMaxDisturbanceSinusoids> lines;
+  } parameter_blocks{ee.p, {}};
+  ParameterVector& theta = parameter_blocks.theta;
+  std::array<double, 1 + 3 * kMaxDisturbanceSinusoids>& lines = parameter_blocks.lines;
   fit.initial_guess = ee.p;
   if (!(theta[kStiffness] > 0.05) || !(theta[kDamping] > 0.05)) {
     warnings.push_back(std::string("channel ") + fit.name +
@@ -224,15 +233,19 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     problem.SetParameterUpperBound(theta.data(), i, b.upper);
   }
   const int sinusoids = disturbance.empty() ? -1 : static_cast<int>((disturbance.size() - 1) / 3);
+  if (disturbance.size() > lines.size()) {
+    throw std::invalid_argument("fit_channel: more than kMaxDisturbanceSinusoids lines");
+  }
+  std::copy(disturbance.begin(), disturbance.end(), lines.begin());
   if (sinusoids >= 0) {
-    problem.AddParameterBlock(disturbance.data(), static_cast<int>(disturbance.size()));
+    problem.AddParameterBlock(lines.data(), static_cast<int>(disturbance.size()));
     const double half_resolution = M_PI / std::max(d.t(d.n - 1) - d.t(0), d.dt);
     for (int j = 0; j < sinusoids; ++j) {
       const int at = 3 + 3 * j;
-      const double w = disturbance[static_cast<std::size_t>(at)];
-      problem.SetParameterLowerBound(disturbance.data(), at,
-                                     std::max(0.5 * w, w - half_resolution));
-      problem.SetParameterUpperBound(disturbance.data(), at, w + half_resolution);
+      const double start = lines[static_cast<std::size_t>(at)];
+      problem.SetParameterLowerBound(lines.data(), at,
+                                     std::max(0.5 * start, start - half_resolution));
+      problem.SetParameterUpperBound(lines.data(), at, start + half_resolution);
     }
   }
   const auto used = used_states(m);
@@ -253,7 +266,7 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     std::vector<double*> blocks{theta.data(), x0[j].data()};
     if (sinusoids >= 0) {
       cost->AddParameterBlock(static_cast<int>(disturbance.size()));
-      blocks.push_back(disturbance.data());
+      blocks.push_back(lines.data());
     }
     cost->SetNumResiduals(static_cast<int>(e - b));
     const double a = o.robust_loss_scale * std::sqrt(static_cast<double>(e - b));
@@ -327,7 +340,7 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     ev.j_theta.resize(e - b, kParameterCount);
     ev.j_x.resize(e - b, kStateCount);
     ev.j_d.resize(e - b, n_disturbance);
-    const double* params[3] = {theta.data(), x0[j].data(), disturbance.data()};
+    const double* params[3] = {theta.data(), x0[j].data(), lines.data()};
     double* jac[3] = {ev.j_theta.data(), ev.j_x.data(), ev.j_d.data()};
     costs[j]->Evaluate(params, ev.r.data(), jac);
     ssr += ev.r.squaredNorm();
@@ -360,7 +373,7 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks = {{theta.data(), theta.data()}};
     for (const auto& x : x0) blocks.emplace_back(theta.data(), x.data());
-    if (sinusoids >= 0) blocks.emplace_back(theta.data(), disturbance.data());
+    if (sinusoids >= 0) blocks.emplace_back(theta.data(), lines.data());
     if (covariance.Compute(blocks, &problem)) {
       Eigen::Matrix<double, kParameterCount, kParameterCount, Eigen::RowMajor> c_tt;
       covariance.GetCovarianceBlock(theta.data(), theta.data(), c_tt.data());
@@ -371,7 +384,7 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
       Eigen::Matrix<double, kParameterCount, Eigen::Dynamic, Eigen::RowMajor> c_td(kParameterCount,
                                                                                    n_disturbance);
       if (sinusoids >= 0) {
-        covariance.GetCovarianceBlock(theta.data(), disturbance.data(), c_td.data());
+        covariance.GetCovarianceBlock(theta.data(), lines.data(), c_td.data());
       }
       std::vector<Eigen::Matrix<double, kParameterCount, 1>> w;
       w.reserve(static_cast<std::size_t>(count));
@@ -411,9 +424,9 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
   z0_out = x0.front()[kZ];
   if (sinusoids >= 0) {
     DisturbanceModel model;
-    model.offset = disturbance[0];
+    model.offset = lines[0];
     for (int j = 0; j < sinusoids; ++j) {
-      const double* line = disturbance.data() + 1 + 3 * j;
+      const double* line = lines.data() + 1 + 3 * j;
       Sinusoid s;
       s.amplitude = std::hypot(line[0], line[1]);
       s.angular_frequency = line[2];
