@@ -466,7 +466,8 @@ py::dict run_campaign(const py::object& source, unsigned jobs, bool quick,
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 py::object identify(const std::string& log, const std::string& format_in, const std::string& model,
                     bool delay, bool lag, const std::optional<std::pair<double, double>>& window,
-                    bool detect_motion, const std::string& validate, const std::string& out_dir) {
+                    bool detect_motion, const std::string& validate, const std::string& out_dir,
+                    int disturbance_sinusoids, double disturbance_cutoff_hz) {
   namespace est = wayguide::estimators;
   std::string yaml;
   {
@@ -491,6 +492,8 @@ py::object identify(const std::string& log, const std::string& format_in, const 
       opt.model.delay = delay;
       opt.model.lag = lag;
     }
+    opt.disturbance_sinusoids = disturbance_sinusoids;
+    opt.disturbance_cutoff_hz = disturbance_cutoff_hz;
     const est::FlightRecord raw = est::read_flight_log(log, format, std::nullopt);
     const auto [id_part, val_part] = est::preprocess(raw, pre);
     est::StructureSelection selection;
@@ -616,7 +619,8 @@ PYBIND11_MODULE(_wayguide, m) {
 #ifdef WAYGUIDE_HAS_ESTIMATORS
   m.def("_identify", &identify, py::arg("log"), py::arg("format"), py::arg("model"),
         py::arg("delay"), py::arg("lag"), py::arg("window"), py::arg("detect_motion"),
-        py::arg("validate"), py::arg("out"));
+        py::arg("validate"), py::arg("out"), py::arg("disturbance_sinusoids"),
+        py::arg("disturbance_cutoff"));
 #endif
 #ifdef WAYGUIDE_HAS_PLANNERS
   m.def("_plan", &plan, py::arg("scenario"));

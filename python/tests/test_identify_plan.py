@@ -65,6 +65,21 @@ def test_identify_returns_the_model_file_of_the_command(tmp_path, excitation_log
     assert feedforward["structure"] == "feedforward"
 
 
+def test_identify_with_a_disturbance_model_is_the_commands(tmp_path, excitation_log):
+    model = wayguide.identify(excitation_log, format="wayguide", model="paper",
+                              disturbance_sinusoids=1, disturbance_cutoff=0.5, out=tmp_path / "py")
+    cli = run_cli("identify", excitation_log, "--format", "wayguide", "--model", "paper",
+                  "--disturbance-sinusoids", "1", "--disturbance-cutoff", "0.5", "-q",
+                  "--no-plots", "--out", tmp_path / "cli")
+    assert cli.returncode == 0, cli.stderr
+    assert (tmp_path / "py" / "model.yaml").read_text() == \
+        (tmp_path / "cli" / "model.yaml").read_text()
+    assert len(model["channels"]["x"]["disturbance_model"]["sinusoids"]) == 1
+    with pytest.raises(Exception, match="disturbance_sinusoids must be in"):
+        wayguide.identify(excitation_log, format="wayguide", model="paper",
+                          disturbance_sinusoids=9)
+
+
 def test_a_flight_with_the_identified_model(tmp_path, excitation_log):
     wayguide.identify(excitation_log, format="wayguide", out=tmp_path)
     scenario = wayguide.load_scenario(PAPER)

@@ -179,13 +179,17 @@ def campaign(source, jobs=2, *, quick=False, out=None, guidance=None, trajectori
 
 
 def identify(log, format=None, model="auto", *, delay=False, lag=False, window=None,
-             detect_motion=True, validate=None, out=None):
+             detect_motion=True, validate=None, out=None, disturbance_sinusoids=0,
+             disturbance_cutoff=1.0):
     """Identifies the reduced closed-loop model from a flight log, as ``wayguide identify`` does,
     and returns model.yaml as a dict (per channel x, y, z, heading: stiffness, damping, their
     standard errors and fit qualities; rho). ``format``: wayguide, csv, acsl, nanobench or ulog
     (default: ulog for .ulg, else wayguide); ``model``: auto (each structure with and without
     delay and lag, chosen by validation error), paper, feedforward or feedforward-integral;
-    ``window``: (t0, t1) in the log's time, s. ``out`` also writes the
+    ``window``: (t0, t1) in the log's time, s; ``disturbance_sinusoids``: fit the gains with a
+    disturbance of an offset and that many sinusoids (a closed-loop log whose guidance rejected a
+    periodic disturbance; ``--disturbance-sinusoids``), ``disturbance_cutoff``: the smoothing of
+    d̂, Hz (``--disturbance-cutoff``). ``out`` also writes the
     folder ``wayguide identify`` writes (model.yaml, which a scenario takes as
     ``guidance_model.from_file``)."""
     if not hasattr(_wayguide, "_identify"):
@@ -195,7 +199,8 @@ def identify(log, format=None, model="auto", *, delay=False, lag=False, window=N
     return _wayguide._identify(_os.fspath(log), format or "", model, bool(delay), bool(lag),
                                window, bool(detect_motion),
                                _os.fspath(validate) if validate else "",
-                               _os.fspath(out) if out else "")
+                               _os.fspath(out) if out else "", int(disturbance_sinusoids),
+                               float(disturbance_cutoff))
 
 
 def plan(scenario):
