@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
 
 #include "wayguide/guidance/tracking_errors.hpp"
 #include "wayguide/math/rotation.hpp"
@@ -11,38 +9,13 @@
 namespace wayguide {
 namespace {
 
-void require(bool ok, const char* name, double value, const char* what) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << "agsmc." << name << " must be " << what << ", got " << value;
-    throw std::invalid_argument(msg.str());
-  }
-}
-
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
 double sat(double s, double eps) { return std::abs(s) <= eps ? s / eps : sign(s); }
 
 }  // namespace
 
-void AgsmcParams::validate() const {
-  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  const auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  require(positive(C1.x()), "C1[0]", C1.x(), "> 0");
-  require(positive(C1.y()), "C1[1]", C1.y(), "> 0");
-  require(positive(C2), "C2", C2, "> 0");
-  require(positive(C3), "C3", C3, "> 0");
-  static const char* kLambda[3] = {"lambda[0]", "lambda[1]", "lambda[2]"};
-  static const char* kGamma[3] = {"gamma[0]", "gamma[1]", "gamma[2]"};
-  static const char* kKappa[3] = {"kappa0[0]", "kappa0[1]", "kappa0[2]"};
-  static const char* kEps[3] = {"epsilon[0]", "epsilon[1]", "epsilon[2]"};
-  for (int i = 0; i < 3; ++i) {
-    require(positive(lambda[i]), kLambda[i], lambda[i], "> 0");
-    require(nonnegative(gamma[i]), kGamma[i], gamma[i], ">= 0");
-    require(nonnegative(kappa0[i]), kKappa[i], kappa0[i], ">= 0");
-    require(positive(epsilon[i]), kEps[i], epsilon[i], "> 0");
-  }
-}
+void AgsmcParams::validate() const { validate_fields(*this, "agsmc"); }
 
 AgsmcGuidance::AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains& model,
                              std::string name)

@@ -1,6 +1,7 @@
 #include "wayguide/scenario/field_tables.hpp"
 
 #include "wayguide/control/inner_loop.hpp"
+#include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/guidance/reference_filter.hpp"
 #include "wayguide/guidance/waypoint_supervisor.hpp"
 #include "wayguide/scenario/scenario.hpp"
@@ -21,6 +22,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"waypoints", field_rows<SupervisorParams>("waypoints.")},
       {"measurement", field_rows<MeasurementParams>("measurement.")},
       {"limits", field_rows<ScenarioLimits>("limits.")},
+      {"agsmc", field_rows<AgsmcParams>("guidance.agsmc.")},
   };
 }
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "wayguide/config/field_reader.hpp"
 #include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/guidance/excitation.hpp"
 #include "wayguide/guidance/super_twisting.hpp"
@@ -127,19 +128,7 @@ Eigen::Vector3d kappa0_from_known_bound(YamlMap b, const GuidanceContext& ctx) {
 AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
   if (p.has("known_bound")) a.kappa0 = kappa0_from_known_bound(p.map("known_bound"), ctx);
   else p.node("known_bound");
-  a.C1 = p.positive_vector("C1", a.C1, 2);
-  a.C2 = p.positive("C2", a.C2);
-  a.C3 = p.positive("C3", a.C3);
-  a.lambda = p.positive_vector("lambda", a.lambda, 3);
-  a.gamma = p.vector("gamma", a.gamma, 3);
-  a.kappa0 = p.vector("kappa0", a.kappa0, 3);
-  a.epsilon = p.positive_vector("epsilon", a.epsilon, 3);
-  const std::string sat = p.choice(
-      "saturation", a.saturation == SaturationMode::Componentwise ? "componentwise" : "unit_vector",
-      {"componentwise", "unit_vector"});
-  a.saturation =
-      sat == "componentwise" ? SaturationMode::Componentwise : SaturationMode::UnitVector;
-  a.global = p.boolean("global", a.global);
+  config::read_fields(p, a);  // its field list: C1 .. global, each with its rule
   if (p.has("kappa0_from_rho")) a.kappa0 = kappa0_from_rho(p, ctx);
   else p.node("kappa0_from_rho");
   try {

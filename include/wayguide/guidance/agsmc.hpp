@@ -9,6 +9,7 @@
 /// adapted monotonically (23)–(25). The same class, through its options, is also the conventional
 /// adaptive SMC (no global term), the fixed-gain SMC (no adaptation) and the unit-vector variant.
 
+#include "wayguide/fields.hpp"
 #include "wayguide/guidance/guidance.hpp"
 #include "wayguide/guidance/reduced_model.hpp"
 #include "wayguide/guidance/sliding_surface.hpp"
@@ -33,7 +34,42 @@ struct AgsmcParams {
   SaturationMode saturation = SaturationMode::Componentwise;
   bool global = true;  ///< false: s = σ (conventional adaptive SMC, Huang et al. 2008)
 
-  /// Throws std::invalid_argument naming the parameter and the bad value.
+  /// The fields, once (wayguide/fields.hpp), from which validate(), the scenario reader and the
+  /// table in docs/scenarios.md follow, in the order the reader reads them. The reader's
+  /// `known_bound` and `kappa0_from_rho` are not fields: they compute `kappa0` from a disturbance
+  /// bound and the guidance context, so the reader keeps them by hand.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    static const FieldChoices<SaturationMode> saturation_modes = {
+        {"componentwise", SaturationMode::Componentwise},
+        {"unit_vector", SaturationMode::UnitVector}};
+    v.field({"C1", "1/s", "diag(C1): slopes of σ1 = C1 x1 + x2, eq. (14)", FieldRule::Positive},
+            self.C1);
+    v.field({"C2", "1/s", "slope of σ2 = C2 x3 + x4, eq. (15)", FieldRule::Positive}, self.C2);
+    v.field({"C3", "1/s", "slope of σ3 = C3 x5 + x6, eq. (16)", FieldRule::Positive}, self.C3);
+    v.field({"lambda", "1/s", "λ1..3: decay rates of the global term e^{−λt} σ(0)",
+             FieldRule::Positive},
+            self.lambda);
+    v.field({"gamma", "1/s", "γ1..3: adaptation rates of κ, eqs (23)–(25); 0 freezes κ",
+             FieldRule::NonNegative},
+            self.gamma);
+    v.field({"kappa0", "m/s², m/s², rad/s²", "κ(0): the switching gains at the start",
+             FieldRule::NonNegative},
+            self.kappa0);
+    v.field({"epsilon", "m/s, m/s, rad/s",
+             "ε1..3: boundary layers of sat and of the adaptation, eqs (20), (23)–(25)",
+             FieldRule::Positive},
+            self.epsilon);
+    v.choice({"saturation", "",
+              "the x–y term of eq. (20): `componentwise`: sat(s1_i, ε1) per axis; "
+              "`unit_vector`: s1/max(‖s1‖, ε1)"},
+             self.saturation, saturation_modes);
+    v.field({"global", "", "false: s = σ, no global term (conventional adaptive SMC)"},
+            self.global);
+  }
+
+  /// Throws std::invalid_argument naming the parameter and the bad value ("agsmc.gamma[1] must
+  /// be >= 0, got -1").
   void validate() const;
 };
 

@@ -1,0 +1,111 @@
+// The guidance laws' parameters as the registry reads them from guidance.<name>: their field
+// lists give every key, rule and default; a bad value is an error naming the file, the line and
+// the key.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <string>
+
+#include "wayguide/guidance/agsmc.hpp"
+#include "wayguide/scenario/guidance_registry.hpp"
+
+namespace wayguide::scenario {
+
+using config::ConfigError;
+using config::YamlMap;
+namespace {
+
+std::unique_ptr<Guidance> build(const std::string& law, const std::string& params) {
+  const GuidanceRegistry registry = GuidanceRegistry::with_core_laws();
+  const YAML::Node node = config::parse_yaml_text(params, "g.yaml");
+  YamlMap map(node, "g.yaml", "guidance." + law);
+  return registry.build(law, map, GuidanceContext{});
+}
+
+AgsmcParams agsmc_params(const std::string& law, const std::string& params) {
+  const std::unique_ptr<Guidance> g = build(law, params);
+  return dynamic_cast<AgsmcGuidance&>(*g).params();
+}
+
+void expect_error(const std::string& law, const std::string& params, const std::string& pattern) {
+  try {
+    build(law, params);
+    ADD_FAILURE() << "no error for " << params << "; expected " << pattern;
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
+        << e.what() << "\n  expected: " << pattern;
+  }
+}
+
+TEST(AgsmcParamsReader, AbsentKeysKeepTheStructsDefaults) {
+  const AgsmcParams read = agsmc_params("agsmc", "{}");
+  const AgsmcParams defaults;
+  EXPECT_EQ(read.C1, defaults.C1);
+  EXPECT_EQ(read.lambda, defaults.lambda);
+  EXPECT_EQ(read.gamma, defaults.gamma);
+  EXPECT_EQ(read.kappa0, defaults.kappa0);
+  EXPECT_EQ(read.epsilon, defaults.epsilon);
+  EXPECT_EQ(read.saturation, defaults.saturation);
+  EXPECT_EQ(read.global, defaults.global);
+}
+
+TEST(AgsmcParamsReader, ReadsEveryKeyOverThePreset) {
+  const AgsmcParams a =
+      agsmc_params("agsmc_unit",
+                   "C1: [2, 3]\nC2: 4\nC3: 5\nlambda: 6\ngamma: [0, 1, 2]\nkappa0: 0.5\n"
+                   "epsilon: [0.1, 0.2, 0.3]\nglobal: false\n");
+  EXPECT_EQ(a.C1, Eigen::Vector2d(2.0, 3.0));
+  EXPECT_EQ(a.C2, 4.0);
+  EXPECT_EQ(a.C3, 5.0);
+  EXPECT_EQ(a.lambda, Eigen::Vector3d::Constant(6.0));
+  EXPECT_EQ(a.gamma, Eigen::Vector3d(0.0, 1.0, 2.0));
+  EXPECT_EQ(a.kappa0, Eigen::Vector3d::Constant(0.5));
+  EXPECT_EQ(a.epsilon, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(a.saturation, SaturationMode::UnitVector);  // the preset's
+  EXPECT_FALSE(a.global);
+  EXPECT_EQ(agsmc_params("agsmc_unit", "saturation: componentwise").saturation,
+            SaturationMode::Componentwise);
+  EXPECT_FALSE(agsmc_params("asmc", "{}").global);
+}
+
+TEST(AgsmcParamsReader, BadValuesNameTheFileTheLineAndTheKey) {
+  expect_error("agsmc", "C2: 1\nC1: [1, -1]\n",
+               R"(^g\.yaml:2: guidance\.agsmc\.C1: entry 1 must be > 0, got -1$)");
+  expect_error("agsmc", "lambda: [1, 0, 1]",
+               R"(^g\.yaml:1: guidance\.agsmc\.lambda: entry 1 must be > 0, got 0$)");
+  expect_error("asmc", "C1: 1\ngamma: [1, -1, 1]\n",
+               R"(^g\.yaml:2: guidance\.asmc\.gamma: entry 1 must be >= 0, got -1$)");
+  expect_error("agsmc", "C1: 1\nC2: 1\nkappa0: [0, 0, -0.5]\n",
+               R"(^g\.yaml:3: guidance\.agsmc\.kappa0: entry 2 must be >= 0, got -0\.5$)");
+  expect_error("agsmc", "epsilon: 0",
+               R"(^g\.yaml:1: guidance\.agsmc\.epsilon: entry 0 must be > 0, got 0$)");
+  expect_error("agsmc", "saturation: both",
+               R"(^g\.yaml:1: guidance\.agsmc\.saturation: must be one of componentwise, )"
+               R"(unit_vector, got 'both'$)");
+  // The keys in the order they are read: the bound first, so that kappa0 overrides it.
+  expect_error("agsmc", "bogus: 1",
+               R"(^g\.yaml:1: guidance\.agsmc\.bogus: unknown key \(known here: known_bound, C1, )"
+               R"(C2, C3, lambda, gamma, kappa0, epsilon, saturation, global, kappa0_from_rho\)$)");
+}
+
+TEST(AgsmcParamsValidate, NamesTheParameterAndTheValue) {
+  AgsmcParams p;
+  p.gamma[1] = -1.0;
+  try {
+    p.validate();
+    ADD_FAILURE() << "a negative gamma was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "agsmc.gamma[1] must be >= 0, got -1");
+  }
+  AgsmcParams q;
+  q.C1.y() = 0.0;
+  try {
+    q.validate();
+    ADD_FAILURE() << "a zero C1 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "agsmc.C1[1] must be > 0, got 0");
+  }
+}
+
+}  // namespace
+}  // namespace wayguide::scenario
