@@ -23,6 +23,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"measurement", field_rows<MeasurementParams>("measurement.")},
       {"limits", field_rows<ScenarioLimits>("limits.")},
       {"agsmc", field_rows<AgsmcParams>("guidance.agsmc.")},
+      {"known_bound", field_rows<KnownDisturbanceBound>("guidance.agsmc.known_bound.")},
   };
 }
 

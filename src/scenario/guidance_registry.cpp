@@ -115,13 +115,11 @@ Eigen::Vector3d kappa0_from_rho(YamlMap& p, const GuidanceContext& ctx) {
 // (N per ground axis) and a torque bound τ (N m per body axis) give the bounds on σ̇ of
 // ‖(F, F)‖/m, F/m and τ/J33, times a margin; kappa0 or kappa0_from_rho still override.
 Eigen::Vector3d kappa0_from_known_bound(YamlMap b, const GuidanceContext& ctx) {
-  const double force = b.nonnegative("force", 0.2);
-  const double torque = b.nonnegative("torque", 0.01);
-  const double yaw_inertia = b.positive("yaw_inertia", 0.03);
-  const double margin = b.positive("margin", 1.2);
+  KnownDisturbanceBound k;
+  config::read_fields(b, k);  // its field list: force, torque, yaw_inertia, margin
   b.finish();
-  return margin * Eigen::Vector3d(std::sqrt(2.0) * force / ctx.vehicle_mass,
-                                  force / ctx.vehicle_mass, torque / yaw_inertia);
+  return k.margin * Eigen::Vector3d(std::sqrt(2.0) * k.force / ctx.vehicle_mass,
+                                    k.force / ctx.vehicle_mass, k.torque / k.yaw_inertia);
 }
 
 // Reads one mapping of AGSMC parameters over `a`: a preset's, then the scenario's.

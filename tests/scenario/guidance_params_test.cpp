@@ -3,6 +3,7 @@
 // the key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <regex>
 #include <string>
 
@@ -86,6 +87,29 @@ TEST(AgsmcParamsReader, BadValuesNameTheFileTheLineAndTheKey) {
   expect_error("agsmc", "bogus: 1",
                R"(^g\.yaml:1: guidance\.agsmc\.bogus: unknown key \(known here: known_bound, C1, )"
                R"(C2, C3, lambda, gamma, kappa0, epsilon, saturation, global, kappa0_from_rho\)$)");
+}
+
+TEST(KnownBoundReader, GivesKappa0FromTheBoundAndTheMass) {
+  // GuidanceContext{}: m = 1 kg. The defaults: F = 0.2 N, τ = 0.01 N m, J33 = 0.03, margin 1.2.
+  const KnownDisturbanceBound d;
+  const Eigen::Vector3d k = agsmc_params("smc_fixed", "{}").kappa0;
+  EXPECT_EQ(
+      k, d.margin * Eigen::Vector3d(std::sqrt(2.0) * d.force, d.force, d.torque / d.yaw_inertia));
+  const Eigen::Vector3d given =
+      agsmc_params("agsmc", "known_bound: {force: 0.5, torque: 0.03, margin: 2}").kappa0;
+  EXPECT_EQ(given, 2.0 * Eigen::Vector3d(std::sqrt(2.0) * 0.5, 0.5, 0.03 / d.yaw_inertia));
+  // kappa0 is read after the bound, and overrides it.
+  EXPECT_EQ(agsmc_params("smc_fixed", "kappa0: 0.25").kappa0, Eigen::Vector3d::Constant(0.25));
+}
+
+TEST(KnownBoundReader, BadValuesNameTheFileTheLineAndTheKey) {
+  expect_error("smc_fixed", "known_bound:\n  torque: 0.1\n  force: -1\n",
+               R"(^g\.yaml:3: guidance\.smc_fixed\.known_bound\.force: must be >= 0, got -1$)");
+  expect_error("agsmc", "known_bound: {yaw_inertia: 0}",
+               R"(^g\.yaml:1: guidance\.agsmc\.known_bound\.yaw_inertia: must be > 0, got 0$)");
+  expect_error("agsmc", "known_bound: {extra: 1}",
+               R"(^g\.yaml:1: guidance\.agsmc\.known_bound\.extra: unknown key \(known here: )"
+               R"(force, torque, yaw_inertia, margin\)$)");
 }
 
 TEST(AgsmcParamsValidate, NamesTheParameterAndTheValue) {

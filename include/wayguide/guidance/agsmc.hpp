@@ -37,7 +37,8 @@ struct AgsmcParams {
   /// The fields, once (wayguide/fields.hpp), from which validate(), the scenario reader and the
   /// table in docs/scenarios.md follow, in the order the reader reads them. The reader's
   /// `known_bound` and `kappa0_from_rho` are not fields: they compute `kappa0` from a disturbance
-  /// bound and the guidance context, so the reader keeps them by hand.
+  /// bound and the guidance context, so the reader keeps them by hand (the keys of
+  /// `known_bound` are the field list of KnownDisturbanceBound).
   template <class Self, class Visitor>
   static void visit_fields(Self& self, Visitor& v) {
     static const FieldChoices<SaturationMode> saturation_modes = {
@@ -71,6 +72,31 @@ struct AgsmcParams {
   /// Throws std::invalid_argument naming the parameter and the bad value ("agsmc.gamma[1] must
   /// be >= 0, got -1").
   void validate() const;
+};
+
+/// A known bound on the disturbance, from which the fixed-gain SMC (`smc_fixed`) takes its
+/// κ(0) (docs/campaigns.md): a force F on each ground axis and a torque τ on each body axis bound
+/// σ̇ by ‖(F, F)‖/m in x–y, F/m in z and τ/J33 in heading; κ(0) is that times a margin. The
+/// reader of guidance.<law>.known_bound is its field list and applies its rules; nothing else
+/// holds one, so it has no validate().
+struct KnownDisturbanceBound {
+  double force = 0.2;         ///< F, N per ground axis
+  double torque = 0.01;       ///< τ, N m per body axis
+  double yaw_inertia = 0.03;  ///< J33, kg m²
+  double margin = 1.2;        ///< κ(0) over the bound
+
+  /// The fields, once (wayguide/fields.hpp), from which the reader and the table in
+  /// docs/scenarios.md follow, in the order the reader reads them.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"force", "N", "F: bound of the force on each ground axis", FieldRule::NonNegative},
+            self.force);
+    v.field({"torque", "N m", "τ: bound of the torque on each body axis", FieldRule::NonNegative},
+            self.torque);
+    v.field({"yaw_inertia", "kg m²", "J33, that turns τ into a bound on σ̇3", FieldRule::Positive},
+            self.yaw_inertia);
+    v.field({"margin", "", "κ(0) = margin (√2 F/m, F/m, τ/J33)", FieldRule::Positive}, self.margin);
+  }
 };
 
 class AgsmcGuidance final : public Guidance {
