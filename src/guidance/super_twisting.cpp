@@ -27,24 +27,13 @@ constexpr int kGroup[4] = {0, 0, 1, 2};
 }  // namespace
 
 void SuperTwistingParams::validate() const {
-  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  const auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  require(positive(C1.x()), "C1[0]", C1.x(), "> 0");
-  require(positive(C1.y()), "C1[1]", C1.y(), "> 0");
-  require(positive(C2), "C2", C2, "> 0");
-  require(positive(C3), "C3", C3, "> 0");
+  validate_fields(*this, "super_twisting");
+  // The rule that ties α's start and ceiling to its floor, per channel group.
   for (int i = 0; i < 3; ++i) {
     const std::string idx = "[" + std::to_string(i) + "]";
-    require(positive(lambda[i]), "lambda" + idx, lambda[i], "> 0");
-    require(positive(alpha_min[i]), "alpha_min" + idx, alpha_min[i], "> 0");
-    require(std::isfinite(alpha_max[i]) && alpha_max[i] >= alpha_min[i], "alpha_max" + idx,
-            alpha_max[i], ">= alpha_min");
-    require(std::isfinite(alpha0[i]) && alpha0[i] >= alpha_min[i] && alpha0[i] <= alpha_max[i],
-            "alpha0" + idx, alpha0[i], "in [alpha_min, alpha_max]");
-    require(nonnegative(alpha_rate[i]), "alpha_rate" + idx, alpha_rate[i], ">= 0");
-    require(positive(mu[i]), "mu" + idx, mu[i], "> 0");
-    require(positive(beta_epsilon[i]), "beta_epsilon" + idx, beta_epsilon[i], "> 0");
-    require(nonnegative(beta_offset[i]), "beta_offset" + idx, beta_offset[i], ">= 0");
+    require(alpha_max[i] >= alpha_min[i], "alpha_max" + idx, alpha_max[i], ">= alpha_min");
+    require(alpha0[i] >= alpha_min[i] && alpha0[i] <= alpha_max[i], "alpha0" + idx, alpha0[i],
+            "in [alpha_min, alpha_max]");
   }
 }
 

@@ -3,6 +3,7 @@
 #include "wayguide/control/inner_loop.hpp"
 #include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/guidance/reference_filter.hpp"
+#include "wayguide/guidance/super_twisting.hpp"
 #include "wayguide/guidance/waypoint_supervisor.hpp"
 #include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/measurement.hpp"
@@ -24,6 +25,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"limits", field_rows<ScenarioLimits>("limits.")},
       {"agsmc", field_rows<AgsmcParams>("guidance.agsmc.")},
       {"known_bound", field_rows<KnownDisturbanceBound>("guidance.agsmc.known_bound.")},
+      {"super_twisting", field_rows<SuperTwistingParams>("guidance.super_twisting.")},
   };
 }
 

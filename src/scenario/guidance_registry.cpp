@@ -175,19 +175,8 @@ GuidanceLaw agsmc_preset(const std::string& name) {
 
 SuperTwistingParams read_super_twisting(YamlMap& p) {
   SuperTwistingParams a;
-  a.C1 = p.positive_vector("C1", a.C1, 2);
-  a.C2 = p.positive("C2", a.C2);
-  a.C3 = p.positive("C3", a.C3);
-  a.lambda = p.positive_vector("lambda", a.lambda, 3);
-  a.global = p.boolean("global", a.global);
-  a.alpha0 = p.vector("alpha0", a.alpha0, 3);
-  a.alpha_min = p.vector("alpha_min", a.alpha_min, 3);
-  a.alpha_max = p.vector("alpha_max", a.alpha_max, 3);
-  a.alpha_rate = p.vector("alpha_rate", a.alpha_rate, 3);
-  a.mu = p.vector("mu", a.mu, 3);
-  a.beta_epsilon = p.vector("beta_epsilon", a.beta_epsilon, 3);
-  a.beta_offset = p.vector("beta_offset", a.beta_offset, 3);
-  try {
+  config::read_fields(p, a);  // its field list: every key, rule and default
+  try {                       // alpha_min <= alpha0 <= alpha_max
     a.validate();
   } catch (const std::invalid_argument& e) {
     p.fail_here(e.what());

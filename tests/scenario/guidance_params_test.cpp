@@ -8,6 +8,7 @@
 #include <string>
 
 #include "wayguide/guidance/agsmc.hpp"
+#include "wayguide/guidance/super_twisting.hpp"
 #include "wayguide/scenario/guidance_registry.hpp"
 
 namespace wayguide::scenario {
@@ -128,6 +129,44 @@ TEST(AgsmcParamsValidate, NamesTheParameterAndTheValue) {
     ADD_FAILURE() << "a zero C1 was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "agsmc.C1[1] must be > 0, got 0");
+  }
+}
+
+TEST(SuperTwistingParamsReader, BadValuesNameTheFileTheLineAndTheKey) {
+  EXPECT_NE(build("super_twisting", "alpha0: 1.5\nalpha_max: [2, 3, 4]\nmu: 0.02\n"), nullptr);
+  expect_error("super_twisting", "C1: 1\nmu: [0.1, 0, 0.1]\n",
+               R"(^g\.yaml:2: guidance\.super_twisting\.mu: entry 1 must be > 0, got 0$)");
+  expect_error(
+      "super_twisting", "alpha_rate: -1",
+      R"(^g\.yaml:1: guidance\.super_twisting\.alpha_rate: entry 0 must be >= 0, got -1$)");
+  // The rule that ties alpha0 and alpha_max to alpha_min is validate()'s, at the section.
+  expect_error("super_twisting", "alpha_min: 3",
+               R"(^g\.yaml:1: guidance\.super_twisting: super_twisting\.alpha_max\[0\] must be )"
+               R"(>= alpha_min, got 2$)");
+  expect_error("super_twisting", "alpha0: 0.1",
+               R"(^g\.yaml:1: guidance\.super_twisting: super_twisting\.alpha0\[0\] must be in )"
+               R"(\[alpha_min, alpha_max\], got 0\.1$)");
+  expect_error("super_twisting", "bogus: 1",
+               R"(unknown key \(known here: C1, C2, C3, lambda, global, alpha0, alpha_min, )"
+               R"(alpha_max, alpha_rate, mu, beta_epsilon, beta_offset\)$)");
+}
+
+TEST(SuperTwistingParamsValidate, NamesTheParameterAndTheValue) {
+  SuperTwistingParams p;
+  p.beta_epsilon[2] = 0.0;
+  try {
+    p.validate();
+    ADD_FAILURE() << "a zero beta_epsilon was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "super_twisting.beta_epsilon[2] must be > 0, got 0");
+  }
+  SuperTwistingParams q;
+  q.alpha_max[1] = 0.1;
+  try {
+    q.validate();
+    ADD_FAILURE() << "a ceiling below the floor was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "super_twisting.alpha_max[1] must be >= alpha_min, got 0.1");
   }
 }
 

@@ -20,6 +20,7 @@
 /// which is Shtessel et al.'s law with ω_α = ω1 √(γ1/2) folded into one rate. The x and y
 /// channels share one α (as the AGSMC shares κ1).
 
+#include "wayguide/fields.hpp"
 #include "wayguide/guidance/guidance.hpp"
 #include "wayguide/guidance/reduced_model.hpp"
 #include "wayguide/guidance/sliding_surface.hpp"
@@ -44,7 +45,41 @@ struct SuperTwistingParams {
   Eigen::Vector3d beta_epsilon{0.05, 0.05, 0.05};  ///< ε_β of β = 2 ε_β α + λ_β + 4 ε_β²
   Eigen::Vector3d beta_offset{0.0, 0.0, 0.0};      ///< λ_β, units of ṡ per s
 
-  /// Throws std::invalid_argument naming the parameter and the bad value.
+  /// The fields, once (wayguide/fields.hpp), from which validate(), the scenario reader and the
+  /// table in docs/scenarios.md follow, in the order the reader reads them. alpha0 and
+  /// alpha_max have no rule of their own: alpha_min ≤ alpha0 ≤ alpha_max ties them to
+  /// alpha_min, which validate() checks by hand.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    static const char* const kAlpha = "m^{1/2} s^{-3/2} (ψ: rad^{1/2} s^{-3/2})";
+    v.field({"C1", "1/s", "diag(C1): slopes of σ1 = C1 x1 + x2, eq. (14)", FieldRule::Positive},
+            self.C1);
+    v.field({"C2", "1/s", "slope of σ2 = C2 x3 + x4, eq. (15)", FieldRule::Positive}, self.C2);
+    v.field({"C3", "1/s", "slope of σ3 = C3 x5 + x6, eq. (16)", FieldRule::Positive}, self.C3);
+    v.field({"lambda", "1/s", "λ1..3: decay rates of the global term e^{−λt} σ(0)",
+             FieldRule::Positive},
+            self.lambda);
+    v.field({"global", "", "false: s = σ, no global term"}, self.global);
+    v.field({"alpha0", kAlpha, "α(0), in [alpha_min, alpha_max]"}, self.alpha0);
+    v.field({"alpha_min", kAlpha, "floor of α", FieldRule::Positive}, self.alpha_min);
+    v.field({"alpha_max", kAlpha, "ceiling of α, >= alpha_min (docs/campaigns.md says why)"},
+            self.alpha_max);
+    v.field({"alpha_rate", "α per s", "ω_α: α grows or shrinks at this rate; 0 freezes α",
+             FieldRule::NonNegative},
+            self.alpha_rate);
+    v.field(
+        {"mu", "m/s (ψ: rad/s)",
+         "μ: α grows while s is outside ±μ (x–y: ‖s1‖ > μ1√2), else shrinks", FieldRule::Positive},
+        self.mu);
+    v.field({"beta_epsilon", "", "ε_β of β = 2 ε_β α + λ_β + 4 ε_β²", FieldRule::Positive},
+            self.beta_epsilon);
+    v.field({"beta_offset", "m/s³ (ψ: rad/s³)", "λ_β of β = 2 ε_β α + λ_β + 4 ε_β²",
+             FieldRule::NonNegative},
+            self.beta_offset);
+  }
+
+  /// Throws std::invalid_argument naming the parameter and the bad value
+  /// ("super_twisting.mu[2] must be > 0, got 0").
   void validate() const;
 };
 
