@@ -51,12 +51,7 @@ void MpcSolverOptions::validate() const {
         derivative_test);
 }
 
-void ObserverParams::validate() const {
-  nonnegative4("mpc.observer.disturbance_noise", disturbance_noise);
-  positive("mpc.observer.position_noise", position_noise);
-  positive("mpc.observer.velocity_noise", velocity_noise);
-  nonnegative("mpc.observer.model_noise", model_noise);
-}
+void ObserverParams::validate() const { validate_fields(*this, "mpc.observer"); }
 
 void MpcParams::validate() const {
   if (horizon < 1) fail("mpc.horizon", ">= 1", horizon);

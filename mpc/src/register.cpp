@@ -73,10 +73,7 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
 
   if (disturbance_observer) {
     config::YamlMap b = map.map("observer");
-    p.observer.disturbance_noise = b.vector("disturbance_noise", p.observer.disturbance_noise, 4);
-    p.observer.position_noise = b.positive("position_noise", p.observer.position_noise);
-    p.observer.velocity_noise = b.positive("velocity_noise", p.observer.velocity_noise);
-    p.observer.model_noise = b.nonnegative("model_noise", p.observer.model_noise);
+    config::read_fields(b, p.observer);  // its field list: every key, rule and default
     b.finish();
   }
   try {
@@ -85,6 +82,13 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
     map.fail_here(e.what());
   }
   return p;
+}
+
+std::vector<std::pair<std::string, std::vector<config::FieldRow>>> mpc_field_tables() {
+  using config::field_rows;
+  return {
+      {"mpc-do.observer", field_rows<ObserverParams>("guidance.mpc-do.observer.")},
+  };
 }
 
 namespace {

@@ -116,5 +116,34 @@ TEST(MpcRegistry, RejectsBadValuesNamingTheField) {
   EXPECT_THROW(build("mpc", "horizon: 0\n"), config::ConfigError);
 }
 
+std::string error_of(const std::string& name, const std::string& yaml) {
+  try {
+    build(name, yaml);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(MpcRegistry, FieldListsGiveFileLineAndKey) {
+  // A rule of a field list: at the key's own line.
+  EXPECT_EQ(error_of("mpc-do", "observer:\n  disturbance_noise: [1, 1, -1, 1]\n"),
+            "scenario.yaml:2: guidance.mpc-do.observer.disturbance_noise: entry 2 must be >= 0, "
+            "got -1");
+  EXPECT_EQ(error_of("mpc-do", "observer: {position_noise: 0}"),
+            "scenario.yaml:1: guidance.mpc-do.observer.position_noise: must be > 0, got 0");
+}
+
+TEST(MpcParams, ValidateNamesTheFieldAndTheValue) {
+  MpcParams r;
+  r.observer.disturbance_noise[2] = -1.0;
+  try {
+    r.validate();
+    ADD_FAILURE() << "a negative noise was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "mpc.observer.disturbance_noise[2] must be >= 0, got -1");
+  }
+}
+
 }  // namespace
 }  // namespace wayguide::mpc

@@ -3,9 +3,13 @@
 /// Parameters of the MPC guidance (docs/mpc.md): horizon, step, weights, constraint bounds,
 /// Ipopt options and the disturbance observer of the offset-free variant. Every field has the
 /// default the paper scenario is flown with; `validate()` names the field and the bad value.
+/// A struct with a field list (wayguide/fields.hpp) is read, checked and documented
+/// (docs/mpc.md) from it; what no FieldRule says stays hand-written.
 
 #include <Eigen/Core>
 #include <string>
+
+#include "wayguide/fields.hpp"
 
 namespace wayguide::mpc {
 
@@ -79,6 +83,21 @@ struct ObserverParams {
   double velocity_noise = 1.0e-2;                         ///< σ of the measured q̇, m/s (rad/s)
   double model_noise = 1.0e-2;  ///< σ of the acceleration model error, m/s^1.5
 
+  /// The fields, once, in the order the reader reads them.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"disturbance_noise", "m/√s (ψ: rad/√s)", "σ of ḋ, per channel (x, y, z, ψ)",
+             FieldRule::NonNegative},
+            self.disturbance_noise);
+    v.field({"position_noise", "m (ψ: rad)", "σ of the measured q", FieldRule::Positive},
+            self.position_noise);
+    v.field({"velocity_noise", "m/s (ψ: rad/s)", "σ of the measured q̇", FieldRule::Positive},
+            self.velocity_noise);
+    v.field({"model_noise", "m/s^1.5", "σ of the acceleration model error", FieldRule::NonNegative},
+            self.model_noise);
+  }
+
+  /// Throws std::invalid_argument naming the field ("mpc.observer.position_noise").
   void validate() const;
 };
 

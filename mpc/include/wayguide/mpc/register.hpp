@@ -7,6 +7,11 @@
 /// mappings weights, constraints, solver (and observer for mpc-do); unknown keys are errors that
 /// name the file, line and key.
 
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wayguide/config/field_reader.hpp"
 #include "wayguide/mpc/mpc_params.hpp"
 #include "wayguide/scenario/guidance_registry.hpp"
 
@@ -20,5 +25,9 @@ void register_mpc_guidance(scenario::GuidanceRegistry& registry);
 /// (min 0.2 m g, max 0.8 of the rotors' total); throws config::ConfigError naming file, line, key.
 MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext& context,
                           bool disturbance_observer);
+
+/// The key tables of docs/mpc.md, (block name, rows), from the field lists that
+/// read_mpc_params reads; a test checks that the document holds exactly these.
+std::vector<std::pair<std::string, std::vector<config::FieldRow>>> mpc_field_tables();
 
 }  // namespace wayguide::mpc
