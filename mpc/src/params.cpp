@@ -18,9 +18,6 @@ void positive(const std::string& field, double v) {
 void nonnegative(const std::string& field, double v) {
   if (!(std::isfinite(v) && v >= 0.0)) fail(field, ">= 0", v);
 }
-void nonnegative4(const std::string& field, const Eigen::Vector4d& v) {
-  for (int i = 0; i < 4; ++i) nonnegative(field + "[" + std::to_string(i) + "]", v[i]);
-}
 
 }  // namespace
 
@@ -58,19 +55,17 @@ void MpcParams::validate() const {
   if (horizon > 500) fail("mpc.horizon", "<= 500", horizon);
   positive("mpc.step", step);
   positive("mpc.attitude_time_constant", attitude_time_constant);
-  nonnegative4("mpc.weights.tracking", weights.tracking);
-  nonnegative4("mpc.weights.rate_tracking", weights.rate_tracking);
-  nonnegative4("mpc.weights.command_rate", weights.command_rate);
+  // terminal's rule, >= 1, narrows its field's (> 0): checked first, so that a bad value is
+  // told the whole rule.
+  if (!(std::isfinite(weights.terminal) && weights.terminal >= 1.0))
+    fail("mpc.weights.terminal", ">= 1", weights.terminal);
+  validate_fields(weights, "mpc.weights");
   for (int c = 0; c < 4; ++c) {
     // A zero command-rate and zero tracking weight leaves that channel's commands undetermined.
     if (weights.command_rate[c] <= 0.0 && weights.tracking[c] <= 0.0)
       fail("mpc.weights.command_rate[" + std::to_string(c) + "]", "> 0 where tracking is 0",
            weights.command_rate[c]);
   }
-  if (!(std::isfinite(weights.terminal) && weights.terminal >= 1.0))
-    fail("mpc.weights.terminal", ">= 1", weights.terminal);
-  positive("mpc.weights.speed_slack", weights.speed_slack);
-  positive("mpc.weights.obstacle_slack", weights.obstacle_slack);
   const MpcConstraints& c = constraints;
   if (!(std::isfinite(c.max_tilt) && c.max_tilt > 0.0 && c.max_tilt < 1.5))
     fail("mpc.constraints.max_tilt", "in (0, 1.5) rad", c.max_tilt);

@@ -31,12 +31,7 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
   p.attitude_time_constant = map.positive("attitude_time_constant", p.attitude_time_constant);
 
   config::YamlMap w = map.map("weights");
-  p.weights.tracking = w.vector("tracking", p.weights.tracking, 4);
-  p.weights.rate_tracking = w.vector("rate_tracking", p.weights.rate_tracking, 4);
-  p.weights.command_rate = w.vector("command_rate", p.weights.command_rate, 4);
-  p.weights.terminal = w.positive("terminal", p.weights.terminal);
-  p.weights.speed_slack = w.positive("speed_slack", p.weights.speed_slack);
-  p.weights.obstacle_slack = w.positive("obstacle_slack", p.weights.obstacle_slack);
+  config::read_fields(w, p.weights);  // its field list: every key, rule and default
   w.finish();
 
   config::YamlMap c = map.map("constraints");
@@ -87,6 +82,7 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
 std::vector<std::pair<std::string, std::vector<config::FieldRow>>> mpc_field_tables() {
   using config::field_rows;
   return {
+      {"mpc.weights", field_rows<MpcWeights>("guidance.mpc.weights.")},
       {"mpc-do.observer", field_rows<ObserverParams>("guidance.mpc-do.observer.")},
   };
 }

@@ -132,9 +132,23 @@ TEST(MpcRegistry, FieldListsGiveFileLineAndKey) {
             "got -1");
   EXPECT_EQ(error_of("mpc-do", "observer: {position_noise: 0}"),
             "scenario.yaml:1: guidance.mpc-do.observer.position_noise: must be > 0, got 0");
+  EXPECT_EQ(error_of("mpc", "step: 0.05\nweights:\n  tracking: [1, 1, 1, -1]\n"),
+            "scenario.yaml:3: guidance.mpc.weights.tracking: entry 3 must be >= 0, got -1");
+  // A rule beyond the list's: validate()'s, at the section.
+  EXPECT_EQ(error_of("mpc", "weights: {terminal: 0.5}"),
+            "scenario.yaml:1: guidance.mpc: mpc.weights.terminal must be >= 1, got 0.5");
 }
 
 TEST(MpcParams, ValidateNamesTheFieldAndTheValue) {
+  // A rule that narrows a field's own is told whole.
+  MpcParams p;
+  p.weights.terminal = 0.0;
+  try {
+    p.validate();
+    ADD_FAILURE() << "a zero terminal weight was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "mpc.weights.terminal must be >= 1, got 0");
+  }
   MpcParams r;
   r.observer.disturbance_noise[2] = -1.0;
   try {

@@ -26,6 +26,31 @@ struct MpcWeights {
   double terminal = 10.0;      ///< multiplier of `tracking` and `rate_tracking` at stage N (≥ 1)
   double speed_slack = 1.0e3;  ///< exact (L1) penalty per (m/s)² of speed-limit violation
   double obstacle_slack = 1.0e4;  ///< exact (L1) penalty per m of keep-out violation
+
+  /// The fields, once, in the order the reader reads them. `terminal`'s rule is >= 1, more
+  /// than its field's > 0; MpcParams::validate() checks the rest, and the rule between
+  /// `command_rate` and `tracking`.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"tracking", "1/m², 1/rad²", "Q on (q − η)², per channel (x, y, z, ψ)",
+             FieldRule::NonNegative},
+            self.tracking);
+    v.field({"rate_tracking", "s²/m², s²/rad²", "V on (q̇ − η̇)²", FieldRule::NonNegative},
+            self.rate_tracking);
+    v.field({"command_rate", "s²/m², s²/rad²",
+             "R on ((u_k − u_{k−1})/h)², per stage R/h²; > 0 where `tracking` is 0",
+             FieldRule::NonNegative},
+            self.command_rate);
+    v.field(
+        {"terminal", "", "w_N: multiplier of Q and V at stage N; at least 1", FieldRule::Positive},
+        self.terminal);
+    v.field({"speed_slack", "s²/m²", "ρ_v: exact (L1) penalty of a speed-limit violation",
+             FieldRule::Positive},
+            self.speed_slack);
+    v.field({"obstacle_slack", "1/m", "ρ_o: exact (L1) penalty of a keep-out violation",
+             FieldRule::Positive},
+            self.obstacle_slack);
+  }
 };
 
 /// Constraint bounds (docs/mpc.md, "Constraints"). The commanded acceleration of the inner
