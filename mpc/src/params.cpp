@@ -15,9 +15,6 @@ namespace {
 void positive(const std::string& field, double v) {
   if (!(std::isfinite(v) && v > 0.0)) fail(field, "> 0", v);
 }
-void nonnegative(const std::string& field, double v) {
-  if (!(std::isfinite(v) && v >= 0.0)) fail(field, ">= 0", v);
-}
 
 }  // namespace
 
@@ -66,17 +63,14 @@ void MpcParams::validate() const {
       fail("mpc.weights.command_rate[" + std::to_string(c) + "]", "> 0 where tracking is 0",
            weights.command_rate[c]);
   }
+  // max_tilt's rule, in (0, 1.5), narrows its field's (> 0): checked first too.
   const MpcConstraints& c = constraints;
   if (!(std::isfinite(c.max_tilt) && c.max_tilt > 0.0 && c.max_tilt < 1.5))
     fail("mpc.constraints.max_tilt", "in (0, 1.5) rad", c.max_tilt);
-  nonnegative("mpc.constraints.min_thrust", c.min_thrust);
-  positive("mpc.constraints.max_thrust", c.max_thrust);
+  validate_fields(c, "mpc.constraints");
   if (c.max_thrust <= c.min_thrust)
     fail("mpc.constraints.max_thrust", "> min_thrust (" + std::to_string(c.min_thrust) + ")",
          c.max_thrust);
-  positive("mpc.constraints.max_speed", c.max_speed);
-  positive("mpc.constraints.max_command_offset", c.max_command_offset);
-  nonnegative("mpc.constraints.obstacle_margin", c.obstacle_margin);
   solver.validate();
   observer.validate();
 }

@@ -19,7 +19,8 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
                           bool disturbance_observer) {
   MpcParams p = disturbance_observer ? MpcParams::offset_free() : MpcParams{};
   // Thrust defaults scale with the vehicle: keep a fifth of hover as the least vertical thrust
-  // and a fifth of the rotors' total in reserve for the attitude loop.
+  // and a fifth of the rotors' total in reserve for the attitude loop (mpc_field_tables() gives
+  // them to docs/mpc.md).
   const double hover = context.vehicle_mass * context.gravity;
   p.constraints.min_thrust = 0.2 * hover;
   p.constraints.max_thrust =
@@ -35,17 +36,10 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
   w.finish();
 
   config::YamlMap c = map.map("constraints");
-  p.constraints.max_tilt = c.positive("max_tilt", p.constraints.max_tilt);
-  p.constraints.min_thrust = c.nonnegative("min_thrust", p.constraints.min_thrust);
-  p.constraints.max_thrust = c.positive("max_thrust", p.constraints.max_thrust);
+  config::read_fields(c, p.constraints);  // its field list, over the thrust defaults above
   if (context.max_total_thrust > 0.0 && p.constraints.max_thrust > context.max_total_thrust)
     c.fail("max_thrust",
            "exceeds the rotors' total thrust " + std::to_string(context.max_total_thrust) + " N");
-  p.constraints.max_speed = c.positive("max_speed", p.constraints.max_speed);
-  p.constraints.max_command_offset =
-      c.positive("max_command_offset", p.constraints.max_command_offset);
-  p.constraints.obstacle_margin = c.nonnegative("obstacle_margin", p.constraints.obstacle_margin);
-  p.constraints.ignore_boxes = c.boolean("ignore_boxes", p.constraints.ignore_boxes);
   c.finish();
 
   config::YamlMap s = map.map("solver");
@@ -81,8 +75,16 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
 
 std::vector<std::pair<std::string, std::vector<config::FieldRow>>> mpc_field_tables() {
   using config::field_rows;
+  std::vector<config::FieldRow> constraints =
+      field_rows<MpcConstraints>("guidance.mpc.constraints.");
+  // The thrust bounds' defaults are read_mpc_params's, from the vehicle, not the struct's.
+  for (config::FieldRow& row : constraints) {
+    if (row.key == "guidance.mpc.constraints.min_thrust") row.default_value = "0.2 m g";
+    if (row.key == "guidance.mpc.constraints.max_thrust") row.default_value = "0.8 × 4 k_f ω_max²";
+  }
   return {
       {"mpc.weights", field_rows<MpcWeights>("guidance.mpc.weights.")},
+      {"mpc.constraints", constraints},
       {"mpc-do.observer", field_rows<ObserverParams>("guidance.mpc-do.observer.")},
   };
 }

@@ -137,6 +137,14 @@ TEST(MpcRegistry, FieldListsGiveFileLineAndKey) {
   // A rule beyond the list's: validate()'s, at the section.
   EXPECT_EQ(error_of("mpc", "weights: {terminal: 0.5}"),
             "scenario.yaml:1: guidance.mpc: mpc.weights.terminal must be >= 1, got 0.5");
+  EXPECT_EQ(error_of("mpc", "constraints: {max_thrust: 40}"),
+            "scenario.yaml:1: guidance.mpc.constraints.max_thrust: exceeds the rotors' total "
+            "thrust 32.400000 N");
+  // The keys in the order they are read.
+  EXPECT_EQ(error_of("mpc", "constraints: {bogus: 1}"),
+            "scenario.yaml:1: guidance.mpc.constraints.bogus: unknown key (known here: max_tilt, "
+            "min_thrust, max_thrust, max_speed, max_command_offset, obstacle_margin, "
+            "ignore_boxes)");
 }
 
 TEST(MpcParams, ValidateNamesTheFieldAndTheValue) {
@@ -148,6 +156,14 @@ TEST(MpcParams, ValidateNamesTheFieldAndTheValue) {
     ADD_FAILURE() << "a zero terminal weight was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "mpc.weights.terminal must be >= 1, got 0");
+  }
+  MpcParams q;
+  q.constraints.max_tilt = -0.1;
+  try {
+    q.validate();
+    ADD_FAILURE() << "a negative tilt limit was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "mpc.constraints.max_tilt must be in (0, 1.5) rad, got -0.1");
   }
   MpcParams r;
   r.observer.disturbance_noise[2] = -1.0;

@@ -63,6 +63,34 @@ struct MpcConstraints {
   double max_command_offset = 1.0;  ///< ‖r̄ − r‖ bound, m
   double obstacle_margin = 0.05;    ///< added to the scenario's vehicle radius + clearance, m
   bool ignore_boxes = false;        ///< boxes have no smooth keep-out; true skips them silently
+
+  /// The fields, once, in the order the reader reads them. The rules beyond a FieldRule
+  /// (max_tilt below 1.5, max_thrust above min_thrust and within the rotors) are
+  /// MpcParams::validate()'s and the reader's.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"max_tilt", "rad", "θ_max of ‖a_xy‖ ≤ (g + a_z) tan θ_max; below 1.5",
+             FieldRule::Positive},
+            self.max_tilt);
+    v.field({"min_thrust", "N", "lower bound on the thrust's vertical part m (g + a_z)",
+             FieldRule::NonNegative},
+            self.min_thrust);
+    v.field({"max_thrust", "N",
+             "upper bound on ‖f̄‖ = m ‖a + g e3‖; above `min_thrust`, at most the rotors' total",
+             FieldRule::Positive},
+            self.max_thrust);
+    v.field({"max_speed", "m/s", "‖ṙ‖ bound on the predicted states (soft)", FieldRule::Positive},
+            self.max_speed);
+    v.field({"max_command_offset", "m", "‖r̄ − r‖ bound", FieldRule::Positive},
+            self.max_command_offset);
+    v.field(
+        {"obstacle_margin", "m", "added to the scenario's `vehicle_radius` + `safety_clearance`",
+         FieldRule::NonNegative},
+        self.obstacle_margin);
+    v.field({"ignore_boxes", "",
+             "boxes have no smooth keep-out: true skips them, false makes one an error"},
+            self.ignore_boxes);
+  }
 };
 
 /// How Ipopt is run (docs/mpc.md, "Solver"). The iteration cap is the main limit, so that the

@@ -27,7 +27,8 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
                           bool disturbance_observer);
 
 /// The key tables of docs/mpc.md, (block name, rows), from the field lists that
-/// read_mpc_params reads; a test checks that the document holds exactly these.
+/// read_mpc_params reads, with the thrust bounds' defaults as it sets them; a test checks that
+/// the document holds exactly these.
 std::vector<std::pair<std::string, std::vector<config::FieldRow>>> mpc_field_tables();
 
 }  // namespace wayguide::mpc
