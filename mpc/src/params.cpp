@@ -50,8 +50,7 @@ void ObserverParams::validate() const { validate_fields(*this, "mpc.observer"); 
 void MpcParams::validate() const {
   if (horizon < 1) fail("mpc.horizon", ">= 1", horizon);
   if (horizon > 500) fail("mpc.horizon", "<= 500", horizon);
-  positive("mpc.step", step);
-  positive("mpc.attitude_time_constant", attitude_time_constant);
+  validate_fields(*this, "mpc");  // step, attitude_time_constant
   // terminal's rule, >= 1, narrows its field's (> 0): checked first, so that a bad value is
   // told the whole rule.
   if (!(std::isfinite(weights.terminal) && weights.terminal >= 1.0))

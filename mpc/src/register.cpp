@@ -27,9 +27,7 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
       context.max_total_thrust > 0.0 ? 0.8 * context.max_total_thrust : 2.5 * hover;
 
   p.horizon = read_int(map, "horizon", p.horizon, 500);
-  p.step = map.positive("step", p.step);
-  p.attitude_lag = map.boolean("attitude_lag", p.attitude_lag);
-  p.attitude_time_constant = map.positive("attitude_time_constant", p.attitude_time_constant);
+  config::read_fields(map, p);  // step, attitude_lag, attitude_time_constant
 
   config::YamlMap w = map.map("weights");
   config::read_fields(w, p.weights);  // its field list: every key, rule and default
@@ -83,6 +81,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> mpc_field_tab
     if (row.key == "guidance.mpc.constraints.max_thrust") row.default_value = "0.8 × 4 k_f ω_max²";
   }
   return {
+      {"mpc", field_rows<MpcParams>("guidance.mpc.")},
       {"mpc.weights", field_rows<MpcWeights>("guidance.mpc.weights.")},
       {"mpc.constraints", constraints},
       {"mpc-do.observer", field_rows<ObserverParams>("guidance.mpc-do.observer.")},

@@ -134,6 +134,8 @@ TEST(MpcRegistry, FieldListsGiveFileLineAndKey) {
             "scenario.yaml:1: guidance.mpc-do.observer.position_noise: must be > 0, got 0");
   EXPECT_EQ(error_of("mpc", "step: 0.05\nweights:\n  tracking: [1, 1, 1, -1]\n"),
             "scenario.yaml:3: guidance.mpc.weights.tracking: entry 3 must be >= 0, got -1");
+  EXPECT_EQ(error_of("mpc", "horizon: 10\nattitude_time_constant: -0.1\n"),
+            "scenario.yaml:2: guidance.mpc.attitude_time_constant: must be > 0, got -0.1");
   // A rule beyond the list's: validate()'s, at the section.
   EXPECT_EQ(error_of("mpc", "weights: {terminal: 0.5}"),
             "scenario.yaml:1: guidance.mpc: mpc.weights.terminal must be >= 1, got 0.5");

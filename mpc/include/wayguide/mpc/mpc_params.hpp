@@ -3,8 +3,10 @@
 /// Parameters of the MPC guidance (docs/mpc.md): horizon, step, weights, constraint bounds,
 /// Ipopt options and the disturbance observer of the offset-free variant. Every field has the
 /// default the paper scenario is flown with; `validate()` names the field and the bad value.
-/// A struct with a field list (wayguide/fields.hpp) is read, checked and documented
-/// (docs/mpc.md) from it; what no FieldRule says stays hand-written.
+/// The structs with a field list (wayguide/fields.hpp: MpcWeights, MpcConstraints,
+/// ObserverParams, and MpcParams's own numbers) are read, checked and documented
+/// (docs/mpc.md) from it; the solver's options, the horizon and the rules that no FieldRule
+/// says stay hand-written.
 
 #include <Eigen/Core>
 #include <string>
@@ -168,6 +170,22 @@ struct MpcParams {
   /// time constant of the first-order fit of ω̇ = −K1 α̃ − K2 ω.
   double attitude_time_constant = 0.25;
   ObserverParams observer;
+
+  /// Its own numbers that a field list can say, once, in the order the reader reads them (the
+  /// nested structs have lists of their own). The horizon, an integer of at most 500, and
+  /// the solver's options are read and checked by hand.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"step", "s",
+             "h: the MPC step, a whole multiple of `simulation.step`; commands held in between",
+             FieldRule::Positive},
+            self.step);
+    v.field({"attitude_lag", "", "predict the attitude loop's first-order lag on x and y"},
+            self.attitude_lag);
+    v.field({"attitude_time_constant", "s", "τ of that lag (K2/K1 of the paper's attitude loop)",
+             FieldRule::Positive},
+            self.attitude_time_constant);
+  }
 
   /// Throws std::invalid_argument naming the field ("mpc.weights.terminal") and the value.
   void validate() const;
