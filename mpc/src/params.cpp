@@ -15,12 +15,6 @@ namespace {
 void positive(const std::string& field, double v) {
   if (!(std::isfinite(v) && v > 0.0)) fail(field, "> 0", v);
 }
-void nonnegative(const std::string& field, double v) {
-  if (!(std::isfinite(v) && v >= 0.0)) fail(field, ">= 0", v);
-}
-void nonnegative4(const std::string& field, const Eigen::Vector4d& v) {
-  for (int i = 0; i < 4; ++i) nonnegative(field + "[" + std::to_string(i) + "]", v[i]);
-}
 
 }  // namespace
 
@@ -51,42 +45,31 @@ void MpcSolverOptions::validate() const {
         derivative_test);
 }
 
-void ObserverParams::validate() const {
-  nonnegative4("mpc.observer.disturbance_noise", disturbance_noise);
-  positive("mpc.observer.position_noise", position_noise);
-  positive("mpc.observer.velocity_noise", velocity_noise);
-  nonnegative("mpc.observer.model_noise", model_noise);
-}
+void ObserverParams::validate() const { validate_fields(*this, "mpc.observer"); }
 
 void MpcParams::validate() const {
   if (horizon < 1) fail("mpc.horizon", ">= 1", horizon);
   if (horizon > 500) fail("mpc.horizon", "<= 500", horizon);
-  positive("mpc.step", step);
-  positive("mpc.attitude_time_constant", attitude_time_constant);
-  nonnegative4("mpc.weights.tracking", weights.tracking);
-  nonnegative4("mpc.weights.rate_tracking", weights.rate_tracking);
-  nonnegative4("mpc.weights.command_rate", weights.command_rate);
+  validate_fields(*this, "mpc");  // step, attitude_time_constant
+  // terminal's rule, >= 1, narrows its field's (> 0): checked first, so that a bad value is
+  // told the whole rule.
+  if (!(std::isfinite(weights.terminal) && weights.terminal >= 1.0))
+    fail("mpc.weights.terminal", ">= 1", weights.terminal);
+  validate_fields(weights, "mpc.weights");
   for (int c = 0; c < 4; ++c) {
     // A zero command-rate and zero tracking weight leaves that channel's commands undetermined.
     if (weights.command_rate[c] <= 0.0 && weights.tracking[c] <= 0.0)
       fail("mpc.weights.command_rate[" + std::to_string(c) + "]", "> 0 where tracking is 0",
            weights.command_rate[c]);
   }
-  if (!(std::isfinite(weights.terminal) && weights.terminal >= 1.0))
-    fail("mpc.weights.terminal", ">= 1", weights.terminal);
-  positive("mpc.weights.speed_slack", weights.speed_slack);
-  positive("mpc.weights.obstacle_slack", weights.obstacle_slack);
+  // max_tilt's rule, in (0, 1.5), narrows its field's (> 0): checked first too.
   const MpcConstraints& c = constraints;
   if (!(std::isfinite(c.max_tilt) && c.max_tilt > 0.0 && c.max_tilt < 1.5))
     fail("mpc.constraints.max_tilt", "in (0, 1.5) rad", c.max_tilt);
-  nonnegative("mpc.constraints.min_thrust", c.min_thrust);
-  positive("mpc.constraints.max_thrust", c.max_thrust);
+  validate_fields(c, "mpc.constraints");
   if (c.max_thrust <= c.min_thrust)
     fail("mpc.constraints.max_thrust", "> min_thrust (" + std::to_string(c.min_thrust) + ")",
          c.max_thrust);
-  positive("mpc.constraints.max_speed", c.max_speed);
-  positive("mpc.constraints.max_command_offset", c.max_command_offset);
-  nonnegative("mpc.constraints.obstacle_margin", c.obstacle_margin);
   solver.validate();
   observer.validate();
 }

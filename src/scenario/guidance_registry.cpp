@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "wayguide/config/field_reader.hpp"
 #include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/guidance/excitation.hpp"
 #include "wayguide/guidance/super_twisting.hpp"
@@ -114,32 +115,18 @@ Eigen::Vector3d kappa0_from_rho(YamlMap& p, const GuidanceContext& ctx) {
 // (N per ground axis) and a torque bound τ (N m per body axis) give the bounds on σ̇ of
 // ‖(F, F)‖/m, F/m and τ/J33, times a margin; kappa0 or kappa0_from_rho still override.
 Eigen::Vector3d kappa0_from_known_bound(YamlMap b, const GuidanceContext& ctx) {
-  const double force = b.nonnegative("force", 0.2);
-  const double torque = b.nonnegative("torque", 0.01);
-  const double yaw_inertia = b.positive("yaw_inertia", 0.03);
-  const double margin = b.positive("margin", 1.2);
+  KnownDisturbanceBound k;
+  config::read_fields(b, k);  // its field list: force, torque, yaw_inertia, margin
   b.finish();
-  return margin * Eigen::Vector3d(std::sqrt(2.0) * force / ctx.vehicle_mass,
-                                  force / ctx.vehicle_mass, torque / yaw_inertia);
+  return k.margin * Eigen::Vector3d(std::sqrt(2.0) * k.force / ctx.vehicle_mass,
+                                    k.force / ctx.vehicle_mass, k.torque / k.yaw_inertia);
 }
 
 // Reads one mapping of AGSMC parameters over `a`: a preset's, then the scenario's.
 AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
   if (p.has("known_bound")) a.kappa0 = kappa0_from_known_bound(p.map("known_bound"), ctx);
   else p.node("known_bound");
-  a.C1 = p.positive_vector("C1", a.C1, 2);
-  a.C2 = p.positive("C2", a.C2);
-  a.C3 = p.positive("C3", a.C3);
-  a.lambda = p.positive_vector("lambda", a.lambda, 3);
-  a.gamma = p.vector("gamma", a.gamma, 3);
-  a.kappa0 = p.vector("kappa0", a.kappa0, 3);
-  a.epsilon = p.positive_vector("epsilon", a.epsilon, 3);
-  const std::string sat = p.choice(
-      "saturation", a.saturation == SaturationMode::Componentwise ? "componentwise" : "unit_vector",
-      {"componentwise", "unit_vector"});
-  a.saturation =
-      sat == "componentwise" ? SaturationMode::Componentwise : SaturationMode::UnitVector;
-  a.global = p.boolean("global", a.global);
+  config::read_fields(p, a);  // its field list: C1 .. global, each with its rule
   if (p.has("kappa0_from_rho")) a.kappa0 = kappa0_from_rho(p, ctx);
   else p.node("kappa0_from_rho");
   try {
@@ -188,19 +175,8 @@ GuidanceLaw agsmc_preset(const std::string& name) {
 
 SuperTwistingParams read_super_twisting(YamlMap& p) {
   SuperTwistingParams a;
-  a.C1 = p.positive_vector("C1", a.C1, 2);
-  a.C2 = p.positive("C2", a.C2);
-  a.C3 = p.positive("C3", a.C3);
-  a.lambda = p.positive_vector("lambda", a.lambda, 3);
-  a.global = p.boolean("global", a.global);
-  a.alpha0 = p.vector("alpha0", a.alpha0, 3);
-  a.alpha_min = p.vector("alpha_min", a.alpha_min, 3);
-  a.alpha_max = p.vector("alpha_max", a.alpha_max, 3);
-  a.alpha_rate = p.vector("alpha_rate", a.alpha_rate, 3);
-  a.mu = p.vector("mu", a.mu, 3);
-  a.beta_epsilon = p.vector("beta_epsilon", a.beta_epsilon, 3);
-  a.beta_offset = p.vector("beta_offset", a.beta_offset, 3);
-  try {
+  config::read_fields(p, a);  // its field list: every key, rule and default
+  try {                       // alpha_min <= alpha0 <= alpha_max
     a.validate();
   } catch (const std::invalid_argument& e) {
     p.fail_here(e.what());

@@ -116,5 +116,66 @@ TEST(MpcRegistry, RejectsBadValuesNamingTheField) {
   EXPECT_THROW(build("mpc", "horizon: 0\n"), config::ConfigError);
 }
 
+std::string error_of(const std::string& name, const std::string& yaml) {
+  try {
+    build(name, yaml);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(MpcRegistry, FieldListsGiveFileLineAndKey) {
+  // A rule of a field list: at the key's own line.
+  EXPECT_EQ(error_of("mpc-do", "observer:\n  disturbance_noise: [1, 1, -1, 1]\n"),
+            "scenario.yaml:2: guidance.mpc-do.observer.disturbance_noise: entry 2 must be >= 0, "
+            "got -1");
+  EXPECT_EQ(error_of("mpc-do", "observer: {position_noise: 0}"),
+            "scenario.yaml:1: guidance.mpc-do.observer.position_noise: must be > 0, got 0");
+  EXPECT_EQ(error_of("mpc", "step: 0.05\nweights:\n  tracking: [1, 1, 1, -1]\n"),
+            "scenario.yaml:3: guidance.mpc.weights.tracking: entry 3 must be >= 0, got -1");
+  EXPECT_EQ(error_of("mpc", "horizon: 10\nattitude_time_constant: -0.1\n"),
+            "scenario.yaml:2: guidance.mpc.attitude_time_constant: must be > 0, got -0.1");
+  // A rule beyond the list's: validate()'s, at the section.
+  EXPECT_EQ(error_of("mpc", "weights: {terminal: 0.5}"),
+            "scenario.yaml:1: guidance.mpc: mpc.weights.terminal must be >= 1, got 0.5");
+  EXPECT_EQ(error_of("mpc", "constraints: {max_thrust: 40}"),
+            "scenario.yaml:1: guidance.mpc.constraints.max_thrust: exceeds the rotors' total "
+            "thrust 32.400000 N");
+  // The keys in the order they are read.
+  EXPECT_EQ(error_of("mpc", "constraints: {bogus: 1}"),
+            "scenario.yaml:1: guidance.mpc.constraints.bogus: unknown key (known here: max_tilt, "
+            "min_thrust, max_thrust, max_speed, max_command_offset, obstacle_margin, "
+            "ignore_boxes)");
+}
+
+TEST(MpcParams, ValidateNamesTheFieldAndTheValue) {
+  // A rule that narrows a field's own is told whole.
+  MpcParams p;
+  p.weights.terminal = 0.0;
+  try {
+    p.validate();
+    ADD_FAILURE() << "a zero terminal weight was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "mpc.weights.terminal must be >= 1, got 0");
+  }
+  MpcParams q;
+  q.constraints.max_tilt = -0.1;
+  try {
+    q.validate();
+    ADD_FAILURE() << "a negative tilt limit was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "mpc.constraints.max_tilt must be in (0, 1.5) rad, got -0.1");
+  }
+  MpcParams r;
+  r.observer.disturbance_noise[2] = -1.0;
+  try {
+    r.validate();
+    ADD_FAILURE() << "a negative noise was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "mpc.observer.disturbance_noise[2] must be >= 0, got -1");
+  }
+}
+
 }  // namespace
 }  // namespace wayguide::mpc

@@ -3,9 +3,15 @@
 /// Parameters of the MPC guidance (docs/mpc.md): horizon, step, weights, constraint bounds,
 /// Ipopt options and the disturbance observer of the offset-free variant. Every field has the
 /// default the paper scenario is flown with; `validate()` names the field and the bad value.
+/// The structs with a field list (wayguide/fields.hpp: MpcWeights, MpcConstraints,
+/// ObserverParams, and MpcParams's own numbers) are read, checked and documented
+/// (docs/mpc.md) from it; the solver's options, the horizon and the rules that no FieldRule
+/// says stay hand-written.
 
 #include <Eigen/Core>
 #include <string>
+
+#include "wayguide/fields.hpp"
 
 namespace wayguide::mpc {
 
@@ -22,6 +28,31 @@ struct MpcWeights {
   double terminal = 10.0;      ///< multiplier of `tracking` and `rate_tracking` at stage N (≥ 1)
   double speed_slack = 1.0e3;  ///< exact (L1) penalty per (m/s)² of speed-limit violation
   double obstacle_slack = 1.0e4;  ///< exact (L1) penalty per m of keep-out violation
+
+  /// The fields, once, in the order the reader reads them. `terminal`'s rule is >= 1, more
+  /// than its field's > 0; MpcParams::validate() checks the rest, and the rule between
+  /// `command_rate` and `tracking`.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"tracking", "1/m², 1/rad²", "Q on (q − η)², per channel (x, y, z, ψ)",
+             FieldRule::NonNegative},
+            self.tracking);
+    v.field({"rate_tracking", "s²/m², s²/rad²", "V on (q̇ − η̇)²", FieldRule::NonNegative},
+            self.rate_tracking);
+    v.field({"command_rate", "s²/m², s²/rad²",
+             "R on ((u_k − u_{k−1})/h)², per stage R/h²; > 0 where `tracking` is 0",
+             FieldRule::NonNegative},
+            self.command_rate);
+    v.field(
+        {"terminal", "", "w_N: multiplier of Q and V at stage N; at least 1", FieldRule::Positive},
+        self.terminal);
+    v.field({"speed_slack", "s²/m²", "ρ_v: exact (L1) penalty of a speed-limit violation",
+             FieldRule::Positive},
+            self.speed_slack);
+    v.field({"obstacle_slack", "1/m", "ρ_o: exact (L1) penalty of a keep-out violation",
+             FieldRule::Positive},
+            self.obstacle_slack);
+  }
 };
 
 /// Constraint bounds (docs/mpc.md, "Constraints"). The commanded acceleration of the inner
@@ -34,6 +65,34 @@ struct MpcConstraints {
   double max_command_offset = 1.0;  ///< ‖r̄ − r‖ bound, m
   double obstacle_margin = 0.05;    ///< added to the scenario's vehicle radius + clearance, m
   bool ignore_boxes = false;        ///< boxes have no smooth keep-out; true skips them silently
+
+  /// The fields, once, in the order the reader reads them. The rules beyond a FieldRule
+  /// (max_tilt below 1.5, max_thrust above min_thrust and within the rotors) are
+  /// MpcParams::validate()'s and the reader's.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"max_tilt", "rad", "θ_max of ‖a_xy‖ ≤ (g + a_z) tan θ_max; below 1.5",
+             FieldRule::Positive},
+            self.max_tilt);
+    v.field({"min_thrust", "N", "lower bound on the thrust's vertical part m (g + a_z)",
+             FieldRule::NonNegative},
+            self.min_thrust);
+    v.field({"max_thrust", "N",
+             "upper bound on ‖f̄‖ = m ‖a + g e3‖; above `min_thrust`, at most the rotors' total",
+             FieldRule::Positive},
+            self.max_thrust);
+    v.field({"max_speed", "m/s", "‖ṙ‖ bound on the predicted states (soft)", FieldRule::Positive},
+            self.max_speed);
+    v.field({"max_command_offset", "m", "‖r̄ − r‖ bound", FieldRule::Positive},
+            self.max_command_offset);
+    v.field(
+        {"obstacle_margin", "m", "added to the scenario's `vehicle_radius` + `safety_clearance`",
+         FieldRule::NonNegative},
+        self.obstacle_margin);
+    v.field({"ignore_boxes", "",
+             "boxes have no smooth keep-out: true skips them, false makes one an error"},
+            self.ignore_boxes);
+  }
 };
 
 /// How Ipopt is run (docs/mpc.md, "Solver"). The iteration cap is the main limit, so that the
@@ -79,6 +138,21 @@ struct ObserverParams {
   double velocity_noise = 1.0e-2;                         ///< σ of the measured q̇, m/s (rad/s)
   double model_noise = 1.0e-2;  ///< σ of the acceleration model error, m/s^1.5
 
+  /// The fields, once, in the order the reader reads them.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"disturbance_noise", "m/√s (ψ: rad/√s)", "σ of ḋ, per channel (x, y, z, ψ)",
+             FieldRule::NonNegative},
+            self.disturbance_noise);
+    v.field({"position_noise", "m (ψ: rad)", "σ of the measured q", FieldRule::Positive},
+            self.position_noise);
+    v.field({"velocity_noise", "m/s (ψ: rad/s)", "σ of the measured q̇", FieldRule::Positive},
+            self.velocity_noise);
+    v.field({"model_noise", "m/s^1.5", "σ of the acceleration model error", FieldRule::NonNegative},
+            self.model_noise);
+  }
+
+  /// Throws std::invalid_argument naming the field ("mpc.observer.position_noise").
   void validate() const;
 };
 
@@ -96,6 +170,22 @@ struct MpcParams {
   /// time constant of the first-order fit of ω̇ = −K1 α̃ − K2 ω.
   double attitude_time_constant = 0.25;
   ObserverParams observer;
+
+  /// Its own numbers that a field list can say, once, in the order the reader reads them (the
+  /// nested structs have lists of their own). The horizon, an integer of at most 500, and
+  /// the solver's options are read and checked by hand.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"step", "s",
+             "h: the MPC step, a whole multiple of `simulation.step`; commands held in between",
+             FieldRule::Positive},
+            self.step);
+    v.field({"attitude_lag", "", "predict the attitude loop's first-order lag on x and y"},
+            self.attitude_lag);
+    v.field({"attitude_time_constant", "s", "τ of that lag (K2/K1 of the paper's attitude loop)",
+             FieldRule::Positive},
+            self.attitude_time_constant);
+  }
 
   /// Throws std::invalid_argument naming the field ("mpc.weights.terminal") and the value.
   void validate() const;
