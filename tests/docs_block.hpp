@@ -8,9 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include "test_files.hpp"
+#include "wayguide/config/field_reader.hpp"
 
 namespace wayguide::testing {
 
@@ -34,6 +36,26 @@ inline void expect_generated_block(const std::filesystem::path& doc, const std::
   EXPECT_EQ(text.substr(body, end - body), expected)
       << doc << ": the block " << open
       << "is not what the code makes; run the test with WAYGUIDE_UPDATE_DOCS=1 to rewrite it";
+}
+
+/// Every table of `tables` (pairs of a name and its config::FieldRow list) is the block
+/// `<!-- fields: NAME -->` … `<!-- end fields -->` of `doc`, and `doc` has no such block that
+/// `tables` does not name.
+template <class Tables>
+void expect_field_tables(const std::filesystem::path& doc, const Tables& tables) {
+  std::set<std::string> known;
+  for (const auto& [name, rows] : tables) {
+    expect_generated_block(doc, "<!-- fields: " + name + " -->\n", "<!-- end fields -->",
+                           config::field_table_markdown(rows));
+    known.insert(name);
+  }
+  const std::string text = read_file(doc);
+  for (std::size_t at = text.find("<!-- fields: "); at != std::string::npos;
+       at = text.find("<!-- fields: ", at + 1)) {
+    const std::size_t close = text.find(" -->", at);
+    EXPECT_EQ(known.count(text.substr(at + 13, close - at - 13)), 1u)
+        << doc << ": a block the code does not make: " << text.substr(at, 40);
+  }
 }
 
 }  // namespace wayguide::testing
