@@ -11,6 +11,9 @@ writes in each of --formats (default $WAYGUIDE_FIGURE_FORMATS, else png,pdf):
   DIR/figures/tracking_error.*  tracking error e = q − u, measured and predicted
   DIR/figures/other_flight.*    the position on the other flight (with --validate)
   DIR/figures/disturbance.*     d̂(t) of every channel, its norm and the bound ρ̂ on the norm
+  DIR/figures/disturbance_spectrum.*  the amplitude spectrum of each channel of d̂ up to the
+                                disturbance cutoff, with the lines a disturbance model fitted
+                                (`--disturbance-sinusoids`): count its peaks to choose N
   DIR/figures/structures.*      the validation tracking-error NRMSE of every structure that
                                 `--model auto` tried (DIR/structures.csv), the chosen one marked
 """
@@ -113,6 +116,66 @@ def disturbance(d, model, folder, formats):
     return names
 
 
+def amplitude_spectrum(t, y):
+    """(ω [rad/s], amplitude) of `y(t)`, Hann-windowed, scaled so that a sinusoid of amplitude A
+    reads A at its peak."""
+    import numpy as np
+
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    keep = np.isfinite(t) & np.isfinite(y)
+    t, y = t[keep], y[keep]
+    if len(t) < 8:
+        return np.array([]), np.array([])
+    step = (t[-1] - t[0]) / (len(t) - 1)
+    window = np.hanning(len(y))
+    padded = 4 * len(y)  # zero-padded: a smoother curve, not a finer resolution
+    amplitude = 2.0 * np.abs(np.fft.rfft((y - y.mean()) * window, padded)) / window.sum()
+    return 2.0 * np.pi * np.fft.rfftfreq(padded, step), amplitude
+
+
+def disturbance_spectrum(d, model, folder, formats):
+    fig, ax = plt.subplots(figsize=(7, 3.4))
+    try:
+        cutoff = float(model.get("disturbance_cutoff_hz", 1.0))
+    except (TypeError, ValueError):
+        cutoff = 1.0
+    w_max = 2.0 * 3.141592653589793 * cutoff * 1.5
+    channels = [("gamma_x", "x", "γx [m]"), ("gamma_y", "y", "γy [m]"),
+                ("gamma_z", "z", "γz [m]"), ("beta", "heading", "β [rad]")]
+    fitted = False
+    for (key, channel, label), colour in zip(channels, BAR_COLOURS):
+        if key not in d:
+            continue
+        w, a = amplitude_spectrum(d["t"], d[key])
+        shown = w <= w_max
+        ax.plot(w[shown], a[shown], color=colour, lw=1.0, label=label)
+        try:
+            lines = model["channels"][channel]["disturbance_model"]["sinusoids"]
+        except (KeyError, TypeError):
+            lines = []
+        for line in lines or []:
+            try:
+                ax.plot(float(line["angular_frequency"]), float(line["amplitude"]), marker="v",
+                        color=colour, ms=6, ls="none")
+                fitted = True
+            except (KeyError, TypeError, ValueError):
+                pass
+    if fitted:
+        ax.plot([], [], marker="v", color="0.3", ls="none", label="fitted line")
+    ax.axvline(2.0 * 3.141592653589793 * cutoff, color="0.6", lw=0.8, ls=":",
+               label=f"cutoff {style.plain_number(cutoff, 3)} Hz")
+    ax.set_xlim(0.0, w_max)
+    ax.set_xlabel("ω [rad/s]")
+    ax.set_ylabel("amplitude [m, rad]")
+    ax.legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.16), frameon=False)
+    fig.suptitle("spectrum of d̂", y=0.99)
+    fig.tight_layout()
+    names = style.save(fig, folder, "disturbance_spectrum", formats)
+    plt.close(fig)
+    return names
+
+
 def structures(rows, folder, formats):
     """One row of bars per structure tried: each channel's validation tracking-error NRMSE."""
     fig, ax = plt.subplots(figsize=(7, 0.42 * len(rows) + 1.4))
@@ -183,6 +246,8 @@ def main(argv):
     if os.path.isfile(dist):
         dd = load(dist)
         steps.append(("disturbance", lambda: disturbance(dd, model, figures, formats)))
+        steps.append(("disturbance_spectrum",
+                      lambda: disturbance_spectrum(dd, model, figures, formats)))
     table = os.path.join(folder, "structures.csv")
     if os.path.isfile(table):
         with open(table, newline="", encoding="utf-8") as f:

@@ -73,6 +73,7 @@ TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
     EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "tracking_error.png"));
     EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "position.pdf"));
     EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "disturbance.png"));
+    EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "disturbance_spectrum.png"));
     EXPECT_TRUE(fs::exists(dir / "out" / "figures" / "structures.png"));
   }
   fs::remove_all(dir);
