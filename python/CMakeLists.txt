@@ -3,7 +3,7 @@
 # `cmake --install` puts the same folder under the interpreter's site-packages of the prefix.
 set(WAYGUIDE_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/wayguide)
 
-pybind11_add_module(_wayguide src/module.cpp)
+pybind11_add_module(_wayguide src/module.cpp src/python_guidance.cpp src/yaml_bridge.cpp)
 target_link_libraries(_wayguide PRIVATE wayguide_cli)
 # The paper's scenario text, generated for src/scenario (Scenario.set() on the built-in scenario).
 target_include_directories(_wayguide PRIVATE ${PROJECT_BINARY_DIR}/generated)

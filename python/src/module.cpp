@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "python_guidance.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/results.hpp"
 #include "wayguide/app/run.hpp"
@@ -34,6 +35,7 @@
 #include "wayguide/math/rotation.hpp"
 #include "wayguide/scenario/guidance_registry.hpp"
 #include "wayguide/scenario/scenario.hpp"
+#include "yaml_bridge.hpp"
 
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 #include "wayguide/estimators/identify.hpp"
@@ -52,69 +54,6 @@ namespace wayguide::python {
 namespace {
 
 #include "paper_scenario.inc"  // kPaperScenarioYaml: experiments/paper/scenario.yaml
-
-// ---- YAML <-> Python ---------------------------------------------------------------------------
-
-YAML::Node to_yaml(const py::handle& value) {
-  if (value.is_none()) return YAML::Node(YAML::NodeType::Null);
-  if (py::isinstance<py::bool_>(value)) return YAML::Node(value.cast<bool>() ? "true" : "false");
-  if (py::isinstance<py::int_>(value)) return YAML::Node(py::str(value).cast<std::string>());
-  if (py::isinstance<py::float_>(value)) {
-    const double v = value.cast<double>();
-    if (std::isnan(v)) return YAML::Node(".nan");
-    if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
-    // repr() is the shortest text that reads back to the same double.
-    return YAML::Node(py::repr(py::float_(v)).cast<std::string>());
-  }
-  if (py::isinstance<py::str>(value)) return YAML::Node(value.cast<std::string>());
-  if (py::isinstance<py::dict>(value)) {
-    YAML::Node map(YAML::NodeType::Map);
-    for (const auto& item : value.cast<py::dict>())
-      map[py::str(item.first).cast<std::string>()] = to_yaml(item.second);
-    return map;
-  }
-  if (py::hasattr(value, "tolist") && !py::isinstance<py::str>(value))
-    return to_yaml(value.attr("tolist")());  // numpy arrays and numpy scalars
-  if (py::isinstance<py::sequence>(value)) {
-    YAML::Node list(YAML::NodeType::Sequence);
-    for (const auto& item : value.cast<py::sequence>()) list.push_back(to_yaml(item));
-    return list;
-  }
-  if (py::hasattr(value, "__fspath__")) return YAML::Node(py::str(value).cast<std::string>());
-  throw py::type_error("cannot put a " + py::str(value.get_type()).cast<std::string>() +
-                       " into a scenario (numbers, text, lists and dicts only)");
-}
-
-py::object from_yaml(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined:
-      return py::none();
-    case YAML::NodeType::Sequence: {
-      py::list out;
-      for (const auto& item : node) out.append(from_yaml(item));
-      return std::move(out);
-    }
-    case YAML::NodeType::Map: {
-      py::dict out;
-      for (const auto& item : node) out[py::str(item.first.Scalar())] = from_yaml(item.second);
-      return std::move(out);
-    }
-    case YAML::NodeType::Scalar:
-      break;
-  }
-  const std::string& text = node.Scalar();
-  if (node.Tag() == "!") return py::str(text);  // quoted in the file: text, whatever it reads
-  if (text == "true" || text == "True") return py::bool_(true);
-  if (text == "false" || text == "False") return py::bool_(false);
-  long long integer = 0;
-  const char* end = text.data() + text.size();
-  if (auto [p, ec] = std::from_chars(text.data(), end, integer); ec == std::errc() && p == end)
-    return py::int_(integer);
-  double number = 0.0;
-  if (YAML::convert<double>::decode(node, number)) return py::float_(number);
-  return py::str(text);
-}
 
 // ---- scenarios ---------------------------------------------------------------------------------
 
@@ -202,136 +141,6 @@ Eigen::MatrixXd waypoint_matrix(const std::vector<Waypoint>& waypoints) {
   return m;
 }
 
-// ---- guidance laws written in Python -----------------------------------------------------------
-
-/// What a Python law's update() receives as `state`: the measured vehicle state.
-struct StateView {
-  Vector3 position;      ///< r_g, m
-  Vector3 velocity;      ///< v_g, m/s
-  Vector3 attitude;      ///< 1-2-3 angles (α1, α2, α3) of D^{b/g}, rad
-  Vector3 rates;         ///< w_b, rad/s
-  double heading = 0.0;  ///< ψ, rad
-  double heading_rate = 0.0;
-};
-
-/// What it receives as `reference`: η, η̇, η̈ split into position and heading, and the mission.
-struct ReferenceView {
-  Vector3 position, velocity, acceleration;
-  double heading = 0.0, heading_rate = 0.0, heading_acceleration = 0.0;
-  Eigen::Vector4d target;  ///< the active waypoint (x, y, z, ψ unwrapped)
-  std::size_t waypoint = 0;
-};
-
-/// Thrown out of the simulator when a Python law raised; wayguide.run re-raises it as
-/// wayguide.GuidanceError, a campaign writes it as the run's reason.
-class PythonGuidanceError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// A C++ Guidance that calls a Python object's reset() and update().
-class PythonGuidance final : public Guidance {
- public:
-  PythonGuidance(py::object law, std::string name) : law_(std::move(law)), name_(std::move(name)) {}
-  PythonGuidance(const PythonGuidance&) = delete;
-  PythonGuidance& operator=(const PythonGuidance&) = delete;
-  ~PythonGuidance() override {
-    py::gil_scoped_acquire gil;
-    law_ = py::object();
-  }
-
-  void reset(const GuidanceInput& initial) override {
-    call("reset", initial, [](const py::object&) {});
-  }
-
-  GuidanceCommand update(const GuidanceInput& input) override {
-    GuidanceCommand command;
-    call("update", input, [&](const py::object& result) {
-      if (!py::isinstance<py::sequence>(result) || py::len(result) != 2)
-        throw py::type_error("update() must return (position_command, heading_command), got " +
-                             py::repr(result).cast<std::string>());
-      const auto pair = result.cast<py::sequence>();
-      command.position_g = pair[0].cast<Eigen::Vector3d>();
-      command.heading = pair[1].cast<double>();
-    });
-    return command;
-  }
-
-  std::string name() const override { return name_; }
-
- private:
-  template <typename Use>
-  void call(const char* method, const GuidanceInput& in, const Use& use) {
-    std::string error;
-    {
-      py::gil_scoped_acquire gil;
-      try {
-        StateView state{in.r_g, in.v_g,     angles123_from_dcm(in.D_bg),
-                        in.w_b, in.heading, in.heading_rate};
-        const ReferenceSample& r = in.reference;
-        ReferenceView reference{r.eta.head<3>(),
-                                r.eta_dot.head<3>(),
-                                r.eta_ddot.head<3>(),
-                                r.eta[3],
-                                r.eta_dot[3],
-                                r.eta_ddot[3],
-                                in.mission.active_target,
-                                in.mission.active_index};
-        use(law_.attr(method)(in.t, py::cast(state), py::cast(reference)));
-        return;
-      } catch (py::error_already_set& e) {
-        error = e.what();
-      } catch (const py::cast_error& e) {
-        error = std::string(
-                    "TypeError: update() must return (position_command, "
-                    "heading_command) as (3 numbers, 1 number): ") +
-                e.what();
-      } catch (const std::exception& e) {
-        error = e.what();
-      }
-    }
-    std::ostringstream msg;
-    msg << "guidance '" << name_ << "': " << method << "() raised at t = " << in.t
-        << " s: " << error;
-    throw PythonGuidanceError(msg.str());
-  }
-
-  py::object law_;
-  std::string name_;
-};
-
-/// A registry builder that calls `factory(**params)` (params from the scenario's
-/// guidance.<name> mapping) for every run: each run has its own law object.
-scenario::GuidanceBuilder python_builder(py::object factory, const std::string& name) {
-  // Called with the GIL held; the builder's copy of the factory is released with it held too.
-  std::shared_ptr<py::object> holder(new py::object(std::move(factory)), [](py::object* p) {
-    py::gil_scoped_acquire gil;
-    delete p;
-  });
-  return [holder, name](config::YamlMap& params,
-                        const scenario::GuidanceContext&) -> std::unique_ptr<Guidance> {
-    std::vector<std::pair<std::string, YAML::Node>> values;
-    const YAML::Node& node = params.yaml();
-    if (node && node.IsMap())
-      for (const auto& item : node)
-        values.emplace_back(item.first.Scalar(), params.node(item.first.Scalar()));
-    std::string error;
-    {
-      py::gil_scoped_acquire gil;
-      try {
-        py::dict kwargs;
-        for (const auto& [key, value] : values) kwargs[py::str(key)] = from_yaml(value);
-        py::object law = (*holder)(**kwargs);
-        return std::make_unique<PythonGuidance>(std::move(law), name);
-      } catch (py::error_already_set& e) {
-        error = e.what();
-      }
-    }
-    throw config::ConfigError(params.file() + ": " + params.path() +
-                              ": the Python guidance law could not be made: " + error);
-  };
-}
-
 // ---- flights -----------------------------------------------------------------------------------
 
 /// timeseries.csv as columns, read back from the recorder's own text (so the arrays hold the
@@ -380,8 +189,7 @@ py::dict run_flight(const ScenarioHandle& handle, const py::object& guidance, bo
     name = guidance.attr("_wayguide_name")().cast<std::string>();
     // One law object, flown once: the builder hands it over (its parameters are its own, so
     // the scenario may not give any).
-    auto taken = std::make_shared<std::unique_ptr<Guidance>>(
-        std::make_unique<PythonGuidance>(guidance, name));
+    auto taken = std::make_shared<std::unique_ptr<Guidance>>(python_guidance(guidance, name));
     registry.add(
         name, "a guidance law written in Python",
         [taken](config::YamlMap&, const scenario::GuidanceContext&) -> std::unique_ptr<Guidance> {
