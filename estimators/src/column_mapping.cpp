@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "delimited_text.hpp"
+#include "wayguide/estimators/log_formats.hpp"
 #include "wayguide/estimators/log_readers.hpp"
 
 namespace wayguide::estimators {
@@ -45,7 +46,7 @@ void ColumnMapping::validate() const {
 
 ColumnMapping mapping_preset(const std::string& name) {
   ColumnMapping m;
-  if (name == "wayguide") {
+  if (name == kDefaultLogFormat) {
     // timeseries.csv of `wayguide run` (src/app/results.cpp, docs/files.md); the names of older
     // files (cmd_x[m], ...) are read too, units in brackets ignored. The heading is the third
     // 1-2-3 angle and its rate is derived (ψ̇ ≠ ω_z at a tilt).
@@ -61,10 +62,10 @@ ColumnMapping mapping_preset(const std::string& name) {
     m.setpoint_heading = "command_psi|cmd_psi";
     return m;
   }
-  if (name == "wayguide_measured") {
+  if (name == kWayguideMeasuredPreset) {
     // timeseries.csv of a flight with a measurement model: what the guidance saw (measured_*),
     // noise and delay included, as a real log holds it; the setpoint is the command as before.
-    m = mapping_preset("wayguide");
+    m = mapping_preset(kDefaultLogFormat);
     for (int i = 0; i < 3; ++i) {
       const std::string a = kAxis[i];
       m.position[i] = "measured_r_" + a + "|meas_r_" + a;
@@ -74,7 +75,7 @@ ColumnMapping mapping_preset(const std::string& name) {
     m.heading_rate = "measured_psi_dot|meas_psi_dot";
     return m;
   }
-  if (name == "acsl") {
+  if (name == kAcslPreset) {
     // ACSL flight stack (andrealaffly/ACSL-flightstack-accessories): five bracketed logger
     // fields, then values named by the header; the reference is "User-defined". Its frame is
     // z-down (the thrust is logged negative along z, the altitude is negative in flight).
@@ -97,7 +98,7 @@ ColumnMapping mapping_preset(const std::string& name) {
     m.heading_clockwise = true;
     return m;
   }
-  if (name == "nanobench") {
+  if (name == kNanobenchPreset) {
     // NanoBench pid_aligned.csv (syediu/nanobench-iros2026): Vicon pose, yaw in degrees,
     // setpoints sp_ctrltarget_*; no setpoint derivatives, heading rate derived.
     m.time = "t";

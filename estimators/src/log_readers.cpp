@@ -319,7 +319,7 @@ bool log_has_measured_columns(const std::string& file) {
 
 ColumnMapping preset_for_log(const std::string& format, const std::string& file) {
   if (format == kDefaultLogFormat && log_has_measured_columns(file))
-    return mapping_preset("wayguide_measured");
+    return mapping_preset(kWayguideMeasuredPreset);
   return mapping_preset(format);
 }
 
@@ -374,7 +374,7 @@ WAYGUIDE_LOG_FORMAT(wayguide, west::preset_format(west::kDefaultLogFormat,
                                                   "timeseries.csv of `wayguide run`", true));
 WAYGUIDE_LOG_FORMAT(
     csv, {"csv", "any delimited text log, with a column mapping", {}, west::read_csv, {}});
-WAYGUIDE_LOG_FORMAT(acsl, west::preset_format("acsl", "ACSL flight stack log", false));
-WAYGUIDE_LOG_FORMAT(nanobench,
-                    west::preset_format("nanobench", "NanoBench pid_aligned.csv", false));
+WAYGUIDE_LOG_FORMAT(acsl, west::preset_format(west::kAcslPreset, "ACSL flight stack log", false));
+WAYGUIDE_LOG_FORMAT(nanobench, west::preset_format(west::kNanobenchPreset,
+                                                   "NanoBench pid_aligned.csv", false));
 WAYGUIDE_LOG_FORMAT(ulog, {"ulog", "PX4 ULog", {".ulg"}, west::read_ulog_log, {}});

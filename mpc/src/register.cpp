@@ -84,7 +84,9 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> mpc_field_tab
       {"mpc", field_rows<MpcParams>("guidance.mpc.")},
       {"mpc.weights", field_rows<MpcWeights>("guidance.mpc.weights.")},
       {"mpc.constraints", constraints},
-      {"mpc-do.observer", field_rows<ObserverParams>("guidance.mpc-do.observer.")},
+      {std::string(MpcGuidance::kOffsetFreeName) + ".observer",
+       field_rows<ObserverParams>(std::string("guidance.") + MpcGuidance::kOffsetFreeName +
+                                  ".observer.")},
   };
 }
 
@@ -126,7 +128,7 @@ WAYGUIDE_GUIDANCE_LAW(mpc, mpc_law(wayguide::mpc::MpcGuidance::kName,
                                    "model predictive guidance on the reduced model, solved with "
                                    "Ipopt (docs/mpc.md)",
                                    false));
-WAYGUIDE_GUIDANCE_LAW(mpc_do, mpc_law("mpc-do",
+WAYGUIDE_GUIDANCE_LAW(mpc_do, mpc_law(wayguide::mpc::MpcGuidance::kOffsetFreeName,
                                       "offset-free MPC: the mpc with an input-disturbance Kalman "
                                       "filter (docs/mpc.md)",
                                       true));

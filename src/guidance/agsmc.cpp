@@ -15,7 +15,7 @@ double sat(double s, double eps) { return std::abs(s) <= eps ? s / eps : sign(s)
 
 }  // namespace
 
-void AgsmcParams::validate() const { validate_fields(*this, "agsmc"); }
+void AgsmcParams::validate() const { validate_fields(*this, AgsmcGuidance::kName); }
 
 AgsmcGuidance::AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains& model,
                              std::string name)

@@ -27,7 +27,7 @@ constexpr int kGroup[4] = {0, 0, 1, 2};
 }  // namespace
 
 void SuperTwistingParams::validate() const {
-  validate_fields(*this, "super_twisting");
+  validate_fields(*this, SuperTwistingGuidance::kName);
   // The rule that ties α's start and ceiling to its floor, per channel group.
   for (int i = 0; i < 3; ++i) {
     const std::string idx = "[" + std::to_string(i) + "]";

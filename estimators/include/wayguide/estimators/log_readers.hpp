@@ -51,6 +51,12 @@ struct ColumnMapping {
   void validate() const;
 };
 
+/// The presets' names besides kDefaultLogFormat (log_formats.hpp), spelled here once: the
+/// formats that read with a preset register under the same name.
+inline constexpr const char* kWayguideMeasuredPreset = "wayguide_measured";
+inline constexpr const char* kAcslPreset = "acsl";
+inline constexpr const char* kNanobenchPreset = "nanobench";
+
 /// Presets: "wayguide" (timeseries.csv of `wayguide run`: the true state), "wayguide_measured"
 /// (the same file of a flight with a measurement model: its measured_* columns, what the guidance
 /// saw), "acsl" (ACSL flight stack log), "nanobench" (NanoBench pid_aligned.csv). Throws

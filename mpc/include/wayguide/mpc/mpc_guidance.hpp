@@ -62,8 +62,9 @@ std::vector<KeepOut> keep_outs_from(const Environment& environment,
 
 class MpcGuidance final : public Guidance {
  public:
-  /// The name of the plain MPC (register.cpp registers the offset-free one as "mpc-do").
+  /// The name of the plain MPC, and of the offset-free one (register.cpp registers both).
   static constexpr const char* kName = "mpc";
+  static constexpr const char* kOffsetFreeName = "mpc-do";
 
   /// Throws std::invalid_argument for bad parameters, an MPC step that is not a multiple of the
   /// guidance step, or an obstacle the MPC cannot represent.
