@@ -478,18 +478,14 @@ PlannerKind planner_kind_from_string(const std::string& name) {
 }
 
 void ConnectorParams::validate() const {
-  const auto fail = [](const char* field, double value, const char* rule) {
+  validate_fields(*this, "planning");
+  // The rule that ties the roadmap's ceiling to its start.
+  if (max_roadmap_samples < roadmap_samples) {
     std::ostringstream msg;
-    msg << "planning." << field << " must be " << rule << ", got " << value;
+    msg << "planning.max_roadmap_samples must be >= roadmap_samples, got "
+        << static_cast<double>(max_roadmap_samples);
     throw std::invalid_argument(msg.str());
-  };
-  if (!(std::isfinite(path_margin) && path_margin >= 0.0)) fail("path_margin", path_margin, ">= 0");
-  if (!(std::isfinite(resolution) && resolution > 0.0)) fail("resolution", resolution, "> 0");
-  if (roadmap_samples < 1) fail("roadmap_samples", 0, ">= 1");
-  if (max_roadmap_samples < roadmap_samples)
-    fail("max_roadmap_samples", static_cast<double>(max_roadmap_samples), ">= roadmap_samples");
-  if (iterations_per_pair < 1) fail("iterations_per_pair", 0, ">= 1");
-  if (!(std::isfinite(time_budget) && time_budget > 0.0)) fail("time_budget", time_budget, "> 0");
+  }
 }
 
 std::unique_ptr<Connector> make_connector(const Environment& environment,

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "wayguide/config/field_reader.hpp"
 #include "wayguide/config/messages.hpp"
 #include "wayguide/config/number_format.hpp"
 #include "wayguide/config/yaml_util.hpp"
@@ -128,22 +129,14 @@ PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOption
                                        : YAML::Node(YAML::NodeType::Map);
   config::YamlMap planning(planning_node, file, "planning");
   ConnectorParams& c = options.connector;
-  try {
-    c.planner = planner_kind_from_string(
-        planning.choice("planner", to_string(c.planner),
-                        {"prm_star", "rrt_star", "informed_rrt_star", "bit_star"}));
-  } catch (const std::invalid_argument& e) {
-    planning.fail("planner", e.what());
-  }
+  // "planner" first in the unknown key's "known here" list, as it was before the seed.
+  planning.node("planner");
   options.seed = static_cast<std::uint32_t>(planning.unsigned_integer("seed", options.seed));
-  c.path_margin = planning.nonnegative("path_margin", c.path_margin);
-  c.resolution = planning.positive("resolution", c.resolution);
-  c.roadmap_samples = planning.unsigned_integer("roadmap_samples", c.roadmap_samples);
-  c.max_roadmap_samples = planning.unsigned_integer(
-      "max_roadmap_samples", std::max(c.max_roadmap_samples, c.roadmap_samples));
-  c.iterations_per_pair = planning.unsigned_integer("iterations_per_pair", c.iterations_per_pair);
-  c.time_budget = planning.positive("time_budget", c.time_budget);
-  c.simplify = planning.boolean("simplify", c.simplify);
+  const bool max_roadmap_given = planning.has("max_roadmap_samples");
+  config::read_fields(planning, c);  // its field list: every key, rule and default
+  // Without its own value the roadmap's ceiling is at least its start.
+  if (!max_roadmap_given)
+    c.max_roadmap_samples = std::max(c.max_roadmap_samples, c.roadmap_samples);
   options.ordering.exact_limit =
       planning.unsigned_integer("exact_limit", options.ordering.exact_limit);
   options.intermediate_heading =

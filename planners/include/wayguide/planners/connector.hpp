@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include "wayguide/fields.hpp"
 #include "wayguide/sim/environment.hpp"
 
 namespace wayguide::planners {
@@ -50,7 +51,46 @@ struct ConnectorParams {
   double time_budget = 30.0;
   bool simplify = true;  ///< OMPL shortcutting and vertex reduction, then greedy string pulling
 
-  /// Throws std::invalid_argument naming the field and the bad value.
+  /// The fields, once (wayguide/fields.hpp), from which validate(), the reader of a scenario's
+  /// `planning` section and the table in docs/planning.md follow, in the order the reader reads
+  /// them. max_roadmap_samples has no rule of its own: it must be >= roadmap_samples, which
+  /// validate() checks by hand, and the reader raises its default to roadmap_samples.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    static const FieldChoices<PlannerKind> planner_kinds = {
+        {"prm_star", PlannerKind::PrmStar},
+        {"rrt_star", PlannerKind::RrtStar},
+        {"informed_rrt_star", PlannerKind::InformedRrtStar},
+        {"bit_star", PlannerKind::BitStar}};
+    v.choice({"planner", "", "PRM*: one roadmap for all pairs; the others: one run per pair"},
+             self.planner, planner_kinds);
+    v.field({"path_margin", "m", "clearance required on top of safety_clearance while planning",
+             FieldRule::NonNegative},
+            self.path_margin);
+    v.field({"resolution", "m", "accuracy of the segment clearance check", FieldRule::Positive},
+            self.resolution);
+    v.field({"roadmap_samples", "",
+             "PRM*: milestones sampled before the places are joined in; doubled while a place "
+             "is unconnected",
+             FieldRule::Positive},
+            self.roadmap_samples);
+    v.field({"max_roadmap_samples", "",
+             "PRM*: the most milestones; >= roadmap_samples (absent: at least roadmap_samples)"},
+            self.max_roadmap_samples);
+    v.field({"iterations_per_pair", "",
+             "RRT*, Informed RRT*, BIT*: iterations per pair (the deterministic budget)",
+             FieldRule::Positive},
+            self.iterations_per_pair);
+    v.field({"time_budget", "s",
+             "wall-clock cap on connecting; a search it cuts short is not reproducible",
+             FieldRule::Positive},
+            self.time_budget);
+    v.field({"simplify", "", "OMPL shortcutting and vertex reduction, then greedy string pulling"},
+            self.simplify);
+  }
+
+  /// Throws std::invalid_argument naming the field and the bad value
+  /// ("planning.resolution must be > 0, got 0").
   void validate() const;
 };
 
