@@ -91,6 +91,7 @@ bool improve_or_opt(const Eigen::MatrixXd& cost, std::vector<std::size_t>& order
 }  // namespace
 
 void OrderingParams::validate() const {
+  validate_fields(*this, "planning");
   if (exact_limit > kMaxExact) {
     std::ostringstream msg;
     msg << "planning.exact_limit must be <= " << kMaxExact

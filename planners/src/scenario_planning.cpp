@@ -137,8 +137,7 @@ PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOption
   // Without its own value the roadmap's ceiling is at least its start.
   if (!max_roadmap_given)
     c.max_roadmap_samples = std::max(c.max_roadmap_samples, c.roadmap_samples);
-  options.ordering.exact_limit =
-      planning.unsigned_integer("exact_limit", options.ordering.exact_limit);
+  config::read_fields(planning, options.ordering);
   options.intermediate_heading =
       planning.choice("intermediate_heading", to_string(options.intermediate_heading),
                       {"next_place", "travel_direction"}) == std::string("next_place")

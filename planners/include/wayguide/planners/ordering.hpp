@@ -14,11 +14,26 @@
 
 #include <Eigen/Core>
 
+#include "wayguide/fields.hpp"
+
 namespace wayguide::planners {
 
 struct OrderingParams {
   /// Held–Karp up to this many places (excluding the start), the heuristic beyond; at most 16.
   std::size_t exact_limit = 12;
+
+  /// The field, once (wayguide/fields.hpp), for validate(), the reader of a scenario's
+  /// `planning` section and the table in docs/planning.md. Its ceiling of 16 is no FieldRule:
+  /// validate() checks it by hand.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"exact_limit", "",
+             "Held–Karp up to this many places (the start not counted), the heuristic beyond; "
+             "at most 16"},
+            self.exact_limit);
+  }
+
+  /// Throws std::invalid_argument naming the field and the bad value.
   void validate() const;
 };
 
