@@ -104,6 +104,9 @@ class FieldValidator {
     if (f.rule == FieldRule::Positive && value == 0)
       throw std::invalid_argument(name(f.key) + " must be >= 1, got 0");
   }
+  void field(const FieldInfo& f, std::uint32_t value) const {
+    field(f, static_cast<std::uint64_t>(value));
+  }
   void field(const FieldInfo& /*f*/, bool /*value*/) const {}
   template <class E>
   void choice(const FieldInfo& /*f*/, E /*value*/, const FieldChoices<E>& /*choices*/) const {}

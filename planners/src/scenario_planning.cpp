@@ -128,23 +128,14 @@ PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOption
                                        ? scenario.extra[scenario::kPlanningSection.key]
                                        : YAML::Node(YAML::NodeType::Map);
   config::YamlMap planning(planning_node, file, "planning");
-  ConnectorParams& c = options.connector;
   // "planner" first in the unknown key's "known here" list, as it was before the seed.
   planning.node("planner");
-  options.seed = static_cast<std::uint32_t>(planning.unsigned_integer("seed", options.seed));
   const bool max_roadmap_given = planning.has("max_roadmap_samples");
-  config::read_fields(planning, c);  // its field list: every key, rule and default
+  config::read_fields(planning, options);  // its field list: every key, rule and default
   // Without its own value the roadmap's ceiling is at least its start.
+  ConnectorParams& c = options.connector;
   if (!max_roadmap_given)
     c.max_roadmap_samples = std::max(c.max_roadmap_samples, c.roadmap_samples);
-  config::read_fields(planning, options.ordering);
-  options.intermediate_heading =
-      planning.choice("intermediate_heading", to_string(options.intermediate_heading),
-                      {"next_place", "travel_direction"}) == std::string("next_place")
-          ? IntermediateHeading::NextPlace
-          : IntermediateHeading::TravelDirection;
-  options.max_step_length = planning.nonnegative("max_step_length", options.max_step_length);
-  options.max_heading_step = planning.nonnegative("max_heading_step", options.max_heading_step);
   options.max_waypoints = static_cast<std::size_t>(limits.max_waypoints);
   if (planning.has("home")) {
     const Eigen::VectorXd home = planning.vector("home", Eigen::VectorXd::Zero(3), 3);
@@ -159,6 +150,10 @@ PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOption
     planning.fail_here(e.what());
   }
   return problem;
+}
+
+std::vector<std::pair<std::string, std::vector<config::FieldRow>>> planning_field_tables() {
+  return {{"planning", config::field_rows<PlanOptions>("planning.")}};
 }
 
 PlanResult plan_scenario(scenario::Scenario& scenario) {

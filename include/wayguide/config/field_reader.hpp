@@ -27,6 +27,12 @@ class FieldReader {
   }
   void field(const FieldInfo& f, bool& value) { value = map_.boolean(f.key, value); }
   void field(const FieldInfo& f, std::uint64_t& value);
+  /// Read as a non-negative integer and kept modulo 2^32 (a seed).
+  void field(const FieldInfo& f, std::uint32_t& value) {
+    std::uint64_t wide = value;
+    field(f, wide);
+    value = static_cast<std::uint32_t>(wide);
+  }
   template <class E>
   void choice(const FieldInfo& f, E& value, const FieldChoices<E>& choices) {
     std::vector<std::string> names;
@@ -83,6 +89,9 @@ class FieldTableWriter {
   void field(const FieldInfo& f, bool value) { add(f, value ? "true" : "false", "true or false"); }
   void field(const FieldInfo& f, std::uint64_t value) {
     add(f, std::to_string(value), f.rule == FieldRule::Positive ? "integer >= 1" : "integer >= 0");
+  }
+  void field(const FieldInfo& f, std::uint32_t value) {
+    field(f, static_cast<std::uint64_t>(value));
   }
   template <class E>
   void choice(const FieldInfo& f, E value, const FieldChoices<E>& choices) {

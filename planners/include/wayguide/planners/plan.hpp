@@ -39,6 +39,31 @@ struct PlanOptions {
   /// more is an error before they are made.
   std::size_t max_waypoints = 100000;
   std::uint32_t seed = 1;  ///< OMPL's generator is seeded with it at the start of plan_mission()
+
+  /// The keys of a scenario's `planning` section, once (wayguide/fields.hpp), in the order the
+  /// reader reads them: the seed, the connector's and the ordering's fields (one flat section),
+  /// then the sequence's. The reader and the table in docs/planning.md follow from it;
+  /// max_waypoints is the scenario's limits.max_waypoints, not a key of its own.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    static const FieldChoices<IntermediateHeading> headings = {
+        {"next_place", IntermediateHeading::NextPlace},
+        {"travel_direction", IntermediateHeading::TravelDirection}};
+    v.field({"seed", "", "seeds OMPL's generator (0 counts as 1); kept modulo 2^32"}, self.seed);
+    ConnectorParams::visit_fields(self.connector, v);
+    OrderingParams::visit_fields(self.ordering, v);
+    v.choice({"intermediate_heading", "",
+              "heading where a leg bends: the next place's, or along the arriving segment"},
+             self.intermediate_heading, headings);
+    v.field({"max_step_length", "m", "longer steps are split evenly; 0: no split",
+             FieldRule::NonNegative},
+            self.max_step_length);
+    v.field({"max_heading_step", "rad", "larger heading changes are split evenly; 0: no split",
+             FieldRule::NonNegative},
+            self.max_heading_step);
+  }
+
+  /// Throws std::invalid_argument naming the field and the bad value.
   void validate() const;
 };
 

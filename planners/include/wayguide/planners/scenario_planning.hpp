@@ -8,7 +8,10 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "wayguide/config/field_reader.hpp"
 #include "wayguide/planners/plan.hpp"
 #include "wayguide/scenario/scenario.hpp"
 
@@ -32,6 +35,11 @@ PlanResult plan_scenario(scenario::Scenario& scenario, const PlanProblem& proble
 /// The complete scenario YAML that `wayguide run` flies: the scenario file with `places` and
 /// `planning` removed and `waypoints.list` set to the planned sequence.
 std::string mission_scenario_yaml(const scenario::Scenario& scenario, const PlanResult& result);
+
+/// The key tables of docs/planning.md, (block name, rows), from the field list that
+/// problem_from_scenario reads the `planning` section with; a test checks that the document
+/// holds exactly these. `planning.home` is read by hand and is not among them.
+std::vector<std::pair<std::string, std::vector<config::FieldRow>>> planning_field_tables();
 
 /// Everything tools/plot_plan.py draws: bounds, obstacles, start, places, legs, waypoints.
 nlohmann::json plan_json(const PlanProblem& problem, const PlanResult& result,
