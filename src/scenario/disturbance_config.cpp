@@ -1,5 +1,6 @@
 // Disturbance types as scenario files name them. Add a type: its class in sim/, its reader here
 // and one WAYGUIDE_DISTURBANCE line; docs/scenarios.md lists the keys.
+#include "wayguide/config/field_reader.hpp"
 #include "wayguide/scenario/disturbance_registry.hpp"
 #include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/disturbances.hpp"
@@ -15,9 +16,7 @@ namespace {
 
 SinusoidAxes read_axes(YamlMap map, const SinusoidAxes& fallback) {
   SinusoidAxes a = fallback;
-  a.amplitude = map.vector("amplitude", a.amplitude, 3);
-  a.angular_frequency = map.vector("angular_frequency", a.angular_frequency, 3);
-  a.phase = map.vector("phase", a.phase, 3);
+  config::read_fields(map, a);  // its field list: every key and rule; the defaults are `fallback`
   map.finish();
   return a;
 }

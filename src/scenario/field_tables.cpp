@@ -6,6 +6,7 @@
 #include "wayguide/guidance/super_twisting.hpp"
 #include "wayguide/guidance/waypoint_supervisor.hpp"
 #include "wayguide/scenario/scenario.hpp"
+#include "wayguide/sim/disturbances.hpp"
 #include "wayguide/sim/measurement.hpp"
 #include "wayguide/sim/simulator.hpp"
 #include "wayguide/vehicle/params.hpp"
@@ -26,6 +27,10 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"agsmc", field_rows<AgsmcParams>("guidance.agsmc.")},
       {"known_bound", field_rows<KnownDisturbanceBound>("guidance.agsmc.known_bound.")},
       {"super_twisting", field_rows<SuperTwistingParams>("guidance.super_twisting.")},
+      {"sinusoid.force",
+       field_rows<SinusoidAxes>("force.", SinusoidalDisturbance::paper().force())},
+      {"sinusoid.torque",
+       field_rows<SinusoidAxes>("torque.", SinusoidalDisturbance::paper().torque())},
   };
 }
 

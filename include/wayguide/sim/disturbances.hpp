@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "wayguide/fields.hpp"
 #include "wayguide/vehicle/disturbance.hpp"
 
 namespace wayguide {
@@ -16,6 +17,18 @@ struct SinusoidAxes {
   Vector3 amplitude = Vector3::Zero();          ///< N or N m
   Vector3 angular_frequency = Vector3::Ones();  ///< ω, rad/s
   Vector3 phase = Vector3::Zero();              ///< φ, rad
+
+  /// The fields, once (wayguide/fields.hpp), for the reader of a `type: sinusoid` disturbance's
+  /// `force` and `torque` and their tables in docs/scenarios.md; their defaults there are the
+  /// paper's (SinusoidalDisturbance::paper()).
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"amplitude", "N (torque: N m)", "a per axis; one number: the same on every axis"},
+            self.amplitude);
+    v.field({"angular_frequency", "rad/s", "ω per axis"}, self.angular_frequency);
+    v.field({"phase", "rad", "φ per axis"}, self.phase);
+  }
+
   Vector3 evaluate(double t) const;
 };
 

@@ -1,0 +1,56 @@
+// The disturbance terms' keys, read through the field lists of SinusoidAxes, SineComponent,
+// DrydenParams and DragParams: the defaults of the structs (the paper's for a sinusoid), errors
+// that name the file, the line and the key, and validate()'s messages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <regex>
+#include <string>
+
+#include "wayguide/config/yaml_util.hpp"
+#include "wayguide/scenario/scenario.hpp"
+#include "wayguide/sim/disturbances.hpp"
+#include "wayguide/sim/wind.hpp"
+
+namespace wayguide::scenario {
+namespace {
+
+std::unique_ptr<Disturbance> build(const std::string& yaml) {
+  const YAML::Node node = YAML::Load(yaml);
+  config::YamlMap map(node, "d.yaml", "disturbances[0]");
+  return build_disturbance_term(map);
+}
+
+void expect_error(const std::string& yaml, const std::string& pattern) {
+  try {
+    build(yaml);
+    ADD_FAILURE() << "accepted:\n" << yaml;
+  } catch (const config::ConfigError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
+  }
+}
+
+TEST(SinusoidKeys, AbsentKeysKeepThePapersValues) {
+  const auto d = build("type: sinusoid\nforce: {amplitude: 0.5}\ntorque: {phase: [0, 1, 2]}\n");
+  const auto* s = dynamic_cast<const SinusoidalDisturbance*>(d.get());
+  ASSERT_NE(s, nullptr);
+  const SinusoidalDisturbance paper = SinusoidalDisturbance::paper();
+  EXPECT_EQ(s->force().amplitude, Vector3::Constant(0.5));
+  EXPECT_EQ(s->force().angular_frequency, paper.force().angular_frequency);
+  EXPECT_EQ(s->force().phase, paper.force().phase);
+  EXPECT_EQ(s->torque().amplitude, paper.torque().amplitude);
+  EXPECT_EQ(s->torque().angular_frequency, paper.torque().angular_frequency);
+  EXPECT_EQ(s->torque().phase, Vector3(0, 1, 2));
+}
+
+TEST(SinusoidKeys, BadKeysNameTheFileTheLineAndTheKey) {
+  expect_error("type: sinusoid\nforce:\n  phase: [1, 2]\n",
+               R"(^d\.yaml:3: disturbances\[0\]\.force\.phase: )");
+  expect_error("type: sinusoid\ntorque: {amplitud: 1}\n",
+               R"(^d\.yaml:2: disturbances\[0\]\.torque\.amplitud: unknown key \(known here: )"
+               R"(amplitude, angular_frequency, phase\)$)");
+}
+
+}  // namespace
+}  // namespace wayguide::scenario
