@@ -34,9 +34,7 @@ std::vector<SineComponent> read_sines(YamlMap& parent, const std::string& key) {
   for (std::size_t i = 0; i < items.size(); ++i) {
     YamlMap m(items[i], parent.file(), parent.path() + "." + key + "[" + std::to_string(i) + "]");
     SineComponent c;
-    c.amplitude = m.vector("amplitude", c.amplitude, 3);
-    c.angular_frequency = m.number("angular_frequency", c.angular_frequency);
-    c.phase = m.vector("phase", c.phase, 3);
+    config::read_fields(m, c);  // its field list: every key, rule and default
     m.finish();
     out.push_back(c);
   }

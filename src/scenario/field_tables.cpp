@@ -9,6 +9,7 @@
 #include "wayguide/sim/disturbances.hpp"
 #include "wayguide/sim/measurement.hpp"
 #include "wayguide/sim/simulator.hpp"
+#include "wayguide/sim/wind.hpp"
 #include "wayguide/vehicle/params.hpp"
 
 namespace wayguide::scenario {
@@ -31,6 +32,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
        field_rows<SinusoidAxes>("force.", SinusoidalDisturbance::paper().force())},
       {"sinusoid.torque",
        field_rows<SinusoidAxes>("torque.", SinusoidalDisturbance::paper().torque())},
+      {"sum_of_sines", field_rows<SineComponent>("force[].")},
   };
 }
 

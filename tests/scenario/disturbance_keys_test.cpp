@@ -52,5 +52,20 @@ TEST(SinusoidKeys, BadKeysNameTheFileTheLineAndTheKey) {
                R"(amplitude, angular_frequency, phase\)$)");
 }
 
+TEST(SumOfSinesKeys, ItemsAreReadThroughTheFieldList) {
+  const auto d = build(
+      "type: sum_of_sines\nforce:\n  - {amplitude: [1, 0, 0], angular_frequency: 2, phase: "
+      "[0.5, 0, 0]}\n");
+  ASSERT_NE(d, nullptr);
+  const Wrench w = d->wrench(0.3, PlantState{});
+  EXPECT_DOUBLE_EQ(w.force_g.x(), std::sin(2.0 * 0.3 + 0.5));
+  EXPECT_DOUBLE_EQ(w.force_g.y(), 0.0);
+  expect_error("type: sum_of_sines\ntorque:\n  - {angular_frequency: fast}\n",
+               R"(^d\.yaml:3: disturbances\[0\]\.torque\[0\]\.angular_frequency: expected a )"
+               R"(number, got 'fast'$)");
+  expect_error("type: sum_of_sines\nforce:\n  - {omega: 1}\n",
+               R"(unknown key \(known here: amplitude, angular_frequency, phase\)$)");
+}
+
 }  // namespace
 }  // namespace wayguide::scenario

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "wayguide/fields.hpp"
 #include "wayguide/vehicle/disturbance.hpp"
 
 namespace wayguide {
@@ -88,6 +89,16 @@ struct SineComponent {
   Vector3 amplitude = Vector3::Zero();  ///< N (force) or N m (torque), per axis
   double angular_frequency = 1.0;       ///< ω, rad/s
   Vector3 phase = Vector3::Zero();      ///< φ per axis, rad
+
+  /// The fields, once (wayguide/fields.hpp), for the reader of a `type: sum_of_sines`
+  /// disturbance's `force` and `torque` items and their table in docs/scenarios.md.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"amplitude", "N (torque: N m)", "a_k per axis; one number: the same on every axis"},
+            self.amplitude);
+    v.field({"angular_frequency", "rad/s", "ω_k, one for the three axes"}, self.angular_frequency);
+    v.field({"phase", "rad", "φ_k per axis (drawn instead with random_phases: true)"}, self.phase);
+  }
 };
 
 class SumOfSines final : public Disturbance {
