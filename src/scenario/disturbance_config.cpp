@@ -49,12 +49,7 @@ std::unique_ptr<Disturbance> read_dryden(YamlMap& map) {
     p.w20 = wind_speed_at_20ft(
         parse_turbulence_level(map.choice("level", "light", {"light", "moderate", "severe"})));
   else map.node("level");
-  p.w20 = map.nonnegative("w20", p.w20);
-  p.altitude = map.positive("altitude", p.altitude);
-  p.mean_wind_g = map.vector("mean_wind", p.mean_wind_g, 3);
-  p.airspeed = map.number("airspeed", p.airspeed);
-  p.min_airspeed = map.positive("min_airspeed", p.min_airspeed);
-  p.sample_time = map.positive("sample_time", p.sample_time);
+  config::read_fields(map, p);  // its field list: every key, rule and default (w20: the level's)
   DragParams drag;
   YamlMap d = map.map("drag");
   drag.air_density = d.positive("air_density", drag.air_density);

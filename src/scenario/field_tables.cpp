@@ -33,6 +33,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"sinusoid.torque",
        field_rows<SinusoidAxes>("torque.", SinusoidalDisturbance::paper().torque())},
       {"sum_of_sines", field_rows<SineComponent>("force[].")},
+      {"dryden", field_rows<DrydenParams>("")},
   };
 }
 

@@ -79,14 +79,7 @@ TurbulenceLevel parse_turbulence_level(const std::string& text) {
                               "'");
 }
 
-void DrydenParams::validate() const {
-  require(std::isfinite(w20) && w20 >= 0.0, "dryden.w20", w20, ">= 0 m/s");
-  require(finite_positive(altitude), "dryden.altitude", altitude, "> 0 m");
-  require(mean_wind_g.allFinite(), "dryden.mean_wind", mean_wind_g.norm(), "finite");
-  require(std::isfinite(airspeed), "dryden.airspeed", airspeed, "finite");
-  require(finite_positive(min_airspeed), "dryden.min_airspeed", min_airspeed, "> 0 m/s");
-  require(finite_positive(sample_time), "dryden.sample_time", sample_time, "> 0 s");
-}
+void DrydenParams::validate() const { validate_fields(*this, "dryden"); }
 
 Vector3 DrydenParams::length_scales() const {
   // MIL-F-8785C low-altitude form, in feet: L_w = h, L_u = L_v = h / (0.177 + 0.000823 h)^1.2.

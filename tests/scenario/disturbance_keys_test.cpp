@@ -67,5 +67,32 @@ TEST(SumOfSinesKeys, ItemsAreReadThroughTheFieldList) {
                R"(unknown key \(known here: amplitude, angular_frequency, phase\)$)");
 }
 
+TEST(DrydenKeys, BadValuesNameTheFileTheLineAndTheKey) {
+  EXPECT_NE(build("type: dryden\nlevel: severe\naltitude: 10\ndrag: {drag_area: 0.02}\n"), nullptr);
+  expect_error("type: dryden\naltitude: 0\n",
+               R"(^d\.yaml:2: disturbances\[0\]\.altitude: must be > 0)");
+  expect_error("type: dryden\nw20: -1\n", R"(^d\.yaml:2: disturbances\[0\]\.w20: must be >= 0)");
+  expect_error("type: dryden\nlevel: light\nw20: 3\n",
+               R"(^d\.yaml:3: disturbances\[0\]\.w20: give either level or w20, not both$)");
+  expect_error("type: dryden\ndrag:\n  air_density: 0\n",
+               R"(^d\.yaml:3: disturbances\[0\]\.drag\.air_density: must be > 0)");
+  expect_error("type: dryden\ndrag: {linear_coefficient: -0.1}\n",
+               R"(^d\.yaml:2: disturbances\[0\]\.drag\.linear_coefficient: must be >= 0)");
+  expect_error("type: dryden\nmean_wnd: [1, 0, 0]\n",
+               R"(unknown key \(known here: type, level, w20, altitude, mean_wind, airspeed, )"
+               R"(min_airspeed, sample_time, drag\)$)");
+}
+
+TEST(DrydenParamsValidate, NamesTheParameterAndTheValue) {
+  DrydenParams p;
+  p.sample_time = 0.0;
+  try {
+    p.validate();
+    ADD_FAILURE() << "a zero sample time was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "dryden.sample_time must be > 0, got 0");
+  }
+}
+
 }  // namespace
 }  // namespace wayguide::scenario

@@ -31,7 +31,32 @@ struct DrydenParams {
   double min_airspeed = 1.0;  ///< m/s
   double sample_time = 0.01;  ///< step of the generated gust series, s (linear in between)
 
-  /// Throws std::invalid_argument naming the field and the bad value.
+  /// The fields, once (wayguide/fields.hpp), from which validate(), the reader of a
+  /// `type: dryden` disturbance and its table in docs/scenarios.md follow, in the order the
+  /// reader reads them. The reader's `level`, which sets w20 from a turbulence level, is not a
+  /// field: it stays hand-written, before w20.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"w20", "m/s", "W20, the wind speed at 6.1 m (20 ft); sets σ_w = 0.1 W20",
+             FieldRule::NonNegative},
+            self.w20);
+    v.field({"altitude", "m", "h; clamped to [3.048, 304.8] (10–1000 ft, the model's range)",
+             FieldRule::Positive},
+            self.altitude);
+    v.field({"mean_wind", "m/s", "mean wind, ground frame (sets the gusts' u axis)"},
+            self.mean_wind_g);
+    v.field({"airspeed", "m/s",
+             "V, the speed the frozen turbulence passes at; <= 0: ‖mean_wind‖, at least "
+             "min_airspeed"},
+            self.airspeed);
+    v.field({"min_airspeed", "m/s", "floor of V", FieldRule::Positive}, self.min_airspeed);
+    v.field({"sample_time", "s", "step of the generated gust series (linear in between)",
+             FieldRule::Positive},
+            self.sample_time);
+  }
+
+  /// Throws std::invalid_argument naming the field and the bad value
+  /// ("dryden.altitude must be > 0, got 0").
   void validate() const;
 
   /// Turbulence scales and intensities: (L_u, L_v, L_w) in m, (σ_u, σ_v, σ_w) in m/s.
