@@ -52,9 +52,7 @@ std::unique_ptr<Disturbance> read_dryden(YamlMap& map) {
   config::read_fields(map, p);  // its field list: every key, rule and default (w20: the level's)
   DragParams drag;
   YamlMap d = map.map("drag");
-  drag.air_density = d.positive("air_density", drag.air_density);
-  drag.drag_area = d.nonnegative("drag_area", drag.drag_area);
-  drag.linear_coefficient = d.nonnegative("linear_coefficient", drag.linear_coefficient);
+  config::read_fields(d, drag);  // its field list: every key, rule and default
   d.finish();
   try {
     return std::make_unique<DrydenWind>(p, drag);

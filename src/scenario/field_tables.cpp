@@ -34,6 +34,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
        field_rows<SinusoidAxes>("torque.", SinusoidalDisturbance::paper().torque())},
       {"sum_of_sines", field_rows<SineComponent>("force[].")},
       {"dryden", field_rows<DrydenParams>("")},
+      {"dryden.drag", field_rows<DragParams>("drag.")},
   };
 }
 

@@ -14,16 +14,6 @@ constexpr double kFeet = 0.3048;    // m per ft
 constexpr double kKnot = 0.514444;  // m/s per kt
 constexpr double kPi = 3.14159265358979323846;
 
-void require(bool ok, const char* field, double value, const char* what) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << field << " must be " << what << ", got " << value;
-    throw std::invalid_argument(msg.str());
-  }
-}
-
-bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
-
 // The transverse filter (1 + √3 T s)/(1 + T s)², realised as ẍ + 2a ẋ + a² x = n with a = 1/T
 // and y = K (a² x + √3 a ẋ); with unit-intensity n the stationary covariance is
 // P = diag(1/(4a³), 1/(4a)) and var(y) = K² a, hence K = σ/√a.
@@ -101,12 +91,7 @@ double DrydenParams::effective_airspeed() const {
   return std::max(v, min_airspeed);
 }
 
-void DragParams::validate() const {
-  require(finite_positive(air_density), "drag.air_density", air_density, "> 0 kg/m^3");
-  require(std::isfinite(drag_area) && drag_area >= 0.0, "drag.drag_area", drag_area, ">= 0 m^2");
-  require(std::isfinite(linear_coefficient) && linear_coefficient >= 0.0, "drag.linear_coefficient",
-          linear_coefficient, ">= 0 N s/m");
-}
+void DragParams::validate() const { validate_fields(*this, "drag"); }
 
 Vector3 DragParams::force(const Vector3& v_rel) const {
   return 0.5 * air_density * drag_area * v_rel.norm() * v_rel + linear_coefficient * v_rel;

@@ -92,6 +92,14 @@ TEST(DrydenParamsValidate, NamesTheParameterAndTheValue) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "dryden.sample_time must be > 0, got 0");
   }
+  DragParams drag;
+  drag.drag_area = -1.0;
+  try {
+    drag.validate();
+    ADD_FAILURE() << "a negative drag area was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "drag.drag_area must be >= 0, got -1");
+  }
 }
 
 }  // namespace

@@ -72,6 +72,21 @@ struct DragParams {
   double drag_area =
       0.01;  ///< C_D A, m²: about 0.01 m² of a 1 kg quadrotor's body seen side-on, C_D ≈ 1
   double linear_coefficient = 0.0;  ///< c_lin, N s/m (rotor-induced drag; 0 by default)
+
+  /// The fields, once (wayguide/fields.hpp), for validate(), the reader of a `type: dryden`
+  /// disturbance's `drag` and its table in docs/scenarios.md.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"air_density", "kg/m³", "ρ (ISA sea level)", FieldRule::Positive}, self.air_density);
+    v.field({"drag_area", "m²", "C_D A: about a 1 kg quadrotor's body seen side-on, C_D ≈ 1",
+             FieldRule::NonNegative},
+            self.drag_area);
+    v.field({"linear_coefficient", "N s/m", "c_lin (rotor-induced drag)", FieldRule::NonNegative},
+            self.linear_coefficient);
+  }
+
+  /// Throws std::invalid_argument naming the field and the bad value
+  /// ("drag.drag_area must be >= 0, got -1").
   void validate() const;
   Vector3 force(const Vector3& relative_air_velocity_g) const;  ///< N
 };
