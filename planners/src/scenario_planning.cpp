@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "wayguide/config/field_reader.hpp"
 #include "wayguide/config/messages.hpp"
 #include "wayguide/config/number_format.hpp"
 #include "wayguide/config/yaml_util.hpp"
@@ -127,32 +128,14 @@ PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOption
                                        ? scenario.extra[scenario::kPlanningSection.key]
                                        : YAML::Node(YAML::NodeType::Map);
   config::YamlMap planning(planning_node, file, "planning");
+  // "planner" first in the unknown key's "known here" list, as it was before the seed.
+  planning.node("planner");
+  const bool max_roadmap_given = planning.has("max_roadmap_samples");
+  config::read_fields(planning, options);  // its field list: every key, rule and default
+  // Without its own value the roadmap's ceiling is at least its start.
   ConnectorParams& c = options.connector;
-  try {
-    c.planner = planner_kind_from_string(
-        planning.choice("planner", to_string(c.planner),
-                        {"prm_star", "rrt_star", "informed_rrt_star", "bit_star"}));
-  } catch (const std::invalid_argument& e) {
-    planning.fail("planner", e.what());
-  }
-  options.seed = static_cast<std::uint32_t>(planning.unsigned_integer("seed", options.seed));
-  c.path_margin = planning.nonnegative("path_margin", c.path_margin);
-  c.resolution = planning.positive("resolution", c.resolution);
-  c.roadmap_samples = planning.unsigned_integer("roadmap_samples", c.roadmap_samples);
-  c.max_roadmap_samples = planning.unsigned_integer(
-      "max_roadmap_samples", std::max(c.max_roadmap_samples, c.roadmap_samples));
-  c.iterations_per_pair = planning.unsigned_integer("iterations_per_pair", c.iterations_per_pair);
-  c.time_budget = planning.positive("time_budget", c.time_budget);
-  c.simplify = planning.boolean("simplify", c.simplify);
-  options.ordering.exact_limit =
-      planning.unsigned_integer("exact_limit", options.ordering.exact_limit);
-  options.intermediate_heading =
-      planning.choice("intermediate_heading", to_string(options.intermediate_heading),
-                      {"next_place", "travel_direction"}) == std::string("next_place")
-          ? IntermediateHeading::NextPlace
-          : IntermediateHeading::TravelDirection;
-  options.max_step_length = planning.nonnegative("max_step_length", options.max_step_length);
-  options.max_heading_step = planning.nonnegative("max_heading_step", options.max_heading_step);
+  if (!max_roadmap_given)
+    c.max_roadmap_samples = std::max(c.max_roadmap_samples, c.roadmap_samples);
   options.max_waypoints = static_cast<std::size_t>(limits.max_waypoints);
   if (planning.has("home")) {
     const Eigen::VectorXd home = planning.vector("home", Eigen::VectorXd::Zero(3), 3);
@@ -167,6 +150,10 @@ PlanProblem problem_from_scenario(const scenario::Scenario& scenario, PlanOption
     planning.fail_here(e.what());
   }
   return problem;
+}
+
+std::vector<std::pair<std::string, std::vector<config::FieldRow>>> planning_field_tables() {
+  return {{"planning", config::field_rows<PlanOptions>("planning.")}};
 }
 
 PlanResult plan_scenario(scenario::Scenario& scenario) {

@@ -1,5 +1,6 @@
 // Disturbance types as scenario files name them. Add a type: its class in sim/, its reader here
 // and one WAYGUIDE_DISTURBANCE line; docs/scenarios.md lists the keys.
+#include "wayguide/config/field_reader.hpp"
 #include "wayguide/scenario/disturbance_registry.hpp"
 #include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/disturbances.hpp"
@@ -15,9 +16,7 @@ namespace {
 
 SinusoidAxes read_axes(YamlMap map, const SinusoidAxes& fallback) {
   SinusoidAxes a = fallback;
-  a.amplitude = map.vector("amplitude", a.amplitude, 3);
-  a.angular_frequency = map.vector("angular_frequency", a.angular_frequency, 3);
-  a.phase = map.vector("phase", a.phase, 3);
+  config::read_fields(map, a);  // its field list: every key and rule; the defaults are `fallback`
   map.finish();
   return a;
 }
@@ -35,9 +34,7 @@ std::vector<SineComponent> read_sines(YamlMap& parent, const std::string& key) {
   for (std::size_t i = 0; i < items.size(); ++i) {
     YamlMap m(items[i], parent.file(), parent.path() + "." + key + "[" + std::to_string(i) + "]");
     SineComponent c;
-    c.amplitude = m.vector("amplitude", c.amplitude, 3);
-    c.angular_frequency = m.number("angular_frequency", c.angular_frequency);
-    c.phase = m.vector("phase", c.phase, 3);
+    config::read_fields(m, c);  // its field list: every key, rule and default
     m.finish();
     out.push_back(c);
   }
@@ -52,17 +49,10 @@ std::unique_ptr<Disturbance> read_dryden(YamlMap& map) {
     p.w20 = wind_speed_at_20ft(
         parse_turbulence_level(map.choice("level", "light", {"light", "moderate", "severe"})));
   else map.node("level");
-  p.w20 = map.nonnegative("w20", p.w20);
-  p.altitude = map.positive("altitude", p.altitude);
-  p.mean_wind_g = map.vector("mean_wind", p.mean_wind_g, 3);
-  p.airspeed = map.number("airspeed", p.airspeed);
-  p.min_airspeed = map.positive("min_airspeed", p.min_airspeed);
-  p.sample_time = map.positive("sample_time", p.sample_time);
+  config::read_fields(map, p);  // its field list: every key, rule and default (w20: the level's)
   DragParams drag;
   YamlMap d = map.map("drag");
-  drag.air_density = d.positive("air_density", drag.air_density);
-  drag.drag_area = d.nonnegative("drag_area", drag.drag_area);
-  drag.linear_coefficient = d.nonnegative("linear_coefficient", drag.linear_coefficient);
+  config::read_fields(d, drag);  // its field list: every key, rule and default
   d.finish();
   try {
     return std::make_unique<DrydenWind>(p, drag);

@@ -6,8 +6,10 @@
 #include "wayguide/guidance/super_twisting.hpp"
 #include "wayguide/guidance/waypoint_supervisor.hpp"
 #include "wayguide/scenario/scenario.hpp"
+#include "wayguide/sim/disturbances.hpp"
 #include "wayguide/sim/measurement.hpp"
 #include "wayguide/sim/simulator.hpp"
+#include "wayguide/sim/wind.hpp"
 #include "wayguide/vehicle/params.hpp"
 
 namespace wayguide::scenario {
@@ -26,6 +28,13 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"agsmc", field_rows<AgsmcParams>("guidance.agsmc.")},
       {"known_bound", field_rows<KnownDisturbanceBound>("guidance.agsmc.known_bound.")},
       {"super_twisting", field_rows<SuperTwistingParams>("guidance.super_twisting.")},
+      {"sinusoid.force",
+       field_rows<SinusoidAxes>("force.", SinusoidalDisturbance::paper().force())},
+      {"sinusoid.torque",
+       field_rows<SinusoidAxes>("torque.", SinusoidalDisturbance::paper().torque())},
+      {"sum_of_sines", field_rows<SineComponent>("force[].")},
+      {"dryden", field_rows<DrydenParams>("")},
+      {"dryden.drag", field_rows<DragParams>("drag.")},
   };
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "wayguide/fields.hpp"
 #include "wayguide/vehicle/disturbance.hpp"
 
 namespace wayguide {
@@ -30,7 +31,32 @@ struct DrydenParams {
   double min_airspeed = 1.0;  ///< m/s
   double sample_time = 0.01;  ///< step of the generated gust series, s (linear in between)
 
-  /// Throws std::invalid_argument naming the field and the bad value.
+  /// The fields, once (wayguide/fields.hpp), from which validate(), the reader of a
+  /// `type: dryden` disturbance and its table in docs/scenarios.md follow, in the order the
+  /// reader reads them. The reader's `level`, which sets w20 from a turbulence level, is not a
+  /// field: it stays hand-written, before w20.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"w20", "m/s", "W20, the wind speed at 6.1 m (20 ft); sets σ_w = 0.1 W20",
+             FieldRule::NonNegative},
+            self.w20);
+    v.field({"altitude", "m", "h; clamped to [3.048, 304.8] (10–1000 ft, the model's range)",
+             FieldRule::Positive},
+            self.altitude);
+    v.field({"mean_wind", "m/s", "mean wind, ground frame (sets the gusts' u axis)"},
+            self.mean_wind_g);
+    v.field({"airspeed", "m/s",
+             "V, the speed the frozen turbulence passes at; <= 0: ‖mean_wind‖, at least "
+             "min_airspeed"},
+            self.airspeed);
+    v.field({"min_airspeed", "m/s", "floor of V", FieldRule::Positive}, self.min_airspeed);
+    v.field({"sample_time", "s", "step of the generated gust series (linear in between)",
+             FieldRule::Positive},
+            self.sample_time);
+  }
+
+  /// Throws std::invalid_argument naming the field and the bad value
+  /// ("dryden.altitude must be > 0, got 0").
   void validate() const;
 
   /// Turbulence scales and intensities: (L_u, L_v, L_w) in m, (σ_u, σ_v, σ_w) in m/s.
@@ -46,6 +72,21 @@ struct DragParams {
   double drag_area =
       0.01;  ///< C_D A, m²: about 0.01 m² of a 1 kg quadrotor's body seen side-on, C_D ≈ 1
   double linear_coefficient = 0.0;  ///< c_lin, N s/m (rotor-induced drag; 0 by default)
+
+  /// The fields, once (wayguide/fields.hpp), for validate(), the reader of a `type: dryden`
+  /// disturbance's `drag` and its table in docs/scenarios.md.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"air_density", "kg/m³", "ρ (ISA sea level)", FieldRule::Positive}, self.air_density);
+    v.field({"drag_area", "m²", "C_D A: about a 1 kg quadrotor's body seen side-on, C_D ≈ 1",
+             FieldRule::NonNegative},
+            self.drag_area);
+    v.field({"linear_coefficient", "N s/m", "c_lin (rotor-induced drag)", FieldRule::NonNegative},
+            self.linear_coefficient);
+  }
+
+  /// Throws std::invalid_argument naming the field and the bad value
+  /// ("drag.drag_area must be >= 0, got -1").
   void validate() const;
   Vector3 force(const Vector3& relative_air_velocity_g) const;  ///< N
 };
@@ -88,6 +129,16 @@ struct SineComponent {
   Vector3 amplitude = Vector3::Zero();  ///< N (force) or N m (torque), per axis
   double angular_frequency = 1.0;       ///< ω, rad/s
   Vector3 phase = Vector3::Zero();      ///< φ per axis, rad
+
+  /// The fields, once (wayguide/fields.hpp), for the reader of a `type: sum_of_sines`
+  /// disturbance's `force` and `torque` items and their table in docs/scenarios.md.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"amplitude", "N (torque: N m)", "a_k per axis; one number: the same on every axis"},
+            self.amplitude);
+    v.field({"angular_frequency", "rad/s", "ω_k, one for the three axes"}, self.angular_frequency);
+    v.field({"phase", "rad", "φ_k per axis (drawn instead with random_phases: true)"}, self.phase);
+  }
 };
 
 class SumOfSines final : public Disturbance {
