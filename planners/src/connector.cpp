@@ -454,27 +454,18 @@ class PairwiseConnector final : public Connector {
 }  // namespace
 
 const char* to_string(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::PrmStar:
-      return "prm_star";
-    case PlannerKind::RrtStar:
-      return "rrt_star";
-    case PlannerKind::InformedRrtStar:
-      return "informed_rrt_star";
-    case PlannerKind::BitStar:
-      return "bit_star";
-  }
+  for (const auto& [name, k] : planner_kinds())
+    if (k == kind) return name;
   return "unknown";
 }
 
 PlannerKind planner_kind_from_string(const std::string& name) {
-  for (PlannerKind kind : {PlannerKind::PrmStar, PlannerKind::RrtStar, PlannerKind::InformedRrtStar,
-                           PlannerKind::BitStar})
-    if (name == to_string(kind)) return kind;
-  throw std::invalid_argument(
-      "planning.planner must be one of prm_star, rrt_star, "
-      "informed_rrt_star, bit_star; got '" +
-      name + "'");
+  std::string names;
+  for (const auto& [n, kind] : planner_kinds()) {
+    if (name == n) return kind;
+    names += (names.empty() ? "" : ", ") + std::string(n);
+  }
+  throw std::invalid_argument("planning.planner must be one of " + names + "; got '" + name + "'");
 }
 
 void ConnectorParams::validate() const {

@@ -36,6 +36,17 @@ const char* to_string(PlannerKind kind);
 /// Throws std::invalid_argument naming the accepted names.
 PlannerKind planner_kind_from_string(const std::string& name);
 
+/// The planners' names in files, in the order the documentation lists them: the one list that
+/// to_string(), planner_kind_from_string() and the `planning.planner` key read.
+inline const FieldChoices<PlannerKind>& planner_kinds() {
+  static const FieldChoices<PlannerKind> kinds = {
+      {"prm_star", PlannerKind::PrmStar},
+      {"rrt_star", PlannerKind::RrtStar},
+      {"informed_rrt_star", PlannerKind::InformedRrtStar},
+      {"bit_star", PlannerKind::BitStar}};
+  return kinds;
+}
+
 struct ConnectorParams {
   PlannerKind planner = PlannerKind::PrmStar;
   double path_margin = 0.15;  ///< clearance required on top of safety_clearance while planning, m
@@ -57,13 +68,8 @@ struct ConnectorParams {
   /// validate() checks by hand, and the reader raises its default to roadmap_samples.
   template <class Self, class Visitor>
   static void visit_fields(Self& self, Visitor& v) {
-    static const FieldChoices<PlannerKind> planner_kinds = {
-        {"prm_star", PlannerKind::PrmStar},
-        {"rrt_star", PlannerKind::RrtStar},
-        {"informed_rrt_star", PlannerKind::InformedRrtStar},
-        {"bit_star", PlannerKind::BitStar}};
     v.choice({"planner", "", "PRM*: one roadmap for all pairs; the others: one run per pair"},
-             self.planner, planner_kinds);
+             self.planner, planner_kinds());
     v.field({"path_margin", "m", "clearance required on top of safety_clearance while planning",
              FieldRule::NonNegative},
             self.path_margin);
