@@ -73,20 +73,20 @@ MpcParams read_mpc_params(config::YamlMap& map, const scenario::GuidanceContext&
 
 std::vector<std::pair<std::string, std::vector<config::FieldRow>>> mpc_field_tables() {
   using config::field_rows;
-  std::vector<config::FieldRow> constraints =
-      field_rows<MpcConstraints>("guidance.mpc.constraints.");
+  const std::string mpc = MpcGuidance::kName;
+  const std::string mpc_do = MpcGuidance::kOffsetFreeName;
+  const std::string prefix = "guidance." + mpc + ".constraints.";
+  std::vector<config::FieldRow> constraints = field_rows<MpcConstraints>(prefix);
   // The thrust bounds' defaults are read_mpc_params's, from the vehicle, not the struct's.
   for (config::FieldRow& row : constraints) {
-    if (row.key == "guidance.mpc.constraints.min_thrust") row.default_value = "0.2 m g";
-    if (row.key == "guidance.mpc.constraints.max_thrust") row.default_value = "0.8 × 4 k_f ω_max²";
+    if (row.key == prefix + "min_thrust") row.default_value = "0.2 m g";
+    if (row.key == prefix + "max_thrust") row.default_value = "0.8 × 4 k_f ω_max²";
   }
   return {
-      {"mpc", field_rows<MpcParams>("guidance.mpc.")},
-      {"mpc.weights", field_rows<MpcWeights>("guidance.mpc.weights.")},
-      {"mpc.constraints", constraints},
-      {std::string(MpcGuidance::kOffsetFreeName) + ".observer",
-       field_rows<ObserverParams>(std::string("guidance.") + MpcGuidance::kOffsetFreeName +
-                                  ".observer.")},
+      {mpc, field_rows<MpcParams>("guidance." + mpc + ".")},
+      {mpc + ".weights", field_rows<MpcWeights>("guidance." + mpc + ".weights.")},
+      {mpc + ".constraints", constraints},
+      {mpc_do + ".observer", field_rows<ObserverParams>("guidance." + mpc_do + ".observer.")},
   };
 }
 

@@ -137,8 +137,8 @@ namespace ws = wayguide::scenario;
 WAYGUIDE_DISTURBANCE(none, {"none", "no disturbance", [](wayguide::config::YamlMap&) {
                               return std::make_unique<wayguide::NoDisturbance>();
                             }});
-WAYGUIDE_DISTURBANCE(sinusoid, {"sinusoid", "a sinusoid per axis (the paper's by default)",
-                                ws::read_sinusoid});
+WAYGUIDE_DISTURBANCE(sinusoid, {wayguide::SinusoidalDisturbance::kName,
+                                "a sinusoid per axis (the paper's by default)", ws::read_sinusoid});
 WAYGUIDE_DISTURBANCE(constant, {"constant", "a constant force and torque",
                                 [](wayguide::config::YamlMap& map) {
                                   return std::make_unique<wayguide::ConstantDisturbance>(
@@ -146,6 +146,7 @@ WAYGUIDE_DISTURBANCE(constant, {"constant", "a constant force and torque",
                                 }});
 WAYGUIDE_DISTURBANCE(step,
                      {"step", "a constant wrench from start_time to end_time", ws::read_step});
-WAYGUIDE_DISTURBANCE(sum_of_sines,
-                     {"sum_of_sines", "a sum of sinusoids per axis", ws::read_sum_of_sines});
-WAYGUIDE_DISTURBANCE(dryden, {"dryden", "Dryden turbulence through drag", ws::read_dryden});
+WAYGUIDE_DISTURBANCE(sum_of_sines, {wayguide::SumOfSines::kName, "a sum of sinusoids per axis",
+                                    ws::read_sum_of_sines});
+WAYGUIDE_DISTURBANCE(dryden, {wayguide::DrydenWind::kName, "Dryden turbulence through drag",
+                              ws::read_dryden});

@@ -16,6 +16,9 @@ namespace wayguide::scenario {
 
 std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_field_tables() {
   using config::field_rows;
+  const auto named = [](const char* name, const char* tail = "") {
+    return std::string(name) + tail;
+  };
   // A struct joins here once it has visit_fields and its section is read through them.
   return {
       {"divergence", field_rows<DivergenceParams>("divergence.")},
@@ -25,16 +28,19 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"waypoints", field_rows<SupervisorParams>("waypoints.")},
       {"measurement", field_rows<MeasurementParams>("measurement.")},
       {"limits", field_rows<ScenarioLimits>("limits.")},
-      {"agsmc", field_rows<AgsmcParams>("guidance.agsmc.")},
-      {"known_bound", field_rows<KnownDisturbanceBound>("guidance.agsmc.known_bound.")},
-      {"super_twisting", field_rows<SuperTwistingParams>("guidance.super_twisting.")},
-      {"sinusoid.force",
+      {AgsmcGuidance::kName,
+       field_rows<AgsmcParams>("guidance." + named(AgsmcGuidance::kName, "."))},
+      {"known_bound", field_rows<KnownDisturbanceBound>(
+                          "guidance." + named(AgsmcGuidance::kName, ".known_bound."))},
+      {SuperTwistingGuidance::kName,
+       field_rows<SuperTwistingParams>("guidance." + named(SuperTwistingGuidance::kName, "."))},
+      {named(SinusoidalDisturbance::kName, ".force"),
        field_rows<SinusoidAxes>("force.", SinusoidalDisturbance::paper().force())},
-      {"sinusoid.torque",
+      {named(SinusoidalDisturbance::kName, ".torque"),
        field_rows<SinusoidAxes>("torque.", SinusoidalDisturbance::paper().torque())},
-      {"sum_of_sines", field_rows<SineComponent>("force[].")},
-      {"dryden", field_rows<DrydenParams>("")},
-      {"dryden.drag", field_rows<DragParams>("drag.")},
+      {SumOfSines::kName, field_rows<SineComponent>("force[].")},
+      {DrydenWind::kName, field_rows<DrydenParams>("")},
+      {named(DrydenWind::kName, ".drag"), field_rows<DragParams>("drag.")},
   };
 }
 

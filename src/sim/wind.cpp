@@ -69,7 +69,7 @@ TurbulenceLevel parse_turbulence_level(const std::string& text) {
                               "'");
 }
 
-void DrydenParams::validate() const { validate_fields(*this, "dryden"); }
+void DrydenParams::validate() const { validate_fields(*this, DrydenWind::kName); }
 
 Vector3 DrydenParams::length_scales() const {
   // MIL-F-8785C low-altitude form, in feet: L_w = h, L_u = L_v = h / (0.177 + 0.000823 h)^1.2.

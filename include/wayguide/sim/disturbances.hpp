@@ -36,6 +36,7 @@ struct SinusoidAxes {
 /// each body axis (docs/model.md §6), with configurable amplitudes, frequencies and phases.
 class SinusoidalDisturbance final : public Disturbance {
  public:
+  static constexpr const char* kName = "sinusoid";  ///< its name in scenario files
   SinusoidalDisturbance(const SinusoidAxes& force_g, const SinusoidAxes& torque_b);
   /// docs/model.md §6 defaults.
   static SinusoidalDisturbance paper();

@@ -106,6 +106,7 @@ double dryden_transverse_autocorrelation(double tau, double sigma, double length
 /// of the shaping filters, started in their stationary distribution; wrench() interpolates it.
 class DrydenWind final : public Disturbance {
  public:
+  static constexpr const char* kName = "dryden";  ///< its name in scenario files
   DrydenWind(const DrydenParams& dryden, const DragParams& drag);
   Wrench wrench(double t, const PlantState& state) const override;
   void reset(std::uint64_t seed, double duration) override;
@@ -143,6 +144,7 @@ struct SineComponent {
 
 class SumOfSines final : public Disturbance {
  public:
+  static constexpr const char* kName = "sum_of_sines";  ///< its name in scenario files
   SumOfSines(std::vector<SineComponent> force_g, std::vector<SineComponent> torque_b,
              bool random_phases);
   Wrench wrench(double t, const PlantState& state) const override;
