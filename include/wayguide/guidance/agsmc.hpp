@@ -44,13 +44,7 @@ struct AgsmcParams {
     static const FieldChoices<SaturationMode> saturation_modes = {
         {"componentwise", SaturationMode::Componentwise},
         {"unit_vector", SaturationMode::UnitVector}};
-    v.field({"C1", "1/s", "diag(C1): slopes of σ1 = C1 x1 + x2, eq. (14)", FieldRule::Positive},
-            self.C1);
-    v.field({"C2", "1/s", "slope of σ2 = C2 x3 + x4, eq. (15)", FieldRule::Positive}, self.C2);
-    v.field({"C3", "1/s", "slope of σ3 = C3 x5 + x6, eq. (16)", FieldRule::Positive}, self.C3);
-    v.field({"lambda", "1/s", "λ1..3: decay rates of the global term e^{−λt} σ(0)",
-             FieldRule::Positive},
-            self.lambda);
+    visit_surface_fields(self, v);
     v.field({"gamma", "1/s", "γ1..3: adaptation rates of κ, eqs (23)–(25); 0 freezes κ",
              FieldRule::NonNegative},
             self.gamma);

@@ -12,10 +12,24 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "wayguide/fields.hpp"
 #include "wayguide/guidance/guidance.hpp"
 #include "wayguide/guidance/tracking_errors.hpp"
 
 namespace wayguide {
+
+/// The surface's keys in a law's field list (wayguide/fields.hpp), for the parameter structs of
+/// the laws built on it: members `C1` (x, y), `C2`, `C3` and `lambda` (x–y, z, ψ).
+template <class Self, class Visitor>
+void visit_surface_fields(Self& self, Visitor& v) {
+  v.field({"C1", "1/s", "diag(C1): slopes of σ1 = C1 x1 + x2, eq. (14)", FieldRule::Positive},
+          self.C1);
+  v.field({"C2", "1/s", "slope of σ2 = C2 x3 + x4, eq. (15)", FieldRule::Positive}, self.C2);
+  v.field({"C3", "1/s", "slope of σ3 = C3 x5 + x6, eq. (16)", FieldRule::Positive}, self.C3);
+  v.field(
+      {"lambda", "1/s", "λ1..3: decay rates of the global term e^{−λt} σ(0)", FieldRule::Positive},
+      self.lambda);
+}
 
 /// The surface at one instant.
 struct SlidingSurfaceSample {

@@ -52,13 +52,7 @@ struct SuperTwistingParams {
   template <class Self, class Visitor>
   static void visit_fields(Self& self, Visitor& v) {
     static const char* const kAlpha = "m^{1/2} s^{-3/2} (ψ: rad^{1/2} s^{-3/2})";
-    v.field({"C1", "1/s", "diag(C1): slopes of σ1 = C1 x1 + x2, eq. (14)", FieldRule::Positive},
-            self.C1);
-    v.field({"C2", "1/s", "slope of σ2 = C2 x3 + x4, eq. (15)", FieldRule::Positive}, self.C2);
-    v.field({"C3", "1/s", "slope of σ3 = C3 x5 + x6, eq. (16)", FieldRule::Positive}, self.C3);
-    v.field({"lambda", "1/s", "λ1..3: decay rates of the global term e^{−λt} σ(0)",
-             FieldRule::Positive},
-            self.lambda);
+    visit_surface_fields(self, v);
     v.field({"global", "", "false: s = σ, no global term"}, self.global);
     v.field({"alpha0", kAlpha, "α(0), in [alpha_min, alpha_max]"}, self.alpha0);
     v.field({"alpha_min", kAlpha, "floor of α", FieldRule::Positive}, self.alpha_min);
