@@ -106,7 +106,7 @@ std::array<double, kStateCount> estimate_initial_state(const ChannelData& d,
 /// integral state at the start.
 ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
                        std::vector<std::string>& warnings, double& z0_out,
-                       std::vector<double> disturbance = {});
+                       const std::vector<double>& disturbance = {});
 
 /// The fit of a channel with a disturbance model. The model's lines are found by the equation
 /// error (q̈ on the structure's regressors at the delay and lag of a first fit of the gains alone,

@@ -20,6 +20,19 @@ double quantile(std::vector<double> v, double level) {
   return i + 1 < v.size() ? (1 - w) * v[i] + w * v[i + 1] : v[i];
 }
 
+/// The middle of the bracket that golden-section search narrows [a, b] to in `iterations`
+/// steps, for a `cost` unimodal there.
+template <class Cost>
+double golden_section_minimum(Cost cost, double a, double b, int iterations) {
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  for (int it = 0; it < iterations; ++it) {
+    const double c1 = b - g * (b - a), c2 = a + g * (b - a);
+    if (cost(c1) < cost(c2)) b = c2;
+    else a = c1;
+  }
+  return 0.5 * (a + b);
+}
+
 Sinusoid fit_sinusoid(const Eigen::VectorXd& t, const Eigen::VectorXd& y) {
   auto solve = [&](double w, Eigen::Vector3d& theta) {
     Eigen::MatrixXd A(t.size(), 3);
@@ -45,14 +58,8 @@ Sinusoid fit_sinusoid(const Eigen::VectorXd& t, const Eigen::VectorXd& y) {
   }
   // Golden-section refinement between the grid neighbours.
   const double ratio = std::pow(w_max / w_min, 1.0 / (grid - 1));
-  double a = best_w / ratio, b = best_w * ratio;
-  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-  for (int it = 0; it < 40; ++it) {
-    const double c1 = b - g * (b - a), c2 = a + g * (b - a);
-    if (solve(c1, theta) < solve(c2, theta)) b = c2;
-    else a = c1;
-  }
-  const double w = 0.5 * (a + b);
+  const double w = golden_section_minimum([&](double f) { return solve(f, theta); }, best_w / ratio,
+                                          best_w * ratio, 40);
   solve(w, theta);
   Sinusoid s;
   s.offset = theta(0);
@@ -166,14 +173,8 @@ std::vector<double> detail::disturbance_lines(const Eigen::VectorXd& t, const Ei
       }
     }
     if (!std::isfinite(best_w)) break;
-    double lo = std::max(w_min, best_w - grid_step), hi = std::min(w_max, best_w + grid_step);
-    const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-    for (int it = 0; it < 30; ++it) {
-      const double c1 = hi - g * (hi - lo), c2 = lo + g * (hi - lo);
-      if (cost(c1) < cost(c2)) hi = c2;
-      else lo = c1;
-    }
-    found.push_back(0.5 * (lo + hi));
+    found.push_back(golden_section_minimum(cost, std::max(w_min, best_w - grid_step),
+                                           std::min(w_max, best_w + grid_step), 30));
   }
   fit(found, theta);
   std::vector<double> out(theta.data(), theta.data() + fixed + 1);

@@ -179,7 +179,7 @@ std::array<double, kStateCount> estimate_initial_state(const ChannelData& d,
 
 ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
                        std::vector<std::string>& warnings, double& z0_out,
-                       std::vector<double> disturbance) {
+                       const std::vector<double>& disturbance) {
   ChannelFit fit;
   fit.name = kChannelNames[c];
   const ModelOptions& m = o.model;
