@@ -3,7 +3,6 @@
 // WAYGUIDE_UPDATE_DOCS=1 rewrites the blocks instead (then review the diff).
 #include <gtest/gtest.h>
 
-#include <set>
 #include <string>
 
 #include "docs_block.hpp"
