@@ -19,6 +19,7 @@ writes in each of --formats (default $WAYGUIDE_FIGURE_FORMATS, else png,pdf):
 """
 import argparse
 import csv
+import math
 import os
 import sys
 
@@ -36,6 +37,14 @@ MEASURED = {"color": "#1f77b4", "lw": 1.3, "label": "measured"}
 PREDICTED = {"color": "#d62728", "lw": 1.1, "ls": "--", "label": "predicted"}
 SETPOINT = {"color": "0.55", "lw": 0.9, "ls": ":", "label": "setpoint u"}
 BAR_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"]  # x, y, z, heading
+
+
+def finish(fig, folder, stem, formats):
+    """Lays `fig` out, saves it as DIR/figures/STEM.* in each format and closes it; the names."""
+    fig.tight_layout()
+    names = style.save(fig, folder, stem, formats)
+    plt.close(fig)
+    return names
 
 
 def read_model(folder):
@@ -68,10 +77,7 @@ def positions(d, model, title, key, folder, stem, formats):
     axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.15), ncol=3, frameon=False)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(title)
-    fig.tight_layout()
-    names = style.save(fig, folder, stem, formats)
-    plt.close(fig)
-    return names
+    return finish(fig, folder, stem, formats)
 
 
 def tracking_errors(d, model, folder, formats):
@@ -85,10 +91,7 @@ def tracking_errors(d, model, folder, formats):
     axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.15), ncol=2, frameon=False)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle("tracking error e = q − u on the validation part: measured and predicted")
-    fig.tight_layout()
-    names = style.save(fig, folder, "tracking_error", formats)
-    plt.close(fig)
-    return names
+    return finish(fig, folder, "tracking_error", formats)
 
 
 def disturbance(d, model, folder, formats):
@@ -110,10 +113,7 @@ def disturbance(d, model, folder, formats):
     ax.set_ylabel("d̂ [m, rad]")
     ax.legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.16), frameon=False)
     fig.suptitle("input-referred disturbance d̂(t)", y=0.99)
-    fig.tight_layout()
-    names = style.save(fig, folder, "disturbance", formats)
-    plt.close(fig)
-    return names
+    return finish(fig, folder, "disturbance", formats)
 
 
 def amplitude_spectrum(t, y):
@@ -140,7 +140,7 @@ def disturbance_spectrum(d, model, folder, formats):
         cutoff = float(model.get("disturbance_cutoff_hz", 1.0))
     except (TypeError, ValueError):
         cutoff = 1.0
-    w_max = 2.0 * 3.141592653589793 * cutoff * 1.5
+    w_max = 2.0 * math.pi * cutoff * 1.5
     channels = [("gamma_x", "x", "γx [m]"), ("gamma_y", "y", "γy [m]"),
                 ("gamma_z", "z", "γz [m]"), ("beta", "heading", "β [rad]")]
     fitted = False
@@ -163,17 +163,14 @@ def disturbance_spectrum(d, model, folder, formats):
                 pass
     if fitted:
         ax.plot([], [], marker="v", color="0.3", ls="none", label="fitted line")
-    ax.axvline(2.0 * 3.141592653589793 * cutoff, color="0.6", lw=0.8, ls=":",
+    ax.axvline(2.0 * math.pi * cutoff, color="0.6", lw=0.8, ls=":",
                label=f"cutoff {style.plain_number(cutoff, 3)} Hz")
     ax.set_xlim(0.0, w_max)
     ax.set_xlabel("ω [rad/s]")
     ax.set_ylabel("amplitude [m, rad]")
     ax.legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.16), frameon=False)
     fig.suptitle("spectrum of d̂", y=0.99)
-    fig.tight_layout()
-    names = style.save(fig, folder, "disturbance_spectrum", formats)
-    plt.close(fig)
-    return names
+    return finish(fig, folder, "disturbance_spectrum", formats)
 
 
 def structures(rows, folder, formats):
@@ -206,10 +203,7 @@ def structures(rows, folder, formats):
               frameon=False)
     fig.suptitle("structures tried by --model auto (★ chosen: most channels, smallest criterion)",
                  fontsize=9, y=0.995)
-    fig.tight_layout()
-    names = style.save(fig, folder, "structures", formats)
-    plt.close(fig)
-    return names
+    return finish(fig, folder, "structures", formats)
 
 
 def main(argv):
