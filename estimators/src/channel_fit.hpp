@@ -14,6 +14,11 @@
 
 namespace wayguide::estimators::detail {
 
+/// The Newey–West sum Σ_{|l| ≤ L} (1 − |l|/(L + 1)) Σ_t w_t w_{t−l}ᵀ (Bartlett kernel, bandwidth
+/// L ≥ 0) of the samples' influences `w`, in O(n) outer products rather than O(n L).
+Eigen::Matrix<double, kParameterCount, kParameterCount> newey_west(
+    const std::vector<Eigen::Matrix<double, kParameterCount, 1>>& w, int bandwidth);
+
 /// The disturbance model `[a, a_1, b_1, ω_1, …]` at `tau` s after the record's start:
 /// `a + Σ a_j sin(ω_j τ) + b_j cos(ω_j τ)`.
 template <typename T>

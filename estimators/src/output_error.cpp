@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -109,25 +110,34 @@ int newey_west_bandwidth(double lag1, Eigen::Index n, Eigen::Index segment_sampl
   return static_cast<int>(std::clamp<double>(l, 0.0, static_cast<double>(segment_samples)));
 }
 
-/// Σ_{|l| ≤ L} (1 − |l|/(L + 1)) Σ_t w_t w_{t−l}ᵀ.
+}  // namespace
+
+// The Bartlett kernel is a box convolved with itself, so the sum is (1/(L + 1)) Σ_j u_j u_jᵀ
+// over the window sums u_j = Σ_{t=j}^{j+L} w_t, j = −L … n − 1 (windows cut at both ends): a
+// pair (t, s) lies in L + 1 − |t − s| of the windows, the kernel's weight times L + 1.
 Eigen::Matrix<double, kParameterCount, kParameterCount> newey_west(
     const std::vector<Eigen::Matrix<double, kParameterCount, 1>>& w, int bandwidth) {
+  using Vector = Eigen::Matrix<double, kParameterCount, 1>;
   Eigen::Matrix<double, kParameterCount, kParameterCount> s =
       Eigen::Matrix<double, kParameterCount, kParameterCount>::Zero();
-  const auto n = w.size();
-  for (std::size_t t = 0; t < n; ++t) s += w[t] * w[t].transpose();
-  for (int l = 1; l <= bandwidth; ++l) {
-    const double weight = 1.0 - static_cast<double>(l) / (bandwidth + 1.0);
-    Eigen::Matrix<double, kParameterCount, kParameterCount> g =
-        Eigen::Matrix<double, kParameterCount, kParameterCount>::Zero();
-    for (std::size_t t = static_cast<std::size_t>(l); t < n; ++t)
-      g += w[t] * w[t - static_cast<std::size_t>(l)].transpose();
-    s += weight * (g + g.transpose());
+  const auto n = static_cast<std::ptrdiff_t>(w.size());
+  const std::ptrdiff_t L = bandwidth;
+  // u holds the window sum from max(0, j) to min(n − 1, j + L): the sample j + L enters, j − 1
+  // leaves. Recomputed from scratch every L + 1 windows so that rounding does not accumulate.
+  Vector u = Vector::Zero();
+  for (std::ptrdiff_t j = -L; j < n; ++j) {
+    if ((j + L) % (L + 1) == 0) {
+      u.setZero();
+      for (std::ptrdiff_t t = std::max<std::ptrdiff_t>(0, j); t <= std::min(n - 1, j + L); ++t)
+        u += w[static_cast<std::size_t>(t)];
+    } else {
+      if (j + L < n) u += w[static_cast<std::size_t>(j + L)];
+      if (j - 1 >= 0) u -= w[static_cast<std::size_t>(j - 1)];
+    }
+    s.noalias() += u * u.transpose();
   }
-  return s;
+  return s / static_cast<double>(L + 1);
 }
-
-}  // namespace
 
 Bounds parameter_bounds(int i, const IdentifyOptions& o) {
   switch (i) {
