@@ -1,6 +1,7 @@
 #include "wayguide/config/field_reader.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -27,6 +28,14 @@ void FieldReader::field(const FieldInfo& f, double& value) {
 void FieldReader::field(const FieldInfo& f, std::uint64_t& value) {
   value = map_.unsigned_integer(f.key, value);
   if (f.rule == FieldRule::Positive && value == 0) map_.fail(f.key, "must be >= 1");
+}
+
+void FieldReader::field(const FieldInfo& f, std::uint32_t& value) {
+  std::uint64_t wide = value;
+  field(f, wide);
+  if (wide > std::numeric_limits<std::uint32_t>::max())
+    map_.fail(f.key, "must be below 2^32 = 4294967296, got " + std::to_string(wide));
+  value = static_cast<std::uint32_t>(wide);
 }
 
 Eigen::VectorXd FieldReader::checked_vector(const FieldInfo& f, const Eigen::VectorXd& fallback,

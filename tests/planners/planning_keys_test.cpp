@@ -83,6 +83,10 @@ TEST(PlanningKeys, BadValuesNameTheFileTheLineAndTheKey) {
                R"(^p\.yaml:6: planning\.planner: must be one of prm_star, rrt_star, )"
                R"(informed_rrt_star, bit_star)");
   expect_error("  seed: -3\n", R"(^p\.yaml:6: planning\.seed: expected a non-negative integer)");
+  // OMPL's generator takes 32 bits: a larger seed is refused, not wrapped onto a smaller one.
+  EXPECT_EQ(read("  seed: 4294967295\n").seed, 4294967295u);
+  expect_error("  seed: 4294967297\n",
+               R"(^p\.yaml:6: planning\.seed: must be below 2\^32 = 4294967296, got 4294967297$)");
   // Read without a rule before, these were found by validate() at the section's line.
   expect_error("  roadmap_samples: 0\n", R"(^p\.yaml:6: planning\.roadmap_samples: must be >= 1$)");
   expect_error("  seed: 2\n  iterations_per_pair: 0\n",

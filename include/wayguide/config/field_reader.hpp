@@ -27,12 +27,9 @@ class FieldReader {
   }
   void field(const FieldInfo& f, bool& value) { value = map_.boolean(f.key, value); }
   void field(const FieldInfo& f, std::uint64_t& value);
-  /// Read as a non-negative integer and kept modulo 2^32 (a seed).
-  void field(const FieldInfo& f, std::uint32_t& value) {
-    std::uint64_t wide = value;
-    field(f, wide);
-    value = static_cast<std::uint32_t>(wide);
-  }
+  /// A non-negative integer below 2^32 (a seed of a 32-bit generator): a larger one is an
+  /// error rather than kept modulo 2^32, which would give two seeds the same stream.
+  void field(const FieldInfo& f, std::uint32_t& value);
   template <class E>
   void choice(const FieldInfo& f, E& value, const FieldChoices<E>& choices) {
     std::vector<std::string> names;
@@ -91,7 +88,8 @@ class FieldTableWriter {
     add(f, std::to_string(value), f.rule == FieldRule::Positive ? "integer >= 1" : "integer >= 0");
   }
   void field(const FieldInfo& f, std::uint32_t value) {
-    field(f, static_cast<std::uint64_t>(value));
+    add(f, std::to_string(value),
+        f.rule == FieldRule::Positive ? "integer in [1, 2^32)" : "integer in [0, 2^32)");
   }
   template <class E>
   void choice(const FieldInfo& f, E value, const FieldChoices<E>& choices) {

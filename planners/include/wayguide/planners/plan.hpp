@@ -49,7 +49,7 @@ struct PlanOptions {
     static const FieldChoices<IntermediateHeading> headings = {
         {"next_place", IntermediateHeading::NextPlace},
         {"travel_direction", IntermediateHeading::TravelDirection}};
-    v.field({"seed", "", "seeds OMPL's generator (0 counts as 1); kept modulo 2^32"}, self.seed);
+    v.field({"seed", "", "seeds OMPL's generator (0 counts as 1)"}, self.seed);
     ConnectorParams::visit_fields(self.connector, v);
     OrderingParams::visit_fields(self.ordering, v);
     v.choice({"intermediate_heading", "",
