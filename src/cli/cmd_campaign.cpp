@@ -18,6 +18,7 @@
 #include "helper_scripts.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/campaign_shards.hpp"
+#include "wayguide/config/messages.hpp"
 
 namespace wayguide::cli {
 namespace {
@@ -108,7 +109,7 @@ int run(const CampaignArgs& args, const Plugins& plugins) {
        << (processes ? (options.threads == 1 ? " worker process" : " worker processes")
                      : (options.threads == 1 ? " thread" : " threads"))
        << ", writing to " << options.out_dir.string() << "\n";
-  if (!args.common.quiet) std::cerr << head.str();
+  if (!args.common.quiet) std::cerr << config::printable(head.str());
   if (args.dry_run) {
     for (const auto& c : campaign.combinations)
       std::cout << c.scenario << "\t" << c.setting << "\n";

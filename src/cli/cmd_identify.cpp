@@ -17,6 +17,7 @@
 #include "wayguide/app/manifest.hpp"
 #include "wayguide/app/result_folder.hpp"
 #include "wayguide/config/atomic_file.hpp"
+#include "wayguide/config/messages.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/estimators/identify.hpp"
 #include "wayguide/estimators/log_formats.hpp"
@@ -309,7 +310,7 @@ int identify(const IdentifyArgs& a, bool& writing) {
   }
   // Warnings are diagnostics (stderr, even with --quiet); the identified model is the result
   // (stdout).
-  for (const auto& w : fit.warnings) std::cerr << "warning: " << w << "\n";
+  for (const auto& w : fit.warnings) std::cerr << "warning: " << config::printable(w) << "\n";
   if (!a.common.quiet) {
     if (automatic) print_selection(std::cout, selection);
     std::cout << "identified " << est::describe(fit.model) << " model from " << a.log << " ("
@@ -425,7 +426,8 @@ void add_identify_command(CLI::App& app, const Plugins& /*plugins*/) {
     } catch (const std::exception& e) {
       // Everything is rendered before anything is written, so a failed fit writes nothing; a
       // failure while writing says itself which files it changed.
-      std::cerr << "identify: failed" << (writing ? "" : ", no model written") << ": " << e.what()
+      std::cerr << "identify: failed" << (writing ? "" : ", no model written") << ": "
+                << config::printable(e.what())
                 << "\n";
       // A log or an option that cannot be used is bad input (2); a fit that fails is 1.
       const bool bad_input = dynamic_cast<const est::LogError*>(&e) != nullptr ||

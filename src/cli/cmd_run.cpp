@@ -10,6 +10,7 @@
 #include "helper_scripts.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/run.hpp"
+#include "wayguide/config/messages.hpp"
 #include "wayguide/config/number_format.hpp"
 #include "wayguide/config/yaml_path.hpp"
 
@@ -107,7 +108,7 @@ int run(const RunArgs& args, const Plugins& plugins) {
   }
   scenario::Scenario scenario = scenario_with_overrides(args);
   plugins.prepare(scenario);
-  for (const auto& w : scenario.warnings) std::cerr << "warning: " << w << "\n";
+  for (const auto& w : scenario.warnings) std::cerr << "warning: " << config::printable(w) << "\n";
   const std::vector<std::string> names =
       args.guidance.empty() ? scenario.guidance_names : args.guidance;
   const std::string out =
@@ -125,7 +126,7 @@ int run(const RunArgs& args, const Plugins& plugins) {
       make_figures(dir, shown_as, quiet);
     };
   if (!args.common.quiet)
-    std::cerr << "scenario '" << scenario.name << "' (" << scenario.file << "), "
+    std::cerr << "scenario '" << config::printable(scenario.name) << "' (" << scenario.file << "), "
               << scenario.sim.waypoints.size() << " waypoints, writing to " << out << "\n";
   const std::vector<app::SummaryRow> rows = app::run_and_write(scenario, names, registry, options);
   report_written(args.common, out);

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "wayguide/app/interrupt.hpp"
+#include "wayguide/config/messages.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #ifdef WAYGUIDE_HAS_ESTIMATORS
 #include "wayguide/estimators/flight_record.hpp"
@@ -47,18 +48,18 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);  // prints the help, the version, or what is wrong
     return rc == 0 ? kExitOk : kExitUsage;
   } catch (const wayguide::config::ConfigError& e) {
-    std::cerr << "wayguide: error: " << e.what() << "\n";
+    std::cerr << "wayguide: error: " << wayguide::config::printable(e.what()) << "\n";
     return kExitUsage;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "wayguide: error: " << e.what() << "\n";
+    std::cerr << "wayguide: error: " << wayguide::config::printable(e.what()) << "\n";
     return kExitUsage;
 #ifdef WAYGUIDE_HAS_ESTIMATORS
   } catch (const wayguide::estimators::LogError& e) {
-    std::cerr << "wayguide: error: " << e.what() << "\n";
+    std::cerr << "wayguide: error: " << wayguide::config::printable(e.what()) << "\n";
     return kExitUsage;
 #endif
   } catch (const std::exception& e) {
-    std::cerr << "wayguide: error: " << e.what() << "\n";
+    std::cerr << "wayguide: error: " << wayguide::config::printable(e.what()) << "\n";
     return kExitFailed;
   }
   return kExitOk;

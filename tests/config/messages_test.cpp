@@ -60,5 +60,28 @@ TEST(MessageSink, AMissingPlottingScriptIsAWarningNotAnError) {
   EXPECT_NE(got[0].second.find("the CSV files are complete"), std::string::npos) << got[0].second;
 }
 
+TEST(Printable, KeepsTextAndUtf8AndEscapesWhatDrivesATerminal) {
+  EXPECT_EQ(printable("plain, ASCII: [1, 2]\tand a\nnewline"), "plain, ASCII: [1, 2]\tand a\nnewline");
+  EXPECT_EQ(printable("κ₀ ≥ 0, ψ̇ in rad/s, 🚁"), "κ₀ ≥ 0, ψ̇ in rad/s, 🚁");
+  EXPECT_EQ(printable("\x1b[2Jcleared\r\x7f"), "\\x1B[2Jcleared\\x0D\\x7F");
+  EXPECT_EQ(printable(std::string("a\0b", 3)), "a\\x00b");
+  // C1 controls (0x9B is a one-byte CSI on some terminals), in UTF-8 and raw.
+  EXPECT_EQ(printable("\xc2\x9b" "6n \x9b" "6n"), "\\xC2\\x9B6n \\x9B6n");
+  // Not UTF-8: a lone continuation, an overlong form, a surrogate, past U+10FFFF, cut short.
+  EXPECT_EQ(printable("\x80"), "\\x80");
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xC0\\xAF");
+  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");
+  EXPECT_EQ(printable("\xf4\x90\x80\x80"), "\\xF4\\x90\\x80\\x80");
+  EXPECT_EQ(printable("ok\xe2\x82"), "ok\\xE2\\x82");
+  EXPECT_EQ(printable(""), "");
+}
+
+TEST(Printable, TheDefaultSinkPrintsMessagesEscaped) {
+  ::testing::internal::CaptureStderr();
+  warning("column '\x1b[31mred' unused");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(),
+            "wayguide: warning: column '\\x1B[31mred' unused\n");
+}
+
 }  // namespace
 }  // namespace wayguide::config

@@ -90,6 +90,26 @@ TEST(IdentifyCommand, FailedFitWritesNoModel) {
   EXPECT_FALSE(fs::exists(out / "model.yaml"));
 }
 
+// A log whose header holds terminal escapes and bytes that are not UTF-8: the error quotes the
+// header, escaped, so that printing it cannot drive the user's terminal.
+TEST(IdentifyCommand, AHostileHeaderIsQuotedEscaped) {
+  const fs::path dir = fs::temp_directory_path() / "wayguide_identify_cmd_hostile";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path log = dir / "log.csv";
+  std::ofstream(log) << "t,\x1b]0;owned\x07x\x9b\xff,r_y\n0,1,2\n";
+  std::string err;
+  const int rc = run_cli({"identify", log.string(), "--no-plots", "--out", (dir / "out").string()},
+                         &err);
+  EXPECT_EQ(rc, 2) << err;
+  EXPECT_EQ(err.find('\x1b'), std::string::npos) << err;
+  EXPECT_EQ(err.find('\x07'), std::string::npos) << err;
+  EXPECT_NE(err.find("the header has: t, \\x1B]0;owned\\x07x\\x9B\\xFF, r_y"), std::string::npos)
+      << err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "model.yaml"));
+  fs::remove_all(dir);
+}
+
 // A full disk while the outputs are written (a file size limit on this process: writes past it
 // fail as on a full disk): nothing changes, no temporary stays, and the message says so.
 TEST(IdentifyCommand, FullDiskWritesNothingAndLeavesNoTemporaries) {

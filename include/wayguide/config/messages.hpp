@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 
 namespace wayguide::config {
 
@@ -24,6 +25,12 @@ MessageSink set_message_sink(MessageSink sink);
 /// Gives `text` (one line, without a trailing newline) to the sink.
 void note(const std::string& text);
 void warning(const std::string& text);
+
+/// `text` safe to print on a terminal: a message may quote a hostile file (a log's header, a
+/// ULog's field name), so every byte that is a control character (other than newline and tab),
+/// DEL, a C1 control (U+0080–U+009F) or not part of well-formed UTF-8 is written as `\xNN`.
+/// Printable ASCII and well-formed UTF-8 pass unchanged.
+std::string printable(std::string_view text);
 
 /// For the length of a scope, `sink` receives the messages; the previous one is restored after.
 class ScopedMessageSink {
