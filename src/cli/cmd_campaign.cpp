@@ -90,7 +90,8 @@ int run(const CampaignArgs& args, const Plugins& plugins) {
                      : args.common.progress == "always" ? app::CampaignOptions::Progress::Always
                                                         : app::CampaignOptions::Progress::Auto;
   options.progress_in_place = ::isatty(STDERR_FILENO) != 0;
-  options.on_progress = progress_printer(campaign.name, options.progress_in_place);
+  options.on_progress =
+      progress_printer(config::printable(campaign.name), options.progress_in_place);
   options.prepare = [&plugins](scenario::Scenario& sc) { plugins.prepare(sc); };
   const bool processes = !shard && use_processes(args, campaign, registry, options.threads);
   std::size_t runs = campaign.runs.size();

@@ -427,8 +427,7 @@ void add_identify_command(CLI::App& app, const Plugins& /*plugins*/) {
       // Everything is rendered before anything is written, so a failed fit writes nothing; a
       // failure while writing says itself which files it changed.
       std::cerr << "identify: failed" << (writing ? "" : ", no model written") << ": "
-                << config::printable(e.what())
-                << "\n";
+                << config::printable(e.what()) << "\n";
       // A log or an option that cannot be used is bad input (2); a fit that fails is 1.
       const bool bad_input = dynamic_cast<const est::LogError*>(&e) != nullptr ||
                              dynamic_cast<const std::invalid_argument*>(&e) != nullptr ||

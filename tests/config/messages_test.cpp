@@ -61,12 +61,16 @@ TEST(MessageSink, AMissingPlottingScriptIsAWarningNotAnError) {
 }
 
 TEST(Printable, KeepsTextAndUtf8AndEscapesWhatDrivesATerminal) {
-  EXPECT_EQ(printable("plain, ASCII: [1, 2]\tand a\nnewline"), "plain, ASCII: [1, 2]\tand a\nnewline");
+  EXPECT_EQ(printable("plain, ASCII: [1, 2]\tand a\nnewline"),
+            "plain, ASCII: [1, 2]\tand a\nnewline");
   EXPECT_EQ(printable("κ₀ ≥ 0, ψ̇ in rad/s, 🚁"), "κ₀ ≥ 0, ψ̇ in rad/s, 🚁");
   EXPECT_EQ(printable("\x1b[2Jcleared\r\x7f"), "\\x1B[2Jcleared\\x0D\\x7F");
   EXPECT_EQ(printable(std::string("a\0b", 3)), "a\\x00b");
   // C1 controls (0x9B is a one-byte CSI on some terminals), in UTF-8 and raw.
-  EXPECT_EQ(printable("\xc2\x9b" "6n \x9b" "6n"), "\\xC2\\x9B6n \\x9B6n");
+  EXPECT_EQ(printable("\xc2\x9b"
+                      "6n \x9b"
+                      "6n"),
+            "\\xC2\\x9B6n \\x9B6n");
   // Not UTF-8: a lone continuation, an overlong form, a surrogate, past U+10FFFF, cut short.
   EXPECT_EQ(printable("\x80"), "\\x80");
   EXPECT_EQ(printable("\xc0\xaf"), "\\xC0\\xAF");

@@ -99,8 +99,8 @@ TEST(IdentifyCommand, AHostileHeaderIsQuotedEscaped) {
   const fs::path log = dir / "log.csv";
   std::ofstream(log) << "t,\x1b]0;owned\x07x\x9b\xff,r_y\n0,1,2\n";
   std::string err;
-  const int rc = run_cli({"identify", log.string(), "--no-plots", "--out", (dir / "out").string()},
-                         &err);
+  const int rc =
+      run_cli({"identify", log.string(), "--no-plots", "--out", (dir / "out").string()}, &err);
   EXPECT_EQ(rc, 2) << err;
   EXPECT_EQ(err.find('\x1b'), std::string::npos) << err;
   EXPECT_EQ(err.find('\x07'), std::string::npos) << err;
