@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <regex>
+#include <stdexcept>
 #include <string>
 
 #include "wayguide/config/yaml_util.hpp"
@@ -66,6 +67,23 @@ TEST(PlanningKeys, EveryKeyIsRead) {
   EXPECT_EQ(o.intermediate_heading, IntermediateHeading::TravelDirection);
   EXPECT_EQ(o.max_step_length, 0.0);
   EXPECT_EQ(o.max_heading_step, 0.25);
+}
+
+// The one list of planner names: the key, to_string() and planner_kind_from_string() agree.
+TEST(PlanningKeys, PlannerNamesRoundTripThroughTheOneList) {
+  for (const auto& [name, kind] : planner_kinds()) {
+    EXPECT_STREQ(to_string(kind), name);
+    EXPECT_EQ(planner_kind_from_string(name), kind);
+    EXPECT_EQ(read(std::string("  planner: ") + name + "\n").connector.planner, kind);
+  }
+  try {
+    planner_kind_from_string("prm");
+    ADD_FAILURE() << "accepted 'prm'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "planning.planner must be one of prm_star, rrt_star, informed_rrt_star, "
+                 "bit_star; got 'prm'");
+  }
 }
 
 TEST(PlanningKeys, TheRoadmapCeilingDefaultsToAtLeastItsStart) {
