@@ -454,9 +454,8 @@ class PairwiseConnector final : public Connector {
 }  // namespace
 
 const char* to_string(PlannerKind kind) {
-  for (const auto& [name, k] : planner_kinds())
-    if (k == kind) return name;
-  return "unknown";
+  const char* name = choice_name(planner_kinds(), kind);
+  return *name != '\0' ? name : "unknown";
 }
 
 PlannerKind planner_kind_from_string(const std::string& name) {

@@ -73,7 +73,7 @@ double wrap(double a) {
 }  // namespace
 
 const char* to_string(IntermediateHeading mode) {
-  return mode == IntermediateHeading::NextPlace ? "next_place" : "travel_direction";
+  return choice_name(intermediate_headings(), mode);
 }
 
 void PlanOptions::validate() const {

@@ -69,13 +69,21 @@ TEST(PlanningKeys, EveryKeyIsRead) {
   EXPECT_EQ(o.max_heading_step, 0.25);
 }
 
-// The one list of planner names: the key, to_string() and planner_kind_from_string() agree.
+// The one list of planner names: the key, to_string() and planner_kind_from_string() agree;
+// likewise the intermediate headings' names and to_string().
 TEST(PlanningKeys, PlannerNamesRoundTripThroughTheOneList) {
   for (const auto& [name, kind] : planner_kinds()) {
     EXPECT_STREQ(to_string(kind), name);
     EXPECT_EQ(planner_kind_from_string(name), kind);
     EXPECT_EQ(read(std::string("  planner: ") + name + "\n").connector.planner, kind);
   }
+  ASSERT_EQ(intermediate_headings().size(), 2u);
+  for (const auto& [name, heading] : intermediate_headings()) {
+    EXPECT_STREQ(to_string(heading), name);
+    EXPECT_EQ(read(std::string("  intermediate_heading: ") + name + "\n").intermediate_heading,
+              heading);
+  }
+  EXPECT_STREQ(to_string(IntermediateHeading::TravelDirection), "travel_direction");
   try {
     planner_kind_from_string("prm");
     ADD_FAILURE() << "accepted 'prm'";

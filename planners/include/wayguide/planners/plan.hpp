@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "wayguide/fields.hpp"
 #include "wayguide/guidance/place.hpp"
 #include "wayguide/planners/connector.hpp"
 #include "wayguide/planners/ordering.hpp"
@@ -23,6 +24,15 @@ enum class IntermediateHeading {
   TravelDirection,  ///< face along the segment that arrives at the waypoint
 };
 const char* to_string(IntermediateHeading mode);
+
+/// The headings' names in files: the one list that to_string() and the
+/// `planning.intermediate_heading` key read.
+inline const FieldChoices<IntermediateHeading>& intermediate_headings() {
+  static const FieldChoices<IntermediateHeading> headings = {
+      {"next_place", IntermediateHeading::NextPlace},
+      {"travel_direction", IntermediateHeading::TravelDirection}};
+  return headings;
+}
 
 struct PlanOptions {
   ConnectorParams connector;
@@ -46,15 +56,12 @@ struct PlanOptions {
   /// max_waypoints is the scenario's limits.max_waypoints, not a key of its own.
   template <class Self, class Visitor>
   static void visit_fields(Self& self, Visitor& v) {
-    static const FieldChoices<IntermediateHeading> headings = {
-        {"next_place", IntermediateHeading::NextPlace},
-        {"travel_direction", IntermediateHeading::TravelDirection}};
     v.field({"seed", "", "seeds OMPL's generator (0 counts as 1)"}, self.seed);
     ConnectorParams::visit_fields(self.connector, v);
     OrderingParams::visit_fields(self.ordering, v);
     v.choice({"intermediate_heading", "",
               "heading where a leg bends: the next place's, or along the arriving segment"},
-             self.intermediate_heading, headings);
+             self.intermediate_heading, intermediate_headings());
     v.field({"max_step_length", "m", "longer steps are split evenly; 0: no split",
              FieldRule::NonNegative},
             self.max_step_length);
