@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "../config_error.hpp"
 #include "commands.hpp"
 #include "wayguide/app/campaign.hpp"
 #include "wayguide/app/results.hpp"
@@ -45,13 +46,8 @@ std::string with_simulation_line(const std::string& line, const std::string& dur
 }
 
 void expect_error(const std::string& text, const std::string& pattern) {
-  try {
-    scenario::parse_scenario(text, "bad.yaml");
-    ADD_FAILURE() << "no error; expected " << pattern;
-  } catch (const config::ConfigError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
-        << e.what() << "\n  expected: " << pattern;
-  }
+  testing::expect_config_error([&] { (void)scenario::parse_scenario(text, "bad.yaml"); }, text,
+                               pattern);
 }
 
 std::vector<std::string> fields(const std::string& line) {

@@ -3,10 +3,10 @@
 // keys and rules (home, max_roadmap_samples' default and its tie to roadmap_samples).
 #include <gtest/gtest.h>
 
-#include <regex>
 #include <stdexcept>
 #include <string>
 
+#include "../config_error.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
 #include "wayguide/scenario/scenario.hpp"
@@ -28,12 +28,7 @@ PlanOptions read(const std::string& planning) {
 }
 
 void expect_error(const std::string& planning, const std::string& pattern) {
-  try {
-    read(planning);
-    ADD_FAILURE() << "accepted:\n" << planning;
-  } catch (const config::ConfigError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
-  }
+  testing::expect_config_error([&] { (void)read(planning); }, planning, pattern);
 }
 
 TEST(PlanningKeys, AbsentKeysKeepTheDefaults) {

@@ -5,9 +5,9 @@
 
 #include <cmath>
 #include <memory>
-#include <regex>
 #include <string>
 
+#include "../config_error.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/scenario/scenario.hpp"
 #include "wayguide/sim/disturbances.hpp"
@@ -23,12 +23,7 @@ std::unique_ptr<Disturbance> build(const std::string& yaml) {
 }
 
 void expect_error(const std::string& yaml, const std::string& pattern) {
-  try {
-    build(yaml);
-    ADD_FAILURE() << "accepted:\n" << yaml;
-  } catch (const config::ConfigError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
-  }
+  testing::expect_config_error([&] { (void)build(yaml); }, yaml, pattern);
 }
 
 TEST(SinusoidKeys, AbsentKeysKeepThePapersValues) {

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <regex>
 #include <string>
 
+#include "../config_error.hpp"
 #include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/guidance/super_twisting.hpp"
 #include "wayguide/scenario/guidance_registry.hpp"
@@ -30,13 +30,7 @@ AgsmcParams agsmc_params(const std::string& law, const std::string& params) {
 }
 
 void expect_error(const std::string& law, const std::string& params, const std::string& pattern) {
-  try {
-    build(law, params);
-    ADD_FAILURE() << "no error for " << params << "; expected " << pattern;
-  } catch (const ConfigError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
-        << e.what() << "\n  expected: " << pattern;
-  }
+  testing::expect_config_error([&] { (void)build(law, params); }, law + ": " + params, pattern);
 }
 
 TEST(AgsmcParamsReader, AbsentKeysKeepTheStructsDefaults) {

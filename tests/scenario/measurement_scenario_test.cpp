@@ -6,6 +6,7 @@
 #include <regex>
 #include <sstream>
 
+#include "../config_error.hpp"
 #include "wayguide/app/results.hpp"
 #include "wayguide/app/run.hpp"
 #include "wayguide/guidance/agsmc.hpp"
@@ -36,13 +37,7 @@ Scenario paper_plus(const std::string& extra) {
 }
 
 void expect_error(const std::string& extra, const std::string& pattern) {
-  try {
-    paper_plus(extra);
-    ADD_FAILURE() << "no error; expected " << pattern;
-  } catch (const ConfigError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
-        << e.what() << "\n  expected: " << pattern;
-  }
+  testing::expect_config_error([&] { (void)paper_plus(extra); }, extra, pattern);
 }
 
 std::vector<std::vector<std::string>> parse_csv(const std::string& text) {

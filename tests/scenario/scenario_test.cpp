@@ -2,9 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
+#include "../config_error.hpp"
 #include "wayguide/config/subprocess.hpp"
 #include "wayguide/scenario/scenario.hpp"
 
@@ -33,13 +33,7 @@ std::string edited(const std::string& from, const std::string& to) {
 
 // Parses and expects a ConfigError whose message matches `pattern`.
 void expect_error(const std::string& text, const std::string& pattern) {
-  try {
-    parse_scenario(text, "bad.yaml");
-    ADD_FAILURE() << "no error; expected " << pattern;
-  } catch (const ConfigError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
-        << e.what() << "\n  expected: " << pattern;
-  }
+  testing::expect_config_error([&] { (void)parse_scenario(text, "bad.yaml"); }, text, pattern);
 }
 
 TEST(Scenario, PaperFileEqualsTheBuiltInDefault) {
