@@ -16,9 +16,12 @@ namespace wayguide::scenario {
 
 std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_field_tables() {
   using config::field_rows;
-  const auto named = [](const char* name, const char* tail = "") {
-    return std::string(name) + tail;
-  };
+  // Sections named as the registries name their plug-ins (as mpc_field_tables does).
+  const std::string agsmc = std::string("guidance.") + AgsmcGuidance::kName + ".";
+  const std::string super_twisting = std::string("guidance.") + SuperTwistingGuidance::kName + ".";
+  const std::string sinusoid = SinusoidalDisturbance::kName;
+  const std::string dryden = DrydenWind::kName;
+  const SinusoidalDisturbance paper = SinusoidalDisturbance::paper();
   // A struct joins here once it has visit_fields and its section is read through them.
   return {
       {"divergence", field_rows<DivergenceParams>("divergence.")},
@@ -28,19 +31,14 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {"waypoints", field_rows<SupervisorParams>("waypoints.")},
       {"measurement", field_rows<MeasurementParams>("measurement.")},
       {"limits", field_rows<ScenarioLimits>("limits.")},
-      {AgsmcGuidance::kName,
-       field_rows<AgsmcParams>("guidance." + named(AgsmcGuidance::kName, "."))},
-      {"known_bound", field_rows<KnownDisturbanceBound>(
-                          "guidance." + named(AgsmcGuidance::kName, ".known_bound."))},
-      {SuperTwistingGuidance::kName,
-       field_rows<SuperTwistingParams>("guidance." + named(SuperTwistingGuidance::kName, "."))},
-      {named(SinusoidalDisturbance::kName, ".force"),
-       field_rows<SinusoidAxes>("force.", SinusoidalDisturbance::paper().force())},
-      {named(SinusoidalDisturbance::kName, ".torque"),
-       field_rows<SinusoidAxes>("torque.", SinusoidalDisturbance::paper().torque())},
+      {AgsmcGuidance::kName, field_rows<AgsmcParams>(agsmc)},
+      {"known_bound", field_rows<KnownDisturbanceBound>(agsmc + "known_bound.")},
+      {SuperTwistingGuidance::kName, field_rows<SuperTwistingParams>(super_twisting)},
+      {sinusoid + ".force", field_rows<SinusoidAxes>("force.", paper.force())},
+      {sinusoid + ".torque", field_rows<SinusoidAxes>("torque.", paper.torque())},
       {SumOfSines::kName, field_rows<SineComponent>("force[].")},
-      {DrydenWind::kName, field_rows<DrydenParams>("")},
-      {named(DrydenWind::kName, ".drag"), field_rows<DragParams>("drag.")},
+      {dryden, field_rows<DrydenParams>("")},
+      {dryden + ".drag", field_rows<DragParams>("drag.")},
   };
 }
 
