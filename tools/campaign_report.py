@@ -330,10 +330,7 @@ def figure_steps(runs, summary, trajectories, out, formats, plt):
             if all(x > 0 for d in data for x in d if math.isfinite(x)):
                 ax.set_yscale("log")
         axes[0][0].set_ylabel(label_of.get(metric, metric))
-        fig.tight_layout()
-        names = style.save(fig, out, f"box_{metric}", formats)
-        plt.close(fig)
-        return names
+        return style.finish(fig, out, f"box_{metric}", formats)
 
     def sweep(p):
         rows = [s for s in summary if s["parameter"] == p]
@@ -356,10 +353,7 @@ def figure_steps(runs, summary, trajectories, out, formats, plt):
             a1.set_xscale("log")
             a2.set_xscale("log")
         a1.legend(fontsize=7)
-        fig.tight_layout()
-        names = style.save(fig, out, f"sweep_{p}", formats)
-        plt.close(fig)
-        return names
+        return style.finish(fig, out, f"sweep_{p}", formats)
 
     def trajectory(key, items):
         scenario, setting, seed = key
@@ -378,10 +372,7 @@ def figure_steps(runs, summary, trajectories, out, formats, plt):
         a2.set_ylabel("z [m]")
         a1.legend(fontsize=7)
         fig.suptitle(f"{scenario}, {setting}, {seed}", fontsize=9)
-        fig.tight_layout()
-        names = style.save(fig, out, f"trajectories_{setting.replace('=', '_')}", formats)
-        plt.close(fig)
-        return names
+        return style.finish(fig, out, f"trajectories_{setting.replace('=', '_')}", formats)
 
     if settings:
         for metric in BOX_METRICS:

@@ -39,14 +39,6 @@ SETPOINT = {"color": "0.55", "lw": 0.9, "ls": ":", "label": "setpoint u"}
 BAR_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"]  # x, y, z, heading
 
 
-def finish(fig, folder, stem, formats):
-    """Lays `fig` out, saves it as DIR/figures/STEM.* in each format and closes it; the names."""
-    fig.tight_layout()
-    names = style.save(fig, folder, stem, formats)
-    plt.close(fig)
-    return names
-
-
 def read_model(folder):
     """model.yaml as a dict (PyYAML), or {} where it cannot be read."""
     try:
@@ -77,7 +69,7 @@ def positions(d, model, title, key, folder, stem, formats):
     axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.15), ncol=3, frameon=False)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(title)
-    return finish(fig, folder, stem, formats)
+    return style.finish(fig, folder, stem, formats)
 
 
 def tracking_errors(d, model, folder, formats):
@@ -91,7 +83,7 @@ def tracking_errors(d, model, folder, formats):
     axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.15), ncol=2, frameon=False)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle("tracking error e = q − u on the validation part: measured and predicted")
-    return finish(fig, folder, "tracking_error", formats)
+    return style.finish(fig, folder, "tracking_error", formats)
 
 
 def disturbance(d, model, folder, formats):
@@ -113,7 +105,7 @@ def disturbance(d, model, folder, formats):
     ax.set_ylabel("d̂ [m, rad]")
     ax.legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.16), frameon=False)
     fig.suptitle("input-referred disturbance d̂(t)", y=0.99)
-    return finish(fig, folder, "disturbance", formats)
+    return style.finish(fig, folder, "disturbance", formats)
 
 
 def amplitude_spectrum(t, y):
@@ -170,7 +162,7 @@ def disturbance_spectrum(d, model, folder, formats):
     ax.set_ylabel("amplitude [m, rad]")
     ax.legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.16), frameon=False)
     fig.suptitle("spectrum of d̂", y=0.99)
-    return finish(fig, folder, "disturbance_spectrum", formats)
+    return style.finish(fig, folder, "disturbance_spectrum", formats)
 
 
 def structures(rows, folder, formats):
@@ -203,7 +195,7 @@ def structures(rows, folder, formats):
               frameon=False)
     fig.suptitle("structures tried by --model auto (★ chosen: most channels, smallest criterion)",
                  fontsize=9, y=0.995)
-    return finish(fig, folder, "structures", formats)
+    return style.finish(fig, folder, "structures", formats)
 
 
 def main(argv):

@@ -87,10 +87,7 @@ def top_view(plan, flown, out, formats):
     kind = "exact" if plan["exact"] else "heuristic"
     ax.set_title(f"Planned mission, top view ({plan['planner']}, {kind} order, seed {plan['seed']})")
     ax.legend(loc="upper left", fontsize=8)
-    fig.tight_layout()
-    names = style.save(fig, out, "plan_top", formats)
-    plt.close(fig)
-    return names
+    return style.finish(fig, out, "plan_top", formats)
 
 
 def cylinder_mesh(cx, cy, r, z0, z1):
@@ -148,10 +145,7 @@ def view_3d(plan, flown, out, formats):
     ax.set_zlabel("z [m]")
     ax.set_title("Planned mission, 3-D")
     ax.legend(loc="upper left", fontsize=8)
-    fig.tight_layout()
-    names = style.save(fig, out, "plan_3d", formats)
-    plt.close(fig)
-    return names
+    return style.finish(fig, out, "plan_3d", formats)
 
 
 def main():

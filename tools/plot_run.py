@@ -141,10 +141,7 @@ def fig2(name, d, figures, formats):
     axes[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, frameon=False)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"{name}: position and heading, commands and reference", y=0.995)
-    fig.tight_layout()
-    names = style.save(fig, figures, f"fig2_{name}", formats)
-    plt.close(fig)
-    return names
+    return style.finish(fig, figures, f"fig2_{name}", formats)
 
 
 def fig3(name, d, figures, formats):
@@ -163,10 +160,7 @@ def fig3(name, d, figures, formats):
     axes[1].set_xlabel("t [s]")
     axes[1].legend()
     fig.suptitle(f"{name}: sliding variables and adaptive gains {symbol}")
-    fig.tight_layout()
-    names = style.save(fig, figures, f"fig3_{name}", formats)
-    plt.close(fig)
-    return names
+    return style.finish(fig, figures, f"fig3_{name}", formats)
 
 
 def own_signals(folder):
@@ -193,10 +187,7 @@ def fig_signals(name, d, signals, figures, formats):
         ax.set_ylabel(f"{key} [{unit}]")
     axes[-1, 0].set_xlabel("t [s]")
     fig.suptitle(f"{name}: the signals it logs")
-    fig.tight_layout()
-    names = style.save(fig, figures, f"signals_{name}", formats)
-    plt.close(fig)
-    return names
+    return style.finish(fig, figures, f"signals_{name}", formats)
 
 
 def draw_obstacles_2d(ax, env):
@@ -278,10 +269,7 @@ def fig4(runs, waypoints, env, figures, formats):
     ax2.set_title("top view")
     fig.suptitle("paths of every guidance law")
     rows = (len(labels) + ncol - 1) // ncol
-    fig.tight_layout(rect=(0, 0.045 * rows + 0.01, 1, 1))
-    names = style.save(fig, figures, "fig4_paths", formats)
-    plt.close(fig)
-    return names
+    return style.finish(fig, figures, "fig4_paths", formats, rect=(0, 0.045 * rows + 0.01, 1, 1))
 
 
 def tracking_error(runs, figures, formats):
@@ -294,10 +282,7 @@ def tracking_error(runs, figures, formats):
     ax.set_xlabel("t [s]")
     ax.set_ylabel("‖r − η‖ [m]")
     ax.legend(ncol=2)
-    fig.tight_layout()
-    names = style.save(fig, figures, "tracking_error", formats)
-    plt.close(fig)
-    return names
+    return style.finish(fig, figures, "tracking_error", formats)
 
 
 def main(argv):

@@ -103,6 +103,19 @@ def save(fig, folder, stem, formats):
     return names
 
 
+def finish(fig, folder, stem, formats, rect=None):
+    """Lays `fig` out (tight, within `rect` when given), writes it with save() and closes it;
+    returns the file names. The callers have chosen matplotlib's backend already."""
+    import matplotlib.pyplot as plt  # after the caller's matplotlib.use()
+    if rect is None:
+        fig.tight_layout()
+    else:
+        fig.tight_layout(rect=rect)
+    names = save(fig, folder, stem, formats)
+    plt.close(fig)
+    return names
+
+
 class Progress:
     """Progress lines on stderr: "plot_run: plotting 3/15: fig4_paths". Plain lines when stderr is
     not a terminal (a log, `| tee`), one line rewritten in place on a terminal."""
