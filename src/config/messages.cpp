@@ -6,6 +6,8 @@
 #include <mutex>
 #include <utility>
 
+#include "wayguide/config/yaml_util.hpp"
+
 namespace wayguide::config {
 namespace {
 
@@ -29,34 +31,6 @@ void give(MessageKind kind, const std::string& text) {
             << printable(text) << "\n";
 }
 
-// The length of the well-formed UTF-8 sequence of a non-ASCII character at `s[i]` (RFC 3629:
-// no overlong forms, no surrogates, nothing above U+10FFFF), 0 when there is none.
-std::size_t utf8_length(std::string_view s, std::size_t i) {
-  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
-  const unsigned char lead = byte(i);
-  std::size_t n = 0;
-  unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
-  if (lead >= 0xC2 && lead <= 0xDF) {
-    n = 2;
-  } else if (lead >= 0xE0 && lead <= 0xEF) {
-    n = 3;
-    if (lead == 0xE0) lo = 0xA0;
-    if (lead == 0xED) hi = 0x9F;
-  } else if (lead >= 0xF0 && lead <= 0xF4) {
-    n = 4;
-    if (lead == 0xF0) lo = 0x90;
-    if (lead == 0xF4) hi = 0x8F;
-  } else {
-    return 0;
-  }
-  if (i + n > s.size()) return 0;
-  if (byte(i + 1) < lo || byte(i + 1) > hi) return 0;
-  for (std::size_t k = 2; k < n; ++k)
-    if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
-  if (lead == 0xC2 && byte(i + 1) <= 0x9F) return 0;  // a C1 control, U+0080–U+009F
-  return n;
-}
-
 }  // namespace
 
 std::string printable(std::string_view text) {
@@ -69,7 +43,9 @@ std::string printable(std::string_view text) {
       ++i;
       continue;
     }
-    if (const std::size_t n = c >= 0x80 ? utf8_length(text, i) : 0; n > 0) {
+    // A well-formed non-ASCII character, unless it is a C1 control (U+0080–U+009F: C2 80–9F).
+    if (const std::size_t n = c >= 0x80 ? utf8_sequence_length(text, i) : 0;
+        n > 0 && !(c == 0xC2 && static_cast<unsigned char>(text[i + 1]) <= 0x9F)) {
       out.append(text.substr(i, n));
       i += n;
       continue;

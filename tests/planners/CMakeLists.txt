@@ -1,8 +1,8 @@
 # Tests of the planners. wayguide_planner_algorithm_tests (ordering against brute force, exact
 # segment clearance, planned sequences, connecting and its errors) links the algorithms alone:
 # that it links at all shows they need nothing of the scenario, config or app layers.
-# wayguide_planner_tests: the scenario keys and their docs table, limits, missions written and read back, and the
-# forest flown by the AGSMC.
+# wayguide_planner_tests: the scenario keys and their docs table, limits, missions written and
+# read back, and the forest flown by the AGSMC.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

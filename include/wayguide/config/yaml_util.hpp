@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace wayguide::config {
@@ -69,6 +70,10 @@ class YamlMap {
 
 /// Loads a YAML file; a syntax error or a duplicate key names the file and line.
 YAML::Node load_yaml_file(const std::string& file);
+
+/// The length of the well-formed UTF-8 sequence that starts at `text[i]` (1 for ASCII; RFC 3629:
+/// no overlong forms, no UTF-16 surrogates, nothing past U+10FFFF), 0 where none starts there.
+std::size_t utf8_sequence_length(std::string_view text, std::size_t i);
 
 /// The offset of the first byte of `text` that does not belong to well-formed UTF-8, or npos.
 std::size_t first_invalid_utf8(const std::string& text);
