@@ -32,6 +32,7 @@ import sys
 from collections import OrderedDict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import campaign_stats as stats  # noqa: E402
 import wayguide_style as style  # noqa: E402
 
 # (column, label, unit) of the metrics the tables show, lower is better for all.
@@ -99,6 +100,10 @@ def aggregate(runs, rank_metric="rms_tracking_error_m"):
             for col, _, _ in METRICS:
                 m, s, w, n = mean_std_worst([number(r[col]) for r in rs])
                 row[col + "_mean"], row[col + "_std"], row[col + "_worst"], row[col + "_n"] = m, s, w, n
+            # The ranking metric's mean with its 95 % bootstrap interval (campaign_stats.py).
+            lo, hi = stats.bootstrap_ci([number(r[rank_metric]) for r in rs],
+                                        f"{scenario}|{setting}|{method}|{rank_metric}")
+            row[rank_metric + "_ci_low"], row[rank_metric + "_ci_high"] = lo, hi
             rows.append(row)
         def key_of(row):
             m = row[rank_metric + "_mean"]
@@ -164,20 +169,78 @@ def table_cells(row, decimals):
 
 
 NOTE = ("Each cell: mean ± standard deviation (worst) over the runs where the metric is defined; "
-        "no ± (worst) where the runs agree. Methods in rank order: success rate, then the mean of "
+        "no ± (worst) where the runs agree; the ranking metric's 95 % CI is the bootstrap interval "
+        "of its mean (2,000 resamples, seeded: the same on every rerun). Methods in rank order: success rate, then the mean of "
         "the ranking metric. Success: status completed (every waypoint reached, without "
         "divergence, collision, or a guidance that fell back on most steps: degraded). TV: "
         "total variation Σ|Δu| of each command (chattering). Gain at cap: runs whose "
         "adaptive gain (κ, or super-twisting's α) ends at its ceiling.")
 
 
-def markdown(summary, title=None):
+def ci_metric(summary):
+    """The metric whose 95 % interval the rows carry (the ranking metric), or None."""
+    if not summary:
+        return None
+    for key in summary[0]:
+        if key.endswith("_ci_low"):
+            return key[: -len("_ci_low")]
+    return None
+
+
+def ci_cell(row, metric, decimals):
+    lo, hi = row[metric + "_ci_low"], row[metric + "_ci_high"]
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return "–"
+    d = decimals.get((row["scenario"], row["setting"], metric), 3)
+    return f"[{lo:.{d}f}, {hi:.{d}f}]"
+
+
+def paired_markdown(runs, summary, reference, metric, decimals):
+    """Per group holding `reference` over more than one seed: each other law against it on the
+    same seeds (campaign_stats.paired)."""
+    label, unit = next(((l, u) for c, l, u in METRICS if c == metric), (metric, ""))
+    by_group = OrderedDict()
+    for r in runs:
+        by_group.setdefault((r["scenario"], r["setting"]), OrderedDict()).setdefault(
+            r["guidance"], []).append(r)
+    lines = []
+    for (scenario, setting), methods in by_group.items():
+        ref = methods.get(reference)
+        if not ref or len(ref) < 2:
+            continue
+        d = decimals.get((scenario, setting, metric), 3)
+        lines += ["", f"#### {scenario} — {setting}: paired with `{reference}`", "",
+                  f"| guidance | seeds | pairs | mean difference in {label} [{unit}] | 95 % CI "
+                  f"[{unit}] | signed-rank p | completed (law / `{reference}`) |",
+                  "|:---|---:|---:|---:|---:|---:|---:|"]
+        for method, rs in methods.items():
+            if method == reference:
+                continue
+            p = stats.paired(ref, rs, metric, number, f"{scenario}|{setting}|{method}|paired")
+            mean = f"{p['mean_difference']:+.{d}f}" if math.isfinite(p["mean_difference"]) else "–"
+            ci = (f"[{p['ci_low']:+.{d}f}, {p['ci_high']:+.{d}f}]"
+                  if math.isfinite(p["ci_low"]) else "–")
+            pv = f"{p['p_value']:.2g}" if math.isfinite(p["p_value"]) else "–"
+            lines.append(f"| `{method}` | {p['seeds']} | {p['pairs']} | {mean} | {ci} | {pv} | "
+                         f"{p['completed']} / {p['reference_completed']} |")
+    if not lines:
+        return ""
+    return ("\n### Paired comparisons\n\nEach law against `" + reference + "` on the same seeds "
+            "(the same disturbance phases, initial conditions and noise), over the seeds where "
+            "both flights define the metric: the mean of the differences (law − reference; "
+            "negative: the law does better), its 95 % bootstrap interval, and the two-sided "
+            "Wilcoxon signed-rank test's p-value.\n" + "\n".join(lines) + "\n")
+
+
+def markdown(summary, title=None, runs=None, reference="agsmc"):
     lines = []
     if title:
         lines += [f"## {title}", ""]
     lines.append(NOTE)
     lines.append("")
     decimals = column_decimals(summary)
+    metric = ci_metric(summary)
+    at = next((i for i, (c, _, _) in enumerate(METRICS) if c == metric), None)
     group = None
     for row in ranked(summary):
         g = (row["scenario"], row["setting"])
@@ -186,12 +249,19 @@ def markdown(summary, title=None):
             lines += ["", f"### {row['scenario']} — {row['setting']}", ""]
             header = ["rank", "guidance", "runs", "success"] + [f"{label} [{unit}]" for _, label, unit in METRICS]
             header.append("gain at cap")
+            if at is not None:
+                header.insert(5 + at, f"{METRICS[at][1]} 95 % CI [{METRICS[at][2]}]")
             lines.append("| " + " | ".join(header) + " |")
-            lines.append("|" + "|".join(["---:", ":---", "---:", "---:"] + ["---:"] * (len(METRICS) + 1)) + "|")
+            lines.append("|" + "|".join(["---:", ":---", "---:", "---:"] + ["---:"] * (len(header) - 4)) + "|")
         cells = table_cells(row, decimals)
         cells[1] = f"`{cells[1]}`"
+        if at is not None:
+            cells.insert(5 + at, ci_cell(row, metric, decimals))
         lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+    text = "\n".join(lines) + "\n"
+    if runs is not None and metric is not None:
+        text += paired_markdown(runs, summary, reference, metric, decimals)
+    return text
 
 
 def latex_escape(text):
@@ -252,7 +322,8 @@ def write_summary_csv(summary, path):
                         repr(row[k]) if isinstance(row[k], float) else row[k] for k in keys])
     # The units beside it, as every CSV of wayguide has them (docs/files.md): "" text, "1" counts.
     units = {col + suffix: (unit if suffix != "_n" else "1")
-             for col, _, unit in METRICS for suffix in ("_mean", "_std", "_worst", "_n")}
+             for col, _, unit in METRICS
+             for suffix in ("_mean", "_std", "_worst", "_n", "_ci_low", "_ci_high")}
     with open(os.path.splitext(path)[0] + ".units.json", "w") as f:
         json.dump({k: units.get(k, "" if k in TEXT_COLUMNS else "1") for k in keys}, f, indent=2)
         f.write("\n")
@@ -390,6 +461,8 @@ def main(argv=None):
     ap.add_argument("--out", help="where to write the tables and figures (default FOLDER/report)")
     ap.add_argument("--rank-by", default="rms_tracking_error_m", help="metric that ranks methods")
     ap.add_argument("--title", help="heading of the Markdown tables")
+    ap.add_argument("--reference", default="agsmc",
+                    help="the law the others are compared with on the same seeds (default agsmc)")
     ap.add_argument("--formats", help="figure formats, comma-separated: png, pdf, svg")
     ap.add_argument("-q", "--quiet", action="store_true", help="no progress lines (errors still)")
     ap.add_argument("--no-figures", action="store_true", help="no matplotlib figures")
@@ -417,7 +490,7 @@ def main(argv=None):
     os.makedirs(out, exist_ok=True)
     summary = aggregate(runs, args.rank_by)
     with open(os.path.join(out, "tables.md"), "w", encoding="utf-8") as f:
-        f.write(markdown(summary, args.title))
+        f.write(markdown(summary, args.title, runs, args.reference))
     with open(os.path.join(out, "tables.tex"), "w", encoding="utf-8") as f:
         f.write(latex(summary))
     write_summary_csv(summary, os.path.join(out, "summary.csv"))

@@ -21,6 +21,12 @@ LAWS = {
     "mpc": ("#8c564b", "-", "v", "solid"),
     "mpc-do": ("#e377c2", ":", "P", "dot"),
     "unsupervised": ("#7f7f7f", "-", "*", "solid"),
+    "agsmc_capped": ("#17becf", "-", "h", "solid"),
+    "agsmc_id": ("#393b79", "-", "<", "solid"),
+    "agsmc_leak": ("#637939", "-", ">", "solid"),
+    "asmc_capped": ("#17becf", "--", "p", "dash"),
+    "asmc_id": ("#393b79", "--", "d", "dash"),
+    "asmc_leak": ("#637939", "--", "8", "dash"),
 }
 # Laws not in the table (a Python guidance, a new plug-in): a colour from the name, the same in
 # every figure.

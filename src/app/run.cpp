@@ -35,6 +35,8 @@ GuidanceContext guidance_context(const Scenario& scenario) {
   ctx.max_total_thrust = 4.0 * rotor.thrust_coefficient * rotor.max_speed * rotor.max_speed;
   ctx.rho_hat = scenario.rho_hat;
   ctx.channel_rho_hat = scenario.channel_rho_hat;
+  ctx.inner_loop = scenario.sim.inner_loop;
+  ctx.rotor_time_constant = rotor.time_constant;
   return ctx;
 }
 

@@ -74,6 +74,16 @@ std::unique_ptr<Disturbance> read_step(YamlMap& map) {
   return std::make_unique<StepDisturbance>(start, end, read_wrench(map));
 }
 
+std::unique_ptr<Disturbance> read_random_walk(YamlMap& map) {
+  RandomWalkParams p;
+  config::read_fields(map, p);  // its field list: every key, rule and default
+  try {
+    return std::make_unique<RandomWalkDisturbance>(p);
+  } catch (const std::invalid_argument& e) {
+    map.fail_here(e.what());
+  }
+}
+
 std::unique_ptr<Disturbance> read_sum_of_sines(YamlMap& map) {
   const bool random_phases = map.boolean("random_phases", false);
   return std::make_unique<SumOfSines>(read_sines(map, "force"), read_sines(map, "torque"),
@@ -148,5 +158,8 @@ WAYGUIDE_DISTURBANCE(step,
                      {"step", "a constant wrench from start_time to end_time", ws::read_step});
 WAYGUIDE_DISTURBANCE(sum_of_sines, {wayguide::SumOfSines::kName, "a sum of sinusoids per axis",
                                     ws::read_sum_of_sines});
+WAYGUIDE_DISTURBANCE(random_walk, {wayguide::RandomWalkDisturbance::kName,
+                                   "a random walk per axis (a bound not known in advance)",
+                                   ws::read_random_walk});
 WAYGUIDE_DISTURBANCE(dryden, {wayguide::DrydenWind::kName, "Dryden turbulence through drag",
                               ws::read_dryden});

@@ -37,6 +37,7 @@ std::vector<std::pair<std::string, std::vector<config::FieldRow>>> scenario_fiel
       {sinusoid + ".force", field_rows<SinusoidAxes>("force.", paper.force())},
       {sinusoid + ".torque", field_rows<SinusoidAxes>("torque.", paper.torque())},
       {SumOfSines::kName, field_rows<SineComponent>("force[].")},
+      {RandomWalkDisturbance::kName, field_rows<RandomWalkParams>("")},
       {dryden, field_rows<DrydenParams>("")},
       {dryden + ".drag", field_rows<DragParams>("drag.")},
   };

@@ -12,6 +12,7 @@
 #include "wayguide/guidance/agsmc.hpp"
 #include "wayguide/guidance/excitation.hpp"
 #include "wayguide/guidance/super_twisting.hpp"
+#include "wayguide/guidance/switching_gain_limit.hpp"
 
 namespace wayguide::scenario {
 
@@ -122,13 +123,32 @@ Eigen::Vector3d kappa0_from_known_bound(YamlMap b, const GuidanceContext& ctx) {
                                     k.force / ctx.vehicle_mass, k.torque / k.yaw_inertia);
 }
 
+// The x–y switching gain past which the inner loops lose stability: ε1 g* (m/s²).
+double kappa1_stability_limit(const AgsmcParams& a, const GuidanceContext& ctx) {
+  return a.epsilon[0] * lateral_switching_gain_limit(LateralLoop::of(
+                            ctx.inner_loop, a.C1, ctx.rotor_time_constant, ctx.step));
+}
+
 // Reads one mapping of AGSMC parameters over `a`: a preset's, then the scenario's.
 AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
   if (p.has("known_bound")) a.kappa0 = kappa0_from_known_bound(p.map("known_bound"), ctx);
   else p.node("known_bound");
-  config::read_fields(p, a);  // its field list: C1 .. global, each with its rule
-  if (p.has("kappa0_from_rho")) a.kappa0 = kappa0_from_rho(p, ctx);
-  else p.node("kappa0_from_rho");
+  config::read_fields(p, a);  // its field list: C1 .. kappa1_ceiling, each with its rule
+  if (p.has("kappa0_from_rho")) {
+    a.kappa0 = kappa0_from_rho(p, ctx);
+    // A fixed gain past the limit cannot fly, and a monotonic law never lowers it.
+    const double limit = kappa1_stability_limit(a, ctx);
+    if (a.adaptation == Adaptation::Monotonic && a.kappa0[0] > limit)
+      p.fail("kappa0_from_rho",
+             fmt::format("kappa1(0) = {:.4g} m/s^2 exceeds the {:.4g} m/s^2 the inner loops "
+                         "tolerate (kappa1/epsilon1 = {:.4g} 1/s past the stability limit "
+                         "{:.4g} 1/s, docs/guidance.md), and adaptation: monotonic never lowers "
+                         "it; a larger epsilon1, a smaller margin, or a law whose gain comes down "
+                         "would fly",
+                         a.kappa0[0], limit, a.kappa0[0] / a.epsilon[0], limit / a.epsilon[0]));
+  } else {
+    p.node("kappa0_from_rho");
+  }
   try {
     a.validate();
   } catch (const std::invalid_argument& e) {
@@ -155,6 +175,17 @@ constexpr AgsmcPreset kAgsmcPresets[] = {
      "{gamma: [0, 0, 0], known_bound: {}}"},
     {"agsmc_unit", "AGSMC with the unit-vector s/max(|s|, eps) in the x-y channel",
      "{saturation: unit_vector}"},
+    {"agsmc_capped",
+     "AGSMC with kappa1 capped at 0.8 of the inner loops' stability limit (docs/guidance.md)",
+     "{kappa1_ceiling: 0.8}"},
+    {"agsmc_id", "AGSMC whose gains also come down inside the layer (Plestan et al. 2010)",
+     "{adaptation: increase_decrease}"},
+    {"agsmc_leak", "AGSMC with leakage: the gains relax back to kappa_min (sigma-modification)",
+     "{adaptation: leakage}"},
+    {"asmc_capped", "agsmc_capped without the global term", "{kappa1_ceiling: 0.8, global: false}"},
+    {"asmc_id", "agsmc_id without the global term",
+     "{adaptation: increase_decrease, global: false}"},
+    {"asmc_leak", "agsmc_leak without the global term", "{adaptation: leakage, global: false}"},
 };
 
 GuidanceLaw agsmc_preset(const std::string& name) {
@@ -169,7 +200,13 @@ GuidanceLaw agsmc_preset(const std::string& name) {
             YamlMap defaults(parse_yaml_text(parameters, where), where, "guidance." + name);
             const AgsmcParams a = read_agsmc(defaults, ctx, AgsmcParams{});
             defaults.finish();
-            return std::make_unique<AgsmcGuidance>(read_agsmc(p, ctx, a), ctx.model, name);
+            const AgsmcParams params = read_agsmc(p, ctx, a);
+            try {
+              return std::make_unique<AgsmcGuidance>(params, ctx.model, name,
+                                                     kappa1_stability_limit(params, ctx));
+            } catch (const std::invalid_argument& e) {
+              p.fail_here(e.what());
+            }
           }};
 }
 
@@ -242,6 +279,12 @@ WAYGUIDE_GUIDANCE_LAW(agsmc, agsmc_preset(wayguide::AgsmcGuidance::kName));
 WAYGUIDE_GUIDANCE_LAW(asmc, agsmc_preset("asmc"));
 WAYGUIDE_GUIDANCE_LAW(smc_fixed, agsmc_preset("smc_fixed"));
 WAYGUIDE_GUIDANCE_LAW(agsmc_unit, agsmc_preset("agsmc_unit"));
+WAYGUIDE_GUIDANCE_LAW(agsmc_capped, agsmc_preset("agsmc_capped"));
+WAYGUIDE_GUIDANCE_LAW(agsmc_id, agsmc_preset("agsmc_id"));
+WAYGUIDE_GUIDANCE_LAW(agsmc_leak, agsmc_preset("agsmc_leak"));
+WAYGUIDE_GUIDANCE_LAW(asmc_capped, agsmc_preset("asmc_capped"));
+WAYGUIDE_GUIDANCE_LAW(asmc_id, agsmc_preset("asmc_id"));
+WAYGUIDE_GUIDANCE_LAW(asmc_leak, agsmc_preset("asmc_leak"));
 WAYGUIDE_GUIDANCE_LAW(super_twisting,
                       {wayguide::SuperTwistingGuidance::kName,
                        "adaptive super-twisting (continuous second-order sliding mode)",

@@ -1,7 +1,11 @@
 #include "wayguide/sim/disturbances.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "wayguide/sim/random.hpp"
 
 namespace wayguide {
 
@@ -63,6 +67,45 @@ StepDisturbance::StepDisturbance(double start_time, double end_time, const Wrenc
 Wrench StepDisturbance::wrench(double t, const PlantState& /*state*/) const {
   if (t >= start_time_ && t < end_time_) return wrench_;
   return {};
+}
+
+void RandomWalkParams::validate() const {
+  validate_fields(*this, RandomWalkDisturbance::kName);
+  if (!(sample_time >= 1e-3 && sample_time <= 10.0))
+    throw std::invalid_argument("random_walk.sample_time must be between 1e-3 and 10 s, got " +
+                                std::to_string(sample_time));
+}
+
+RandomWalkDisturbance::RandomWalkDisturbance(const RandomWalkParams& params)
+    : params_((params.validate(), params)) {}
+
+void RandomWalkDisturbance::reset(std::uint64_t seed, double duration) {
+  const double span = std::max(0.0, duration - params_.start_time);
+  const double count = std::ceil(span / params_.sample_time) + 2.0;
+  if (!(count <= 1e7))
+    throw std::invalid_argument("random_walk: a flight of " + std::to_string(duration) +
+                                " s at sample_time " + std::to_string(params_.sample_time) +
+                                " s needs more than 10^7 samples; raise sample_time");
+  SeededRandom rng(derive_seed(seed, 0x52574C4BULL));  // "RWLK"
+  const double root = std::sqrt(params_.sample_time);
+  samples_.assign(static_cast<std::size_t>(count), Wrench{});
+  for (std::size_t k = 1; k < samples_.size(); ++k) {
+    Wrench w = samples_[k - 1];
+    for (int i = 0; i < 3; ++i) w.force_g[i] += params_.force_intensity[i] * root * rng.normal();
+    for (int i = 0; i < 3; ++i) w.torque_b[i] += params_.torque_intensity[i] * root * rng.normal();
+    samples_[k] = w;
+  }
+}
+
+Wrench RandomWalkDisturbance::wrench(double t, const PlantState& /*state*/) const {
+  if (samples_.empty() || !(t > params_.start_time)) return {};
+  const double x = (t - params_.start_time) / params_.sample_time;
+  const std::size_t last = samples_.size() - 1;
+  const std::size_t k = std::min(static_cast<std::size_t>(x), last - 1);
+  const double f = std::min(x - static_cast<double>(k), 1.0);
+  const Wrench& a = samples_[k];
+  const Wrench& b = samples_[k + 1];
+  return {a.force_g + f * (b.force_g - a.force_g), a.torque_b + f * (b.torque_b - a.torque_b)};
 }
 
 Wrench SumDisturbance::wrench(double t, const PlantState& state) const {

@@ -282,6 +282,10 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     }
   }
 
+  if (result.status == MissionStatus::Diverged) {
+    const std::string mechanism = guidance.loss_mechanism();
+    if (!mechanism.empty()) result.reason += "; " + mechanism;
+  }
   const double flight_time = static_cast<double>(k) * T;
   result.metrics = metrics.finish(supervisor.reach_times(), guidance, flight_time);
   if (!finished) {

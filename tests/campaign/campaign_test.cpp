@@ -328,7 +328,7 @@ TEST_P(ShippedExperiment, QuickModeRunsEveryRowWithoutError) {
 
 INSTANTIATE_TEST_SUITE_P(Experiments, ShippedExperiment,
                          ::testing::Values("paper", "comparison", "robustness", "tuning",
-                                           "global_term"));
+                                           "global_term", "envelope"));
 
 }  // namespace
 }  // namespace wayguide

@@ -140,6 +140,56 @@ TEST(SumOfSines, DrawsPhasesFromTheSeedOnly) {
   EXPECT_NEAR(fixed.wrench(M_PI / 2, PlantState{}).force_g.x(), 0.2, 1e-12);
 }
 
+// A Wiener process sampled: zero at its start, increments of variance q² Δ, independent, the
+// same for the same seed, continuous in between.
+TEST(RandomWalk, IncrementsHaveTheirVarianceAndFollowTheSeed) {
+  RandomWalkParams p;
+  p.force_intensity = Vector3(0.05, 0.1, 0.0);
+  p.torque_intensity = Vector3(0.0, 0.0, 0.002);
+  p.sample_time = 0.1;
+  RandomWalkDisturbance w(p), same(p), other(p);
+  w.reset(7, 2000.0);
+  same.reset(7, 2000.0);
+  other.reset(8, 2000.0);
+  EXPECT_EQ(w.wrench(0.0, PlantState{}).force_g, Vector3::Zero());
+  std::vector<double> dx, dy;
+  for (int k = 0; k < 20000; ++k) {
+    const double t = 0.1 * k;
+    const Wrench a = w.wrench(t, PlantState{}), b = w.wrench(t + 0.1, PlantState{});
+    ASSERT_EQ(a.force_g, same.wrench(t, PlantState{}).force_g);
+    dx.push_back(b.force_g.x() - a.force_g.x());
+    dy.push_back(b.force_g.y() - a.force_g.y());
+    ASSERT_EQ(b.force_g.z(), 0.0);  // no intensity, no walk
+  }
+  EXPECT_NE(w.wrench(50.0, PlantState{}).force_g, other.wrench(50.0, PlantState{}).force_g);
+  // std of an increment: q √Δ, to 2 % over 20,000 of them; uncorrelated from one to the next.
+  EXPECT_NEAR(std::sqrt(autocovariance(dx, 0)), 0.05 * std::sqrt(0.1), 0.02 * 0.05 * 0.3162);
+  EXPECT_NEAR(std::sqrt(autocovariance(dy, 0)), 0.1 * std::sqrt(0.1), 0.02 * 0.1 * 0.3162);
+  EXPECT_NEAR(autocovariance(dx, 1) / autocovariance(dx, 0), 0.0, 0.03);
+  // Linear between the samples: the midpoint is the mean of its neighbours.
+  const Vector3 mid = w.wrench(12.35, PlantState{}).force_g;
+  const Vector3 ends =
+      0.5 * (w.wrench(12.3, PlantState{}).force_g + w.wrench(12.4, PlantState{}).force_g);
+  EXPECT_LT((mid - ends).norm(), 1e-15);
+}
+
+TEST(RandomWalk, StartsAtItsStartTimeAndRefusesWhatWouldExhaustMemory) {
+  RandomWalkParams p;
+  p.start_time = 5.0;
+  RandomWalkDisturbance w(p);
+  w.reset(1, 40.0);
+  EXPECT_EQ(w.wrench(4.99, PlantState{}).force_g, Vector3::Zero());
+  EXPECT_NE(w.wrench(10.0, PlantState{}).force_g, Vector3::Zero());
+  p.sample_time = 1e-4;
+  EXPECT_THROW(RandomWalkDisturbance{p}, std::invalid_argument);
+  p.sample_time = 1e-3;
+  RandomWalkDisturbance fine(p);
+  EXPECT_THROW(fine.reset(1, 1e5), std::invalid_argument);  // 10^8 samples
+  YAML::Node bad = YAML::Load("{type: random_walk, sample_time: 0}");
+  config::YamlMap m(bad, "test.yaml", "disturbances[0]");
+  EXPECT_THROW((void)scenario::build_disturbance_term(m), config::ConfigError);
+}
+
 TEST(DisturbanceConfig, BuildsDrydenAndSumOfSinesAndNamesABadKey) {
   YAML::Node ok =
       YAML::Load("{type: dryden, level: moderate, mean_wind: [3, 0, 0], drag: {drag_area: 0.02}}");
@@ -197,16 +247,17 @@ TEST(NoisyDelayedMeasurement, NoiseHasItsStandardDeviationAndFollowsTheSeed) {
 TEST(DisturbanceRegistry, ListsEveryTypeAndBuildsAnAddedOne) {
   scenario::DisturbanceRegistry r = scenario::DisturbanceRegistry::with_core_types();
   EXPECT_EQ(r.names(), (std::vector<std::string>{"none", "sinusoid", "constant", "step",
-                                                 "sum_of_sines", "dryden"}));
+                                                 "sum_of_sines", "random_walk", "dryden"}));
   YAML::Node bad = YAML::Load("{type: gust}");
   config::YamlMap m(bad, "test.yaml", "disturbances[0]");
   try {
     (void)r.build(m);
     FAIL() << "no exception";
   } catch (const config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("disturbances[0].type: must be one of none, sinusoid, "
-                                         "constant, step, sum_of_sines, dryden, got 'gust'"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("disturbances[0].type: must be one of none, sinusoid, "
+                                   "constant, step, sum_of_sines, random_walk, dryden, got 'gust'"),
+        std::string::npos)
         << e.what();
   }
   r.add({"gust", "a test type", [](config::YamlMap& map) {

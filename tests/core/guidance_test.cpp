@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "reduced_model_harness.hpp"
 #include "wayguide/guidance/agsmc.hpp"
@@ -164,6 +165,119 @@ TEST(AgsmcGuidance, SlidingDynamicsMatchTheDesign) {
              });
   EXPECT_GT(checked, 1000);
   EXPECT_LT(worst, 2e-3);
+}
+
+// A disturbance that acts for the first 10 s only: the gain it raised is no longer needed.
+Eigen::Vector4d disturbance_then_calm(double t) {
+  return t < 10.0 ? paper_like_disturbance(t) : Eigen::Vector4d::Zero();
+}
+
+Eigen::Vector3d gains_after(AgsmcParams p, double duration, Eigen::Vector3d* peak = nullptr) {
+  ReducedFlight flight(p);
+  Eigen::Vector3d top = Eigen::Vector3d::Zero();
+  flight.run(duration, Eigen::Vector4d(1.0, 1.0, 1.0, 0.5), disturbance_then_calm,
+             [&](double, const AgsmcGuidance& g, const Eigen::Vector4d&, const Eigen::Vector4d&) {
+               top = top.cwiseMax(g.switching_gain());
+             });
+  if (peak) *peak = top;
+  return flight.guidance.switching_gain();
+}
+
+TEST(AgsmcGuidance, IncreaseDecreaseLowersTheGainOnceTheDisturbanceStops) {
+  AgsmcParams p;
+  p.adaptation = Adaptation::IncreaseDecrease;
+  p.kappa_min = Eigen::Vector3d(0.01, 0.01, 0.01);
+  Eigen::Vector3d peak;
+  const Eigen::Vector3d end = gains_after(p, 60.0, &peak);
+  // Inside the layer it falls at γ‖s‖ < γε, slowly: a third of the peak in the 50 s of calm.
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(peak[i], 0.05) << i;
+    EXPECT_LT(end[i], 0.9 * peak[i]) << i;   // it came down
+    EXPECT_GE(end[i], p.kappa_min[i]) << i;  // not below its floor
+  }
+  // The paper's law keeps what it reached.
+  Eigen::Vector3d monotonic_peak;
+  const Eigen::Vector3d monotonic = gains_after(AgsmcParams{}, 60.0, &monotonic_peak);
+  EXPECT_EQ(monotonic, monotonic_peak);
+}
+
+TEST(AgsmcGuidance, LeakageRelaxesTheGainTowardsKappaMin) {
+  AgsmcParams p;
+  p.adaptation = Adaptation::Leakage;
+  p.leakage = Eigen::Vector3d(0.2, 0.2, 0.2);
+  p.kappa_min = Eigen::Vector3d(0.02, 0.02, 0.02);
+  Eigen::Vector3d peak;
+  const Eigen::Vector3d end = gains_after(p, 60.0, &peak);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(peak[i], end[i]) << i;
+    // 50 s of calm at ℓ = 0.2: κ − κ_min falls by e^{−10} or more, less what the layer's edge adds.
+    EXPECT_NEAR(end[i], p.kappa_min[i], 0.02) << i;
+  }
+}
+
+TEST(AgsmcGuidance, NoAdaptationPassesItsCeiling) {
+  for (const Adaptation a :
+       {Adaptation::Monotonic, Adaptation::IncreaseDecrease, Adaptation::Leakage}) {
+    AgsmcParams p;
+    p.adaptation = a;
+    p.gamma = Eigen::Vector3d(20.0, 20.0, 20.0);  // fast, so that the ceiling is met
+    p.kappa_max = Eigen::Vector3d(0.05, 0.04, 0.03);
+    Eigen::Vector3d peak;
+    (void)gains_after(p, 12.0, &peak);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(peak[i], p.kappa_max[i]) << i;
+  }
+}
+
+TEST(AgsmcGuidance, Kappa1CeilingIsAFractionOfTheStabilityLimit) {
+  AgsmcParams p;
+  p.kappa1_ceiling = 0.5;
+  // Built without a limit, the ceiling has nothing to be a fraction of.
+  EXPECT_THROW(AgsmcGuidance(p, ReducedModelGains{}), std::invalid_argument);
+  // With one, κ1 is held at 0.5 × 0.8 however fast it adapts.
+  p.gamma = Eigen::Vector3d(50.0, 0.0, 0.0);
+  AgsmcGuidance g(p, ReducedModelGains{}, "agsmc", 0.8);
+  testing::ReducedState s;
+  ReferenceFilter ref;
+  ref.reset(Eigen::Vector4d::Zero());
+  for (int k = 0; k < 100; ++k) {
+    s.q_dot.x() = 1.0;  // far outside the layer
+    const GuidanceInput in = testing::reduced_input(0.01 * k, s, ref.sample());
+    if (k == 0) g.reset(in);
+    (void)g.update(in);
+  }
+  EXPECT_DOUBLE_EQ(g.switching_gain()[0], 0.4);
+  // κ(0) past the ceiling is refused, naming both.
+  p.kappa0[0] = 0.5;
+  try {
+    AgsmcGuidance(p, ReducedModelGains{}, "agsmc", 0.8);
+    ADD_FAILURE() << "kappa0 above the ceiling was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ceiling 0.4"), std::string::npos) << e.what();
+  }
+}
+
+TEST(AgsmcGuidance, NamesTheGainThatPassedItsLimit) {
+  // κ1 driven up fast against a low limit: the mechanism names it, its value and the time.
+  AgsmcParams p;
+  p.gamma = Eigen::Vector3d(5.0, 1.0, 1.0);
+  AgsmcGuidance g(p, ReducedModelGains{}, "agsmc", 0.05);
+  testing::ReducedState s;
+  s.q << 0.3, 0.0, 0.0, 0.0;
+  ReferenceFilter ref;
+  ref.reset(Eigen::Vector4d::Zero());
+  EXPECT_EQ(g.loss_mechanism(), "");
+  for (int k = 0; k < 200; ++k) {
+    const GuidanceInput in = testing::reduced_input(0.01 * k, s, ref.sample());
+    if (k == 0) g.reset(in);
+    (void)g.update(in);
+    s.q_dot.x() = 0.5;  // an error that keeps s1 outside its layer
+  }
+  const std::string m = g.loss_mechanism();
+  EXPECT_NE(m.find("kappa1 passed the 0.05 m/s^2"), std::string::npos) << m;
+  EXPECT_NE(m.find("monotonic never lowers it"), std::string::npos) << m;
+  // reset() forgets it.
+  g.reset(testing::reduced_input(0.0, testing::ReducedState{}, ref.sample()));
+  EXPECT_EQ(g.loss_mechanism(), "");
 }
 
 TEST(AgsmcGuidance, RejectsNonPositiveBoundaryLayer) {

@@ -131,7 +131,7 @@ def test_every_csv_reads_as_it_is_with_the_documented_names(folders):
         documented = docs[section]
         if section == "report summary.csv":
             # Fixed columns, then four per metric of the tables.
-            fixed = [c for c in header if not re.search(r"_(mean|std|worst|n)$", c)]
+            fixed = [c for c in header if not re.search(r"_(mean|std|worst|n|ci_low|ci_high)$", c)]
             assert set(fixed) <= set(documented), (path, fixed)
             continue
         if section == "timeseries.csv" and "measured_r_x" not in header:

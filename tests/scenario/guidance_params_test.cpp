@@ -81,7 +81,8 @@ TEST(AgsmcParamsReader, BadValuesNameTheFileTheLineAndTheKey) {
   // The keys in the order they are read: the bound first, so that kappa0 overrides it.
   expect_error("agsmc", "bogus: 1",
                R"(^g\.yaml:1: guidance\.agsmc\.bogus: unknown key \(known here: known_bound, C1, )"
-               R"(C2, C3, lambda, gamma, kappa0, epsilon, saturation, global, kappa0_from_rho\)$)");
+               R"(C2, C3, lambda, gamma, kappa0, epsilon, saturation, global, adaptation, )"
+               R"(kappa_min, leakage, kappa_max, kappa1_ceiling, kappa0_from_rho\)$)");
 }
 
 TEST(KnownBoundReader, GivesKappa0FromTheBoundAndTheMass) {

@@ -133,7 +133,10 @@ TEST(Kappa0FromRho, UsesEachChannelsOwnBound) {
   ctx.model.stiffness << 3.0, 4.0, 2.0, 5.0;
   ctx.rho_hat = 0.5;
   ctx.channel_rho_hat << 0.1, 0.2, 0.05, 0.02;
-  const Eigen::Vector3d k = kappa0_of("kappa0_from_rho: {margin: 1.5}", ctx);
+  // κ1(0) = 1.28 m/s² lies past the stability limit: a law whose gain can come down flies it,
+  // the paper's monotonic law is refused (tests/campaign/envelope_test.cpp).
+  const Eigen::Vector3d k =
+      kappa0_of("{adaptation: increase_decrease, kappa0_from_rho: {margin: 1.5}}", ctx);
   EXPECT_NEAR(k[0], 1.5 * std::hypot(3.0 * 0.1, 4.0 * 0.2), 1e-12);
   EXPECT_NEAR(k[1], 1.5 * 2.0 * 0.05, 1e-12);
   EXPECT_NEAR(k[2], 1.5 * 5.0 * 0.02, 1e-12);

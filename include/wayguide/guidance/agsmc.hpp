@@ -7,7 +7,13 @@
 /// s = σ − e^{−λt} σ(0) with σ1 = C1 x1 + x2, σ2 = C2 x3 + x4, σ3 = C3 x5 + x6 (eqs 14–16).
 /// Laws (20)–(22): u_{1:2} quasi-sliding with sat, u3 and u4 switching with sign; switching gains
 /// adapted monotonically (23)–(25). The same class, through its options, is also the conventional
-/// adaptive SMC (no global term), the fixed-gain SMC (no adaptation) and the unit-vector variant.
+/// adaptive SMC (no global term), the fixed-gain SMC (no adaptation), the unit-vector variant and
+/// the adaptations whose gain can come down or is bounded (docs/guidance.md): the
+/// increase/decrease law of Plestan et al. (2010), a leakage (σ-modification) term and a ceiling
+/// from the inner loop's stability limit (switching_gain_limit.hpp).
+
+#include <limits>
+#include <string>
 
 #include "wayguide/fields.hpp"
 #include "wayguide/guidance/guidance.hpp"
@@ -23,6 +29,18 @@ enum class SaturationMode {
   UnitVector,  ///< s / max(‖s‖, ε); adapts while ‖s1‖ > ε
 };
 
+/// How the switching gains adapt; ‖s‖ > ε below means outside the adaptation's dead zone (ε√2 for
+/// the componentwise x–y channel), and every law keeps κ ≤ κ_max.
+enum class Adaptation {
+  Monotonic,  ///< κ̇ = γ‖s‖ outside the dead zone, 0 inside: the paper's eqs (23)–(25)
+  /// κ̇ = γ‖s‖ sign(‖s‖ − ε) while κ > κ_min (Plestan, Shtessel, Brégeault and Poznyak 2010):
+  /// the gain comes down inside the boundary layer, never below κ_min.
+  IncreaseDecrease,
+  /// κ̇ = γ‖s‖·[‖s‖ > ε] − ℓ (κ − κ_min): σ-modification (Ioannou and Kokotović 1983), the gain
+  /// relaxes towards κ_min at the rate ℓ.
+  Leakage,
+};
+
 struct AgsmcParams {
   Eigen::Vector2d C1{1.0, 1.0};                 ///< diag(C1), 1/s
   double C2 = 1.0;                              ///< 1/s
@@ -33,6 +51,12 @@ struct AgsmcParams {
   Eigen::Vector3d epsilon{0.081, 0.006, 0.01};  ///< boundary layers ε1..3
   SaturationMode saturation = SaturationMode::Componentwise;
   bool global = true;  ///< false: s = σ (conventional adaptive SMC, Huang et al. 2008)
+  Adaptation adaptation = Adaptation::Monotonic;
+  Eigen::Vector3d kappa_min{0.0, 0.0, 0.0};  ///< κ_min, the floor of the decreasing laws
+  Eigen::Vector3d leakage{0.2, 0.2, 0.2};    ///< ℓ of `Adaptation::Leakage`, 1/s
+  Eigen::Vector3d kappa_max{0.0, 0.0, 0.0};  ///< κ_max, the ceiling of every adaptation; 0: none
+  /// κ1's ceiling as a fraction of the stability limit the law is built with (0: none).
+  double kappa1_ceiling = 0.0;
 
   /// The fields, once (wayguide/fields.hpp), from which validate(), the scenario reader and the
   /// table in docs/scenarios.md follow, in the order the reader reads them. The reader's
@@ -44,6 +68,10 @@ struct AgsmcParams {
     static const FieldChoices<SaturationMode> saturation_modes = {
         {"componentwise", SaturationMode::Componentwise},
         {"unit_vector", SaturationMode::UnitVector}};
+    static const FieldChoices<Adaptation> adaptations = {
+        {"monotonic", Adaptation::Monotonic},
+        {"increase_decrease", Adaptation::IncreaseDecrease},
+        {"leakage", Adaptation::Leakage}};
     visit_surface_fields(self, v);
     v.field({"gamma", "1/s", "γ1..3: adaptation rates of κ, eqs (23)–(25); 0 freezes κ",
              FieldRule::NonNegative},
@@ -61,10 +89,30 @@ struct AgsmcParams {
              self.saturation, saturation_modes);
     v.field({"global", "", "false: s = σ, no global term (conventional adaptive SMC)"},
             self.global);
+    v.choice({"adaptation", "",
+              "how κ adapts: `monotonic` (eqs (23)–(25), never decreases), `increase_decrease` "
+              "(Plestan et al. 2010: decreases inside the boundary layer) or `leakage` "
+              "(σ-modification: −ℓ(κ − κ_min) added)"},
+             self.adaptation, adaptations);
+    v.field({"kappa_min", "m/s², m/s², rad/s²",
+             "κ_min: the floor `increase_decrease` and `leakage` bring κ down to",
+             FieldRule::NonNegative},
+            self.kappa_min);
+    v.field({"leakage", "1/s", "ℓ: the rate at which `leakage` brings κ back to κ_min",
+             FieldRule::NonNegative},
+            self.leakage);
+    v.field({"kappa_max", "m/s², m/s², rad/s²",
+             "κ_max: the ceiling of κ under every adaptation; 0: none", FieldRule::NonNegative},
+            self.kappa_max);
+    v.field({"kappa1_ceiling", "",
+             "κ1's ceiling as a fraction of the inner loops' stability limit ε1 g* "
+             "(docs/guidance.md); 0: none",
+             FieldRule::NonNegative},
+            self.kappa1_ceiling);
   }
 
   /// Throws std::invalid_argument naming the parameter and the bad value ("agsmc.gamma[1] must
-  /// be >= 0, got -1").
+  /// be >= 0, got -1"), and where κ(0) or κ_min lies above a ceiling κ_max.
   void validate() const;
 };
 
@@ -98,15 +146,21 @@ class AgsmcGuidance final : public Guidance {
   /// The name it is registered and logged under (the only place the name is spelled).
   static constexpr const char* kName = "agsmc";
 
-  AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains& model,
-                std::string name = kName);
+  /// `kappa1_limit` (m/s²): the x–y switching gain past which the inner loops lose stability
+  /// (ε1 times lateral_switching_gain_limit); a lost flight's reason says when κ1 passed it, and
+  /// `params.kappa1_ceiling` > 0 caps κ1 at that fraction of it.
+  AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains& model, std::string name = kName,
+                double kappa1_limit = std::numeric_limits<double>::infinity());
 
   void reset(const GuidanceInput& initial) override;
   GuidanceCommand update(const GuidanceInput& input) override;
   std::string name() const override { return name_; }
-  /// s1_x, s1_y, s2, s3 (the sliding variables) and kappa1..3 (the switching gains).
+  /// s1_x, s1_y, s2, s3 (the sliding variables) and kappa1..3 (the switching gains, with their
+  /// ceilings where the law has any).
   const std::vector<SignalInfo>& signals() const override;
   SignalValues signal_values() const override;
+  /// Where κ1 passed its stability limit: the value, the limit and the time.
+  std::string loss_mechanism() const override;
 
   const Eigen::Vector3d& switching_gain() const { return kappa_; }
   /// (s1x, s1y, s2, s3) of the last update.
@@ -127,6 +181,14 @@ class AgsmcGuidance final : public Guidance {
   Eigen::Vector3d kappa_ = Eigen::Vector3d::Zero();
   Eigen::Vector4d s_ = Eigen::Vector4d::Zero();
   double last_t_ = 0.0;
+  double kappa1_limit_;
+  Eigen::Vector3d ceiling_;                 ///< ceilings(params_, kappa1_limit_)
+  std::vector<SignalInfo> capped_signals_;  ///< signals() with the ceilings; empty without any
+  double limit_passed_t_ = -1.0;            ///< when κ1 first passed kappa1_limit_ (< 0: never)
+
+  void adapt(double dt, double n1, double adapt1_threshold, double s2, double s3);
+  /// The ceilings in force: kappa_max, 0 read as none, and κ1's from kappa1_ceiling.
+  static Eigen::Vector3d ceilings(const AgsmcParams& params, double kappa1_limit);
 };
 
 /// The paper's unsupervised guidance (Fig. 4 baseline): r̄ = η_{1:3}, ψ̄ = η4.

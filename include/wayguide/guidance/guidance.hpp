@@ -115,6 +115,11 @@ class Guidance {
   /// Solver decisions and fallbacks of the current run; a run whose fallbacks exceed
   /// `DivergenceParams::max_fallback_fraction` of its decisions ends MissionStatus::Degraded.
   virtual GuidanceHealth health() const { return {}; }
+
+  /// What in the law ran away, where it can tell (an adaptive gain past the stability limit of
+  /// the inner loops, with its value and the time); empty otherwise. A run that diverges adds it
+  /// to its reason.
+  virtual std::string loss_mechanism() const { return {}; }
 };
 
 }  // namespace wayguide

@@ -30,6 +30,10 @@ struct GuidanceContext {
   double rho_hat = -1.0;        ///< identified disturbance bound (input-referred), < 0 if unknown
   /// Per-channel identified bounds (x, y, z, heading: m, m, m, rad); negative where unknown.
   Eigen::Vector4d channel_rho_hat = Eigen::Vector4d::Constant(-1.0);
+  /// The inner loops the law commands and the rotors' time constant, s: what sets the largest
+  /// switching gain the loop tolerates (guidance/switching_gain_limit.hpp).
+  InnerLoopGains inner_loop;
+  double rotor_time_constant = 0.02;
 };
 
 using GuidanceBuilder = std::function<std::unique_ptr<Guidance>(config::YamlMap& params,

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The disturbance library (docs/model.md §6): sinusoids (the paper's default), constants, steps and sums.
+/// The disturbance library (docs/model.md §6): sinusoids (the paper's default), constants, steps,
+/// random walks and sums.
 /// Forces are in ground coordinates (N), torques in body coordinates (N m).
 
 #include <limits>
@@ -78,6 +79,51 @@ class StepDisturbance final : public Disturbance {
   double start_time_;
   double end_time_;
   Wrench wrench_;
+};
+
+/// A random walk per axis: the wrench starts at zero and moves by independent normal increments
+/// of variance q² Δ every `sample_time` Δ (a Wiener process of intensity q sampled, linear in
+/// between, so that RK4 sees a continuous function). Its peak over a flight is not known in
+/// advance: the disturbance of unknown bound.
+struct RandomWalkParams {
+  Vector3 force_intensity{0.05, 0.05, 0.05};   ///< q of each ground force axis, N/√s
+  Vector3 torque_intensity = Vector3::Zero();  ///< q of each body torque axis, N m/√s
+  double sample_time = 0.1;                    ///< Δ, s
+  double start_time = 0.0;                     ///< s: zero before it
+
+  /// The fields, once (wayguide/fields.hpp), for the reader of a `type: random_walk` disturbance
+  /// and its table in docs/scenarios.md.
+  template <class Self, class Visitor>
+  static void visit_fields(Self& self, Visitor& v) {
+    v.field({"force_intensity", "N/√s", "q per ground axis: the force's std after t s is q √t",
+             FieldRule::NonNegative},
+            self.force_intensity);
+    v.field({"torque_intensity", "N m/√s", "q per body axis, the same for the torque",
+             FieldRule::NonNegative},
+            self.torque_intensity);
+    v.field(
+        {"sample_time", "s", "Δ between the walk's samples (1e-3 to 10 s)", FieldRule::Positive},
+        self.sample_time);
+    v.field({"start_time", "s", "the walk starts from zero at this time", FieldRule::NonNegative},
+            self.start_time);
+  }
+
+  /// Throws std::invalid_argument naming the field and the bad value.
+  void validate() const;
+};
+
+class RandomWalkDisturbance final : public Disturbance {
+ public:
+  static constexpr const char* kName = "random_walk";  ///< its name in scenario files
+  explicit RandomWalkDisturbance(const RandomWalkParams& params);
+  Wrench wrench(double t, const PlantState& state) const override;
+  /// Draws the walk for `duration` s; throws std::invalid_argument when it would need more than
+  /// 10⁷ samples.
+  void reset(std::uint64_t seed, double duration) override;
+
+ private:
+  RandomWalkParams params_;
+  std::vector<Wrench> samples_;
 };
 
 /// The sum of several disturbances.
