@@ -1,23 +1,27 @@
 #!/usr/bin/env bash
 # Regenerates docs/results.md and docs/figures/results/ from every shipped experiment:
-#   scripts/make-results.sh [--build DIR] [--jobs N] [--quick] [--no-bench]
+#   scripts/make-results.sh [--build DIR] [--jobs N] [--quick] [--no-bench] [--reuse]
 # Each experiments/<name>/campaign.yaml is flown into results/<name>/ (runs.csv, timing.csv,
 # trajectories/), tools/campaign_report.py turns it into tables and figures, and the Markdown
 # tables and figures are assembled into docs/results.md. The paper's Figs. 2–4 come from
 # `wayguide run` on experiments/paper/scenario.yaml. --quick flies the quick modes (a check of
-# the pipeline; the numbers are then not the published ones).
+# the pipeline; the numbers are then not the published ones). --reuse keeps every campaign whose
+# results/<name>/runs.csv (or tables.md) is already there and only reassembles the page (after
+# editing a findings.md, say).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build="$repo/build"
 jobs=$(nproc)
 quick=""
 bench=1
+reuse=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
     --jobs|-j) jobs=$2; shift 2 ;;
     --quick) quick="--quick"; shift ;;
     --no-bench) bench=0; shift ;;
+    --reuse) reuse=1; shift ;;
     *) echo "make-results.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -57,7 +61,9 @@ for name in paper comparison robustness tuning global_term; do
   file="experiments/$name/campaign.yaml"
   [ -f "$file" ] || continue
   dir="results/$name${quick:+-quick}"
-  "$wayguide" campaign "$file" -j "$jobs" --out "$dir" --progress never $quick
+  if [ "$reuse" = 0 ] || [ ! -f "$dir/runs.csv" ]; then
+    "$wayguide" campaign "$file" -j "$jobs" --out "$dir" --progress never $quick
+  fi
   /usr/bin/python3 tools/campaign_report.py "$dir" >/dev/null
   mkdir -p "$figs/$name"
   cp "$dir"/report/*.png "$figs/$name/" 2>/dev/null || true
@@ -96,6 +102,65 @@ for name in paper comparison robustness tuning global_term; do
   } >>"$tmp"
 done
 
+# The envelope (experiments/envelope): every law over the axes away from the paper, as maps.
+env="results/envelope${quick:+-quick}"
+if [ "$reuse" = 0 ] || [ ! -f "$env/runs.csv" ]; then
+  "$wayguide" campaign experiments/envelope/campaign.yaml -j "$jobs" --out "$env" \
+    --progress never --no-plots $quick
+fi
+if [ "$reuse" = 0 ] || [ ! -f "${env}_missions/runs.csv" ]; then
+  "$wayguide" campaign experiments/envelope/missions.yaml -j "$jobs" --out "${env}_missions" \
+    --progress never --no-plots $quick
+fi
+/usr/bin/python3 tools/plot_envelope.py "$env" "${env}_missions" --out "$env-maps" --formats png \
+  >/dev/null
+mkdir -p "$figs/envelope"
+cp "$env-maps"/*.png "$figs/envelope/"
+{
+  echo
+  echo "## Envelope"
+  echo
+  awk 'NR>1 && /^$/ && started {exit} NR>1 && !/^#/ && !/^$/ {started=1; print}' experiments/envelope/README.md
+  echo
+  echo "Campaigns: [\`experiments/envelope/campaign.yaml\`](../experiments/envelope/campaign.yaml),"
+  echo "[\`missions.yaml\`](../experiments/envelope/missions.yaml); maps: \`tools/plot_envelope.py\`."
+  echo "Each law's share of runs that complete, per map, and how many of the maps' cells it flies"
+  echo "(at least 90 % of the cell's runs complete):"
+  echo
+  cat "$env-maps/envelope.md"
+  if [ -f experiments/envelope/findings.md ]; then
+    echo
+    cat experiments/envelope/findings.md
+  fi
+  echo
+  for png in "$figs/envelope"/success_*.png "$figs/envelope"/error_*.png; do
+    [ -f "$png" ] || continue
+    echo "![$(basename "$png" .png)](figures/results/envelope/$(basename "$png"))"
+    echo
+  done
+} >>"$tmp"
+
+# The same tuning for every law (experiments/tuning/tune.py).
+tuned="results/tuning-protocol${quick:+-quick}"
+if [ "$reuse" = 0 ] || [ ! -f "$tuned/tables.md" ]; then
+  /usr/bin/python3 experiments/tuning/tune.py --wayguide "$wayguide" --out "$tuned" -j "$jobs" \
+    $quick 2>/dev/null
+fi
+{
+  echo
+  echo "## Tuned alike"
+  echo
+  echo "Script: [\`experiments/tuning/tune.py\`](../experiments/tuning/tune.py), its search in"
+  echo "[\`search.yaml\`](../experiments/tuning/search.yaml); the tuned scenario files are"
+  echo "written to \`$tuned/tuned/\`."
+  echo
+  cat "$tuned/tables.md"
+  if [ -f experiments/tuning/protocol.md ]; then
+    echo
+    cat experiments/tuning/protocol.md
+  fi
+} >>"$tmp"
+
 # The paper's own figures (Figs. 2–4), from `wayguide run` and tools/plot_run.py.
 if "$wayguide" run experiments/paper/scenario.yaml --out "results/paper-run" --reproducible >/dev/null 2>&1 &&
    ls results/paper-run/figures/*.png >/dev/null 2>&1; then
@@ -114,8 +179,10 @@ fi
 
 # The identify-and-fly loop at several sensor-noise levels (experiments/identified).
 if [ -x "$build/wayguide" ] && "$wayguide" identify --help >/dev/null 2>&1; then
-  /usr/bin/python3 experiments/identified/run_identified.py --wayguide "$wayguide" \
-    --out "results/identified${quick:+-quick}" $quick >/dev/null 2>&1 || true
+  if [ "$reuse" = 0 ] || [ ! -f "results/identified${quick:+-quick}/tables.md" ]; then
+    /usr/bin/python3 experiments/identified/run_identified.py --wayguide "$wayguide" \
+      --out "results/identified${quick:+-quick}" $quick >/dev/null 2>&1 || true
+  fi
   if [ -f "results/identified${quick:+-quick}/tables.md" ]; then
     {
       echo
@@ -127,6 +194,10 @@ if [ -x "$build/wayguide" ] && "$wayguide" identify --help >/dev/null 2>&1; then
       echo "(README there); means over the seeds, a new flight (seed + 1000) for every design."
       echo
       cat "results/identified${quick:+-quick}/tables.md"
+      if [ -f experiments/identified/findings.md ]; then
+        echo
+        cat experiments/identified/findings.md
+      fi
     } >>"$tmp"
   fi
 fi
@@ -142,6 +213,10 @@ if [ "$bench" = 1 ] && [ -x "$build/bench/campaign/bench_campaign" ]; then
     echo '```'
     "$build/bench/campaign/bench_campaign" --benchmark_format=console 2>/dev/null | grep -E "BM_|Benchmark" || true
     echo '```'
+    if [ -f bench/campaign/findings.md ]; then
+      echo
+      cat bench/campaign/findings.md
+    fi
   } >>"$tmp"
 fi
 mv "$tmp" "$out"

@@ -7,7 +7,7 @@ description: The region each law flies in - initial velocity, attitude and rates
 scenarios: [../paper/scenario.yaml]
 methods: [agsmc, asmc, agsmc_unit, agsmc_capped, agsmc_id, agsmc_leak, asmc_capped, asmc_id,
           asmc_leak, smc_fixed, super_twisting, mpc, mpc-do, unsupervised]
-seeds: {first: 1, count: 8}
+seeds: {first: 1, count: 6}
 settings:
   # Initial velocity: its magnitude (m/s) along six directions (ground frame).
   - sweep: {name: v_east, parameter: initial_speed_m_s, path: simulation.initial_velocity,

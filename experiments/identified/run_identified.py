@@ -205,8 +205,10 @@ def tables(rows, levels):
             if not rs:
                 continue
             ok = [r for r in rs if r["status"] == "completed"]
+            refused = sum(r["status"] == "refused" for r in rs)
+            done = f"{len(ok)}/{len(rs)}" + (f" ({refused} refused)" if refused else "")
             out.append(f"| {level:g} | {mean([r['rho'] for r in rs]):.3f} | "
-                       f"{mean([r['rho_old'] for r in rs]):.3f} | {d} | {len(ok)}/{len(rs)} | "
+                       f"{mean([r['rho_old'] for r in rs]):.3f} | {d} | {done} | "
                        f"{mean([r['rms'] for r in ok]):.4f} | "
                        f"{mean([r['first5'] for r in ok]):.3f} |")
     out += ["", "Each channel's bound b_i (mean over the seeds) against the effective truth "

@@ -49,7 +49,7 @@ laws:
     C1: {range: [0.5, 2]}
     known_bound: {margin: {range: [0.5, 3]}}
   super_twisting:
-    alpha_max: {log: [0.5, 8]}
+    alpha_max: {log: [1, 8]}     # at least alpha0 (1)
     alpha_rate: {log: [0.1, 4]}
     mu: {log: [0.002, 0.05]}
     C1: {range: [0.5, 2]}

@@ -81,6 +81,15 @@ struct Commands {
 };
 Commands make_commands();
 
+/// The number of single-character insertions, deletions, substitutions and swaps of neighbours
+/// that turn a into b (optimal string alignment).
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+/// What is wrong with a command line (argv without the program's name) whose command or long
+/// option `app` does not know and a close known name exists ("unknown option '--guidence' for
+/// 'wayguide run'; did you mean '--guidance'?"); empty otherwise, for CLI11 to judge the rest.
+std::string unknown_name_error(const CLI::App& app, const std::vector<std::string>& args);
+
 /// The `wayguide` application: every command of this build added to `app`.
 void add_commands(CLI::App& app, const Plugins& plugins);
 

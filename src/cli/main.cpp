@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "wayguide/app/interrupt.hpp"
@@ -19,7 +20,12 @@ int main(int argc, char** argv) {
   wayguide::app::install_interrupt_handling();
   CLI::App app{
       "wayguide: waypoint guidance of multirotor aerial vehicles (AGSMC and baselines).\n"
-      "Run `wayguide <command> --help` for the options of a command."};
+      "Run `wayguide <command> --help` for the options of a command.",
+      "wayguide"};
+  // Every error of the command line as every other error: "wayguide: error: ...".
+  app.failure_message([](const CLI::App* a, const CLI::Error& e) {
+    return "wayguide: error: " + CLI::FailureMessage::simple(a, e);
+  });
   app.set_version_flag("--version", std::string("wayguide ") + wayguide::version_string() + " (" +
                                         wayguide::build_commit() + ")");
   app.require_subcommand(1);
@@ -41,6 +47,14 @@ int main(int argc, char** argv) {
          "Print a bash completion script")
       ->group("");
   try {
+    // A misspelt command or option, named with the closest one before CLI11 reads the rest.
+    const std::string unknown =
+        wayguide::cli::unknown_name_error(app, std::vector<std::string>(argv + 1, argv + argc));
+    if (!unknown.empty()) {
+      std::cerr << "wayguide: error: " << wayguide::config::printable(unknown)
+                << "\nRun with --help for more information.\n";
+      return kExitUsage;
+    }
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {
     return e.get_exit_code();  // a command's own status, its message already printed

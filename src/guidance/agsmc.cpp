@@ -44,7 +44,8 @@ AgsmcGuidance::AgsmcGuidance(const AgsmcParams& params, const ReducedModelGains&
       ceiling_(ceilings(params_, kappa1_limit)) {
   if ((ceiling_.array() == std::numeric_limits<double>::infinity()).all()) return;
   capped_signals_ = signals();
-  for (int i = 0; i < 3; ++i) capped_signals_[static_cast<std::size_t>(4 + i)].cap = ceiling_[i];
+  for (std::size_t i = 0; i < 3; ++i)
+    capped_signals_[4 + i].cap = ceiling_[static_cast<Eigen::Index>(i)];
 }
 
 Eigen::Vector3d AgsmcGuidance::ceilings(const AgsmcParams& params, double kappa1_limit) {

@@ -75,3 +75,30 @@ def test_the_man_page_documents_every_subcommand():
     for name in subcommands():
         assert f"wayguide {name}" in text, name
     assert "EXIT STATUS" in text and "--set" in text.replace("\\-", "-")
+
+
+@pytest.mark.parametrize("args, says", [
+    (["run", "--guidence", "agsmc"], "unknown option '--guidence' for 'wayguide run'; "
+                                     "did you mean '--guidance'?"),
+    (["run", "--no-plot"], "did you mean '--no-plots'?"),
+    (["rnu"], "unknown command 'rnu'; did you mean 'run'?"),
+    (["campaign", "merge", "--ot", "x"], "for 'wayguide campaign merge'; did you mean '--out'?"),
+    (["run", "--log-evry=2"], "did you mean '--log-every'?"),
+])
+def test_a_misspelt_command_or_option_is_named_with_the_closest(args, says):
+    r = subprocess.run([str(BINARY), *args], capture_output=True, text=True, check=False)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith("wayguide: error: "), r.stderr
+    assert says in r.stderr, r.stderr
+
+
+def test_every_command_line_error_says_wayguide_error():
+    # CLI11's own errors too: a value it cannot read, an option it does not know at all.
+    for args in (["run", "--log-every", "x"], ["run", "--zzzzzzzzzz"], []):
+        r = subprocess.run([str(BINARY), *args], capture_output=True, text=True, check=False)
+        assert r.returncode == 2, (args, r.stderr)
+        assert r.stderr.startswith("wayguide: error: "), (args, r.stderr)
+    # After `--` nothing is an option, and a correct command line is left alone.
+    r = subprocess.run([str(BINARY), "run", "--", "--guidence"], capture_output=True, text=True,
+                       check=False)
+    assert "did you mean" not in r.stderr
