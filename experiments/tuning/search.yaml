@@ -54,7 +54,8 @@ laws:
     mu: {log: [0.002, 0.05]}
     C1: {range: [0.5, 2]}
   mpc: &mpc
-    tracking: [{log: [5, 100]}, {log: [5, 100]}, {log: [5, 100]}, {log: [1, 25]}]
-    command_rate: {log: [0.02, 1]}
+    weights:
+      tracking: [{log: [5, 100]}, {log: [5, 100]}, {log: [5, 100]}, {log: [1, 25]}]
+      command_rate: {log: [0.02, 1]}
     attitude_lag: {choice: [false, true]}
   mpc-do: *mpc

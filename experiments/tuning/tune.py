@@ -16,6 +16,7 @@ campaign) and written to OUT:
   tuned/<law>.yaml     the paper scenario with the tuned guidance.<law> (`wayguide run` flies it)
   training/<law>/, held_out/<law>/   the campaigns (runs.csv)
 --quick: 3 candidates, one training and one held-out seed, the first waypoint within 8 s.
+--reuse: a campaign already flown into OUT with the same file is read again, not flown.
 """
 import argparse
 import math
@@ -83,7 +84,16 @@ def campaign_file(path, name, law, seeds, candidates, search, quick):
         yaml.safe_dump(doc, f, sort_keys=False)
 
 
-def fly(wayguide, file, out, jobs, quick):
+def fly(wayguide, file, out, jobs, quick, reuse=False):
+    import csv
+
+    saved = os.path.join(out, "campaign.yaml")
+    if reuse and os.path.exists(os.path.join(out, "runs.csv")) and os.path.exists(saved):
+        # The same campaign flown before (its file saved beside its runs): read it again.
+        with open(file, encoding="utf-8") as a, open(saved, encoding="utf-8") as b:
+            if yaml.safe_load(a) == yaml.safe_load(b):
+                with open(os.path.join(out, "runs.csv"), newline="", encoding="utf-8") as f:
+                    return list(csv.DictReader(f))
     cmd = [wayguide, "campaign", file, "--out", out, "-j", str(jobs), "--progress", "never",
            "--no-plots"]
     if quick:
@@ -91,8 +101,6 @@ def fly(wayguide, file, out, jobs, quick):
     done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if done.returncode not in (0, 1):  # 1: some runs did not complete, which is data here
         fail(f"{' '.join(cmd)} failed ({done.returncode}): {done.stderr.strip()}")
-    import csv
-
     with open(os.path.join(out, "runs.csv"), newline="", encoding="utf-8") as f:
         return list(csv.DictReader(f))
 
@@ -126,6 +134,8 @@ def main():
     ap.add_argument("--laws", help="comma-separated subset of search.yaml's laws")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--reuse", action="store_true",
+                    help="read a campaign's runs again where the same campaign was flown into OUT")
     args = ap.parse_args()
     if not os.access(args.wayguide, os.X_OK):
         fail(f"{args.wayguide} is not an executable (build it, or give --wayguide)")
@@ -161,14 +171,14 @@ def main():
         file = os.path.join(args.out, "campaigns", f"{law}_training.yaml")
         campaign_file(file, f"tune_{law}", law, training, candidates, search, args.quick)
         runs = fly(args.wayguide, file, os.path.join(args.out, "training", law), args.jobs,
-                   args.quick)
+                   args.quick, args.reuse)
         costs = {i: cost(rs, search["penalty"]) for i, rs in by_candidate(runs).items()}
         best = min(costs, key=lambda i: (costs[i], i))
         tuned = candidates[best]
         file = os.path.join(args.out, "campaigns", f"{law}_held_out.yaml")
         campaign_file(file, f"held_out_{law}", law, held, [{}, tuned], search, args.quick)
         held_runs = by_candidate(fly(args.wayguide, file, os.path.join(args.out, "held_out", law),
-                                     args.jobs, args.quick))
+                                     args.jobs, args.quick, args.reuse))
         with open(os.path.join(args.out, "tuned", f"{law}.yaml"), "w", encoding="utf-8") as f:
             f.write(f"# {law} tuned by experiments/tuning/tune.py (candidate {best} of {budget}, "
                     f"training cost {costs[best]:.4g} m; defaults {costs[0]:.4g} m)\n")
