@@ -101,8 +101,8 @@ Wrench RandomWalkDisturbance::wrench(double t, const PlantState& /*state*/) cons
   if (samples_.empty() || !(t > params_.start_time)) return {};
   const std::size_t last = samples_.size() - 1;
   // Clamped before the conversion: past the drawn span the walk holds its last sample.
-  const double x = std::min((t - params_.start_time) / params_.sample_time,
-                            static_cast<double>(last));
+  const double x =
+      std::min((t - params_.start_time) / params_.sample_time, static_cast<double>(last));
   const std::size_t k = std::min(static_cast<std::size_t>(x), last - 1);
   const double f = std::min(x - static_cast<double>(k), 1.0);
   const Wrench& a = samples_[k];
