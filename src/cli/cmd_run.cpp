@@ -67,6 +67,12 @@ scenario::Scenario scenario_with_overrides(const RunArgs& args) {
     const std::string where = "--set " + assignment;
     if (eq == std::string::npos || eq == 0)
       throw config::ConfigError(where + ": expected key.path=value (a YAML value)");
+    // An empty value would read as YAML null, which the readers take as "not given": the key
+    // would keep its default without a word.
+    if (assignment.find_first_not_of(" \t", eq + 1) == std::string::npos)
+      throw config::ConfigError(where +
+                                ": the value is empty (to set an empty list or mapping, "
+                                "write [] or {}; to keep the default, leave the key out)");
     const std::string path = assignment.substr(0, eq);
     const YAML::Node value = config::parse_yaml_text(assignment.substr(eq + 1), where);
     config::set_yaml_path(root, path, without_marks(value), where);

@@ -206,6 +206,12 @@ def test_set_overrides_a_key_and_a_bad_value_names_it(tmp_path):
     r = wayguide("run", PAPER, "--no-plots", "--set", "no_such_section.key=1", "-o",
                  tmp_path / "bad")
     assert r.returncode == 2 and "no_such_section" in r.stderr, r.stderr
+    # An empty value is an error, not the default kept without a word.
+    for empty in ("guidance.agsmc.gamma=", "guidance.agsmc.gamma=  "):
+        r = wayguide("run", PAPER, "--no-plots", "--set", empty, "-o", tmp_path / "bad")
+        assert r.returncode == 2, r.stderr
+        assert "the value is empty" in r.stderr and empty.strip() in r.stderr, r.stderr
+        assert not (tmp_path / "bad").exists()
 
 
 def test_exit_codes(tmp_path):
