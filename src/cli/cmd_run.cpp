@@ -179,7 +179,15 @@ void add_run_command(CLI::App& app, const Plugins& plugins) {
   cmd->add_flag("--no-timeseries", args->no_timeseries, "Write metrics only");
   cmd->add_option("--log-every", args->log_every,
                   "Write every N-th step of timeseries.csv (and the last one); streamed to disk")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            // CLI11's PositiveNumber would print its range up to the largest double.
+            const bool digits =
+                !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+            if (digits && text.find_first_not_of('0') != std::string::npos) return {};
+            return "must be a whole number of steps, 1 or more, got " + text;
+          },
+          "N >= 1", "at least one step"))
       ->capture_default_str();
   cmd->add_flag("--reproducible", args->reproducible,
                 "Leave wall-clock fields out of the files, so two runs compare byte for byte");

@@ -102,3 +102,12 @@ def test_every_command_line_error_says_wayguide_error():
     r = subprocess.run([str(BINARY), "run", "--", "--guidence"], capture_output=True, text=True,
                        check=False)
     assert "did you mean" not in r.stderr
+
+
+def test_a_step_count_out_of_range_says_so_in_a_line():
+    r = subprocess.run([str(BINARY), "run", "--log-every", "0"], capture_output=True, text=True,
+                       check=False)
+    assert r.returncode == 2
+    first = r.stderr.splitlines()[0]
+    assert first == ("wayguide: error: --log-every: must be a whole number of steps, 1 or more, "
+                     "got 0"), first
