@@ -33,6 +33,8 @@ if [ ! -x "$wayguide" ]; then
 fi
 
 cd "$repo"
+# A section's commentary, where it has one: a blank line, then the file.
+commentary() { if [ -f "$1" ]; then echo; cat "$1"; fi; }
 figs=docs/figures/results
 rm -rf "$figs"
 mkdir -p "$figs" results
@@ -128,10 +130,7 @@ cp "$env-maps"/*.png "$figs/envelope/"
   echo "(at least 90 % of the cell's runs complete):"
   echo
   cat "$env-maps/envelope.md"
-  if [ -f experiments/envelope/findings.md ]; then
-    echo
-    cat experiments/envelope/findings.md
-  fi
+  commentary experiments/envelope/findings.md
   echo
   for png in "$figs/envelope"/success_*.png "$figs/envelope"/error_*.png; do
     [ -f "$png" ] || continue
@@ -155,10 +154,7 @@ fi
   echo "written to \`$tuned/tuned/\`."
   echo
   cat "$tuned/tables.md"
-  if [ -f experiments/tuning/protocol.md ]; then
-    echo
-    cat experiments/tuning/protocol.md
-  fi
+  commentary experiments/tuning/protocol.md
 } >>"$tmp"
 
 # The paper's own figures (Figs. 2–4), from `wayguide run` and tools/plot_run.py.
@@ -194,10 +190,7 @@ if [ -x "$build/wayguide" ] && "$wayguide" identify --help >/dev/null 2>&1; then
       echo "(README there); means over the seeds, a new flight (seed + 1000) for every design."
       echo
       cat "results/identified${quick:+-quick}/tables.md"
-      if [ -f experiments/identified/findings.md ]; then
-        echo
-        cat experiments/identified/findings.md
-      fi
+      commentary experiments/identified/findings.md
     } >>"$tmp"
   fi
 fi
@@ -213,10 +206,7 @@ if [ "$bench" = 1 ] && [ -x "$build/bench/campaign/bench_campaign" ]; then
     echo '```'
     "$build/bench/campaign/bench_campaign" --benchmark_format=console 2>/dev/null | grep -E "BM_|Benchmark" || true
     echo '```'
-    if [ -f bench/campaign/findings.md ]; then
-      echo
-      cat bench/campaign/findings.md
-    fi
+    commentary bench/campaign/findings.md
   } >>"$tmp"
 fi
 mv "$tmp" "$out"
