@@ -111,6 +111,9 @@ def draw(plt, layout, cells, scenario, laws, quantity, title, xlabel, folder, st
     import numpy as np
 
     width = max(len(values) for _, values in layout)
+    # The laws this map has runs of (a mission campaign may fly fewer than the envelope's).
+    rows = {row for row, _ in layout}
+    laws = [l for l in laws if any(k[0] == scenario and k[1] in rows and k[3] == l for k in cells)]
     n = len(laws)
     columns = min(4, n)
     lines = math.ceil(n / columns)
