@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -136,6 +137,100 @@ std::string describe_waypoint(const std::vector<Waypoint>& w, std::size_t i, dou
 // Angle between z_b and z_g; D33 = cos(tilt).
 double tilt_of(const PlantState& s) { return std::acos(std::clamp(s.D_bg(2, 2), -1.0, 1.0)); }
 
+// The longest the flight can last, s: its fixed duration or its time limit.
+double flight_horizon(const EndCondition& end) {
+  return end.mode == EndCondition::Mode::FixedDuration ? end.duration : end.time_limit;
+}
+
+// The observer's record of one step: the state, the command and what the guidance saw.
+void fill_record(StepRecord& record, double t, const PlantState& state,
+                 const GuidanceCommand& command, const GuidanceInput& input,
+                 const RotorCommand& rotors, bool has_measurement) {
+  record.t = t;
+  record.state = state;
+  record.euler = angles123_from_dcm(state.D_bg);
+  record.command = command;
+  record.reference = input.reference;
+  record.rotors = rotors;
+  record.has_measurement = has_measurement;
+  record.measured_r_g = input.r_g;
+  record.measured_v_g = input.v_g;
+  record.measured_heading = input.heading;
+  record.measured_heading_rate = input.heading_rate;
+}
+
+// How a run ends before its last step, and why.
+struct Ending {
+  MissionStatus status;
+  std::string reason;
+};
+
+// The state after a plant step at t_next against the divergence bounds and the obstacles.
+std::optional<Ending> ending_after_step(const SimulationConfig& config, const PlantState& state,
+                                        const Vector3& reference_position, double cos_max_tilt,
+                                        bool check_clearance, double t_next) {
+  std::ostringstream msg;
+  if (!state.all_finite()) {
+    msg << "the plant state became non-finite at t = " << t_next << " s";
+    return Ending{MissionStatus::Diverged, msg.str()};
+  }
+  if (const double e = (state.r_g - reference_position).norm();
+      e > config.divergence.max_tracking_error) {
+    msg << "tracking error " << e
+        << " m exceeds divergence.max_tracking_error = " << config.divergence.max_tracking_error
+        << " m at t = " << t_next << " s";
+    return Ending{MissionStatus::Diverged, msg.str()};
+  }
+  if (state.D_bg(2, 2) < cos_max_tilt) {
+    msg << "tilt " << tilt_of(state)
+        << " rad exceeds divergence.max_tilt = " << config.divergence.max_tilt
+        << " rad at t = " << t_next << " s";
+    return Ending{MissionStatus::Diverged, msg.str()};
+  }
+  if (check_clearance && config.environment.clearance(state.r_g) <= 0.0) {
+    msg << "collision at t = " << t_next << " s at (" << state.r_g.x() << ", " << state.r_g.y()
+        << ", " << state.r_g.z() << ")";
+    return Ending{MissionStatus::Collided, msg.str()};
+  }
+  return std::nullopt;
+}
+
+// The status of a run flown to its last step (`finished` false) or ended early, with what the
+// guidance says of it: what ran away in a diverged run, its solver's fallbacks in a flown one.
+void conclude(RunResult& result, bool finished, const WaypointSupervisor& supervisor,
+              const Guidance& guidance, const SimulationConfig& config) {
+  if (result.status == MissionStatus::Diverged) {
+    const std::string mechanism = guidance.loss_mechanism();
+    if (!mechanism.empty()) result.reason += "; " + mechanism;
+  }
+  if (!finished) {
+    if (supervisor.all_reached()) {
+      result.status = MissionStatus::Completed;
+      result.reason = "every waypoint reached";
+    } else {
+      const std::size_t i = supervisor.reached_count();
+      result.status = MissionStatus::TimedOut;
+      result.reason =
+          describe_waypoint(config.waypoints, i, result.metrics.min_distance_to_waypoint_m[i]);
+    }
+  }
+  if (result.status == MissionStatus::Completed || result.status == MissionStatus::TimedOut) {
+    // A flight flown mostly by the fallback says nothing about the law: say so.
+    const GuidanceHealth health = guidance.health();
+    const double fraction = config.divergence.max_fallback_fraction;
+    if (health.decisions > 0 &&
+        static_cast<double>(health.fallbacks) > fraction * static_cast<double>(health.decisions)) {
+      std::ostringstream msg;
+      msg << "guidance '" << guidance.name() << "' fell back on " << health.fallbacks << " of "
+          << health.decisions
+          << " solver decisions (more than divergence.max_fallback_fraction = " << fraction
+          << "); otherwise " << to_string(result.status) << ": " << result.reason;
+      result.status = MissionStatus::Degraded;
+      result.reason = msg.str();
+    }
+  }
+}
+
 }  // namespace
 
 RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturbance& disturbance,
@@ -152,9 +247,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
   MeasurementModel& sensor = measurement ? *measurement : perfect;
 
   const double T = config.step;
-  const double horizon = config.end.mode == EndCondition::Mode::FixedDuration
-                             ? config.end.duration
-                             : config.end.time_limit;
+  const double horizon = flight_horizon(config.end);
   const auto max_steps = static_cast<std::size_t>(std::llround(horizon / T));
 
   PlantState state = initial_plant_state(config);
@@ -227,20 +320,10 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     if (metrics.watches_gains()) metrics.add_gains(signals, T);
 
     if (observer) {
-      record.t = t;
-      record.state = state;
-      record.euler = angles123_from_dcm(state.D_bg);
-      record.command = command;
-      record.reference = input.reference;
+      fill_record(record, t, state, command, input, inner.rotors, measurement != nullptr);
       record.signal_info = &signal_info;
       record.signals = signals;
       record.active_waypoint = supervisor.active_index();
-      record.rotors = inner.rotors;
-      record.has_measurement = measurement != nullptr;
-      record.measured_r_g = input.r_g;
-      record.measured_v_g = input.v_g;
-      record.measured_heading = input.heading;
-      record.measured_heading_rate = input.heading_rate;
       observer->on_step(record);
     }
 
@@ -257,63 +340,14 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
     reference.step(supervisor.target(), T, supervisor.target_speed());
 
     const double t_next = static_cast<double>(k + 1) * T;
-    if (!state.all_finite()) {
-      std::ostringstream msg;
-      msg << "the plant state became non-finite at t = " << t_next << " s";
-      end_with(MissionStatus::Diverged, msg.str());
-    } else if (const double e = (state.r_g - reference.sample().eta.head<3>()).norm();
-               e > config.divergence.max_tracking_error) {
-      std::ostringstream msg;
-      msg << "tracking error " << e
-          << " m exceeds divergence.max_tracking_error = " << config.divergence.max_tracking_error
-          << " m at t = " << t_next << " s";
-      end_with(MissionStatus::Diverged, msg.str());
-    } else if (state.D_bg(2, 2) < cos_max_tilt) {
-      std::ostringstream msg;
-      msg << "tilt " << tilt_of(state)
-          << " rad exceeds divergence.max_tilt = " << config.divergence.max_tilt
-          << " rad at t = " << t_next << " s";
-      end_with(MissionStatus::Diverged, msg.str());
-    } else if (check_clearance && config.environment.clearance(state.r_g) <= 0.0) {
-      std::ostringstream msg;
-      msg << "collision at t = " << t_next << " s at (" << state.r_g.x() << ", " << state.r_g.y()
-          << ", " << state.r_g.z() << ")";
-      end_with(MissionStatus::Collided, msg.str());
-    }
+    if (const std::optional<Ending> ending = ending_after_step(
+            config, state, reference.sample().eta.head<3>(), cos_max_tilt, check_clearance, t_next))
+      end_with(ending->status, ending->reason);
   }
 
-  if (result.status == MissionStatus::Diverged) {
-    const std::string mechanism = guidance.loss_mechanism();
-    if (!mechanism.empty()) result.reason += "; " + mechanism;
-  }
   const double flight_time = static_cast<double>(k) * T;
   result.metrics = metrics.finish(supervisor.reach_times(), guidance, flight_time);
-  if (!finished) {
-    if (supervisor.all_reached()) {
-      result.status = MissionStatus::Completed;
-      result.reason = "every waypoint reached";
-    } else {
-      const std::size_t i = supervisor.reached_count();
-      result.status = MissionStatus::TimedOut;
-      result.reason =
-          describe_waypoint(config.waypoints, i, result.metrics.min_distance_to_waypoint_m[i]);
-    }
-  }
-  if (result.status == MissionStatus::Completed || result.status == MissionStatus::TimedOut) {
-    // A flight flown mostly by the fallback says nothing about the law: say so.
-    const GuidanceHealth health = guidance.health();
-    const double fraction = config.divergence.max_fallback_fraction;
-    if (health.decisions > 0 &&
-        static_cast<double>(health.fallbacks) > fraction * static_cast<double>(health.decisions)) {
-      std::ostringstream msg;
-      msg << "guidance '" << guidance.name() << "' fell back on " << health.fallbacks << " of "
-          << health.decisions
-          << " solver decisions (more than divergence.max_fallback_fraction = " << fraction
-          << "); otherwise " << to_string(result.status) << ": " << result.reason;
-      result.status = MissionStatus::Degraded;
-      result.reason = msg.str();
-    }
-  }
+  conclude(result, finished, supervisor, guidance, config);
   result.metrics.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
