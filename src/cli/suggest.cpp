@@ -71,8 +71,8 @@ std::string unknown_name_error(const CLI::App& app, const std::vector<std::strin
   for (const std::string& arg : args) {
     if (arg == "--") break;  // what follows is positional
     if (arg.rfind("--", 0) == 0) {
-      const std::string name =
-          arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
+      const std::size_t eq = arg.find('=');  // std::string::npos - 2 still reads to the end
+      const std::string name = arg.substr(2, eq == std::string::npos ? eq : eq - 2);
       std::vector<std::string> known = long_names(*command);
       if (command != &app)
         for (const std::string& n : long_names(app)) known.push_back(n);

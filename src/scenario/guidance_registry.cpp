@@ -134,21 +134,8 @@ AgsmcParams read_agsmc(YamlMap& p, const GuidanceContext& ctx, AgsmcParams a) {
   if (p.has("known_bound")) a.kappa0 = kappa0_from_known_bound(p.map("known_bound"), ctx);
   else p.node("known_bound");
   config::read_fields(p, a);  // its field list: C1 .. kappa1_ceiling, each with its rule
-  if (p.has("kappa0_from_rho")) {
-    a.kappa0 = kappa0_from_rho(p, ctx);
-    // A fixed gain past the limit cannot fly, and a monotonic law never lowers it.
-    const double limit = kappa1_stability_limit(a, ctx);
-    if (a.adaptation == Adaptation::Monotonic && a.kappa0[0] > limit)
-      p.fail("kappa0_from_rho",
-             fmt::format("kappa1(0) = {:.4g} m/s^2 exceeds the {:.4g} m/s^2 the inner loops "
-                         "tolerate (kappa1/epsilon1 = {:.4g} 1/s past the stability limit "
-                         "{:.4g} 1/s, docs/guidance.md), and adaptation: monotonic never lowers "
-                         "it; a larger epsilon1, a smaller margin, or a law whose gain comes down "
-                         "would fly",
-                         a.kappa0[0], limit, a.kappa0[0] / a.epsilon[0], limit / a.epsilon[0]));
-  } else {
-    p.node("kappa0_from_rho");
-  }
+  if (p.has("kappa0_from_rho")) a.kappa0 = kappa0_from_rho(p, ctx);
+  else p.node("kappa0_from_rho");
   try {
     a.validate();
   } catch (const std::invalid_argument& e) {
@@ -201,9 +188,20 @@ GuidanceLaw agsmc_preset(const std::string& name) {
             const AgsmcParams a = read_agsmc(defaults, ctx, AgsmcParams{});
             defaults.finish();
             const AgsmcParams params = read_agsmc(p, ctx, a);
+            const double limit = kappa1_stability_limit(params, ctx);
+            // A κ1(0) from a bound past the limit cannot fly under a law that never lowers it.
+            if (p.has("kappa0_from_rho") && params.adaptation == Adaptation::Monotonic &&
+                params.kappa0[0] > limit)
+              p.fail("kappa0_from_rho",
+                     fmt::format("kappa1(0) = {:.4g} m/s^2 exceeds the {:.4g} m/s^2 the inner "
+                                 "loops tolerate (kappa1/epsilon1 = {:.4g} 1/s past the stability "
+                                 "limit {:.4g} 1/s, docs/guidance.md), and adaptation: monotonic "
+                                 "never lowers it; a larger epsilon1, a smaller margin, or a law "
+                                 "whose gain comes down would fly",
+                                 params.kappa0[0], limit, params.kappa0[0] / params.epsilon[0],
+                                 limit / params.epsilon[0]));
             try {
-              return std::make_unique<AgsmcGuidance>(params, ctx.model, name,
-                                                     kappa1_stability_limit(params, ctx));
+              return std::make_unique<AgsmcGuidance>(params, ctx.model, name, limit);
             } catch (const std::invalid_argument& e) {
               p.fail_here(e.what());
             }
