@@ -35,6 +35,8 @@ fi
 cd "$repo"
 # A section's commentary, where it has one: a blank line, then the file.
 commentary() { if [ -f "$1" ]; then echo; cat "$1"; fi; }
+# Whether a step whose output is FILE must run: always, or with --reuse where FILE is missing.
+needed() { [ "$reuse" = 0 ] || [ ! -f "$1" ]; }
 figs=docs/figures/results
 rm -rf "$figs"
 mkdir -p "$figs" results
@@ -63,7 +65,7 @@ for name in paper comparison robustness tuning global_term; do
   file="experiments/$name/campaign.yaml"
   [ -f "$file" ] || continue
   dir="results/$name${quick:+-quick}"
-  if [ "$reuse" = 0 ] || [ ! -f "$dir/runs.csv" ]; then
+  if needed "$dir/runs.csv"; then
     "$wayguide" campaign "$file" -j "$jobs" --out "$dir" --progress never $quick
   fi
   /usr/bin/python3 tools/campaign_report.py "$dir" >/dev/null
@@ -106,11 +108,11 @@ done
 
 # The envelope (experiments/envelope): every law over the axes away from the paper, as maps.
 env="results/envelope${quick:+-quick}"
-if [ "$reuse" = 0 ] || [ ! -f "$env/runs.csv" ]; then
+if needed "$env/runs.csv"; then
   "$wayguide" campaign experiments/envelope/campaign.yaml -j "$jobs" --out "$env" \
     --progress never --no-plots $quick
 fi
-if [ "$reuse" = 0 ] || [ ! -f "${env}_missions/runs.csv" ]; then
+if needed "${env}_missions/runs.csv"; then
   "$wayguide" campaign experiments/envelope/missions.yaml -j "$jobs" --out "${env}_missions" \
     --progress never --no-plots $quick
 fi
@@ -141,7 +143,7 @@ cp "$env-maps"/*.png "$figs/envelope/"
 
 # The same tuning for every law (experiments/tuning/tune.py).
 tuned="results/tuning-protocol${quick:+-quick}"
-if [ "$reuse" = 0 ] || [ ! -f "$tuned/tables.md" ]; then
+if needed "$tuned/tables.md"; then
   /usr/bin/python3 experiments/tuning/tune.py --wayguide "$wayguide" --out "$tuned" -j "$jobs" \
     $quick 2>/dev/null
 fi
@@ -175,7 +177,7 @@ fi
 
 # The identify-and-fly loop at several sensor-noise levels (experiments/identified).
 if [ -x "$build/wayguide" ] && "$wayguide" identify --help >/dev/null 2>&1; then
-  if [ "$reuse" = 0 ] || [ ! -f "results/identified${quick:+-quick}/tables.md" ]; then
+  if needed "results/identified${quick:+-quick}/tables.md"; then
     /usr/bin/python3 experiments/identified/run_identified.py --wayguide "$wayguide" \
       --out "results/identified${quick:+-quick}" $quick >/dev/null 2>&1 || true
   fi

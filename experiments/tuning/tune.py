@@ -19,6 +19,7 @@ campaign) and written to OUT:
 --reuse: a campaign already flown into OUT with the same file is read again, not flown.
 """
 import argparse
+import csv
 import math
 import os
 import random
@@ -85,8 +86,6 @@ def campaign_file(path, name, law, seeds, candidates, search, quick):
 
 
 def fly(wayguide, file, out, jobs, quick, reuse=False):
-    import csv
-
     saved = os.path.join(out, "campaign.yaml")
     if reuse and os.path.exists(os.path.join(out, "runs.csv")) and os.path.exists(saved):
         # The same campaign flown before (its file saved beside its runs): read it again.
