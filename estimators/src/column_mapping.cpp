@@ -145,6 +145,16 @@ void set_field(ColumnMapping& m, const std::string& key, const std::vector<std::
     }
     return v;
   };
+  // A count: a whole number in [0, 1000] (a value past int's range would be undefined behaviour
+  // on the conversion; found by fuzz_column_mapping).
+  auto count = [&]() {
+    const double v = number();
+    if (v != std::floor(v) || v < 0.0 || v > 1000.0) {
+      throw std::invalid_argument(where + ": '" + key +
+                                  "' must be a whole number in [0, 1000], got '" + one() + "'");
+    }
+    return static_cast<int>(v);
+  };
   auto flag = [&]() {
     const std::string& v = one();
     if (v == "true" || v == "1" || v == "yes") return true;
@@ -171,7 +181,7 @@ void set_field(ColumnMapping& m, const std::string& key, const std::vector<std::
     const std::string& d = one();
     if (d.size() != 1) throw std::invalid_argument(where + ": 'delimiter' must be one character");
     m.delimiter = d[0];
-  } else if (key == "bracket_prefix_fields") m.bracket_prefix_fields = static_cast<int>(number());
+  } else if (key == "bracket_prefix_fields") m.bracket_prefix_fields = count();
   else if (key == "ignore_units_in_names") m.ignore_units_in_names = flag();
   else throw std::invalid_argument(where + ": unknown mapping key '" + key + "'");
 }

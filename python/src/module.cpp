@@ -95,7 +95,7 @@ ScenarioHandle paper_scenario_handle() {
 
 void set_in_scenario(ScenarioHandle& h, const std::string& path, const py::handle& value) {
   ScenarioHandle edited = h;
-  edited.overrides.emplace_back(path, to_yaml(value));
+  edited.overrides.emplace_back(path, to_yaml(value, path));
   scenario::Scenario parsed = scenario::parse_scenario_node(edited.tree(), h.scenario.file);
   if (h.built_in) parsed.directory = ".";
   h.overrides = std::move(edited.overrides);
@@ -242,7 +242,7 @@ py::dict run_campaign(const py::object& source, unsigned jobs, bool quick,
   }
   std::optional<std::string> file;
   YAML::Node tree;
-  if (py::isinstance<py::dict>(source)) tree = to_yaml(source);
+  if (py::isinstance<py::dict>(source)) tree = to_yaml(source, "campaign");
   else file = py::str(source).cast<std::string>();
 
   app::CampaignSummary summary;

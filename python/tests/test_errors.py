@@ -38,6 +38,30 @@ def test_set_validates_and_leaves_the_scenario_unchanged_on_error():
     assert scenario.get("waypoints.list.0") == [0.0, 0.0, 1.5, 0.0]
 
 
+def test_a_value_nested_without_bound_or_holding_itself_is_a_value_error():
+    # Each of these once overflowed the stack and took the interpreter down (SIGSEGV).
+    scenario = wayguide.load_scenario(PAPER)
+    before = scenario.yaml
+    deep = []
+    for _ in range(100_000):
+        deep = [deep]
+    with pytest.raises(ValueError, match=r"^waypoints\.list\[0\]\[0\].*nested more than 64 levels"):
+        scenario.set("waypoints.list", deep)
+    itself = [[0.0, 0.0, 1.0, 0.0]]
+    itself.append(itself)
+    with pytest.raises(ValueError, match=r"^waypoints\.list\[1\]: contains itself"):
+        scenario.set("waypoints.list", itself)
+    campaign = {"name": "loop"}
+    campaign["again"] = campaign
+    with pytest.raises(ValueError, match=r"^campaign\.again: contains itself"):
+        wayguide.campaign(campaign)
+    assert scenario.yaml == before
+    # A list used twice side by side is not a cycle.
+    row = [1.0, 2.0, 1.0, 0.0]
+    scenario.set("waypoints.list", [row, row])
+    assert scenario.get("waypoints.list") == [row, row]
+
+
 def test_a_missing_file_is_an_error(tmp_path):
     with pytest.raises(wayguide.ConfigError, match="nothing.yaml"):
         wayguide.load_scenario(tmp_path / "nothing.yaml")

@@ -230,6 +230,25 @@ TEST(ColumnMappingFailClosed, ADuplicateKeyIsAnErrorWithBothLines) {
                std::invalid_argument);
 }
 
+TEST(ColumnMappingFailClosed, ACountPastItsRangeOrNotWholeIsAnErrorNamingTheKey) {
+  // 21474836482 once reached an int conversion past its range (found by fuzz_column_mapping).
+  for (const char* value : {"21474836482", "2.5", "-1", "1001"}) {
+    try {
+      (void)parse_column_mapping(std::string("time: t\nbracket_prefix_fields: ") + value + "\n",
+                                 "m.yaml");
+      FAIL() << value << ": no error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("'bracket_prefix_fields' must be a whole number"),
+                std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("m.yaml"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(
+      parse_column_mapping("time: t\nbracket_prefix_fields: 3\n", "m.yaml").bracket_prefix_fields,
+      3);
+}
+
 TEST(LogSizeLimit, ALogLargerThanTheLimitIsRefusedBeforeItIsRead) {
   const fs::path dir = temp_dir("size");
   std::ofstream(dir / "timeseries.csv", std::ios::binary) << good_csv();
