@@ -356,6 +356,13 @@ class UlogParser {
       begin = end + 1;
       if (item.empty()) continue;
       f.fields.push_back(field(fname, item, at));
+      // A field is addressed by its name: of two with one name the second could not be found
+      // (found by fuzz_ulog).
+      for (std::size_t i = 0; i + 1 < f.fields.size(); ++i) {
+        if (f.fields[i].name == f.fields.back().name) {
+          fail(at, "format '" + fname + "': field '" + f.fields.back().name + "' appears twice");
+        }
+      }
     }
     data_->formats.emplace(fname, std::move(f));
   }

@@ -173,6 +173,17 @@ TEST(UlogReader, AFieldNameWithAPathCharacterIsAnError) {
   }
 }
 
+// Found by fuzz_ulog: of two fields named 'yawspeed' (one an array) the second was listed by
+// field_names() but could not be looked up.
+TEST(UlogReader, AFieldNameGivenTwiceInAFormatIsAnError) {
+  UlogWriter w;
+  w.format("T:uint64_t timestamp;float[2] yawspeed;float yawspeed;");
+  const std::string e = error_of([&] { parse_ulog(w.bytes, "twice.ulg"); });
+  EXPECT_NE(e.find("twice.ulg: byte 16: format 'T': field 'yawspeed' appears twice"),
+            std::string::npos)
+      << e;
+}
+
 TEST(UlogReader, FormatLargerThanAMessageIsAnErrorBeforeAnyAllocation) {
   UlogWriter w;
   w.format("P:uint8_t[60000] _padding0;");
@@ -218,10 +229,23 @@ TEST(UlogReader, ADataMessageShorterThanItsFieldsIsAnError) {
 }
 
 TEST(UlogReader, AMissingFieldErrorNamesTheFile) {
+  // The hostile file holds its 'y' as a second 'x': refused where the format is read.
   const std::string file = kData + "/hostile/ulog-missing-field-error-without-file.ulg";
-  const UlogFile u = read_ulog(file);
-  const std::string e = error_of([&] { flight_record_from_ulog(u, file); });
-  EXPECT_EQ(e, file + ": ULog topic 'vehicle_local_position' has no field 'y'");
+  EXPECT_EQ(error_of([&] { read_ulog(file); }),
+            file + ": byte 131: format 'vehicle_local_position': field 'x' appears twice");
+  // A format without 'y' reads; asking for 'y' names the file and the field it lacks.
+  UlogWriter w;
+  w.format("vehicle_local_position:uint64_t timestamp;float x;float z;");
+  w.subscribe(0, "vehicle_local_position");
+  std::string sample;
+  put<std::uint64_t>(sample, 1000);
+  put<float>(sample, 1.0f);
+  put<float>(sample, -1.0f);
+  w.data(0, sample);
+  const UlogFile u = parse_ulog(w.bytes, "no-y.ulg");
+  ASSERT_NE(u.topic("vehicle_local_position"), nullptr);
+  EXPECT_EQ(error_of([&] { (void)u.topic("vehicle_local_position")->column("y"); }),
+            "no-y.ulg: ULog topic 'vehicle_local_position' has no field 'y'");
 }
 
 TEST(UlogTimestamps, OneSampleFarInTheFutureIsDroppedWithAWarningNamingItsTime) {
@@ -345,7 +369,7 @@ const Hostile kHostile[] = {
     {"ulog-many-subscriptions-oom.ulg", "no samples of 'vehicle_local_position'"},
     {"ulog-one-future-timestamp-oom.ulg", nullptr},
     {"ulog-x-only-nan-model.ulg", nullptr},
-    {"ulog-missing-field-error-without-file.ulg", "has no field 'y'"},
+    {"ulog-missing-field-error-without-file.ulg", "field 'x' appears twice"},
 };
 
 TEST(UlogHostileFiles, EachIsReadWithinASecondAndAFewMegabytesToAnErrorNamingTheFile) {
