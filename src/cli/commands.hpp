@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,12 @@ void report_written(const CommonOptions& options, const std::filesystem::path& d
 
 /// A name for a default output folder: letters, digits, '.', '-' and '_' kept, anything else '_'.
 std::string folder_name(const std::string& text);
+
+/// `text` with its words wrapped at `width` columns (its own line breaks kept).
+std::string wrap_words(const std::string& text, std::size_t width);
+/// A help formatter that wraps every description at `width` columns (src/cli/help_format.cpp);
+/// set on the top-level app before the commands are added, which inherit it.
+std::shared_ptr<CLI::Formatter> wrapping_help_formatter(std::size_t width);
 
 /// A bash completion script for `app`: every subcommand and option, and the choices of the
 /// options that have a fixed set (src/cli/completion.cpp).

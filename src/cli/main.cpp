@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("wayguide ") + wayguide::version_string() + " (" +
                                         wayguide::build_commit() + ")");
   app.require_subcommand(1);
+  // Descriptions wrapped at 100 columns; the commands, added below, inherit the formatter.
+  app.formatter(wayguide::cli::wrapping_help_formatter(100));
   // The plug-ins outlive the parse: the commands' callbacks run inside it.
   const wayguide::cli::Plugins plugins = wayguide::cli::make_plugins();
   wayguide::cli::add_commands(app, plugins);

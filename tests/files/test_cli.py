@@ -111,3 +111,15 @@ def test_a_step_count_out_of_range_says_so_in_a_line():
     first = r.stderr.splitlines()[0]
     assert first == ("wayguide: error: --log-every: must be a whole number of steps, 1 or more, "
                      "got 0"), first
+
+
+@pytest.mark.parametrize("command", [()] + [(c,) for c in ("run", "campaign", "identify", "plan")])
+def test_help_fits_a_hundred_columns_and_keeps_every_word(command):
+    text = help_of(*command)
+    too_long = [line for line in text.splitlines() if len(line) > 100]
+    assert not too_long, too_long
+    # Wrapping moves words, it never drops one: every choice of --guidance is still listed.
+    if command == ("run",):
+        flat = re.sub(r"\s+", "", text)
+        for law in ("agsmc_capped", "super_twisting", "unsupervised"):
+            assert law in flat
