@@ -55,6 +55,19 @@ std::string run_label(const Campaign& c, const CampaignRun& r) {
   return fmt::format("{} / {} / {} / seed {}", combo.scenario, combo.setting, r.method, r.seed);
 }
 
+// A count in a manifest: a whole number no larger than a campaign can have (a float, a negative
+// number or 1e300 would reach a conversion past its range, or a loop over the count).
+std::size_t manifest_count(const json& object, const char* key) {
+  const json& v = object.at(key);
+  constexpr std::uint64_t kMaxCount = std::uint64_t{1} << 40;
+  if (!v.is_number_unsigned() || v.get<std::uint64_t>() > kMaxCount) {
+    throw std::runtime_error(
+        std::string("'") + key + "' must be a whole number from 0 to 2^40, got " +
+        (v.is_primitive() ? v.dump().substr(0, 40) : std::string("a list or object")));
+  }
+  return static_cast<std::size_t>(v.get<std::uint64_t>());
+}
+
 std::string shard_text(std::size_t k, std::size_t n) { return fmt::format("{}/{}", k, n); }
 
 json manifest(const Campaign& campaign, const ShardSpec& shard) {
@@ -96,10 +109,10 @@ ShardFolder read_shard_folder(const fs::path& dir) {
     if (s.manifest.at("format").get<std::string>() != kFormat)
       throw std::runtime_error("unknown format '" + s.manifest.at("format").get<std::string>() +
                                "'");
-    s.spec.index = s.manifest.at("shard").get<std::size_t>();
-    s.spec.count = s.manifest.at("shards").get<std::size_t>();
+    s.spec.index = manifest_count(s.manifest, "shard");
+    s.spec.count = manifest_count(s.manifest, "shards");
     s.hash = s.manifest.at("campaign_hash").get<std::string>();
-    s.total = s.manifest.at("runs_total").get<std::size_t>();
+    s.total = manifest_count(s.manifest, "runs_total");
     if (s.spec.count == 0 || s.spec.index == 0 || s.spec.index > s.spec.count)
       throw std::runtime_error("shard " + shard_text(s.spec.index, s.spec.count));
     (void)s.manifest.at("runs").size();
@@ -226,10 +239,10 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
     const ShardFolder& s = *it->second;
     std::map<std::size_t, std::pair<std::string, std::string>> planned;  // run → label, hash
     for (const json& r : s.manifest.at("runs"))
-      planned[r.at("run").get<std::size_t>()] = {r.at("label").get<std::string>(),
-                                                 r.at("hash").get<std::string>()};
-    summary.ran += s.manifest.value("flown", std::size_t{0});
-    summary.reused += s.manifest.value("kept", std::size_t{0});
+      planned[manifest_count(r, "run")] = {r.at("label").get<std::string>(),
+                                           r.at("hash").get<std::string>()};
+    summary.ran += s.manifest.contains("flown") ? manifest_count(s.manifest, "flown") : 0;
+    summary.reused += s.manifest.contains("kept") ? manifest_count(s.manifest, "kept") : 0;
 
     const fs::path csv = s.dir / "runs.csv";
     const std::vector<std::string> lines =

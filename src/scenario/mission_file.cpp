@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -18,17 +20,43 @@ namespace wayguide::scenario {
 using namespace mission_detail;
 
 namespace {
+// A value as text for an error message, cut to a readable length.
+// A list or an object is named, never dumped (dumping recurses, and the value may be large).
+std::string shown(const nlohmann::json& value) {
+  if (value.is_array()) return "a list of " + std::to_string(value.size()) + " values";
+  if (value.is_object()) return "an object of " + std::to_string(value.size()) + " keys";
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 60) + "...";
+  return text;
+}
+
 double json_number(const nlohmann::json& value, const std::string& where) {
   if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();
   if (!value.is_number())
-    throw MissionFileError(where + ": expected a number, got " + value.dump());
+    throw MissionFileError(where + ": expected a number, got " + shown(value));
   return value.get<double>();
 }
 
-int json_integer(const nlohmann::json& object, const char* key, const std::string& where) {
-  if (!object.contains(key) || !object[key].is_number_integer())
+// An integer field that fits an int; `fallback` when the key is absent and a fallback is given.
+int json_integer(const nlohmann::json& object, const char* key, const std::string& where,
+                 std::optional<int> fallback = std::nullopt) {
+  if (!object.contains(key)) {
+    if (fallback) return *fallback;
     throw MissionFileError(where + "." + key + ": expected an integer");
-  return object[key].get<int>();
+  }
+  const nlohmann::json& v = object[key];
+  const bool fits =
+      (v.is_number_unsigned() &&
+       v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<int>::max())) ||
+      (v.is_number_integer() && !v.is_number_unsigned() &&
+       v.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+       v.get<std::int64_t>() <= std::numeric_limits<int>::max());
+  if (!fits) {
+    throw MissionFileError(where + "." + key + ": expected an integer of at most " +
+                           std::to_string(std::numeric_limits<int>::max()) + " in size, got " +
+                           shown(v));
+  }
+  return static_cast<int>(v.get<std::int64_t>());
 }
 
 double parse_field(const std::string& text, const std::string& where) {
@@ -96,6 +124,7 @@ class DuplicateKeySax {
   bool start_object(std::size_t /*n*/) {
     value();
     frames_.emplace_back(true);
+    check_depth();
     return true;
   }
   bool end_object() {
@@ -105,6 +134,7 @@ class DuplicateKeySax {
   bool start_array(std::size_t /*n*/) {
     value();
     frames_.emplace_back(false);
+    check_depth();
     return true;
   }
   bool end_array() {
@@ -140,6 +170,16 @@ class DuplicateKeySax {
     if (!frames_.empty() && !frames_.back().is_object) ++frames_.back().index;
     return true;
   }
+  // A plan is a few levels deep (a survey's items inside a complex item: six); far deeper
+  // nesting is refused where it starts, before anything walks it.
+  void check_depth() {
+    if (frames_.size() <= kMaxPlanDepth) return;
+    frames_.erase(frames_.begin() + 8, frames_.end());  // the path shown: its first levels
+    throw MissionFileError(file_ + ":" + std::to_string(current_line()) + ": " + path() +
+                           "...: nested more than " + std::to_string(kMaxPlanDepth) +
+                           " levels deep (a plan file is a few levels deep)");
+  }
+  static constexpr std::size_t kMaxPlanDepth = 64;
   std::string path() const {
     std::string out;
     for (const Frame& f : frames_) {
@@ -211,8 +251,8 @@ GroundStationMission read_qgc_plan(const std::string& text, const std::string& f
     raw.where = where;
     raw.command = json_integer(item, "command", where);
     raw.frame = json_integer(item, "frame", where);
-    raw.jump_id = item.value("doJumpId", -1);
-    raw.name = "wp" + std::to_string(item.value("doJumpId", static_cast<int>(index) + 1));
+    raw.jump_id = json_integer(item, "doJumpId", where, -1);
+    raw.name = "wp" + std::to_string(raw.jump_id >= 0 ? raw.jump_id : static_cast<int>(index) + 1);
     raw.p.fill(std::numeric_limits<double>::quiet_NaN());
     const bool has_params =
         item.contains("params") && item["params"].is_array() && item["params"].size() == 7;

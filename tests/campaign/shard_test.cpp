@@ -175,6 +175,32 @@ TEST(CampaignShards, MergeNamesMissingRunsAndRefusesMixedShards) {
   fs::remove_all(dir);
 }
 
+// A manifest's counts are checked as whole numbers in range: 1e300 or -1 once reached a
+// conversion past its range, or a loop over the count.
+TEST(CampaignShards, AManifestCountThatIsNotAWholeNumberInRangeIsNamed) {
+  const fs::path dir = temp_dir("manifest");
+  const auto registry = cli::make_registry();
+  const app::Campaign c = app::load_campaign(small_campaign(dir, "[3]").string(), false, registry);
+  app::run_campaign_shard(c, {1, 2}, registry, quiet(dir / "s1"));
+  const fs::path manifest = dir / "s1" / "shard.json";
+  ASSERT_TRUE(fs::exists(manifest));
+  const std::string original = read(manifest);
+  const std::string key = "\"runs_total\": ";
+  const std::size_t at = original.find(key);
+  ASSERT_NE(at, std::string::npos) << original;
+  const std::size_t end = original.find_first_of(",\n}", at + key.size());
+  for (const char* value : {"1e300", "-1", "2.5", "1099511627777"}) {
+    std::string edited = original;
+    edited.replace(at + key.size(), end - at - key.size(), value);
+    std::ofstream(manifest, std::ios::trunc) << edited;
+    const std::string e = error_of([&] { app::merge_campaign_shards({dir / "s1"}, dir / "out"); });
+    EXPECT_NE(e.find("not a valid shard manifest: 'runs_total' must be a whole number"),
+              std::string::npos)
+        << value << ": " << e;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(CampaignShards, AnInterruptedShardResumes) {
   const fs::path dir = temp_dir("resume");
   const auto registry = cli::make_registry();

@@ -98,6 +98,42 @@ TEST(QgcPlan, MalformedFilesNameTheItem) {
   EXPECT_THROW(parse_qgc_plan(bad_latitude, "bad.plan"), MissionFileError);
 }
 
+std::string error_of_plan(const std::string& text) {
+  try {
+    (void)parse_qgc_plan(text, "bad.plan");
+  } catch (const MissionFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Found by fuzz_mission: a doJumpId of 3.3e78 reached a conversion to int past its range.
+TEST(QgcPlan, AnIntegerFieldPastIntsRangeIsAnErrorNamingTheItem) {
+  for (const char* value : {"3.3e78", "4294967296", "-9000000000", "1.5"}) {
+    std::string plan = kPlan;
+    plan.replace(plan.find("\"doJumpId\": 2"), 13, std::string("\"doJumpId\": ") + value);
+    const std::string e = error_of_plan(plan);
+    EXPECT_NE(e.find("bad.plan: mission.items[1].doJumpId: expected an integer"), std::string::npos)
+        << value << ": " << e;
+  }
+}
+
+// A value nested thousands of levels deep was dumped whole into the error (SIGSEGV at 100,000
+// levels): nesting past 64 levels is refused where it starts, and a list is named, not dumped.
+TEST(QgcPlan, DeepNestingIsRefusedAndAListIsNeverDumpedIntoTheError) {
+  std::string deep = kPlan;
+  const std::string nested = std::string(100000, '[') + std::string(100000, ']');
+  deep.replace(deep.find("[0, 0, 0, 90,") + 1, 1, nested);
+  EXPECT_NE(error_of_plan(deep).find("bad.plan:14: mission.items[1].params[0][0][0][0]...: nested "
+                                     "more than 64 levels deep"),
+            std::string::npos)
+      << error_of_plan(deep).substr(0, 300);
+  std::string list = kPlan;
+  list.replace(list.find("[0, 0, 0, 90,") + 1, 1, "[1, 2, 3]");
+  EXPECT_EQ(error_of_plan(list),
+            "bad.plan: mission.items[1].params[0]: expected a number, got a list of 3 values");
+}
+
 // A QGC WPL 110 mission (tab-separated): home, a takeoff, two waypoints, a land.
 const char* kWpl =
     "QGC WPL 110\n"
