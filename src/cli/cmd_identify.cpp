@@ -333,7 +333,8 @@ int identify(const IdentifyArgs& a, bool& writing) {
     std::cerr << "wrote " << out << "/model.yaml\n";
   }
   if (!a.common.no_plots)
-    run_plotting_script("plot_identify.py", {out}, "model.yaml and the CSV files", a.common.quiet);
+    run_plotting_script("plot_identify.py", {path_argument(out)}, "model.yaml and the CSV files",
+                        a.common.quiet);
   report_written(a.common, out);
   return 0;
 }

@@ -72,9 +72,10 @@ void plan(const PlanArgs& args) {
     manifest.seeds = {scenario.sim.seed};
     config::write_file_atomically(out / "manifest.json", app::manifest_json(manifest));
     if (!args.common.no_plots)
-      run_plotting_script("plot_plan.py",
-                          {(out / "plan.json").string(), "--out", (out / "figures").string()},
-                          "the plan files");
+      run_plotting_script(
+          "plot_plan.py",
+          {path_argument(out / "plan.json"), "--out", path_argument(out / "figures")},
+          "the plan files");
     folder.commit();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());

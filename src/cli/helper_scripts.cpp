@@ -48,15 +48,20 @@ bool run_plotting_script(const std::string& name, const std::vector<std::string>
   return true;
 }
 
+std::string path_argument(const std::filesystem::path& path) {
+  const std::string text = path.string();
+  return !text.empty() && text[0] == '-' ? "./" + text : text;
+}
+
 bool make_figures(const std::filesystem::path& results_dir, const std::filesystem::path& shown_as,
                   bool quiet) {
-  std::vector<std::string> args = {results_dir.string()};
-  if (!shown_as.empty()) args.insert(args.end(), {"--shown-as", shown_as.string()});
+  std::vector<std::string> args = {path_argument(results_dir)};
+  if (!shown_as.empty()) args.insert(args.end(), {"--shown-as", path_argument(shown_as)});
   return run_plotting_script("plot_run.py", args, "the CSV and JSON results", quiet);
 }
 
 bool make_campaign_report(const std::filesystem::path& campaign_dir, bool quiet) {
-  return run_plotting_script("campaign_report.py", {campaign_dir.string()},
+  return run_plotting_script("campaign_report.py", {path_argument(campaign_dir)},
                              "the CSV and JSON results", quiet);
 }
 

@@ -22,6 +22,10 @@ std::filesystem::path helper_script(const std::string& name);
 bool run_plotting_script(const std::string& name, const std::vector<std::string>& args,
                          const std::string& complete, bool quiet = false);
 
+/// A path as a script's argument: one that starts with '-' (a folder named "-h") as "./-h", so
+/// that the script cannot read it as an option.
+std::string path_argument(const std::filesystem::path& path);
+
 /// Runs tools/plot_run.py on a results folder: the figures and report.html. `shown_as` is the
 /// folder's name in the script's messages (a run writes into a temporary folder renamed at the
 /// end); `quiet` as for run_plotting_script(). Returns false (with a warning) when

@@ -123,3 +123,12 @@ def test_help_fits_a_hundred_columns_and_keeps_every_word(command):
         flat = re.sub(r"\s+", "", text)
         for law in ("agsmc_capped", "super_twisting", "unsupervised"):
             assert law in flat
+
+
+def test_an_output_folder_named_like_an_option_gets_its_figures(tmp_path):
+    # "-h" reached the plotting script as its first argument, which argparse read as --help.
+    r = subprocess.run([str(BINARY), "run", "--out=-h", "--set", "simulation.duration=2"],
+                       cwd=tmp_path, capture_output=True, text=True, check=False)
+    assert r.returncode in (0, 1), r.stderr
+    assert "figures were not drawn" not in r.stderr, r.stderr
+    assert any((tmp_path / "-h" / "figures").glob("*.png")), r.stderr
