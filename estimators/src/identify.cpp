@@ -86,6 +86,22 @@ ChannelFit unidentified_channel(int c, const std::string& reason) {
   return fit;
 }
 
+// Why a fitted channel predicts nothing a guidance could design on, or "" when it does.
+std::string unpredictive_reason(const ChannelFit& ch) {
+  for (const BoundHit& h : ch.at_bound) {
+    if (h.parameter != kStiffness && h.parameter != kDamping) continue;
+    return std::string("its ") + parameter_name(h.parameter) + " sits at its " +
+           (h.upper ? "upper" : "lower") + " bound (" + std::to_string(ch.value[h.parameter]) +
+           ", bound " + std::to_string(h.bound) + "): the data put the optimum outside the model";
+  }
+  const double e = ch.validation.nrmse_tracking_error;
+  if (std::isfinite(e) && e >= 1.0) {
+    return "its prediction of the validation part's tracking error is worse than none (NRMSE " +
+           std::to_string(e) + " >= 1: predicting zero error does better)";
+  }
+  return {};
+}
+
 }  // namespace
 
 void set_solver_logging(bool verbose) {
@@ -203,6 +219,20 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
   out.warnings = identification.warnings;
   out.step = (identification.t(identification.size() - 1) - identification.t(0)) /
              static_cast<double>(identification.size() - 1);
+  // A low-pass cutoff at or past the log's Nyquist frequency filters nothing and says nothing
+  // (1e308 Hz was accepted and moved ρ̂ threefold).
+  const double nyquist_hz = 0.5 / out.step;
+  for (const auto& [cutoff, name] :
+       {std::pair{options.smoothing_cutoff_hz, "smoothing_cutoff_hz"},
+        std::pair{options.disturbance_cutoff_hz, "disturbance_cutoff_hz"}}) {
+    if (!(cutoff < nyquist_hz)) {
+      std::ostringstream e;
+      e << "identify: " << name << " (" << cutoff
+        << " Hz) must be below the log's Nyquist frequency (" << nyquist_hz << " Hz at its "
+        << out.step << " s step)";
+      throw std::invalid_argument(e.str());
+    }
+  }
   out.identification_duration_s = identification.duration();
   out.validation_duration_s = validation.duration();
   if (identification.duration() < options.shooting_segment_s) {
@@ -245,6 +275,26 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
     out.disturbance.d_hat.col(c) = disturbance_channel(dd, out.channels[c].value, options.model, z0,
                                                        options.disturbance_cutoff_hz);
   }
+  // A fitted channel that does not predict is not a model either: one whose stiffness or damping
+  // sits at its bound (the optimum lies outside what the model can be), or whose prediction of
+  // the validation part's tracking error is worse than predicting none at all.
+  out.validation_prediction = predict(out, validation);
+  const auto q = fit_quality(out.validation_prediction);
+  bool refused = false;
+  for (int c = 0; c < 4; ++c) {
+    ChannelFit& ch = out.channels[c];
+    if (!ch.identified) continue;
+    ch.validation = q[c];
+    const std::string reason = unpredictive_reason(ch);
+    if (reason.empty()) continue;
+    ch = unidentified_channel(c, reason);
+    out.disturbance.d_hat.col(c).setZero();
+    out.warnings.push_back(std::string("channel ") + kChannelNames[c] +
+                           " not identified: " + reason +
+                           "; a guidance designed on this model uses its nominal gains there");
+    refused = true;
+  }
+  if (refused) out.validation_prediction = predict(out, validation);
   std::string failures;
   for (const ChannelFit& ch : out.channels) {
     if (ch.identified) {
@@ -257,11 +307,6 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
   detail::summarise_disturbance(out, identification, options.rho_quantile_level,
                                 options.fit_disturbance_sinusoid, options.rho_confidence,
                                 options.disturbance_cutoff_hz);
-  out.validation_prediction = predict(out, validation);
-  const auto q = fit_quality(out.validation_prediction);
-  for (int c = 0; c < 4; ++c) {
-    if (out.channels[c].identified) out.channels[c].validation = q[c];
-  }
   return out;
 }
 

@@ -16,7 +16,8 @@ campaign) and written to OUT:
   tuned/<law>.yaml     the paper scenario with the tuned guidance.<law> (`wayguide run` flies it)
   training/<law>/, held_out/<law>/   the campaigns (runs.csv)
 --quick: 3 candidates, one training and one held-out seed, the first waypoint within 8 s.
---reuse: a campaign already flown into OUT with the same file is read again, not flown.
+--reuse: a campaign already flown into OUT with the same file is read again, not flown; one
+         interrupted there is resumed (its finished runs kept).
 """
 import argparse
 import csv
@@ -97,6 +98,8 @@ def fly(wayguide, file, out, jobs, quick, reuse=False):
            "--no-plots"]
     if quick:
         cmd.append("--quick")
+    if reuse and os.path.exists(os.path.join(out, "journal.csv")):
+        cmd.append("--resume")  # an interrupted campaign: its finished runs are kept
     done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if done.returncode not in (0, 1):  # 1: some runs did not complete, which is data here
         fail(f"{' '.join(cmd)} failed ({done.returncode}): {done.stderr.strip()}")

@@ -9,7 +9,13 @@ target_include_directories(wayguide_estimators_tests PRIVATE ${PROJECT_SOURCE_DI
 target_compile_definitions(wayguide_estimators_tests PRIVATE
   WAYGUIDE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 include(GoogleTest)
-gtest_discover_tests(wayguide_estimators_tests DISCOVERY_TIMEOUT 60)
+# The closed-loop tests share one identified 6-DOF flight (a static fixture, ≈ 2 s, ≈ 100 s
+# under the sanitizers): one process runs them all, instead of one process per test, each
+# identifying the flight again.
+gtest_discover_tests(wayguide_estimators_tests DISCOVERY_TIMEOUT 60
+  TEST_FILTER "-IdentificationClosedLoop.*")
+add_test(NAME IdentificationClosedLoop.SharedIdentifiedFlight
+  COMMAND wayguide_estimators_tests "--gtest_filter=IdentificationClosedLoop.*")
 # The closed-loop tests fly the 6-DOF simulator and log through io's timeseries writer;
 # The command test drives `wayguide identify` through wayguide_cli (src/cli).
 target_link_libraries(wayguide_estimators_tests PRIVATE wayguide_cli)

@@ -1,5 +1,6 @@
 // `wayguide identify` as a user runs it: a model on success, nothing on failure.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <signal.h>
 #include <sys/resource.h>
@@ -18,7 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
-  const fs::path dir = fs::temp_directory_path() / "wayguide_identify_cmd_ok";
+  const fs::path dir =
+      fs::temp_directory_path() / ("wayguide_identify_cmd_ok_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   testing::ExcitationFlight f;
@@ -80,7 +82,8 @@ TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
 }
 
 TEST(IdentifyCommand, FailedFitWritesNoModel) {
-  const fs::path out = fs::temp_directory_path() / "wayguide_identify_cmd_fail";
+  const fs::path out =
+      fs::temp_directory_path() / ("wayguide_identify_cmd_fail_" + std::to_string(::getpid()));
   fs::remove_all(out);
   // Two seconds of NanoBench: too short to identify from.
   const int rc = run_cli(
@@ -93,7 +96,8 @@ TEST(IdentifyCommand, FailedFitWritesNoModel) {
 // A log whose header holds terminal escapes and bytes that are not UTF-8: the error quotes the
 // header, escaped, so that printing it cannot drive the user's terminal.
 TEST(IdentifyCommand, AHostileHeaderIsQuotedEscaped) {
-  const fs::path dir = fs::temp_directory_path() / "wayguide_identify_cmd_hostile";
+  const fs::path dir =
+      fs::temp_directory_path() / ("wayguide_identify_cmd_hostile_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path log = dir / "log.csv";
@@ -113,7 +117,8 @@ TEST(IdentifyCommand, AHostileHeaderIsQuotedEscaped) {
 // A full disk while the outputs are written (a file size limit on this process: writes past it
 // fail as on a full disk): nothing changes, no temporary stays, and the message says so.
 TEST(IdentifyCommand, FullDiskWritesNothingAndLeavesNoTemporaries) {
-  const fs::path dir = fs::temp_directory_path() / "wayguide_identify_cmd_full";
+  const fs::path dir =
+      fs::temp_directory_path() / ("wayguide_identify_cmd_full_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   testing::ExcitationFlight f;

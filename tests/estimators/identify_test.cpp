@@ -113,5 +113,31 @@ TEST(Identification, TheDisturbanceModelsSizeIsChecked) {
   }
 }
 
+// A low-pass cutoff at or past the log's Nyquist frequency filters nothing: refused, naming the
+// option, the frequency and the log's step (1e308 Hz was accepted and moved ρ̂ threefold).
+TEST(Identification, ACutoffPastTheLogsNyquistFrequencyIsRefused) {
+  SyntheticFlight s = paper_flight();
+  s.duration = 12.0;
+  const auto [id, val] = split_for_validation(make_synthetic_flight(s), 0.3);
+  const double nyquist = 0.5 / (id.t(1) - id.t(0));
+  for (const double cutoff : {1e308, nyquist}) {
+    IdentifyOptions o;
+    o.disturbance_cutoff_hz = cutoff;
+    try {
+      (void)identify(id, val, o);
+      ADD_FAILURE() << cutoff << " Hz accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("disturbance_cutoff_hz ("), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("must be below the log's Nyquist frequency"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  IdentifyOptions o;
+  o.smoothing_cutoff_hz = 2.0 * nyquist;
+  EXPECT_THROW((void)identify(id, val, o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace wayguide::estimators

@@ -169,8 +169,10 @@ TEST(RealLogs, CrossFlightTrackingErrorIsNoWorseThanAPlainLeastSquaresFit) {
 }
 
 // The PX4 ULog whose position setpoint moves (a climb to 2 m and back, from PX4's own test
-// logs): its topics are listed, and it is identified end to end.
-TEST(RealLogs, Px4UlogListsItsTopicsAndIsIdentifiedEndToEnd) {
+// logs): its topics are listed, and it is read end to end. Only z moves in this 10 Hz log, and
+// its fit puts the damping at its bound (stiffness 188 1/s²): not a model to design on, so no
+// channel is identified, each with its reason, and nothing is written.
+TEST(RealLogs, Px4UlogListsItsTopicsAndIsRefusedWithEachChannelsReason) {
   const std::string log = kData + "/px4-ulog/sample_px4_events_position.ulg";
   const Cli topics = run_cli({"identify", log, "--list-topics"});
   ASSERT_EQ(topics.rc, 0) << topics.err;
@@ -181,13 +183,13 @@ TEST(RealLogs, Px4UlogListsItsTopicsAndIsIdentifiedEndToEnd) {
   const fs::path dir = temp_dir("px4");
   const Cli r = run_cli(
       {"identify", log, "--model", "feedforward", "--no-plots", "--out", (dir / "out").string()});
-  ASSERT_EQ(r.rc, 0) << r.err;
-  const std::string model = read(dir / "out" / "model.yaml");
-  EXPECT_EQ(model.find(".nan"), std::string::npos) << model;
-  EXPECT_EQ(r.err.find("± nan"), std::string::npos) << r.err;
-  // Only z moves in this flight: z is identified, x, y and heading are refused with a reason.
-  EXPECT_NE(model.find("identified_channels: [z]"), std::string::npos) << model;
-  EXPECT_NE(model.find("  x:\n    identified: false\n    reason: "), std::string::npos) << model;
+  EXPECT_EQ(r.rc, 1) << r.err;
+  EXPECT_NE(r.err.find("no channel could be identified"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("channel x: its setpoint does not move"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("channel z: its damping sits at its lower bound"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("nan"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "model.yaml"));
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,7 @@
 // ρ̂ that survives sensor noise, and the identify-and-fly loop on the paper scenario with the
 // guidance seeing noisy measurements.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -56,7 +57,8 @@ Identification identify_log(const std::string& csv) {
 TEST(WayguideLog, IsReadFromItsMeasuredColumnsWhenItHasThem) {
   // `identify --format wayguide` on a flight with a measurement model fits on what the guidance
   // saw, as a real log would hold it, and says so.
-  const auto file = std::filesystem::temp_directory_path() / "wayguide_measured_log_test.csv";
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("wayguide_measured_log_test_" + std::to_string(::getpid()) + ".csv");
   {
     std::ofstream out(file);
     out << paper_flight_csv(base_noise(), false);
@@ -165,7 +167,8 @@ TEST(IdentifyAndFly, NoisyPaperFlightGivesRhoNearTheTruthAndItsDesignFlies) {
   EXPECT_LT(fit.disturbance.rho, 2.0 * kEffectiveTruth);
 
   // model.yaml → guidance_model.from_file, κ(0) from the per-channel bounds, margin 1.
-  const auto dir = std::filesystem::temp_directory_path() / "wayguide_identify_and_fly_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("wayguide_identify_and_fly_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   write_outputs(dir.string(), render_outputs(fit, {"timeseries.csv", "wayguide", ""}));
   const std::string yaml =

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "synthetic.hpp"
 #include "wayguide/estimators/identify.hpp"
@@ -142,7 +143,8 @@ TEST(ModelFile, WrittenModelReadsBackThroughTheScenarioReader) {
   IdentifyOptions o;
   o.fit_disturbance_sinusoid = true;
   const Identification fit = identify(id, val, o);
-  const auto dir = std::filesystem::temp_directory_path() / "wayguide_model_file_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("wayguide_model_file_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   write_outputs(dir.string(), render_outputs(fit, {"synthetic.csv", "csv", ""}));
   const scenario::IdentifiedModel m = scenario::load_model_file((dir / "model.yaml").string());

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -202,7 +203,8 @@ TEST(QgcWpl, MalformedLinesNameTheLine) {
 }
 
 TEST(MissionFile, TellsTheFormatsApartByContent) {
-  const auto dir = std::filesystem::temp_directory_path() / "wayguide_ground_station_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("wayguide_ground_station_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "a.plan") << kPlan;
   std::ofstream(dir / "b.txt") << kWpl;

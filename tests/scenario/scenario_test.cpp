@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -130,8 +131,8 @@ TEST(Scenario, ReadsObstacles) {
 
 // The command itself: a bad scenario is an error on stderr and a non-zero exit, and nothing runs.
 TEST(WayguideCommand, ExitsNonZeroOnABadScenario) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "wayguide_bad_scenario";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("wayguide_bad_scenario_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   { std::ofstream(dir / "bad.yaml") << edited("mass: 1.0", "mass: 0"); }
