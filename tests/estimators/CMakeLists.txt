@@ -12,8 +12,16 @@ include(GoogleTest)
 # The closed-loop tests share one identified 6-DOF flight (a static fixture, ≈ 2 s, ≈ 100 s
 # under the sanitizers): one process runs them all, instead of one process per test, each
 # identifying the flight again.
+# Tests whose claim is statistical (a structure chosen from a 20 s log, twelve fits each) are
+# labelled `accuracy`: the sanitizer pass of .ci/run leaves them out (`ctest -LE accuracy`;
+# 4 minutes each there), since the same code runs under the sanitizers in
+# IdentifyCommand.WritesModelAndFiguresFromAWayguideLog and IdentifyFailClosed.*, which fit the
+# same twelve structures.
+set(WAYGUIDE_ACCURACY_TESTS "StructureSelection.FindsTheLagThatMadeTheLog:StructureSelection.KeepsThePaperStructureWhenItMadeTheLog")
 gtest_discover_tests(wayguide_estimators_tests DISCOVERY_TIMEOUT 60
-  TEST_FILTER "-IdentificationClosedLoop.*")
+  TEST_FILTER "-IdentificationClosedLoop.*:${WAYGUIDE_ACCURACY_TESTS}")
+gtest_discover_tests(wayguide_estimators_tests DISCOVERY_TIMEOUT 60
+  TEST_FILTER "${WAYGUIDE_ACCURACY_TESTS}" PROPERTIES LABELS accuracy)
 add_test(NAME IdentificationClosedLoop.SharedIdentifiedFlight
   COMMAND wayguide_estimators_tests "--gtest_filter=IdentificationClosedLoop.*")
 # The closed-loop tests fly the 6-DOF simulator and log through io's timeseries writer;

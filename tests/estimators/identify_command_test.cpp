@@ -23,11 +23,14 @@ TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
       fs::temp_directory_path() / ("wayguide_identify_cmd_ok_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  // What is checked is the files and the structure table, not the gains: a 15 s flight (12 s
+  // identified and validated) tries every structure as a long one does, at a third of the cost
+  // (the test took 7 minutes under the sanitizers on 30 s).
   testing::ExcitationFlight f;
-  f.duration = 30.0;
+  f.duration = 15.0;
   f.paper_disturbance = false;
   std::ofstream(dir / "timeseries.csv") << testing::excitation_flight_csv(f);
-  const int rc = run_cli({"identify", (dir / "timeseries.csv").string(), "--window", "3,30",
+  const int rc = run_cli({"identify", (dir / "timeseries.csv").string(), "--window", "3,15",
                           "--no-motion-detect", "-q", "--out", (dir / "out").string()});
   EXPECT_EQ(rc, 0);
   EXPECT_TRUE(fs::exists(dir / "out" / "model.yaml"));
