@@ -16,6 +16,7 @@
 #include <system_error>
 #include <thread>
 
+#include "wayguide/app/folder_lock.hpp"
 #include "wayguide/app/interrupt.hpp"
 #include "wayguide/app/manifest.hpp"
 #include "wayguide/app/result_folder.hpp"
@@ -61,6 +62,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
   namespace fs = std::filesystem;
   const auto start = std::chrono::steady_clock::now();
   const fs::path dir = options.out_dir;
+  const FolderLock folder_lock(dir, "wayguide campaign");
   if (options.check_folder) prepare_campaign_folder(dir, options.resume);
   ensure_writable_directory(dir);
   const bool any_trajectory = options.write_trajectories &&

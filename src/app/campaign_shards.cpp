@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "wayguide/app/folder_lock.hpp"
 #include "wayguide/app/manifest.hpp"
 #include "wayguide/app/results.hpp"
 #include "wayguide/config/atomic_file.hpp"
@@ -175,6 +176,7 @@ Campaign campaign_shard(const Campaign& campaign, const ShardSpec& shard) {
 CampaignSummary run_campaign_shard(const Campaign& campaign, const ShardSpec& shard,
                                    const GuidanceRegistry& registry,
                                    const CampaignOptions& options) {
+  const FolderLock folder_lock(options.out_dir, "wayguide campaign --shard");
   prepare_campaign_folder(options.out_dir, options.resume);
   ensure_writable_directory(options.out_dir);
   json m = manifest(campaign, shard);
@@ -311,6 +313,7 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
     if (fields.size() <= status_column || fields[status_column] != "completed") ++summary.failed;
   }
 
+  const FolderLock folder_lock(out, "wayguide campaign merge");
   {
     std::vector<fs::path> inputs;
     inputs.reserve(shards.size());
@@ -357,6 +360,7 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, unsigned pro
   const std::size_t n = std::max<std::size_t>(
       1, std::min<std::size_t>(processes, std::max<std::size_t>(campaign.runs.size(), 1)));
   const fs::path out = options.out_dir;
+  const FolderLock folder_lock(out, "wayguide campaign");
   prepare_campaign_folder(out, options.resume);
   const fs::path workers = out / ".workers";
   ensure_writable_directory(workers);

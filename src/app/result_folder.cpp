@@ -106,6 +106,7 @@ ResultFolder::ResultFolder(fs::path target, const ForeignEntryFinder& foreign, s
   if (ec)
     throw std::runtime_error("cannot create the output folder " + quoted(target_) + ": " +
                              ec.message());
+  lock_ = std::make_unique<FolderLock>(resolved_, command_);
   const fs::file_status status = fs::status(resolved_, ec);
   existed_ = fs::exists(status);
   if (existed_ && !fs::is_directory(status))

@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "helper_scripts.hpp"
+#include "wayguide/app/folder_lock.hpp"
 #include "wayguide/app/manifest.hpp"
 #include "wayguide/app/result_folder.hpp"
 #include "wayguide/config/atomic_file.hpp"
@@ -212,6 +213,8 @@ void print_selection(std::ostream& out, const est::StructureSelection& sel) {
 
 int identify(const IdentifyArgs& a, bool& writing) {
   if (a.list_topics) return list_topics(a);
+  // One identify (or other command) at a time into the folder: a second is refused at once.
+  const app::FolderLock folder_lock(a.common.out, "wayguide identify");
   const std::vector<std::filesystem::path> earlier = earlier_identification(a.common.out);
   const std::string format =
       a.format.empty() ? est::log_formats().guess(a.log, est::kDefaultLogFormat) : a.format;

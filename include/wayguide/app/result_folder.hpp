@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 
+#include "wayguide/app/folder_lock.hpp"
 #include "wayguide/app/interrupt.hpp"
 
 namespace wayguide::app {
@@ -32,7 +33,8 @@ bool is_leftover_of_a_writer(const std::filesystem::path& name);
 
 class ResultFolder {
  public:
-  /// Checks `target`: absent, empty, or a folder of the command's own results (`foreign` finds
+  /// Takes the folder's lock (FolderLock: a second writer is refused, naming the first), then
+  /// checks `target`: absent, empty, or a folder of the command's own results (`foreign` finds
   /// nothing else in it); otherwise throws ConfigError naming the entry that is not. `command`
   /// names the command in messages ("wayguide run"). Creates the staging folder (or, in place,
   /// the marker). Throws std::runtime_error naming the folder when it cannot be written.
@@ -52,8 +54,9 @@ class ResultFolder {
   std::string state_after_failure() const;
 
  private:
-  std::filesystem::path target_;    // as the user gave it, for messages
-  std::filesystem::path resolved_;  // absolute, no trailing separator
+  std::unique_ptr<FolderLock> lock_;  // first: released last, after the staging folder is gone
+  std::filesystem::path target_;      // as the user gave it, for messages
+  std::filesystem::path resolved_;    // absolute, no trailing separator
   std::filesystem::path dir_;
   std::filesystem::path created_parent_;  // the topmost folder above the target created here
   std::string command_;
