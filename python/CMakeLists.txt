@@ -16,6 +16,15 @@ foreach(source IN LISTS WAYGUIDE_PYTHON_SOURCES)
   configure_file(${source} ${WAYGUIDE_PYTHON_PACKAGE_DIR}/${name} COPYONLY)
 endforeach()
 
+# The distribution's metadata, so that importlib.metadata.version("wayguide") answers from a build
+# tree (PYTHONPATH=build/python) and from an installed prefix alike.
+set(WAYGUIDE_DIST_INFO wayguide-${PROJECT_VERSION}.dist-info)
+file(WRITE ${PROJECT_BINARY_DIR}/python/${WAYGUIDE_DIST_INFO}/METADATA
+  "Metadata-Version: 2.1\nName: wayguide\nVersion: ${PROJECT_VERSION}\n"
+  "Summary: Robust waypoint guidance of multirotors: simulate, compare, identify, plan\n"
+  "License: see LICENSE\nRequires-Dist: numpy\n")
+file(WRITE ${PROJECT_BINARY_DIR}/python/${WAYGUIDE_DIST_INFO}/INSTALLER "cmake\n")
+
 # lib/pythonX.Y/site-packages, or dist-packages for a Debian interpreter (which reads
 # /usr/local/lib/pythonX.Y/dist-packages).
 execute_process(
@@ -26,6 +35,8 @@ set(WAYGUIDE_PYTHON_INSTALL_DIR "${WAYGUIDE_PYTHON_SITE}" CACHE STRING
   "Where `cmake --install` puts the wayguide Python package, relative to the prefix")
 install(TARGETS _wayguide LIBRARY DESTINATION ${WAYGUIDE_PYTHON_INSTALL_DIR}/wayguide)
 install(FILES ${WAYGUIDE_PYTHON_SOURCES} DESTINATION ${WAYGUIDE_PYTHON_INSTALL_DIR}/wayguide)
+install(DIRECTORY ${PROJECT_BINARY_DIR}/python/${WAYGUIDE_DIST_INFO}
+  DESTINATION ${WAYGUIDE_PYTHON_INSTALL_DIR})
 
 if(WAYGUIDE_BUILD_TESTS)
   # The pytest suite (python/tests) and the examples, run by ctest with Debian's interpreter.

@@ -46,6 +46,7 @@
 #endif
 #ifdef WAYGUIDE_HAS_PLANNERS
 #include "wayguide/planners/scenario_planning.hpp"
+#include "wayguide/version.hpp"
 #endif
 
 namespace py = pybind11;
@@ -346,6 +347,8 @@ PYBIND11_MODULE(_wayguide, m) {
   using namespace wayguide;
   using namespace wayguide::python;
   m.doc() = "wayguide's C++ core; use the `wayguide` package";
+  m.attr("__version__") = version_string();
+  m.attr("__commit__") = build_commit();
 
   static py::exception<config::ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
   static py::exception<PythonGuidanceError> guidance_error(m, "GuidanceError", PyExc_RuntimeError);

@@ -121,3 +121,16 @@ def test_unknown_law_is_a_config_error():
     with pytest.raises(wayguide.ConfigError, match="unknown guidance law 'no_such_law'"):
         wayguide.run(PAPER, "no_such_law")
     assert "agsmc" in wayguide.guidance_laws()
+
+
+def test_the_version_is_the_commands_and_the_distributions():
+    import importlib.metadata
+
+    from conftest import run_cli
+
+    cli = run_cli("--version")
+    assert cli.stdout.split()[1] == wayguide.__version__
+    assert importlib.metadata.version("wayguide") == wayguide.__version__
+    # The functions say what they take: help() and editors read these.
+    assert wayguide.run.__annotations__["reproducible"] == "bool"
+    assert "PathLike" in wayguide.identify.__annotations__["log"]

@@ -8,14 +8,22 @@ laws written in Python that fly in the same simulator as the built-in ones (docs
     flight.metrics["rms_tracking_error_m"], flight.timeseries["r_x"]
 """
 
+from __future__ import annotations
+
 import csv as _csv
 import json as _json
 import os as _os
 import tempfile as _tempfile
+from typing import Any as _Any
+from typing import Optional as _Optional
+from typing import Tuple as _Tuple
+from typing import Union as _Union
 
 import numpy as _np
 
 from . import _wayguide
+
+__version__: str = _wayguide.__version__
 from ._wayguide import (
     ConfigError,
     GuidanceError,
@@ -28,6 +36,7 @@ from ._wayguide import (
 )
 
 __all__ = [
+    "__version__",
     "ConfigError",
     "Flight",
     "Guidance",
@@ -60,10 +69,10 @@ class Guidance:
 
     name = None
 
-    def reset(self, time, state, reference):
+    def reset(self, time: float, state: State, reference: Reference) -> None:
         pass
 
-    def update(self, time, state, reference):
+    def update(self, time: float, state: State, reference: Reference) -> _Any:
         raise NotImplementedError("a wayguide.Guidance must implement update()")
 
     def _wayguide_name(self):
@@ -99,7 +108,10 @@ class Flight:
         )
 
 
-def _as_scenario(scenario):
+PathLike = _Union[str, "_os.PathLike[str]"]
+
+
+def _as_scenario(scenario: _Union[Scenario, PathLike, None]) -> Scenario:
     if isinstance(scenario, Scenario):
         return scenario
     if scenario is None:
@@ -107,7 +119,9 @@ def _as_scenario(scenario):
     return load_scenario(_os.fspath(scenario))
 
 
-def run(scenario=None, guidance="agsmc", *, timeseries=True, reproducible=False):
+def run(scenario: _Union[Scenario, PathLike, None] = None,
+        guidance: _Union[str, Guidance] = "agsmc", *, timeseries: bool = True,
+        reproducible: bool = False) -> Flight:
     """Flies ``scenario`` (a Scenario, a path, or None for the paper's) with ``guidance`` (a
     built-in law's name or a wayguide.Guidance object) and returns a Flight. The numbers are
     those of ``wayguide run``; ``reproducible=True`` leaves the wall-clock fields out (None), as
@@ -124,7 +138,7 @@ def _number(text):
         return None
 
 
-def read_runs_csv(path, as_frame=None):
+def read_runs_csv(path: PathLike, as_frame: _Optional[bool] = None) -> _Any:
     """A campaign's runs.csv as a dict of numpy arrays (numbers as float64, NaN for empty cells;
     text as str), or as a pandas DataFrame (``as_frame``; default: when pandas is present)."""
     with open(path, newline="") as f:
@@ -152,8 +166,9 @@ def read_runs_csv(path, as_frame=None):
     return columns
 
 
-def campaign(source, jobs=2, *, quick=False, out=None, guidance=None, trajectories=False,
-             as_frame=None):
+def campaign(source: _Union[PathLike, dict], jobs: int = 2, *, quick: bool = False,
+             out: _Optional[PathLike] = None, guidance: _Optional[dict] = None,
+             trajectories: bool = False, as_frame: _Optional[bool] = None) -> _Any:
     """Runs a campaign (a campaign file's path, or the same as a dict; relative scenario paths in
     a dict are taken from the current folder) on ``jobs`` threads and returns its runs (runs.csv)
     as a pandas DataFrame when pandas is present, else a dict of numpy arrays.
@@ -178,9 +193,11 @@ def campaign(source, jobs=2, *, quick=False, out=None, guidance=None, trajectori
     return read_runs_csv(_os.path.join(out, "runs.csv"), as_frame)
 
 
-def identify(log, format=None, model="auto", *, delay=False, lag=False, window=None,
-             detect_motion=True, validate=None, out=None, disturbance_sinusoids=0,
-             disturbance_cutoff=1.0):
+def identify(log: PathLike, format: _Optional[str] = None, model: str = "auto", *,
+             delay: bool = False, lag: bool = False,
+             window: _Optional[_Tuple[float, float]] = None, detect_motion: bool = True,
+             validate: _Optional[PathLike] = None, out: _Optional[PathLike] = None,
+             disturbance_sinusoids: int = 0, disturbance_cutoff: float = 1.0) -> dict:
     """Identifies the reduced closed-loop model from a flight log, as ``wayguide identify`` does,
     and returns model.yaml as a dict (per channel x, y, z, heading: stiffness, damping, their
     standard errors and fit qualities; rho). ``format``: wayguide, csv, acsl, nanobench or ulog
@@ -203,7 +220,7 @@ def identify(log, format=None, model="auto", *, delay=False, lag=False, window=N
                                float(disturbance_cutoff))
 
 
-def plan(scenario):
+def plan(scenario: _Union[Scenario, PathLike]) -> _np.ndarray:
     """Orders and connects a scenario's ``places`` among its obstacles (OMPL), as
     ``wayguide plan`` does, and returns the waypoints as an (n, 4) array: x, y, z [m],
     heading [rad]."""
