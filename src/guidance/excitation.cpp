@@ -33,7 +33,10 @@ void ExcitationParams::validate() const {
     require(std::isfinite(centre[i]), "centre[" + std::to_string(i) + "]", centre[i], "finite");
   }
   require(std::isfinite(start_time) && start_time >= 0.0, "start_time", start_time, ">= 0");
-  require(std::isfinite(prbs_hold) && prbs_hold > 0.0, "prbs_hold", prbs_hold, "> 0");
+  // A hold of 1e-300 s made the clock tau/hold overflow its conversion: the sequence never
+  // switched and the flight carried no excitation. Below a millisecond a PRBS is no excitation
+  // a closed loop could follow anyway.
+  require(std::isfinite(prbs_hold) && prbs_hold >= 1e-3, "prbs_hold", prbs_hold, ">= 0.001 s");
   require(std::isfinite(chirp_f0) && chirp_f0 > 0.0, "chirp_f0", chirp_f0, "> 0");
   require(std::isfinite(chirp_f1) && chirp_f1 > chirp_f0, "chirp_f1", chirp_f1, "> chirp_f0");
   require(std::isfinite(chirp_duration) && chirp_duration > 0.0, "chirp_duration", chirp_duration,

@@ -134,8 +134,18 @@ void DrydenWind::reset(std::uint64_t seed, double duration) {
   const double V = dryden_.effective_airspeed();
   const Vector3 L = dryden_.length_scales();
   const Vector3 sigma = dryden_.intensities();
-  // One sample past the end so that every RK4 stage of the last step can interpolate.
-  const auto n = static_cast<std::size_t>(std::ceil(std::max(duration, 0.0) / dt)) + 2;
+  // One sample past the end so that every RK4 stage of the last step can interpolate. Counted
+  // as a double and bounded before the conversion: a sample_time of 1e-300 s made the count
+  // overflow (a bad_alloc, or silently a series too short to cover the flight).
+  const double count = std::ceil(std::max(duration, 0.0) / dt) + 2.0;
+  if (!(count <= 1e7)) {
+    std::ostringstream e;
+    e << "dryden: a flight of " << duration << " s at sample_time " << dt
+      << " s needs more than 10^7 gust samples; raise sample_time (the simulation step is a "
+         "natural choice)";
+    throw std::invalid_argument(e.str());
+  }
+  const auto n = static_cast<std::size_t>(count);
   gusts_.assign(n, Vector3::Zero());
 
   SeededRandom rng(derive_seed(seed, 0x647279ULL));

@@ -107,6 +107,28 @@ TEST(DrydenWind, SameSeedSameGustsOtherSeedOther) {
   EXPECT_NE(a.wind_g(3.333), b.wind_g(3.333));
 }
 
+// A sample_time of 1e-300 s once made the gust count overflow its conversion (a bad_alloc, or a
+// series too short to cover the flight, flown silently); now refused before any allocation.
+TEST(DrydenWind, ASampleTimeThatWouldNeedMoreThanTenMillionSamplesIsRefused) {
+  DrydenParams p;
+  DragParams drag;
+  for (const double dt : {1e-300, 1e-7}) {
+    p.sample_time = dt;
+    DrydenWind wind(p, drag);
+    try {
+      wind.reset(1, 5.0);
+      ADD_FAILURE() << dt << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("needs more than 10^7 gust samples"), std::string::npos)
+          << e.what();
+    }
+  }
+  p.sample_time = 1e-5;
+  DrydenWind fine(p, drag);
+  fine.reset(1, 5.0);  // 5·10^5 samples: within the bound
+  EXPECT_TRUE(std::isfinite(fine.wind_g(4.9).x()));
+}
+
 TEST(DrydenWind, PushesTheVehicleDownwindThroughQuadraticDrag) {
   DrydenParams p;
   p.w20 = 0.0;  // mean wind only

@@ -188,6 +188,21 @@ TEST(ExcitationGuidance, IsDeterministicBoundedAndSeeded) {
   EXPECT_TRUE(differs);
 }
 
+// A hold of 1e-300 s overflowed the PRBS clock's conversion: the sequence never switched.
+TEST(ExcitationGuidance, APrbsHoldBelowAMillisecondIsRefused) {
+  for (const double hold : {1e-300, 1e-4, 0.0}) {
+    ExcitationParams p;
+    p.prbs_hold = hold;
+    try {
+      ExcitationGuidance g(p);
+      ADD_FAILURE() << hold << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("prbs_hold"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(">= 0.001 s"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ExcitationGuidance, RejectsABadParameterNamingIt) {
   ExcitationParams p;
   p.chirp_f1 = 0.01;

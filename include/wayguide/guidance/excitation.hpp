@@ -27,9 +27,10 @@ struct ExcitationParams {
   bool centre_at_first_waypoint = true;  ///< else `centre`
   Eigen::Vector4d centre{0.0, 0.0, 1.0, 0.0};  ///< hover point (x, y, z, ψ): m, rad
   double start_time = 3.0;  ///< t0: hover before the excitation starts, s (≥ 0)
-  double prbs_hold = 1.2;   ///< clock period of the PRBS, s (> 0); slow against the attitude loop
-  double chirp_f0 = 0.05;   ///< Hz (> 0)
-  double chirp_f1 = 1.0;    ///< Hz (> chirp_f0)
+  double prbs_hold =
+      1.2;  ///< clock period of the PRBS, s (≥ 0.001); slow against the attitude loop
+  double chirp_f0 = 0.05;        ///< Hz (> 0)
+  double chirp_f1 = 1.0;         ///< Hz (> chirp_f0)
   double chirp_duration = 30.0;  ///< s (> 0)
   std::uint64_t seed = 1;        ///< PRBS draws; the same seed gives the same flight
 
