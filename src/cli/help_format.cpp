@@ -49,7 +49,7 @@ class WrappingFormatter : public CLI::Formatter {
   // An option's type and choices ("TEXT:{agsmc,asmc,...}") broken after commas, continued four
   // columns in.
   std::string make_option_opts(const CLI::Option* opt) const override {
-    const std::string opts = CLI::Formatter::make_option_opts(opt);
+    std::string opts = CLI::Formatter::make_option_opts(opt);
     const std::size_t name = make_option_name(opt, false).size() + 2;
     if (name + opts.size() <= width_) return opts;
     std::string out;
