@@ -81,6 +81,14 @@ std::vector<std::string> left_beside(const fs::path& target) {
   return out;
 }
 
+// Whether the run's staging folder (.NAME.partial.PID) exists beside `target`: the run writes.
+// (Its lock file, .NAME.lock, comes first: the run holds the folder, but has not begun it.)
+bool staging_beside(const fs::path& target) {
+  for (const std::string& name : left_beside(target))
+    if (name.find(".partial.") != std::string::npos) return true;
+  return false;
+}
+
 // A write past `bytes` fails with EFBIG (SIGXFSZ ignored) instead of growing the file.
 std::function<void()> file_size_limit(rlim_t bytes) {
   return [bytes] {
@@ -195,8 +203,9 @@ TEST(RunInterruption, KilledRunLeavesTheFolderAsOneRunsResults) {
     } else {
       EXPECT_TRUE(!fs::exists(out) || after == new_run) << out << " holds part of a run";
     }
-    // The next run into the folder clears what the killed one left beside it, and says so.
-    const bool leftovers = !left_beside(out).empty();
+    // The next run into the folder clears what the killed one left beside it, and says so (its
+    // staging folder; a lock file left by a kill is taken over silently, and removed at the end).
+    const bool leftovers = staging_beside(out);
     ASSERT_EQ(run_to_end(paper_run_args(out), tmp.path() / "again.log"), 0)
         << read_file(tmp.path() / "again.log");
     EXPECT_TRUE(left_beside(out).empty());
@@ -428,7 +437,7 @@ TEST(RunSignals, SigintAndSigtermEndTheRunCleanlyWith130And143) {
     const fs::path log = tmp.path() / "sig.log";
     const pid_t pid = spawn(paper_run_args(out), log);
     // Once the run writes (its staging folder exists beside the target), stop it.
-    const bool writing = wait_until([&] { return !left_beside(out).empty(); }, 30.0);
+    const bool writing = wait_until([&] { return staging_beside(out); }, 30.0);
     ::kill(pid, sig);
     const int status = wait_status(pid);
     if (!writing) {
