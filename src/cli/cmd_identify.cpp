@@ -166,30 +166,20 @@ bool is_identify_file(const std::string& name) {
   return false;
 }
 
-// Refuses a folder that holds anything identify does not write (before anything is fitted), and
-// returns the earlier identification's files, which go once the new ones are in place.
-std::vector<std::filesystem::path> earlier_identification(const std::filesystem::path& dir) {
+// The first entry of `dir` that identify does not write (empty when every one is an
+// identification's result): the folder's check, before anything is fitted.
+std::filesystem::path foreign_to_identify(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
-  std::vector<fs::path> owned;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return owned;
+  if (!fs::is_directory(dir, ec)) return {};
   for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
     const fs::path name = entry.path().filename();
     if (app::is_leftover_of_a_writer(name)) continue;
-    if (entry.is_directory() && name == "figures") {
-      for (const fs::directory_entry& f : fs::directory_iterator(entry.path()))
-        if (f.is_regular_file()) owned.push_back(f.path());
-      continue;
-    }
-    if (entry.is_regular_file() && is_identify_file(name.string())) {
-      owned.push_back(entry.path());
-      continue;
-    }
-    throw config::ConfigError(
-        "identify: the output folder '" + dir.string() + "' holds '" + name.string() +
-        "', which is not an identification's result: choose another folder (-o)");
+    if (entry.is_directory() && name == "figures") continue;
+    if (entry.is_regular_file() && is_identify_file(name.string())) continue;
+    return name;
   }
-  return owned;
+  return {};
 }
 
 void print_selection(std::ostream& out, const est::StructureSelection& sel) {
@@ -215,7 +205,12 @@ int identify(const IdentifyArgs& a, bool& writing) {
   if (a.list_topics) return list_topics(a);
   // One identify (or other command) at a time into the folder: a second is refused at once.
   const app::FolderLock folder_lock(a.common.out, "wayguide identify");
-  const std::vector<std::filesystem::path> earlier = earlier_identification(a.common.out);
+  if (const std::filesystem::path entry = foreign_to_identify(a.common.out); !entry.empty()) {
+    throw config::ConfigError("identify: the output folder '" + a.common.out + "' holds '" +
+                              entry.string() +
+                              "', which is not an identification's result: choose another "
+                              "folder (-o)");
+  }
   const std::string format =
       a.format.empty() ? est::log_formats().guess(a.log, est::kDefaultLogFormat) : a.format;
   est::PreprocessOptions pre;
@@ -300,16 +295,15 @@ int identify(const IdentifyArgs& a, bool& writing) {
   }
   if (automatic) outputs.merge(est::selection_outputs(selection));
   const std::string out = a.common.out;
-  // All files are written whole before any is renamed into place: a full disk changes nothing
-  // and leaves no temporary (config::write_files_together's message says what it did).
+  // The folder is replaced as one unit (app::ResultFolder): the files and figures go into a
+  // staging folder beside it, renamed into place when all are written. A full disk, a failure or
+  // an interrupt leaves the earlier identification as it was, figures included.
   writing = true;
-  config::write_files_together(out, outputs);
-  // What an earlier identification wrote and this one did not (other_flight.csv without
-  // --validate): gone, so that the folder holds one identification.
-  for (const std::filesystem::path& p : earlier) {
-    const std::string relative = p.lexically_relative(out).generic_string();
-    std::error_code ec;
-    if (outputs.count(relative) == 0) std::filesystem::remove(p, ec);
+  app::ResultFolder folder(out, foreign_to_identify, "wayguide identify");
+  try {
+    config::write_files_together(folder.dir(), outputs);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) + "; " + folder.state_after_failure());
   }
   // Warnings are diagnostics (stderr, even with --quiet); the identified model is the result
   // (stdout).
@@ -336,8 +330,9 @@ int identify(const IdentifyArgs& a, bool& writing) {
     std::cerr << "wrote " << out << "/model.yaml\n";
   }
   if (!a.common.no_plots)
-    run_plotting_script("plot_identify.py", {path_argument(out)}, "model.yaml and the CSV files",
-                        a.common.quiet);
+    run_plotting_script("plot_identify.py", {path_argument(folder.dir())},
+                        "model.yaml and the CSV files", a.common.quiet);
+  folder.commit();
   report_written(a.common, out);
   return 0;
 }

@@ -18,6 +18,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
   const fs::path dir =
       fs::temp_directory_path() / ("wayguide_identify_cmd_ok_" + std::to_string(::getpid()));
@@ -145,17 +152,24 @@ TEST(IdentifyCommand, FullDiskWritesNothingAndLeavesNoTemporaries) {
   rlimit limited = saved;
   limited.rlim_cur = static_cast<rlim_t>(model_size + 1);
   ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
+  const std::string earlier_model = read_text(dir / "ok" / "model.yaml");
   ::testing::internal::CaptureStderr();
   const int rc = identify("out");
+  const int over_earlier = identify("ok");  // over an earlier identification: left as it was
   const std::string err = ::testing::internal::GetCapturedStderr();
   ::setrlimit(RLIMIT_FSIZE, &saved);
   ::signal(SIGXFSZ, old_handler);
 
   EXPECT_NE(rc, 0);
   EXPECT_FALSE(fs::exists(dir / "out" / "model.yaml"));
-  EXPECT_NE(err.find("no file in"), std::string::npos) << err;
-  for (const auto& e : fs::recursive_directory_iterator(dir / "out"))
+  EXPECT_NE(err.find("nothing was written to"), std::string::npos) << err;
+  EXPECT_NE(over_earlier, 0);
+  EXPECT_EQ(read_text(dir / "ok" / "model.yaml"), earlier_model);
+  // The outputs went into a staging folder beside the target: nothing of it is left.
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".partial."), std::string::npos) << e.path();
+  }
   fs::remove_all(dir);
 }
 

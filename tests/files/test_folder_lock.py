@@ -77,3 +77,41 @@ def test_two_campaigns_started_together_never_mix_one_folder(tmp_path):
         assert codes == [0, 0] or codes == [0, 1] or codes == [1, 1], results
     runs = (out / "runs.csv").read_text().splitlines()
     assert len(runs) == len(set(runs))
+
+
+def _files(folder):
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
+
+
+def test_an_identify_killed_at_any_point_leaves_the_old_folder_or_the_whole_new_one(tmp_path, log):
+    import signal
+    import time
+
+    out = tmp_path / "ident"
+    old = wayguide("identify", log, "--model", "paper", "-o", out)
+    assert old.returncode == 0, old.stderr
+    old_files, old_model = _files(out), (out / "model.yaml").read_text()
+    new_args = [str(BINARY), "identify", str(log), "--model", "feedforward", "-o", str(out)]
+    started = time.monotonic()
+    whole = subprocess.run(new_args, capture_output=True, text=True, check=False)
+    took = time.monotonic() - started
+    assert whole.returncode == 0, whole.stderr
+    new_files, new_model = _files(out), (out / "model.yaml").read_text()
+    assert new_model != old_model
+    outcomes = set()
+    for fraction in (0.2, 0.5, 0.8, 0.95):
+        # Back to the old identification, then the new one killed part of the way.
+        redo = wayguide("identify", log, "--model", "paper", "-o", out)
+        assert redo.returncode == 0, redo.stderr
+        p = subprocess.Popen(new_args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(fraction * took)
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        model = (out / "model.yaml").read_text()
+        if model == old_model:
+            assert _files(out) == old_files, fraction
+            outcomes.add("old")
+        else:
+            assert model == new_model and _files(out) == new_files, fraction
+            outcomes.add("new")
+    assert "old" in outcomes  # the kills did interrupt identifications
