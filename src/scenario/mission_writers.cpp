@@ -1,7 +1,9 @@
 #include "wayguide/scenario/mission_file.hpp"
 
 #include <cmath>
+#include <iterator>
 #include <sstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -29,9 +31,27 @@ GeodeticPoint from_ecef(const Vector3& e) {
 }
 
 double yaw_degrees(double heading) {
-  double yaw = 90.0 - heading * 180.0 / kPi;
+  // Wrapped first (exactly, by the IEEE remainder): a heading of 1e308 rad is a direction, but
+  // 1e308 * 180 / π overflowed and wrote NaN.
+  const double wrapped = std::abs(heading) > kPi ? std::remainder(heading, 2.0 * kPi) : heading;
+  double yaw = 90.0 - wrapped * 180.0 / kPi;
   yaw = std::fmod(yaw, 360.0);
   return yaw < 0.0 ? yaw + 360.0 : yaw;
+}
+
+// No exported mission holds NaN or inf: a waypoint whose numbers are not finite is refused with
+// its index, before anything is written.
+void check_finite(const Waypoint& w, std::size_t index) {
+  const double values[] = {w.position_g.x(), w.position_g.y(), w.position_g.z(), w.heading,
+                           w.hold_time};
+  const char* names[] = {"x", "y", "z", "heading", "hold time"};
+  for (std::size_t i = 0; i < std::size(values); ++i) {
+    if (!std::isfinite(values[i])) {
+      throw std::invalid_argument("mission writer: waypoint " + std::to_string(index + 1) +
+                                  ": its " + names[i] + " is not finite (" +
+                                  std::to_string(values[i]) + ")");
+    }
+  }
 }
 
 }  // namespace
@@ -63,6 +83,7 @@ std::string write_qgc_plan(const GeodeticPoint& home, const std::vector<Waypoint
   nlohmann::json items = nlohmann::json::array();
   double speed = hover_speed;
   int id = 1;
+  for (std::size_t i = 0; i < sequence.size(); ++i) check_finite(sequence[i], i);
   for (const Waypoint& w : sequence) {
     if (std::isfinite(w.speed) && w.speed != speed) {
       speed = w.speed;
@@ -113,6 +134,7 @@ std::string write_qgc_wpl(const GeodeticPoint& home, const std::vector<Waypoint>
                      home.longitude_deg, home.altitude_m);
   std::size_t index = 1;
   double speed = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < sequence.size(); ++i) check_finite(sequence[i], i);
   for (const Waypoint& w : sequence) {
     if (std::isfinite(w.speed) && !(w.speed == speed)) {
       speed = w.speed;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "wayguide/scenario/mission_file.hpp"
 
@@ -133,6 +134,37 @@ TEST(QgcPlan, DeepNestingIsRefusedAndAListIsNeverDumpedIntoTheError) {
   list.replace(list.find("[0, 0, 0, 90,") + 1, 1, "[1, 2, 3]");
   EXPECT_EQ(error_of_plan(list),
             "bad.plan: mission.items[1].params[0]: expected a number, got a list of 3 values");
+}
+
+// A heading of 1e308 rad is a direction: written as a finite yaw (it overflowed to NaN). A waypoint
+// whose numbers are not finite is refused by both writers, with its index.
+TEST(MissionWriters, WriteNoNaNAndRefuseAWaypointThatIsNotFinite) {
+  const GeodeticPoint home{kHomeLat, kHomeLon, kHomeAlt};
+  Waypoint w;
+  w.position_g = Vector3(10.0, 20.0, 5.0);
+  w.heading = 1e308;
+  const std::string wpl = write_qgc_wpl(home, {w});
+  const std::string plan = write_qgc_plan(home, {w});
+  for (const std::string& text : {wpl, plan}) {
+    EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+    EXPECT_EQ(text.find("inf"), std::string::npos) << text;
+  }
+  const GroundStationMission back =
+      parse_qgc_wpl(wpl, "rt.waypoints", 5e4, 1000, MissionReading::Flight);
+  ASSERT_EQ(back.sequence.size(), 1u);
+  EXPECT_NEAR(
+      std::remainder(back.sequence[0].heading - std::remainder(1e308, 2.0 * kPi), 2.0 * kPi), 0.0,
+      1e-9);
+  w.position_g.y() = std::numeric_limits<double>::quiet_NaN();
+  for (const bool as_plan : {true, false}) {
+    try {
+      (void)(as_plan ? write_qgc_plan(home, {w}) : write_qgc_wpl(home, {w}));
+      ADD_FAILURE() << "a NaN waypoint was written";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("waypoint 1: its y is not finite"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 // A QGC WPL 110 mission (tab-separated): home, a takeoff, two waypoints, a land.
