@@ -173,7 +173,7 @@ std::filesystem::path foreign_to_identify(const std::filesystem::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return {};
   for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
-    const fs::path name = entry.path().filename();
+    fs::path name = entry.path().filename();
     if (app::is_leftover_of_a_writer(name)) continue;
     if (entry.is_directory() && name == "figures") continue;
     if (entry.is_regular_file() && is_identify_file(name.string())) continue;
