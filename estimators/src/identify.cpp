@@ -86,6 +86,12 @@ ChannelFit unidentified_channel(int c, const std::string& reason) {
   return fit;
 }
 
+// The warning that channel `c` is not identified, and why.
+std::string not_identified_warning(int c, const std::string& reason) {
+  return std::string("channel ") + kChannelNames[c] + " not identified: " + reason +
+         "; a guidance designed on this model uses its nominal gains there";
+}
+
 // Why a fitted channel predicts nothing a guidance could design on, or "" when it does.
 std::string unpredictive_reason(const ChannelFit& ch) {
   for (const BoundHit& h : ch.at_bound) {
@@ -266,9 +272,7 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
       // This channel only: its warnings give way to the reason, the others stand.
       out.warnings.resize(warnings_before);
       out.channels[c] = unidentified_channel(c, e.what());
-      out.warnings.push_back(std::string("channel ") + kChannelNames[c] +
-                             " not identified: " + e.what() +
-                             "; a guidance designed on this model uses its nominal gains there");
+      out.warnings.push_back(not_identified_warning(c, e.what()));
       continue;
     }
     const ChannelData dd = channel_data(identification, c, options.disturbance_cutoff_hz);
@@ -280,7 +284,6 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
   // the validation part's tracking error is worse than predicting none at all.
   out.validation_prediction = predict(out, validation);
   const auto q = fit_quality(out.validation_prediction);
-  bool refused = false;
   for (int c = 0; c < 4; ++c) {
     ChannelFit& ch = out.channels[c];
     if (!ch.identified) continue;
@@ -289,12 +292,9 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
     if (reason.empty()) continue;
     ch = unidentified_channel(c, reason);
     out.disturbance.d_hat.col(c).setZero();
-    out.warnings.push_back(std::string("channel ") + kChannelNames[c] +
-                           " not identified: " + reason +
-                           "; a guidance designed on this model uses its nominal gains there");
-    refused = true;
+    out.validation_prediction.predicted.col(c).setConstant(kNaN);  // as predict() leaves it
+    out.warnings.push_back(not_identified_warning(c, reason));
   }
-  if (refused) out.validation_prediction = predict(out, validation);
   std::string failures;
   for (const ChannelFit& ch : out.channels) {
     if (ch.identified) {
