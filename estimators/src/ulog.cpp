@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <string_view>
 
@@ -348,6 +349,9 @@ class UlogParser {
     UlogFormat f;
     f.name = fname;
     f.text = text;
+    // A field is addressed by its name: of two with one name the second could not be found
+    // (found by fuzz_ulog). A set, since a 64 KB format holds thousands of fields.
+    std::set<std::string> names;  // copies: the fields vector moves its strings as it grows
     std::size_t begin = colon + 1;
     while (begin < text.size()) {
       auto end = text.find(';', begin);
@@ -356,13 +360,8 @@ class UlogParser {
       begin = end + 1;
       if (item.empty()) continue;
       f.fields.push_back(field(fname, item, at));
-      // A field is addressed by its name: of two with one name the second could not be found
-      // (found by fuzz_ulog).
-      for (std::size_t i = 0; i + 1 < f.fields.size(); ++i) {
-        if (f.fields[i].name == f.fields.back().name) {
-          fail(at, "format '" + fname + "': field '" + f.fields.back().name + "' appears twice");
-        }
-      }
+      if (!names.insert(f.fields.back().name).second)
+        fail(at, "format '" + fname + "': field '" + f.fields.back().name + "' appears twice");
     }
     data_->formats.emplace(fname, std::move(f));
   }
