@@ -47,14 +47,6 @@ std::map<fs::path, std::weak_ptr<FolderLock::Held>>& registry() {
   return held;
 }
 
-fs::path resolved(const fs::path& folder) {
-  std::error_code ec;
-  fs::path p = fs::weakly_canonical(fs::absolute(folder, ec), ec).lexically_normal();
-  if (ec) p = fs::absolute(folder).lexically_normal();
-  while (!p.has_filename() && p.has_relative_path()) p = p.parent_path();
-  return p;
-}
-
 std::string holder_of(int fd) {
   char text[256] = {};
   const ssize_t n = ::pread(fd, text, sizeof(text) - 1, 0);
@@ -65,8 +57,16 @@ std::string holder_of(int fd) {
 
 }  // namespace
 
+fs::path resolve_output_folder(const fs::path& folder, std::error_code& ec) {
+  fs::path p = fs::weakly_canonical(fs::absolute(folder, ec), ec).lexically_normal();
+  while (!p.has_filename() && p.has_relative_path()) p = p.parent_path();
+  return p;
+}
+
 FolderLock::FolderLock(const fs::path& folder, const std::string& command) {
-  const fs::path target = resolved(folder);
+  std::error_code resolving;
+  fs::path target = resolve_output_folder(folder, resolving);
+  if (resolving) target = fs::absolute(folder).lexically_normal();
   const std::lock_guard<std::mutex> guard(registry_mutex());
   auto& held = registry();
   if (auto it = held.find(target); it != held.end()) {
@@ -132,7 +132,5 @@ FolderLock::~FolderLock() {
   const std::lock_guard<std::mutex> guard(registry_mutex());
   held_.reset();
 }
-
-const fs::path& FolderLock::file() const { return held_->file; }
 
 }  // namespace wayguide::app

@@ -93,11 +93,8 @@ ResultFolder::ResultFolder(fs::path target, const ForeignEntryFinder& foreign, s
   std::error_code ec;
   // Symbolic links are followed: the staging folder goes beside the real folder, and the link
   // stays a link.
-  fs::path resolved = fs::weakly_canonical(fs::absolute(target_, ec), ec).lexically_normal();
+  resolved_ = resolve_output_folder(target_, ec);
   if (ec) throw std::runtime_error("cannot resolve the output folder " + quoted(target_));
-  while (!resolved.has_filename() && resolved.has_relative_path())
-    resolved = resolved.parent_path();
-  resolved_ = resolved;
   const fs::path parent = resolved_.parent_path();
   for (fs::path p = parent; !p.empty() && !fs::exists(p, ec) && p != p.parent_path();
        p = p.parent_path())

@@ -12,8 +12,14 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <system_error>
 
 namespace wayguide::app {
+
+/// `folder` as one path names it for every writer: absolute, symbolic links followed, no
+/// trailing separator. `ec` is set when it cannot be resolved.
+std::filesystem::path resolve_output_folder(const std::filesystem::path& folder,
+                                            std::error_code& ec);
 
 class FolderLock {
  public:
@@ -26,9 +32,6 @@ class FolderLock {
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
-
-  /// The lock file (empty when the folder could not be locked).
-  const std::filesystem::path& file() const;
 
   struct Held;  ///< one open lock file of this process
 
