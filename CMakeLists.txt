@@ -23,7 +23,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 if(WAYGUIDE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -g1: line tables, all that a sanitizer's symbolised stack trace needs; full debug information
+  # made the instrumented build about a quarter slower to compile.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -40,13 +42,12 @@ include(cmake/plugins.cmake)
 # ---- version and build provenance ------------------------------------------------------------
 set(WAYGUIDE_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
 configure_file(cmake/version.hpp.in ${WAYGUIDE_GENERATED}/include/wayguide/version.hpp @ONLY)
+# build_info.cpp (the commit, the build type, the compiler and the libraries' versions) is
+# written once every optional target has said which library it links (below, after them).
 set(WAYGUIDE_BUILD_INFO_CPP ${WAYGUIDE_GENERATED}/build_info.cpp)
-set(WAYGUIDE_BUILD_INFO_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
-  -DOUT=${WAYGUIDE_BUILD_INFO_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/write_build_info.cmake)
-execute_process(COMMAND ${WAYGUIDE_BUILD_INFO_COMMAND})
-# Re-read the commit at every build; the file changes (and one file recompiles) only when it does.
-add_custom_target(wayguide_build_info COMMAND ${WAYGUIDE_BUILD_INFO_COMMAND}
-  BYPRODUCTS ${WAYGUIDE_BUILD_INFO_CPP} VERBATIM)
+set_property(GLOBAL APPEND PROPERTY WAYGUIDE_DEPENDENCY_VERSIONS "Eigen=${Eigen3_VERSION}"
+  "yaml-cpp=${yaml-cpp_VERSION}" "nlohmann_json=${nlohmann_json_VERSION}" "fmt=${fmt_VERSION}"
+  "CLI11=${CLI11_VERSION}")
 
 # ---- Python bindings: decided first, because a Python extension needs every static library
 # compiled position-independent. Not with the sanitizers: an extension under ASan would need the
@@ -73,7 +74,6 @@ file(GLOB WAYGUIDE_CORE_SOURCES CONFIGURE_DEPENDS
   src/math/*.cpp src/vehicle/*.cpp src/control/*.cpp src/guidance/*.cpp src/sim/*.cpp)
 add_library(wayguide_core ${WAYGUIDE_CORE_SOURCES} ${WAYGUIDE_BUILD_INFO_CPP})
 add_library(wayguide::core ALIAS wayguide_core)
-add_dependencies(wayguide_core wayguide_build_info)
 target_include_directories(wayguide_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${WAYGUIDE_GENERATED}/include>
@@ -143,6 +143,24 @@ endif()
 if(WAYGUIDE_WITH_ESTIMATORS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimators/CMakeLists.txt)
   add_subdirectory(estimators)
 endif()
+
+# ---- build provenance (manifest.json): written now, and the commit re-read at every build; the
+# file changes (and one file recompiles) only when something in it does.
+get_property(WAYGUIDE_DEPENDENCY_VERSIONS GLOBAL PROPERTY WAYGUIDE_DEPENDENCY_VERSIONS)
+string(REPLACE ";" "," WAYGUIDE_DEPENDENCY_LIST "${WAYGUIDE_DEPENDENCY_VERSIONS}")
+set(WAYGUIDE_BUILD_FLAGS "${CMAKE_BUILD_TYPE}")
+if(WAYGUIDE_SANITIZE)
+  string(APPEND WAYGUIDE_BUILD_FLAGS "+sanitizers")
+endif()
+set(WAYGUIDE_BUILD_INFO_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+  -DOUT=${WAYGUIDE_BUILD_INFO_CPP} -DBUILD_TYPE=${WAYGUIDE_BUILD_FLAGS}
+  "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  "-DDEPENDENCIES=${WAYGUIDE_DEPENDENCY_LIST}"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/write_build_info.cmake)
+execute_process(COMMAND ${WAYGUIDE_BUILD_INFO_COMMAND})
+add_custom_target(wayguide_build_info COMMAND ${WAYGUIDE_BUILD_INFO_COMMAND}
+  BYPRODUCTS ${WAYGUIDE_BUILD_INFO_CPP} VERBATIM)
+add_dependencies(wayguide_core wayguide_build_info)
 
 # ---- the commands (src/cli) and the `wayguide` executable ------------------------------------
 # src/cli/*.cpp except main.cpp form wayguide_cli, which the end-to-end tests link too. The files

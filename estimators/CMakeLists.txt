@@ -2,6 +2,7 @@
 # The only target that links Ceres. It depends on the core (Eigen), config (atomic writes, number
 # formatting) and yaml-cpp (column mappings), never on scenario/, app/ or cli/.
 find_package(Ceres 2.0 REQUIRED)
+set_property(GLOBAL APPEND PROPERTY WAYGUIDE_DEPENDENCY_VERSIONS "Ceres=${Ceres_VERSION}")
 
 file(GLOB WAYGUIDE_ESTIMATORS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(wayguide_estimators ${WAYGUIDE_ESTIMATORS_SOURCES})

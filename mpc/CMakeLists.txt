@@ -1,6 +1,7 @@
 # wayguide_mpc: the MPC guidance, the only target that links Ipopt (docs/mpc.md).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+set_property(GLOBAL APPEND PROPERTY WAYGUIDE_DEPENDENCY_VERSIONS "Ipopt=${IPOPT_VERSION}")
 
 file(GLOB WAYGUIDE_MPC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(wayguide_mpc ${WAYGUIDE_MPC_SOURCES})

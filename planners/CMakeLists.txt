@@ -8,6 +8,8 @@
 # The only targets that link OMPL; nothing in the core, config, scenario or app depends on them.
 find_package(ompl REQUIRED CONFIG)
 find_package(Boost REQUIRED)
+set_property(GLOBAL APPEND PROPERTY WAYGUIDE_DEPENDENCY_VERSIONS "OMPL=${OMPL_VERSION}"
+  "Boost=${Boost_VERSION}")
 
 add_library(wayguide_planners_algorithms
   src/clearance.cpp src/connector.cpp src/ordering.cpp src/plan.cpp)

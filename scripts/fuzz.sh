@@ -13,6 +13,7 @@
 # undocumented exception; the input that caused it is left in build-fuzz/findings/<target>/ and
 # the log in build-fuzz/logs/<target>.log.
 # Environment: WAYGUIDE_FUZZ_BUILD_DIR (default build-fuzz), WAYGUIDE_FUZZ_JOBS (build jobs, 1),
+# WAYGUIDE_FUZZ_PARALLEL (targets run at once, default 1),
 # WAYGUIDE_FUZZ_TARGETS (space-separated subset, default all), WAYGUIDE_FUZZ_RUNS (executions per
 # target in --ci, default 50000), WAYGUIDE_FUZZ_SEED (seed in --ci, default 1),
 # WAYGUIDE_FUZZ_RSS_MB (default 1024), WAYGUIDE_FUZZ_MALLOC_MB (default 64),
@@ -29,6 +30,8 @@ case "${1:-}" in
 esac
 build="${WAYGUIDE_FUZZ_BUILD_DIR:-build-fuzz}"
 jobs="${WAYGUIDE_FUZZ_JOBS:-1}"
+parallel="${WAYGUIDE_FUZZ_PARALLEL:-1}"
+[[ "$parallel" =~ ^[1-9][0-9]*$ ]] || { echo "fuzz.sh: WAYGUIDE_FUZZ_PARALLEL must be a positive whole number, not '$parallel'" >&2; exit 2; }
 runs="${WAYGUIDE_FUZZ_RUNS:-50000}"
 seed="${WAYGUIDE_FUZZ_SEED:-1}"
 limits=(-rss_limit_mb="${WAYGUIDE_FUZZ_RSS_MB:-1024}" -malloc_limit_mb="${WAYGUIDE_FUZZ_MALLOC_MB:-64}"
@@ -63,8 +66,10 @@ seed_dirs() {
 targets="${WAYGUIDE_FUZZ_TARGETS:-$(cat "$build/tests/fuzz/targets.txt")}"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-failed=()
-for t in $targets; do
+# One target: replay and fixed-seed run (--ci) or a timed campaign. Its outcome goes to
+# $build/logs/<target>.status ("ok" or "failed"), so that targets can run side by side.
+fuzz_one() {
+  local t="$1" reader seeds findings log dict common ok files work
   reader="${t#fuzz_}"
   mapfile -t seeds < <(seed_dirs "$reader")
   findings="$build/findings/$t"
@@ -98,11 +103,32 @@ for t in $targets; do
   if $ok; then
     grep -E '^(stat::number_of_executed_units|stat::new_units_added|stat::peak_rss_mb)' "$log" |
       tail -n 3 | tr '\n' ' ' | sed "s/^/fuzz.sh: $t ok: /"; echo
+    echo ok >"$build/logs/$t.status"
   else
     echo "fuzz.sh: $t FAILED; log $log, input(s) in $findings/" >&2
     tail -n 40 "$log" >&2
-    failed+=("$t")
+    echo failed >"$build/logs/$t.status"
   fi
+}
+
+# Up to $parallel targets at once: each is one process with its own seed, corpus folder and
+# log, so running them side by side changes no target's executions.
+mkdir -p "$build/logs"
+running=0
+for t in $targets; do
+  rm -f "$build/logs/$t.status"
+  if ((parallel > 1)); then
+    if ((running >= parallel)); then wait -n || true; running=$((running - 1)); fi
+    fuzz_one "$t" &
+    running=$((running + 1))
+  else
+    fuzz_one "$t"
+  fi
+done
+wait
+failed=()
+for t in $targets; do
+  [[ "$(cat "$build/logs/$t.status" 2>/dev/null)" == ok ]] || failed+=("$t")
 done
 if ((${#failed[@]})); then
   echo "fuzz.sh: findings in: ${failed[*]}" >&2

@@ -1,9 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Every test program: its own code compiled at -O1 in the optimised builds, and the headers that
+# nearly all its files include precompiled once. The tests' time is spent in the libraries, which
+# keep the build's optimisation; the tests' files (GoogleTest macros over many cases) were half
+# of the build at -O3 and took 1.5–2x longer to compile than at -O1.
+function(wayguide_test_program target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
+  target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <Eigen/Dense> <yaml-cpp/yaml.h>
+    <cmath> <filesystem> <fstream> <sstream> <string> <vector>)
+endfunction()
+
 # The core's tests and those of the config, scenario and app layers: one folder per library.
 file(GLOB WAYGUIDE_CORE_TESTS CONFIGURE_DEPENDS core/*.cpp config/*.cpp scenario/*.cpp app/*.cpp)
 add_executable(wayguide_tests ${WAYGUIDE_CORE_TESTS})
+wayguide_test_program(wayguide_tests)
 target_link_libraries(wayguide_tests PRIVATE wayguide_cli GTest::gtest_main)
 target_include_directories(wayguide_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wayguide_tests PRIVATE

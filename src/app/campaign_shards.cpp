@@ -3,12 +3,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -19,6 +23,7 @@
 #include "wayguide/config/atomic_file.hpp"
 #include "wayguide/config/csv.hpp"
 #include "wayguide/config/hash.hpp"
+#include "worker_progress.hpp"
 
 namespace wayguide::app {
 
@@ -49,6 +54,49 @@ std::vector<std::string> lines_of(const std::string& text) {
   std::string line;
   while (std::getline(in, line)) out.push_back(line);
   return out;
+}
+
+// Until every worker has exited: the campaign's progress, read from the workers' journals, as
+// run_campaign reports its own (the same intervals), not reported when nothing has changed.
+// `progress` was polled before the workers started: what it counted then is kept from an
+// earlier attempt (--resume) and is left out of the time estimate.
+void report_worker_progress(WorkerProgress& progress, const std::atomic<bool>* exited,
+                            std::size_t n, std::size_t total, const CampaignOptions& options,
+                            std::chrono::steady_clock::time_point start) {
+  const auto all_exited = [&] {
+    return std::all_of(exited, exited + n, [](const std::atomic<bool>& e) { return e.load(); });
+  };
+  if (options.progress == CampaignOptions::Progress::Never || !options.on_progress) {
+    while (!all_exited()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    return;
+  }
+  const auto interval = options.progress_in_place ? std::chrono::milliseconds(200)
+                        : options.progress == CampaignOptions::Progress::Always
+                            ? std::chrono::milliseconds(1000)
+                            : std::chrono::milliseconds(10000);
+  const std::size_t kept = progress.done();
+  bool first = true;
+  std::size_t last_done = kept;
+  auto next_report = std::chrono::steady_clock::now() + interval;
+  while (!all_exited()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (std::chrono::steady_clock::now() < next_report) continue;
+    next_report += interval;
+    std::vector<bool> ended(n);
+    for (std::size_t k = 0; k < n; ++k) ended[k] = exited[k].load();
+    progress.poll(ended);
+    const std::size_t done = progress.done();
+    if (!first && done == last_done) continue;
+    first = false;
+    last_done = done;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::size_t flown = done - std::min(done, kept);
+    const double left = flown > 0 ? elapsed / static_cast<double>(flown) *
+                                        static_cast<double>(total - std::min(total, done))
+                                  : 0.0;
+    options.on_progress({std::min(done, total), total, progress.failed(), elapsed, left, false});
+  }
 }
 
 std::string run_label(const Campaign& c, const CampaignRun& r) {
@@ -191,12 +239,11 @@ CampaignSummary run_campaign_shard(const Campaign& campaign, const ShardSpec& sh
   return s;
 }
 
-MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::path& out) {
-  if (dirs.empty()) throw std::runtime_error("merge: no shard folders given");
-  std::vector<ShardFolder> shards;
-  shards.reserve(dirs.size());
-  for (const fs::path& d : dirs) shards.push_back(read_shard_folder(d));
+namespace {
 
+// The shards by their index, after checking that they are shards of one campaign, split one
+// way, none given twice.
+std::map<std::size_t, const ShardFolder*> shards_by_index(const std::vector<ShardFolder>& shards) {
   const ShardFolder& first = shards.front();
   std::map<std::size_t, const ShardFolder*> by_index;
   for (const ShardFolder& s : shards) {
@@ -218,6 +265,73 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
                                            it->second->dir.string(), s.dir.string()));
     by_index[s.spec.index] = &s;
   }
+  return by_index;
+}
+
+// The merged folder's files, once every run is there: runs.csv and timing.csv (given), the
+// campaign file and the manifest of the first shard that has them (the manifest's run count,
+// laws and seeds made the whole campaign's: a shard's list only its own), and every trajectory.
+struct MergedCampaign {
+  std::string runs_csv;
+  std::string timing_csv;
+  std::size_t runs = 0;
+  std::vector<std::string> laws;  ///< in the order they first fly
+  std::set<std::uint64_t> seeds;
+};
+
+void write_merged_folder(const std::vector<ShardFolder>& shards, const MergedCampaign& merged,
+                         const fs::path& out) {
+  const FolderLock folder_lock(out, "wayguide campaign merge");
+  {
+    std::vector<fs::path> inputs;
+    inputs.reserve(shards.size());
+    for (const ShardFolder& s : shards) inputs.push_back(s.dir);
+    prepare_campaign_folder(out, false, inputs);
+  }
+  ensure_writable_directory(out);
+  write_file_atomically(out / "runs.csv", merged.runs_csv);
+  write_file_atomically(out / "runs.units.json", units_json(campaign_columns()));
+  write_file_atomically(out / "timing.csv", merged.timing_csv);
+  write_file_atomically(out / "timing.units.json", units_json({"run", "wall_time_s"}));
+  for (const ShardFolder& s : shards) {
+    // Its scenario paths were relative to the shard's folder: now to the merged one.
+    if (fs::exists(s.dir / "campaign.yaml") && !fs::exists(out / "campaign.yaml"))
+      write_file_atomically(
+          out / "campaign.yaml",
+          relocated_campaign_yaml(read_text(s.dir / "campaign.yaml"),
+                                  (s.dir / "campaign.yaml").string(), s.dir, out));
+    if (fs::exists(s.dir / "manifest.json") && !fs::exists(out / "manifest.json")) {
+      nlohmann::ordered_json manifest =
+          nlohmann::ordered_json::parse(read_text(s.dir / "manifest.json"));
+      manifest["command"] = "campaign merge";
+      manifest["command_line"] = process_command_line();
+      manifest["seeds"] = merged.seeds;
+      manifest["guidance"] = merged.laws;
+      manifest["runs"] = merged.runs;
+      std::vector<std::string> folders;
+      folders.reserve(shards.size());
+      for (const ShardFolder& f : shards) folders.push_back(f.dir.string());
+      manifest["shards"] = folders;
+      write_file_atomically(out / "manifest.json", manifest.dump(2) + "\n");
+    }
+    if (fs::is_directory(s.dir / "trajectories")) {
+      ensure_writable_directory(out / "trajectories");
+      for (const fs::directory_entry& e : fs::directory_iterator(s.dir / "trajectories"))
+        if (e.is_regular_file())
+          write_file_atomically(out / "trajectories" / e.path().filename(), read_text(e.path()));
+    }
+  }
+}
+
+}  // namespace
+
+MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::path& out) {
+  if (dirs.empty()) throw std::runtime_error("merge: no shard folders given");
+  std::vector<ShardFolder> shards;
+  shards.reserve(dirs.size());
+  for (const fs::path& d : dirs) shards.push_back(read_shard_folder(d));
+  const ShardFolder& first = shards.front();
+  const std::map<std::size_t, const ShardFolder*> by_index = shards_by_index(shards);
 
   const std::size_t total = first.total;
   const std::size_t count = first.spec.count;
@@ -300,56 +414,28 @@ MergeSummary merge_campaign_shards(const std::vector<fs::path>& dirs, const fs::
     throw std::runtime_error(msg);
   }
 
-  std::string runs_csv = header + "\n";
-  std::string timing_csv = "run,wall_time_s\n";
+  MergedCampaign merged;
+  merged.runs = total;
+  merged.runs_csv = header + "\n";
+  merged.timing_csv = "run,wall_time_s\n";
   for (std::size_t i = 0; i < total; ++i) {
-    runs_csv += *rows[i] + "\n";
-    timing_csv += std::to_string(i) + "," + wall[i] + "\n";
+    merged.runs_csv += *rows[i] + "\n";
+    merged.timing_csv += std::to_string(i) + "," + wall[i] + "\n";
   }
   // A run failed unless its status column says it completed.
   const std::size_t status_column = campaign_column("status");
+  const std::size_t law_column = campaign_column("guidance");
+  const std::size_t seed_column = campaign_column("seed");
   for (std::size_t i = 0; i < total; ++i) {
     const std::vector<std::string> fields = config::split_csv_line(*rows[i]);
     if (fields.size() <= status_column || fields[status_column] != "completed") ++summary.failed;
+    if (law_column < fields.size() &&
+        std::find(merged.laws.begin(), merged.laws.end(), fields[law_column]) == merged.laws.end())
+      merged.laws.push_back(fields[law_column]);
+    if (seed_column < fields.size() && config::is_digits(fields[seed_column]))
+      merged.seeds.insert(std::strtoull(fields[seed_column].c_str(), nullptr, 10));
   }
-
-  const FolderLock folder_lock(out, "wayguide campaign merge");
-  {
-    std::vector<fs::path> inputs;
-    inputs.reserve(shards.size());
-    for (const ShardFolder& s : shards) inputs.push_back(s.dir);
-    prepare_campaign_folder(out, false, inputs);
-  }
-  ensure_writable_directory(out);
-  write_file_atomically(out / "runs.csv", runs_csv);
-  write_file_atomically(out / "runs.units.json", units_json(campaign_columns()));
-  write_file_atomically(out / "timing.csv", timing_csv);
-  write_file_atomically(out / "timing.units.json", units_json({"run", "wall_time_s"}));
-  for (const ShardFolder& s : shards) {
-    // Its scenario paths were relative to the shard's folder: now to the merged one.
-    if (fs::exists(s.dir / "campaign.yaml") && !fs::exists(out / "campaign.yaml"))
-      write_file_atomically(
-          out / "campaign.yaml",
-          relocated_campaign_yaml(read_text(s.dir / "campaign.yaml"),
-                                  (s.dir / "campaign.yaml").string(), s.dir, out));
-    if (fs::exists(s.dir / "manifest.json") && !fs::exists(out / "manifest.json")) {
-      nlohmann::ordered_json manifest =
-          nlohmann::ordered_json::parse(read_text(s.dir / "manifest.json"));
-      manifest["command"] = "campaign merge";
-      manifest["command_line"] = process_command_line();
-      std::vector<std::string> folders;
-      folders.reserve(shards.size());
-      for (const ShardFolder& f : shards) folders.push_back(f.dir.string());
-      manifest["shards"] = folders;
-      write_file_atomically(out / "manifest.json", manifest.dump(2) + "\n");
-    }
-    if (fs::is_directory(s.dir / "trajectories")) {
-      ensure_writable_directory(out / "trajectories");
-      for (const fs::directory_entry& e : fs::directory_iterator(s.dir / "trajectories"))
-        if (e.is_regular_file())
-          write_file_atomically(out / "trajectories" / e.path().filename(), read_text(e.path()));
-    }
-  }
+  write_merged_folder(shards, merged, out);
   return summary;
 }
 
@@ -386,9 +472,14 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, unsigned pro
     jobs.push_back(std::move(job));
   }
 
-  // One thread per child, each only waiting for it.
+  // One thread per child, each only waiting for it; this thread reports the workers' progress
+  // from their journals meanwhile.
   std::vector<int> status(n, 0);
   std::vector<std::string> errors(n);
+  std::unique_ptr<std::atomic<bool>[]> exited(new std::atomic<bool>[n]);
+  for (std::size_t k = 0; k < n; ++k) exited[k] = false;
+  WorkerProgress progress(dirs);
+  progress.poll(std::vector<bool>(n, false));
   {
     std::vector<std::thread> waiters;
     for (std::size_t k = 0; k < n; ++k)
@@ -402,7 +493,9 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, unsigned pro
           errors[k] = e.what();
           status[k] = -1;
         }
+        exited[k] = true;
       });
+    report_worker_progress(progress, exited.get(), n, campaign.runs.size(), options, start);
     for (std::thread& t : waiters) t.join();
   }
   for (std::size_t k = 0; k < n; ++k) {
@@ -426,6 +519,8 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, unsigned pro
   s.reused = m.reused;
   s.failed = m.failed;
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.progress != CampaignOptions::Progress::Never && options.on_progress)
+    options.on_progress({s.total, s.total, s.failed, s.wall_time_s, 0.0, true});
   return s;
 }
 

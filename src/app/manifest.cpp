@@ -1,5 +1,10 @@
 #include "wayguide/app/manifest.hpp"
 
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <ctime>
 #include <fstream>
 #include <iterator>
 
@@ -24,10 +29,45 @@ std::vector<std::string> process_command_line() {
   return args;
 }
 
+nlohmann::ordered_json build_provenance() {
+  nlohmann::ordered_json b;
+  b["commit"] = build_commit_full();
+  b["dirty"] = build_tree_dirty();
+  b["type"] = build_type();
+  b["compiler"] = build_compiler();
+  nlohmann::ordered_json libraries = nlohmann::ordered_json::object();
+  for (const auto& [name, version] : build_dependencies()) libraries[name] = version;
+  b["libraries"] = libraries;
+  return b;
+}
+
+namespace {
+
+// Now, in UTC, to the second: "2026-12-25T07:59:03Z".
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  ::gmtime_r(&now, &tm);
+  std::array<char, 32> text{};
+  std::strftime(text.data(), text.size(), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text.data();
+}
+
+std::string host_name() {
+  std::array<char, 256> name{};
+  if (::gethostname(name.data(), name.size() - 1) != 0) return "unknown";
+  return name.data();
+}
+
+}  // namespace
+
 std::string manifest_json(const Manifest& manifest) {
   nlohmann::ordered_json j;
   j["wayguide"] = version_string();
   j["commit"] = build_commit();
+  j["created"] = utc_now();
+  j["host"] = host_name();
+  j["build"] = build_provenance();
   j["command"] = manifest.command;
   j["command_line"] = process_command_line();
   j["seeds"] = manifest.seeds;

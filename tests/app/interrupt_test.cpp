@@ -49,9 +49,11 @@ using wayguide::testing::wait_until;
 // Every file under `root` (hidden ones too), relative to it, with its bytes: two snapshots are
 // equal when the folders hold the same files with the same contents.
 // manifest.json records the command line, and so the folder it was given: that one argument
-// becomes "DIR", so that two runs of one input into two folders compare equal.
+// becomes "DIR", and the time it was written is left out, so that two runs of one input into two
+// folders compare equal.
 std::string without_the_out_folder(const std::string& manifest) {
   nlohmann::json j = nlohmann::json::parse(manifest);
+  j.erase("created");
   nlohmann::json& args = j.at("command_line");
   for (std::size_t i = 0; i + 1 < args.size(); ++i)
     if (args[i] == "--out" || args[i] == "-o") args[i + 1] = "DIR";

@@ -1,7 +1,9 @@
 // Campaigns past one process: shards merged back into one run, the merge's checks, a shard's
 // resume, and worker processes against threads.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -116,6 +118,13 @@ TEST(CampaignShards, TwoShardsMergedGiveTheBytesOfOneRun) {
     EXPECT_EQ(read(dir / "merged" / "trajectories" / t), read(dir / "one" / "trajectories" / t))
         << t;
   EXPECT_EQ(read(dir / "merged" / "campaign.yaml"), read(dir / "one" / "campaign.yaml"));
+  // The manifest describes the whole campaign, not the first shard's share of it.
+  const auto one = nlohmann::json::parse(read(dir / "one" / "manifest.json"));
+  const auto merged = nlohmann::json::parse(read(dir / "merged" / "manifest.json"));
+  const auto share = nlohmann::json::parse(read(dir / "s1" / "manifest.json"));
+  EXPECT_NE(share.at("runs"), one.at("runs"));
+  for (const char* key : {"runs", "guidance", "seeds", "scenarios", "campaign"})
+    EXPECT_EQ(merged.at(key), one.at(key)) << key;
   std::istringstream timing(read(dir / "merged" / "timing.csv"));
   std::string line;
   std::size_t lines = 0;

@@ -3,6 +3,7 @@
 find_package(GTest REQUIRED)
 file(GLOB WAYGUIDE_ESTIMATORS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(wayguide_estimators_tests ${WAYGUIDE_ESTIMATORS_TEST_SOURCES})
+wayguide_test_program(wayguide_estimators_tests)
 target_link_libraries(wayguide_estimators_tests PRIVATE wayguide_estimators GTest::gtest_main)
 # The unit tests of the fits' internals (channel_fit.hpp) reach into estimators/src.
 target_include_directories(wayguide_estimators_tests PRIVATE ${PROJECT_SOURCE_DIR}/estimators/src)

@@ -132,3 +132,26 @@ def test_an_output_folder_named_like_an_option_gets_its_figures(tmp_path):
     assert r.returncode in (0, 1), r.stderr
     assert "figures were not drawn" not in r.stderr, r.stderr
     assert any((tmp_path / "-h" / "figures").glob("*.png")), r.stderr
+
+
+def test_a_campaign_in_worker_processes_reports_its_progress(tmp_path):
+    """The comparison campaign holds the MPC, so -j 2 flies it in two worker processes, which
+    report nothing themselves: the parent counts their journals and prints the same lines as a
+    campaign on threads, the failed runs among them, and a last line once merged."""
+    out = tmp_path / "c"
+    r = subprocess.run([str(BINARY), "campaign", SOURCE / "experiments/comparison/campaign.yaml",
+                        "--quick", "--no-plots", "-j", "2", "--progress", "always", "-o", out],
+                       capture_output=True, text=True, check=False)
+    assert r.returncode in (0, 1), r.stderr  # 1: some runs did not complete
+    assert "2 worker processes" in r.stderr, r.stderr
+    lines = [tuple(map(int, m)) for m in
+             re.findall(r"campaign 'comparison': (\d+)/(\d+) runs, (\d+) failed", r.stderr)]
+    rows = (out / "runs.csv").read_text().splitlines()[1:]
+    total = len(rows)
+    assert any(done < total for done, _, _ in lines), r.stderr  # while the workers fly
+    assert all(t == total for _, t, _ in lines)
+    assert [d for d, _, _ in lines] == sorted(d for d, _, _ in lines)  # never goes back
+    header = (out / "runs.csv").read_text().splitlines()[0].split(",")
+    status = header.index("status")
+    not_completed = sum(1 for row in rows if row.split(",")[status] != "completed")
+    assert lines[-1] == (total, total, not_completed), r.stderr

@@ -153,6 +153,17 @@ def test_every_result_folder_has_its_manifest(folders):
     for command, folder in folders.items():
         manifest = json.loads((folder / "manifest.json").read_text())
         assert manifest["wayguide"] and manifest["commit"], command
+        # Which build made it: the full commit, the compiler and the libraries' versions.
+        build = manifest["build"]
+        assert re.fullmatch(r"[0-9a-f]{40}|unknown", build["commit"]), build
+        assert isinstance(build["dirty"], bool) and build["type"] and build["compiler"], build
+        assert re.fullmatch(r"\d+\.\d+\.\d+", build["libraries"]["Eigen"]), build
+        if command == "plan":
+            assert re.fullmatch(r"\d+\.\d+\.\d+", build["libraries"]["OMPL"]), build
+        if "mpc" in manifest["guidance"]:
+            assert re.fullmatch(r"\d+\.\d+\.\d+", build["libraries"]["Ipopt"]), build
+        assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", manifest["created"])
+        assert manifest["host"], command
         assert manifest["command_line"][0].endswith("wayguide"), manifest["command_line"]
         if command in ("run", "measured", "plan"):
             assert len(manifest["scenarios"]) == 1 and manifest["seeds"] == [1]

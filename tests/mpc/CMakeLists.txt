@@ -6,6 +6,7 @@ add_executable(wayguide_mpc_tests
   register_test.cpp
   guidance_test.cpp
   field_tables_test.cpp)
+wayguide_test_program(wayguide_mpc_tests)
 # mpc/src for the private Ipopt adapter (its header does not include Ipopt), used by the
 # derivative-checker test.
 target_include_directories(wayguide_mpc_tests PRIVATE ${PROJECT_SOURCE_DIR}/mpc/src)

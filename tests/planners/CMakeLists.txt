@@ -7,12 +7,14 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(wayguide_planner_algorithm_tests clearance_test.cpp ordering_test.cpp plan_test.cpp)
+wayguide_test_program(wayguide_planner_algorithm_tests)
 target_link_libraries(wayguide_planner_algorithm_tests PRIVATE wayguide_planners_algorithms
   GTest::gtest_main)
 gtest_discover_tests(wayguide_planner_algorithm_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(wayguide_planner_tests forest_test.cpp limits_test.cpp mission_roundtrip_test.cpp
   planning_keys_test.cpp field_tables_test.cpp)
+wayguide_test_program(wayguide_planner_tests)
 target_link_libraries(wayguide_planner_tests PRIVATE wayguide_planners wayguide_cli GTest::gtest_main)
 # tests/ for docs_block.hpp, which checks the generated key table of docs/planning.md.
 target_include_directories(wayguide_planner_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -64,7 +64,7 @@ MergeSummary merge_campaign_shards(const std::vector<std::filesystem::path>& dir
                                    const std::filesystem::path& out);
 
 /// One worker process's share of a campaign: shard `index`/`count` of `campaign_file`, flown on
-/// one thread without progress into `out_dir`; `resume` keeps the rows already there.
+/// one thread without progress of its own into `out_dir`; `resume` keeps the rows already there.
 struct WorkerJob {
   std::string campaign_file;
   std::size_t index = 1;
@@ -84,7 +84,9 @@ using WorkerLauncher = std::function<int(const WorkerJob& job, const config::Spa
 /// log.txt there), then merges them into options.out_dir and removes DIR/.workers.
 /// options.resume resumes the workers' folders, seeded with DIR's runs.csv, timing.csv and
 /// journal.csv of an earlier attempt. Results are byte-identical to run_campaign's for any number
-/// of processes. Throws std::runtime_error naming a worker that fails, with the end of its log.
+/// of processes. options.on_progress is called as run_campaign calls it, with the finished runs
+/// counted from the workers' journals (each worker itself reports nothing), and once more at the
+/// end. Throws std::runtime_error naming a worker that fails, with the end of its log.
 CampaignSummary run_campaign_in_processes(const Campaign& campaign, unsigned processes,
                                           const CampaignOptions& options,
                                           const WorkerLauncher& launch);

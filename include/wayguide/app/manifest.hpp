@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// manifest.json, the provenance of a result folder (`run`, `campaign`, `identify`, `plan`):
-/// wayguide's version and commit, the command line, the scenarios as flown (YAML text, after
-/// every override) and the seeds. docs/files.md describes it.
+/// wayguide's version and commit, when and where it was written, how the build was made (its
+/// compiler and libraries), the command line, the scenarios as flown (YAML text, after every
+/// override) and the seeds. docs/files.md describes it.
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -31,8 +32,13 @@ struct Manifest {
 /// it cannot be read).
 std::vector<std::string> process_command_line();
 
-/// manifest.json's text: {"wayguide": version, "commit": build commit, "command", "command_line",
-/// "seeds", "guidance", "scenarios": [{name, file, setting, yaml}], then `extra`'s fields}.
+/// How this build was made: {"commit": the full hash, "dirty": tracked files differed from it,
+/// "type": the build type, "compiler", "libraries": {name: version}} (wayguide/version.hpp).
+nlohmann::ordered_json build_provenance();
+
+/// manifest.json's text: {"wayguide": version, "commit": build commit (git describe), "created":
+/// UTC date and time, "host", "build": build_provenance(), "command", "command_line", "seeds",
+/// "guidance", "scenarios": [{name, file, setting, yaml}], then `extra`'s fields}.
 std::string manifest_json(const Manifest& manifest);
 
 }  // namespace wayguide::app
