@@ -124,7 +124,8 @@ ResultFolder::ResultFolder(fs::path target, const ForeignEntryFinder& foreign, s
   existed_ = fs::exists(resolved_);
 
   cleanup_ = std::make_unique<InterruptCleanup>([this] {
-    if (committed_) return std::string();
+    // Interrupted after the rename, before the process ended: the folder is whole and new.
+    if (committed_) return quoted(target_) + " holds the complete results of this " + command_;
     if (in_place_) return quoted(target_) + " is incomplete (marked by " + kIncompleteMarker + ")";
     std::error_code rm;
     fs::remove_all(dir_, rm);

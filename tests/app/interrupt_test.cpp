@@ -454,6 +454,11 @@ TEST(RunSignals, SigintAndSigtermEndTheRunCleanlyWith130And143) {
     }
     ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal, not by its handler: " << err;
     EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    if (err.find("complete results") != std::string::npos) {
+      // The signal came after the folder was renamed into place: whole and new, and said so.
+      EXPECT_EQ(snapshot(out), new_run) << err;
+      continue;
+    }
     EXPECT_NE(err.find(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"),
               std::string::npos)
         << err;
