@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "wayguide/config/atomic_file.hpp"
 #include "wayguide/config/number_format.hpp"
 
@@ -24,13 +26,12 @@ std::string num(double v) { return std::isfinite(v) ? config::format_number(v) :
 /// A CSV cell: empty where the value is unknown (an unidentified channel's prediction).
 std::string cell(double v) { return std::isfinite(v) ? num(v) : ""; }
 
+// Free text (a path, a reason, a warning) as one YAML scalar, quoted by yaml-cpp's emitter, so
+// that it reads back as it was: quotes, backslashes, line breaks and control characters included.
 std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << s;
+  return e.c_str();
 }
 
 // CSV columns follow io's scheme (docs/files.md): snake_case names, the fourth channel `psi`, and

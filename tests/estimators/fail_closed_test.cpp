@@ -3,6 +3,7 @@
 // key given twice in a column mapping is an error; a log larger than the limit is refused before
 // it is read.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <unistd.h>
 
@@ -217,6 +218,34 @@ TEST(IdentifyFailClosed, RenderingRefusesANonFiniteNumberNamingTheChannel) {
   fit.has_standard_errors = false;
   const std::string yaml = model_yaml(fit, {"log.csv", "csv", ""});
   EXPECT_EQ(yaml.find("_std"), std::string::npos) << yaml;
+}
+
+// Free text in model.yaml reads back as it was written (quoted by yaml-cpp's emitter): a reason
+// with a line break, quotes, a backslash, a tab and a '#', a log path with a colon and a space,
+// a warning that starts like a list item.
+TEST(IdentifyFailClosed, ModelYamlFreeTextReadsBackAsItWas) {
+  Identification fit;
+  for (auto& ch : fit.channels) {
+    ch.identified = true;
+    ch.estimated[kStiffness] = ch.estimated[kDamping] = true;
+    ch.value[kStiffness] = 3.0;
+    ch.value[kDamping] = 4.5;
+    ch.validation.nrmse_position = ch.validation.nrmse_tracking_error = 0.1;
+  }
+  fit.disturbance.rho = 0.5;
+  fit.disturbance.rho_quantile = 0.4;
+  fit.step = 0.01;
+  fit.has_standard_errors = false;
+  const std::string reason = "no stiffness:\n  the \"x\" channel\\ held\tstill # at rest";
+  const std::string log = "C:\\flights/a b: 1.csv";
+  const std::string warning = "- looks like a list item: [1, 2]";
+  fit.channels[2].identified = false;
+  fit.channels[2].reason = reason;
+  fit.warnings = {warning};
+  const YAML::Node read = YAML::Load(model_yaml(fit, {log, "csv", ""}));
+  EXPECT_EQ(read["channels"]["z"]["reason"].as<std::string>(), reason);
+  EXPECT_EQ(read["source"].as<std::string>(), log);
+  EXPECT_EQ(read["warnings"][0].as<std::string>(), warning);
 }
 
 TEST(ColumnMappingFailClosed, ADuplicateKeyIsAnErrorWithBothLines) {
