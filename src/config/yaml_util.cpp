@@ -3,6 +3,7 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -159,12 +160,25 @@ YAML::Node parse_yaml_text(const std::string& text, const std::string& file) {
   return root;
 }
 
-YAML::Node load_yaml_file(const std::string& file) {
+std::string read_input_file(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(file + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_yaml_text(text.str(), file);
+  std::string text;
+  std::array<char, 1 << 16> chunk{};
+  while (in.read(chunk.data(), chunk.size()) || in.gcount() > 0) {
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (text.size() + got > kMaxInputFileBytes)
+      throw ConfigError(file + ": larger than " + std::to_string(kMaxInputFileBytes >> 20) +
+                        " MiB, more than any scenario, campaign, model or mission file holds "
+                        "(a device, or the wrong file?); not read further");
+    text.append(chunk.data(), got);
+  }
+  if (in.bad()) throw ConfigError(file + ": cannot read the file");
+  return text;
+}
+
+YAML::Node load_yaml_file(const std::string& file) {
+  return parse_yaml_text(read_input_file(file), file);
 }
 
 double parse_number(const YAML::Node& value, const std::string& where) {

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mission_items.hpp"
+#include "wayguide/config/yaml_util.hpp"
 
 namespace wayguide::scenario {
 
@@ -385,11 +386,12 @@ GroundStationMission parse_qgc_wpl(const std::string& text, const std::string& f
 
 GroundStationMission read_mission_file(const std::string& file, double max_distance_m,
                                        std::size_t max_waypoints, MissionReading reading) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw MissionFileError(file + ": cannot open the mission file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  std::string text;
+  try {
+    text = config::read_input_file(file);
+  } catch (const config::ConfigError& e) {
+    throw MissionFileError(e.what());
+  }
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw MissionFileError(file + ": the mission file is empty");
   if (text.compare(first, 7, "QGC WPL") == 0)

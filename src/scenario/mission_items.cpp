@@ -120,7 +120,12 @@ Vector3 local_position(const GeodeticPoint& home, double latitude, double longit
 
 void check_distance(const GroundStationMission& mission, const RawItem& item,
                     const Vector3& position, double max_distance_m) {
-  if (const double distance = position.norm(); !(distance <= max_distance_m)) {
+  // East and north at home wrap: a point beyond a quarter of the Earth comes back towards home
+  // (the antipode has none at all). The straight chord between the two points through the Earth
+  // cannot, and no great-circle distance is shorter than it.
+  const GeodeticPoint at_home_height{item.latitude(), item.longitude(), mission.home.altitude_m};
+  const double chord = (to_ecef(at_home_height) - to_ecef(mission.home)).norm();
+  if (const double distance = std::max(position.norm(), chord); !(distance <= max_distance_m)) {
     std::ostringstream msg;
     msg.precision(10);
     msg << item.where << ": latitude " << item.latitude() << ", longitude " << item.longitude()

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <regex>
 #include <string>
+#include <utility>
 
 #include "wayguide/planners/plan.hpp"
 #include "wayguide/planners/scenario_planning.hpp"
@@ -66,6 +67,31 @@ TEST(MissionLimits, ArduPilotsZeroZeroPlaceholderIsAnErrorNamingTheItem) {
   expect_match(what, R"(^far\.plan: mission\.items\[1\]: latitude 0, longitude 0 lies \d+ m )"
                      R"(from home, more than the limit of 50000 m \(limits\.max_place_distance)");
   expect_match(what, "ArduPilot's placeholder");
+}
+
+// East and north at home wrap past a quarter of the Earth: the antipode of home had neither, and
+// passed the distance limit as if it were home. The chord through the Earth cannot wrap.
+TEST(MissionLimits, TheAntipodeOfHomeAndTheFarSideOfTheEarthAreRefused) {
+  for (const auto& [lat, lon] :
+       {std::pair{-47.397742, -171.454406}, std::pair{-47.0, -170.0}, std::pair{0.0, -90.0}}) {
+    const std::string what =
+        error_of([&] { (void)parse_qgc_plan(plan_with(lat, lon), "antipode.plan"); });
+    expect_match(what, R"(^antipode\.plan: mission\.items\[1\]: latitude -?[0-9.]+, longitude )"
+                       R"(-?[0-9.]+ lies \d+ m from home, more than the limit of 50000 m)");
+  }
+  // At the poles: home 1.1 km from the north pole, a waypoint across it (2.2 km away) flies;
+  // one near the south pole is refused.
+  const auto wpl = [](const std::string& waypoint) {
+    return "QGC WPL 110\n0\t1\t0\t16\t0\t0\t0\t0\t89.99\t0\t10\t1\n1\t0\t3\t16\t0\t0\t0\t0\t" +
+           waypoint + "\t10\t1\n";
+  };
+  const scenario::GroundStationMission across = parse_qgc_wpl(wpl("89.99\t180"), "pole.waypoints");
+  ASSERT_EQ(across.places.size(), 1u);
+  // 0.02° of latitude near the pole: 111.69 km per degree on the WGS-84 ellipsoid.
+  EXPECT_NEAR(across.places[0].pose.position_g.head<2>().norm(), 2234.0, 2.0);
+  const std::string what =
+      error_of([&] { (void)parse_qgc_wpl(wpl("-89.99\t0"), "poles.waypoints"); });
+  expect_match(what, R"(^poles\.waypoints:3: latitude -89\.99, longitude 0 lies \d+ m from home)");
 }
 
 TEST(MissionLimits, AHomeAtZeroZeroIsNamedAsThePlaceholder) {

@@ -19,6 +19,7 @@
 #include "wayguide/config/subprocess.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/scenario/guidance_registry.hpp"
+#include "wayguide/scenario/mission_file.hpp"
 #include "wayguide/scenario/model_file.hpp"
 #include "wayguide/scenario/scenario.hpp"
 
@@ -282,6 +283,41 @@ TEST(CampaignLimits, ALongFlightInASettingIsCheckedAgainstTheScenarioLimit) {
       "scenarios: [scenario.yaml]\nmethods: [agsmc]\nsettings:\n"
       "  - name: long\n    set: {simulation.duration: 1e300}\n",
       R"(setting 'long' .*simulation\.duration: .*limits\.max_steps)");
+}
+
+// A device or an oversized file as a scenario, a model or a mission file: refused after 64 MiB
+// with the file named, not read until the memory or the patience runs out.
+TEST(InputFileLimits, ADeviceOrAFileLargerThan64MiBIsRefusedNamingIt) {
+  for (const char* device : {"/dev/zero", "/dev/urandom"}) {
+    if (!fs::exists(device)) continue;
+    const auto start = Clock::now();
+    for (const auto& load : {+[](const std::string& f) { (void)load_scenario(f); },
+                             +[](const std::string& f) { (void)load_model_file(f); },
+                             +[](const std::string& f) { (void)read_mission_file(f); }}) {
+      try {
+        load(device);
+        FAIL() << device << ": no error";
+      } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind(std::string(device) + ": larger than 64 MiB", 0), 0u)
+            << e.what();
+      }
+    }
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 30.0) << device;
+  }
+  // An ordinary file just past the bound: the same; one at the bound is read (and parsed).
+  const fs::path dir =
+      fs::temp_directory_path() / ("wayguide_input_limit_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "big.yaml", std::ios::binary)
+        << std::string(config::kMaxInputFileBytes + 1, ' ');
+    std::ofstream(dir / "edge.yaml", std::ios::binary)
+        << std::string(config::kMaxInputFileBytes, ' ');
+  }
+  EXPECT_THROW((void)config::read_input_file((dir / "big.yaml").string()), ConfigError);
+  EXPECT_EQ(config::read_input_file((dir / "edge.yaml").string()).size(),
+            config::kMaxInputFileBytes);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <initializer_list>
 #include <optional>
 #include <stdexcept>
@@ -68,7 +69,18 @@ class YamlMap {
   std::vector<std::string> used_;
 };
 
-/// Loads a YAML file; a syntax error or a duplicate key names the file and line.
+/// The most an input file (a scenario, campaign, model or mission file) may hold: 64 MiB, some
+/// twenty times a scenario of 10⁵ waypoints. Larger is refused before it is parsed, so that a
+/// device (/dev/zero, /dev/urandom) or a wrong file ends in an error, not a hang or an
+/// exhausted memory.
+inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;
+
+/// The bytes of `file` (a regular file, a pipe or a device), reading at most kMaxInputFileBytes.
+/// Throws ConfigError "FILE: cannot open the file" or "FILE: larger than 64 MiB ...".
+std::string read_input_file(const std::string& file);
+
+/// Loads a YAML file (read_input_file); a syntax error or a duplicate key names the file and
+/// line.
 YAML::Node load_yaml_file(const std::string& file);
 
 /// The length of the well-formed UTF-8 sequence that starts at `text[i]` (1 for ASCII; RFC 3629:
