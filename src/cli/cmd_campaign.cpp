@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -64,6 +65,33 @@ std::function<void(const app::CampaignProgress&)> progress_printer(const std::st
   };
 }
 
+// --dry-run's estimate on stderr: the total CPU time, the wall time on `workers` at once, and
+// each law's measured cost per simulated second (or why it could not be sampled).
+void print_estimate(const app::CampaignEstimate& e, std::size_t runs, std::size_t all_runs,
+                    unsigned workers) {
+  // A shard flies its share of the runs: the estimate scales with it.
+  const double share =
+      all_runs > 0 ? static_cast<double>(runs) / static_cast<double>(all_runs) : 0.0;
+  const double cpu = e.cpu_s * share;
+  const double wall = cpu / std::max(1.0, std::min<double>(workers, static_cast<double>(runs)));
+  const auto duration = [](double s) {
+    return s < 120.0    ? fmt::format("{:.0f} s", s)
+           : s < 7200.0 ? fmt::format("{:.0f} min", s / 60.0)
+                        : fmt::format("{:.1f} h", s / 3600.0);
+  };
+  std::cerr << fmt::format(
+      "estimate: {}{} of CPU, {}{} on {} at once (each law's first run flown "
+      "for 2 s of simulated time; CPU per simulated second:",
+      e.upper_bound ? "at most " : "about ", duration(cpu), e.upper_bound ? "at most " : "about ",
+      duration(wall), workers);
+  for (const app::CampaignEstimate::Law& law : e.laws) {
+    if (std::isfinite(law.cpu_per_simulated_s))
+      std::cerr << fmt::format(" {} {:.3g} ms", law.name, 1e3 * law.cpu_per_simulated_s);
+    else std::cerr << fmt::format(" {} not sampled: {}", law.name, config::printable(law.error));
+  }
+  std::cerr << ")\n";
+}
+
 int run(const CampaignArgs& args, const Plugins& plugins) {
   if (args.file.empty())
     throw CLI::RequiredError("file (a campaign YAML file, or the command `merge`)");
@@ -114,6 +142,9 @@ int run(const CampaignArgs& args, const Plugins& plugins) {
   if (args.dry_run) {
     for (const auto& c : campaign.combinations)
       std::cout << c.scenario << "\t" << c.setting << "\n";
+    if (!args.common.quiet)
+      print_estimate(app::estimate_campaign(campaign, registry), runs, campaign.runs.size(),
+                     options.threads);
     return 0;
   }
   app::CampaignSummary s;
@@ -186,7 +217,8 @@ void add_campaign_command(CLI::App& app, const Plugins& plugins) {
       "Keep the finished runs already in the output folder whose configuration is unchanged");
   cmd->add_flag("--no-trajectories", args->no_trajectories, "Do not write DIR/trajectories/");
   cmd->add_flag("--dry-run", args->dry_run,
-                "Check the file and list its combinations; fly nothing");
+                "Check the file, list its combinations and estimate its time from a 2 s sample "
+                "of each law; fly nothing else");
   auto margs = std::make_shared<MergeArgs>();
   CLI::App* merge_cmd = cmd->add_subcommand(
       "merge",

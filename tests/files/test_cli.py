@@ -155,3 +155,18 @@ def test_a_campaign_in_worker_processes_reports_its_progress(tmp_path):
     status = header.index("status")
     not_completed = sum(1 for row in rows if row.split(",")[status] != "completed")
     assert lines[-1] == (total, total, not_completed), r.stderr
+
+
+def test_a_dry_run_estimates_the_campaigns_time_from_a_sample_of_each_law():
+    """--dry-run flies nothing but a 2 s sample of each law's first run, and says what the whole
+    campaign would cost from it; the combinations are still listed on stdout, alone."""
+    r = subprocess.run([str(BINARY), "campaign", SOURCE / "experiments/paper/campaign.yaml",
+                        "--dry-run", "-j", "2"], capture_output=True, text=True, check=True)
+    assert r.stdout.splitlines() == ["paper\tpaper"], r.stdout
+    m = re.search(r"^estimate: about (\d+) s of CPU, about (\d+) s on 2 at once \(.*CPU per "
+                  r"simulated second: (.*)\)$", r.stderr, flags=re.M)
+    assert m, r.stderr
+    cpu, wall = int(m.group(1)), int(m.group(2))
+    assert cpu >= 1 and wall <= cpu, r.stderr
+    laws = re.findall(r"(\S+) [0-9.e+-]+ ms", m.group(3))
+    assert laws == ["agsmc", "unsupervised", "mpc", "mpc-do"], m.group(3)

@@ -205,4 +205,23 @@ struct CampaignSummary {
 CampaignSummary run_campaign(const Campaign& campaign, const scenario::GuidanceRegistry& registry,
                              const CampaignOptions& options);
 
+/// What a campaign would cost (`campaign --dry-run`), measured, not guessed: each law's first run
+/// flown for up to `sample_s` of simulated time (its thread's CPU time per simulated second),
+/// then every run's planned length (simulation.duration; for a run that ends after its last
+/// waypoint, its time_limit, so the total is then an upper bound) at its law's rate.
+struct CampaignEstimate {
+  struct Law {
+    std::string name;
+    double cpu_per_simulated_s = 0.0;  ///< s of CPU per s of flight (NaN: the sample failed)
+    std::size_t runs = 0;
+    std::string error;  ///< why the sample could not fly, when it could not
+  };
+  std::vector<Law> laws;     ///< in the order they first fly
+  double cpu_s = 0.0;        ///< the runs' total, s of CPU (the laws that could be sampled)
+  bool upper_bound = false;  ///< some run was counted at its time limit
+};
+CampaignEstimate estimate_campaign(const Campaign& campaign,
+                                   const scenario::GuidanceRegistry& registry,
+                                   double sample_s = 2.0);
+
 }  // namespace wayguide::app
