@@ -278,6 +278,9 @@ py::object identify(const std::string& log, const std::string& format_in, const 
                     bool detect_motion, const std::string& validate, const std::string& out_dir,
                     int disturbance_sinusoids, double disturbance_cutoff_hz) {
   namespace est = wayguide::estimators;
+  // Ceres' log (glog, written to fd 2) stays off a notebook's cells, as the command keeps it off
+  // the terminal without --verbose.
+  est::set_solver_logging(false);
   std::string yaml;
   {
     py::gil_scoped_release release;

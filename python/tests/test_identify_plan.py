@@ -122,3 +122,20 @@ def test_plan_gives_the_waypoints_of_the_command(tmp_path):
     listed = np.array([[float(v) for v in w] for w in mission["waypoints"]["list"]])
     assert waypoints.shape[1] == 4 and waypoints.shape[0] >= 3
     np.testing.assert_array_equal(waypoints, listed)
+
+
+def test_identify_keeps_the_solvers_log_off_the_terminal(tmp_path, capfd):
+    """Ceres logs through glog, straight to file descriptor 2: in a notebook its warnings
+    ("Jacobian matrix is rank deficient") landed in the cell. This short waypoint flight makes
+    Ceres warn when its log is let through (the check below that it did), and identify() keeps
+    it quiet, as the command does without --verbose."""
+    flown = run_cli("run", "--set", "simulation.duration=12", "--no-plots", "-g", "agsmc",
+                    "--out", tmp_path / "run")
+    assert flown.returncode in (0, 1), flown.stderr  # 1: timed out before the last waypoint
+    log = tmp_path / "run" / "agsmc" / "timeseries.csv"
+    verbose = run_cli("identify", log, "--verbose", "--no-plots", "--out", tmp_path / "cli")
+    assert "rank deficient" in verbose.stderr, verbose.stderr[-2000:]
+    capfd.readouterr()
+    wayguide.identify(log)
+    err = capfd.readouterr().err
+    assert "rank deficient" not in err and "InitGoogleLogging" not in err, err[-2000:]
