@@ -118,13 +118,23 @@ Vector3 local_position(const GeodeticPoint& home, double latitude, double longit
   return {enu.x(), enu.y(), height};
 }
 
+// Whether the item gives its own latitude and longitude (0/0 is ArduPilot's "here").
+bool has_position(const RawItem& item) {
+  return std::isfinite(item.latitude()) && std::isfinite(item.longitude()) &&
+         !(item.latitude() == 0.0 && item.longitude() == 0.0);
+}
+
 void check_distance(const GroundStationMission& mission, const RawItem& item,
                     const Vector3& position, double max_distance_m) {
   // East and north at home wrap: a point beyond a quarter of the Earth comes back towards home
   // (the antipode has none at all). The straight chord between the two points through the Earth
-  // cannot, and no great-circle distance is shorter than it.
-  const GeodeticPoint at_home_height{item.latitude(), item.longitude(), mission.home.altitude_m};
-  const double chord = (to_ecef(at_home_height) - to_ecef(mission.home)).norm();
+  // cannot, and no great-circle distance is shorter than it. (An item flown "here" has no
+  // position of its own: where the vehicle is was checked when it got there.)
+  double chord = 0.0;
+  if (has_position(item)) {
+    const GeodeticPoint at_home_height{item.latitude(), item.longitude(), mission.home.altitude_m};
+    chord = (to_ecef(at_home_height) - to_ecef(mission.home)).norm();
+  }
   if (const double distance = std::max(position.norm(), chord); !(distance <= max_distance_m)) {
     std::ostringstream msg;
     msg.precision(10);
@@ -212,11 +222,6 @@ class Notes {
   }
   std::vector<std::pair<std::string, std::vector<std::string>>> notes_;
 };
-
-bool has_position(const RawItem& item) {
-  return std::isfinite(item.latitude()) && std::isfinite(item.longitude()) &&
-         !(item.latitude() == 0.0 && item.longitude() == 0.0);
-}
 
 void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
                double max_distance_m, std::size_t max_waypoints) {
