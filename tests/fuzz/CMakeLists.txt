@@ -54,7 +54,8 @@ if(EXISTS ${scenario_src}/mission_file.cpp)
   wayguide_fuzz_target(fuzz_mission fuzz_mission.cpp ${scenario_src}/mission_file.cpp
     ${scenario_src}/mission_items.cpp ${scenario_src}/mission_writers.cpp)
   target_include_directories(fuzz_mission PRIVATE ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(fuzz_mission PRIVATE wayguide_core nlohmann_json::nlohmann_json fmt::fmt)
+  target_link_libraries(fuzz_mission PRIVATE wayguide_core wayguide_config nlohmann_json::nlohmann_json
+    fmt::fmt)
 endif()
 
 # The list scripts/fuzz.sh runs: one target name a line.
