@@ -48,8 +48,10 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME Report.HtmlDrawsEveryPlotInHeadlessChromium
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_html_test.py
       $<TARGET_FILE:wayguide> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_html_test)
+  # Labelled `external`: its subject is a program outside wayguide (the browser), so the
+  # sanitizer pass of .ci/run leaves it out; the `run` it starts is sanitized in many others.
   set_tests_properties(Report.HtmlDrawsEveryPlotInHeadlessChromium PROPERTIES
-    SKIP_RETURN_CODE 77 TIMEOUT 1200)
+    SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS external)
 endif()
 
 # The result files as a user's script reads them (pandas, numpy), the manifests, exit codes,

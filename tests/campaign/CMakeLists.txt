@@ -23,10 +23,12 @@ gtest_discover_tests(wayguide_campaign_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME Slurm.JobArrayOfShardsMergesToTheSingleMachineRunsCsv
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh $<TARGET_FILE:wayguide>
     ${PROJECT_SOURCE_DIR})
+# Both labelled `external` (their subject is the scheduler's recipe; the sanitizer pass leaves
+# them out, and runs the shards and the merge in CampaignShards.* and CampaignProcesses.*).
 set_tests_properties(Slurm.JobArrayOfShardsMergesToTheSingleMachineRunsCsv PROPERTIES
-  SKIP_RETURN_CODE 77 TIMEOUT 240)
+  SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS external)
 add_test(NAME Slurm.GnuParallelRecipeMergesToTheSingleMachineRunsCsv
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/parallel_recipe_test.sh $<TARGET_FILE:wayguide>
     ${PROJECT_SOURCE_DIR})
 set_tests_properties(Slurm.GnuParallelRecipeMergesToTheSingleMachineRunsCsv PROPERTIES
-  SKIP_RETURN_CODE 77 TIMEOUT 120)
+  SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS external)
