@@ -56,7 +56,8 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-// Until every worker has exited: the campaign's progress, read from the workers' journals, as
+// Until every worker has exited (at once without a receiver: the caller then only joins the
+// waiters): the campaign's progress, read from the workers' journals, as
 // run_campaign reports its own (the same intervals), not reported when nothing has changed.
 // `progress` was polled before the workers started: what it counted then is kept from an
 // earlier attempt (--resume) and is left out of the time estimate.
@@ -66,10 +67,7 @@ void report_worker_progress(WorkerProgress& progress, const std::atomic<bool>* e
   const auto all_exited = [&] {
     return std::all_of(exited, exited + n, [](const std::atomic<bool>& e) { return e.load(); });
   };
-  if (options.progress == CampaignOptions::Progress::Never || !options.on_progress) {
-    while (!all_exited()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    return;
-  }
+  if (options.progress == CampaignOptions::Progress::Never || !options.on_progress) return;
   const auto interval = options.progress_in_place ? std::chrono::milliseconds(200)
                         : options.progress == CampaignOptions::Progress::Always
                             ? std::chrono::milliseconds(1000)

@@ -201,18 +201,8 @@ void print_selection(std::ostream& out, const est::StructureSelection& sel) {
   }
 }
 
-int identify(const IdentifyArgs& a, bool& writing) {
-  if (a.list_topics) return list_topics(a);
-  // One identify (or other command) at a time into the folder: a second is refused at once.
-  const app::FolderLock folder_lock(a.common.out, "wayguide identify");
-  if (const std::filesystem::path entry = foreign_to_identify(a.common.out); !entry.empty()) {
-    throw config::ConfigError("identify: the output folder '" + a.common.out + "' holds '" +
-                              entry.string() +
-                              "', which is not an identification's result: choose another "
-                              "folder (-o)");
-  }
-  const std::string format =
-      a.format.empty() ? est::log_formats().guess(a.log, est::kDefaultLogFormat) : a.format;
+// The log's trimming from the command line: step, motion detection, validation part, --window.
+est::PreprocessOptions preprocess_options(const IdentifyArgs& a) {
   est::PreprocessOptions pre;
   pre.step = a.step;
   pre.detect_motion = !a.no_motion_detect;
@@ -222,7 +212,12 @@ int identify(const IdentifyArgs& a, bool& writing) {
     pre.t_begin = a.window[0];
     pre.t_end = a.window[1];
   }
-  const bool automatic = a.model == "auto";
+  return pre;
+}
+
+// The fit's options from the command line; `automatic` (--model auto) leaves the structure to
+// the selection, which tries delay and lag itself.
+est::IdentifyOptions identify_options(const IdentifyArgs& a, bool automatic) {
   if (automatic && (a.delay || a.lag)) {
     throw std::invalid_argument(std::string(a.delay ? "--delay" : "--lag") +
                                 " chooses within a named --model; --model auto tries every "
@@ -243,6 +238,65 @@ int identify(const IdentifyArgs& a, bool& writing) {
   opt.fit_disturbance_sinusoid = a.sinusoid;
   opt.disturbance_sinusoids = a.disturbance_sinusoids;
   opt.verbose = a.common.verbose;
+  return opt;
+}
+
+// Another flight trimmed as the log was, but whole unless `window` (the option `flag`, T0,T1)
+// says otherwise, resampled at the fit's `step`.
+est::PreprocessOptions whole_flight_options(const est::PreprocessOptions& pre,
+                                            const std::vector<double>& window, const char* flag,
+                                            double step) {
+  est::PreprocessOptions whole = pre;
+  whole.t_begin = -std::numeric_limits<double>::infinity();
+  whole.t_end = std::numeric_limits<double>::infinity();
+  if (!window.empty()) {
+    if (window.size() != 2) throw std::invalid_argument(std::string(flag) + " takes T0,T1");
+    whole.t_begin = window[0];
+    whole.t_end = window[1];
+  }
+  whole.step = step;
+  return whole;
+}
+
+// The identified model on stdout (the selection first, when --model auto chose it); with
+// --verbose each channel's solver report on stderr.
+void print_fit(const IdentifyArgs& a, const est::Identification& fit,
+               const est::StructureSelection* selection) {
+  if (selection) print_selection(std::cout, *selection);
+  std::cout << "identified " << est::describe(fit.model) << " model from " << a.log << " ("
+            << fit.identification_duration_s << " s, validation " << fit.validation_duration_s
+            << " s)\n";
+  for (const auto& ch : fit.channels) print_channel(std::cout, ch, fit.has_standard_errors);
+  if (a.common.verbose) {
+    for (const auto& ch : fit.channels)
+      if (ch.identified) std::cerr << "solver, channel " << ch.name << ":\n" << ch.solver_report;
+  }
+  const est::DisturbanceEstimate& d = fit.disturbance;
+  std::cout << "  rho " << d.rho << " (per channel:";
+  for (const auto& ch : fit.channels) {
+    if (!ch.identified) continue;
+    std::cout << " " << ch.name << " " << ch.disturbance_bound << " (noise sigma "
+              << ch.disturbance_noise << ")";
+  }
+  std::cout << "; " << d.quantile_level << "-quantile bounds at confidence " << d.confidence
+            << "; raw max |d^| " << d.rho_max << ")\n";
+}
+
+int identify(const IdentifyArgs& a, bool& writing) {
+  if (a.list_topics) return list_topics(a);
+  // One identify (or other command) at a time into the folder: a second is refused at once.
+  const app::FolderLock folder_lock(a.common.out, "wayguide identify");
+  if (const std::filesystem::path entry = foreign_to_identify(a.common.out); !entry.empty()) {
+    throw config::ConfigError("identify: the output folder '" + a.common.out + "' holds '" +
+                              entry.string() +
+                              "', which is not an identification's result: choose another "
+                              "folder (-o)");
+  }
+  const std::string format =
+      a.format.empty() ? est::log_formats().guess(a.log, est::kDefaultLogFormat) : a.format;
+  const est::PreprocessOptions pre = preprocess_options(a);
+  const bool automatic = a.model == "auto";
+  const est::IdentifyOptions opt = identify_options(a, automatic);
   est::set_solver_logging(a.common.verbose);
 
   const est::FlightRecord raw = read(a.log, a, format);
@@ -255,27 +309,12 @@ int identify(const IdentifyArgs& a, bool& writing) {
     const est::FlightRecord other = read(a.validate, a, format);
     // The other flight is trimmed as the log was: its own window, then (with motion detection)
     // the part where its setpoint moves, so take-off and landing are not scored.
-    est::PreprocessOptions whole = pre;
-    whole.t_begin = -std::numeric_limits<double>::infinity();
-    whole.t_end = std::numeric_limits<double>::infinity();
-    if (!a.validate_window.empty()) {
-      if (a.validate_window.size() != 2)
-        throw std::invalid_argument("--validate-window takes T0,T1");
-      whole.t_begin = a.validate_window[0];
-      whole.t_end = a.validate_window[1];
-    }
-    whole.step = fit.step;
-    est::evaluate_other_flight(fit, est::preprocess_whole(other, whole));
+    est::evaluate_other_flight(
+        fit, est::preprocess_whole(other, whole_flight_options(pre, a.validate_window,
+                                                               "--validate-window", fit.step)));
   }
   if (!a.rho_from.empty()) {
-    est::PreprocessOptions whole = pre;
-    whole.t_begin = -std::numeric_limits<double>::infinity();
-    whole.t_end = std::numeric_limits<double>::infinity();
-    if (!a.window.empty()) {
-      whole.t_begin = a.window[0];
-      whole.t_end = a.window[1];
-    }
-    whole.step = fit.step;
+    const est::PreprocessOptions whole = whole_flight_options(pre, a.window, "--window", fit.step);
     est::estimate_disturbance(fit, est::preprocess_whole(read(a.rho_from, a, format), whole),
                               opt.rho_quantile_level, opt.fit_disturbance_sinusoid);
     fit.warnings.push_back("rho and d^ measured on " + a.rho_from + " with these gains");
@@ -309,24 +348,7 @@ int identify(const IdentifyArgs& a, bool& writing) {
   // (stdout).
   for (const auto& w : fit.warnings) std::cerr << "warning: " << config::printable(w) << "\n";
   if (!a.common.quiet) {
-    if (automatic) print_selection(std::cout, selection);
-    std::cout << "identified " << est::describe(fit.model) << " model from " << a.log << " ("
-              << fit.identification_duration_s << " s, validation " << fit.validation_duration_s
-              << " s)\n";
-    for (const auto& ch : fit.channels) print_channel(std::cout, ch, fit.has_standard_errors);
-    if (a.common.verbose) {
-      for (const auto& ch : fit.channels)
-        if (ch.identified) std::cerr << "solver, channel " << ch.name << ":\n" << ch.solver_report;
-    }
-    const est::DisturbanceEstimate& d = fit.disturbance;
-    std::cout << "  rho " << d.rho << " (per channel:";
-    for (const auto& ch : fit.channels) {
-      if (!ch.identified) continue;
-      std::cout << " " << ch.name << " " << ch.disturbance_bound << " (noise sigma "
-                << ch.disturbance_noise << ")";
-    }
-    std::cout << "; " << d.quantile_level << "-quantile bounds at confidence " << d.confidence
-              << "; raw max |d^| " << d.rho_max << ")\n";
+    print_fit(a, fit, automatic ? &selection : nullptr);
     std::cerr << "wrote " << out << "/model.yaml\n";
   }
   if (!a.common.no_plots)

@@ -223,6 +223,63 @@ class Notes {
   std::vector<std::pair<std::string, std::vector<std::string>>> notes_;
 };
 
+// The item's position, or (for the 0/0 placeholder and an empty position) where the vehicle is
+// (`here`); its height from its frame, or the current one when null.
+Vector3 item_position(const GroundStationMission& mission, const RawItem& item, const Vector3& here,
+                      bool here_when_empty, Notes& notes) {
+  const AltitudeReference reference = altitude_reference(item.frame, item.where);
+  if (reference == AltitudeReference::Terrain)
+    notes.add("terrain-relative altitude flown as height above home (no terrain model)",
+              item.where);
+  if (item.altitude_from_terrain_field)
+    notes.add("null altitude (terrain following): QGroundControl's \"Altitude\" taken", item.where);
+  double height = here.z();
+  if (std::isfinite(item.altitude()))
+    height = reference == AltitudeReference::Absolute ? item.altitude() - mission.home.altitude_m
+                                                      : item.altitude();
+  else notes.add("null altitude: flown at the previous waypoint's height", item.where);
+  if (!has_position(item)) {
+    if (!here_when_empty && item.latitude() == 0.0 && item.longitude() == 0.0)
+      notes.add(
+          "latitude/longitude 0/0, ArduPilot's placeholder for 'here': flown from where "
+          "the vehicle is",
+          item.where);
+    return Vector3(here.x(), here.y(), height);
+  }
+  if (std::abs(item.latitude()) > 90.0 || std::abs(item.longitude()) > 180.0) {
+    std::ostringstream msg;
+    msg << item.where << ": latitude " << item.latitude() << ", longitude " << item.longitude()
+        << " is not a position (latitude within ±90°, longitude within ±180°)";
+    throw MissionFileError(msg.str());
+  }
+  return local_position(mission.home, item.latitude(), item.longitude(), height);
+}
+
+// A QGroundControl complex item (a survey, a corridor scan): its stored items fly after it.
+void note_complex_item(const RawItem& item, Notes& notes) {
+  if (item.complex_children > 0)
+    notes.add("complex item '" + item.complex_type + "': the " +
+                  std::to_string(item.complex_children) +
+                  " items QGroundControl stored for it are flown (cameras are not simulated)",
+              item.where);
+  else
+    notes.add("complex item '" + item.complex_type +
+                  "' without stored items (open and save the plan in QGroundControl to "
+                  "store them): not flown",
+              item.where);
+}
+
+// The index of the item a DO_JUMP goes to; throws when the mission has none of that number.
+std::size_t jump_target(const std::vector<RawItem>& items, const RawItem& jump) {
+  std::size_t target = items.size();
+  for (std::size_t k = 0; k < items.size(); ++k)
+    if (items[k].jump_id >= 0 && static_cast<double>(items[k].jump_id) == jump.p[0]) target = k;
+  if (target == items.size())
+    throw MissionFileError(jump.where + ": DO_JUMP to item " + std::to_string(jump.p[0]) +
+                           ", which the mission does not have");
+  return target;
+}
+
 void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
                double max_distance_m, std::size_t max_waypoints) {
   Notes notes;
@@ -249,36 +306,8 @@ void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
     mission.sequence.push_back(w);
     here = position;
   };
-  // The item's position, or (for the 0/0 placeholder and an empty position) where the vehicle
-  // is; its height from its frame, or the current one when null.
   const auto position_of = [&](const RawItem& item, bool here_when_empty) {
-    const AltitudeReference reference = altitude_reference(item.frame, item.where);
-    if (reference == AltitudeReference::Terrain)
-      notes.add("terrain-relative altitude flown as height above home (no terrain model)",
-                item.where);
-    if (item.altitude_from_terrain_field)
-      notes.add("null altitude (terrain following): QGroundControl's \"Altitude\" taken",
-                item.where);
-    double height = here.z();
-    if (std::isfinite(item.altitude()))
-      height = reference == AltitudeReference::Absolute ? item.altitude() - mission.home.altitude_m
-                                                        : item.altitude();
-    else notes.add("null altitude: flown at the previous waypoint's height", item.where);
-    if (!has_position(item)) {
-      if (!here_when_empty && item.latitude() == 0.0 && item.longitude() == 0.0)
-        notes.add(
-            "latitude/longitude 0/0, ArduPilot's placeholder for 'here': flown from where "
-            "the vehicle is",
-            item.where);
-      return Vector3(here.x(), here.y(), height);
-    }
-    if (std::abs(item.latitude()) > 90.0 || std::abs(item.longitude()) > 180.0) {
-      std::ostringstream msg;
-      msg << item.where << ": latitude " << item.latitude() << ", longitude " << item.longitude()
-          << " is not a position (latitude within ±90°, longitude within ±180°)";
-      throw MissionFileError(msg.str());
-    }
-    return local_position(mission.home, item.latitude(), item.longitude(), height);
+    return item_position(mission, item, here, here_when_empty, notes);
   };
   const auto take_yaw = [&](const RawItem& item) {
     if (std::isfinite(item.yaw_deg()))
@@ -296,16 +325,7 @@ void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
                              std::to_string(max_executed) + " items");
     const RawItem& item = items[pc];
     if (!item.complex_type.empty()) {
-      if (item.complex_children > 0)
-        notes.add("complex item '" + item.complex_type + "': the " +
-                      std::to_string(item.complex_children) +
-                      " items QGroundControl stored for it are flown (cameras are not simulated)",
-                  item.where);
-      else
-        notes.add("complex item '" + item.complex_type +
-                      "' without stored items (open and save the plan in QGroundControl to "
-                      "store them): not flown",
-                  item.where);
+      note_complex_item(item, notes);
       continue;
     }
     switch (item.command) {
@@ -352,13 +372,7 @@ void fly_items(GroundStationMission& mission, const std::vector<RawItem>& items,
         if (!(std::isfinite(repeat) && repeat >= 0.0 && repeat <= 1e6))
           throw MissionFileError(item.where + ": DO_JUMP repeat count " + std::to_string(repeat) +
                                  " cannot be flown to an end (give 0 to 1000000 repeats)");
-        std::size_t target = items.size();
-        for (std::size_t k = 0; k < items.size(); ++k)
-          if (items[k].jump_id >= 0 && static_cast<double>(items[k].jump_id) == item.p[0])
-            target = k;
-        if (target == items.size())
-          throw MissionFileError(item.where + ": DO_JUMP to item " + std::to_string(item.p[0]) +
-                                 ", which the mission does not have");
+        const std::size_t target = jump_target(items, item);
         auto [left, inserted] = jumps_left.emplace(pc, repeat);
         if (left->second >= 1.0) {
           left->second -= 1.0;
