@@ -195,11 +195,8 @@ CampaignSummary run_campaign(const Campaign& campaign, const GuidanceRegistry& r
 
   // Redrawn in place (a terminal): often; plain lines (a log, `| tee`): every 10 s (auto) or
   // every second (always).
-  const bool show = options.progress != CampaignOptions::Progress::Never && options.on_progress;
-  const auto interval = options.progress_in_place ? std::chrono::milliseconds(200)
-                        : options.progress == CampaignOptions::Progress::Always
-                            ? std::chrono::milliseconds(1000)
-                            : std::chrono::milliseconds(10000);
+  const bool show = options.reports_progress();
+  const auto interval = options.progress_interval();
   std::mutex mutex;
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;

@@ -67,11 +67,8 @@ void report_worker_progress(WorkerProgress& progress, const std::atomic<bool>* e
   const auto all_exited = [&] {
     return std::all_of(exited, exited + n, [](const std::atomic<bool>& e) { return e.load(); });
   };
-  if (options.progress == CampaignOptions::Progress::Never || !options.on_progress) return;
-  const auto interval = options.progress_in_place ? std::chrono::milliseconds(200)
-                        : options.progress == CampaignOptions::Progress::Always
-                            ? std::chrono::milliseconds(1000)
-                            : std::chrono::milliseconds(10000);
+  if (!options.reports_progress()) return;
+  const auto interval = options.progress_interval();
   const std::size_t kept = progress.done();
   bool first = true;
   std::size_t last_done = kept;
@@ -517,7 +514,7 @@ CampaignSummary run_campaign_in_processes(const Campaign& campaign, unsigned pro
   s.reused = m.reused;
   s.failed = m.failed;
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (options.progress != CampaignOptions::Progress::Never && options.on_progress)
+  if (options.reports_progress())
     options.on_progress({s.total, s.total, s.failed, s.wall_time_s, 0.0, true});
   return s;
 }

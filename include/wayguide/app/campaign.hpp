@@ -10,6 +10,7 @@
 /// whatever the number of threads and whatever order runs finish in. Wall-clock times, which are
 /// not reproducible, go to timing.csv.
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -166,6 +167,14 @@ struct CampaignOptions {
   /// Receives the reports, one call at a time, from the threads that fly the runs; none: nothing
   /// is reported. `wayguide campaign` prints "campaign 'NAME': k/n runs, ..." on stderr.
   std::function<void(const CampaignProgress&)> on_progress;
+  /// Whether on_progress is called at all (a receiver, and progress not Never).
+  bool reports_progress() const { return progress != Progress::Never && on_progress != nullptr; }
+  /// How often, while runs finish (see progress).
+  std::chrono::milliseconds progress_interval() const {
+    return progress_in_place              ? std::chrono::milliseconds(200)
+           : progress == Progress::Always ? std::chrono::milliseconds(1000)
+                                          : std::chrono::milliseconds(10000);
+  }
   bool write_trajectories = true;
   /// Run once per combination before its runs fly (the planners' planning of places).
   std::function<void(scenario::Scenario&)> prepare;
