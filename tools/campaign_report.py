@@ -28,6 +28,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import sys
 from collections import OrderedDict
 
@@ -487,7 +488,45 @@ def main(argv=None):
         print(f"campaign_report: --rank-by {args.rank_by} is not a column of runs.csv", file=sys.stderr)
         return 2
     out = args.out or os.path.join(args.folder, "report")
+    # The default report folder (or a new --out) is drawn whole beside it and then put in place:
+    # an interrupted report leaves the earlier one. An existing --out folder may hold files of
+    # the user's, so it is written in place.
+    staged = args.out is None or not os.path.exists(out)
+    final = out
+    if staged:
+        out = os.path.join(os.path.dirname(os.path.abspath(final)),
+                           f".{os.path.basename(os.path.normpath(final))}.partial.{os.getpid()}")
+        shutil.rmtree(out, ignore_errors=True)
     os.makedirs(out, exist_ok=True)
+    try:
+        made, rows = write_report(args, runs, out, formats, shown)
+        if staged:
+            replace_folder(out, final)
+    finally:
+        if staged:
+            shutil.rmtree(out, ignore_errors=True)
+    n_fig = sum(1 for m in made if m != "report.html")
+    if not args.quiet:
+        print(f"campaign_report: {len(runs)} runs, {rows} rows -> "
+              f"{os.path.join(shown, os.path.relpath(final, args.folder)) if not args.out else final} "
+              f"({n_fig} figure files{', report.html' if 'report.html' in made else ''})", file=sys.stderr)
+    return 0
+
+
+def replace_folder(new, target):
+    """Puts the whole folder `new` at `target`, the earlier `target` removed after."""
+    old = None
+    if os.path.exists(target):
+        old = f"{new}.old"
+        os.rename(target, old)
+    os.rename(new, target)
+    if old:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def write_report(args, runs, out, formats, shown):
+    """The tables, figures and report.html; returns the names of what was made and the number
+    of summary rows."""
     summary = aggregate(runs, args.rank_by)
     with open(os.path.join(out, "tables.md"), "w", encoding="utf-8") as f:
         f.write(markdown(summary, args.title, runs, args.reference))
@@ -518,13 +557,13 @@ def main(argv=None):
                                               lambda row: table_cells(row, decimals))
             return ["report.html"]
         steps.append(("report.html", html))
-    made = style.run_steps("campaign_report", steps, quiet=args.quiet)
-    n_fig = sum(1 for m in made if m != "report.html")
-    if not args.quiet:
-        print(f"campaign_report: {len(runs)} runs, {len(summary)} rows -> {os.path.join(shown, os.path.relpath(out, args.folder)) if not args.out else out} "
-              f"({n_fig} figure files{', report.html' if 'report.html' in made else ''})", file=sys.stderr)
-    return 0
+    return style.run_steps("campaign_report", steps, quiet=args.quiet), len(summary)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except KeyboardInterrupt:
+        print("campaign_report: interrupted; the earlier report, if any, is as it was",
+              file=sys.stderr)
+        sys.exit(130)

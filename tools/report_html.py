@@ -15,6 +15,7 @@ headless-browser test reads beside the console.
 import html
 import json
 import math
+import os
 
 import numpy as np
 import plotly.graph_objects as go
@@ -116,14 +117,22 @@ class Page:
         self.parts.append("".join(out))
 
     def write(self, path):
-        with open(path, "w", encoding="utf-8") as f:
-            f.write("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n")
-            f.write(f"<title>{html.escape(self.title)}</title>\n<style>{CSS}</style>\n")
-            f.write(f"<script>{WATCH}</script>\n<script>")
-            f.write(get_plotlyjs())
-            f.write("</script>\n</head>\n<body>\n")
-            f.write("\n".join(self.parts))
-            f.write("\n</body>\n</html>\n")
+        """Writes the page to a temporary beside `path`, renamed over it once whole: an
+        interrupted write leaves the earlier page (or none), never part of one."""
+        tmp = f"{path}.tmp.{os.getpid()}"
+        try:
+            with open(tmp, "w", encoding="utf-8") as f:
+                f.write("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n")
+                f.write(f"<title>{html.escape(self.title)}</title>\n<style>{CSS}</style>\n")
+                f.write(f"<script>{WATCH}</script>\n<script>")
+                f.write(get_plotlyjs())
+                f.write("</script>\n</head>\n<body>\n")
+                f.write("\n".join(self.parts))
+                f.write("\n</body>\n</html>\n")
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.remove(tmp)
 
 
 class _Encoder(json.JSONEncoder):

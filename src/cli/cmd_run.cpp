@@ -2,6 +2,7 @@
 // with each named law.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -54,9 +55,12 @@ YAML::Node without_marks(const YAML::Node& node) {
 // read and validated as one: a bad value is the scenario's error, naming the key.
 scenario::Scenario scenario_with_overrides(const RunArgs& args) {
   const std::string file = args.scenario.empty() ? scenario::paper_scenario().file : args.scenario;
+  const bool sets_limits = std::any_of(args.set.begin(), args.set.end(), [](const std::string& a) {
+    return a.rfind("limits", 0) == 0;
+  });
   YAML::Node root = args.scenario.empty()
                         ? config::parse_yaml_text(scenario::paper_scenario().yaml, file)
-                        : config::load_yaml_file(args.scenario);
+                        : scenario::load_scenario_tree(args.scenario, sets_limits);
   if (args.set.empty()) {
     scenario::Scenario sc = scenario::parse_scenario_node(root, file);
     if (args.scenario.empty()) sc.directory = ".";
@@ -64,7 +68,7 @@ scenario::Scenario scenario_with_overrides(const RunArgs& args) {
   }
   for (const std::string& assignment : args.set) {
     const std::size_t eq = assignment.find('=');
-    const std::string where = "--set " + assignment;
+    const std::string where = "--set " + config::shortened(assignment);
     if (eq == std::string::npos || eq == 0)
       throw config::ConfigError(where + ": expected key.path=value (a YAML value)");
     // An empty value would read as YAML null, which the readers take as "not given": the key
@@ -132,7 +136,7 @@ int run(const RunArgs& args, const Plugins& plugins) {
       make_figures(dir, shown_as, quiet);
     };
   if (!args.common.quiet)
-    std::cerr << "scenario '" << config::printable(scenario.name) << "' (" << scenario.file << "), "
+    std::cerr << "scenario '" << config::shortened(scenario.name) << "' (" << scenario.file << "), "
               << scenario.sim.waypoints.size() << " waypoints, writing to " << out << "\n";
   const std::vector<app::SummaryRow> rows = app::run_and_write(scenario, names, registry, options);
   report_written(args.common, out);

@@ -1,5 +1,6 @@
 #include "wayguide/config/messages.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdio>
 #include <iostream>
@@ -32,6 +33,17 @@ void give(MessageKind kind, const std::string& text) {
 }
 
 }  // namespace
+
+std::string shortened(std::string_view text, std::size_t most) {
+  if (text.size() <= most) return printable(text);
+  std::size_t cut = 0;
+  while (cut < most) {
+    const std::size_t n = std::max<std::size_t>(1, utf8_sequence_length(text, cut));
+    if (cut + n > most) break;
+    cut += n;
+  }
+  return printable(text.substr(0, cut)) + "... (" + std::to_string(text.size()) + " bytes)";
+}
 
 std::string printable(std::string_view text) {
   std::string out;

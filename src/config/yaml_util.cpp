@@ -1,5 +1,7 @@
 #include "wayguide/config/yaml_util.hpp"
 
+#include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
@@ -66,9 +68,17 @@ bool parse_pi_expression(const std::string& text, double& value) {
 
 // Sees the parser's events, not the loaded tree: yaml-cpp keeps only the first of two equal
 // keys, and an alias shared many times is walked once here, as it is written.
+// It also refuses a sequence at a bounded path once it passes its bound, before the rest of the
+// text is parsed and before any tree is built.
 class DuplicateKeyChecker final : public YAML::EventHandler {
  public:
-  explicit DuplicateKeyChecker(std::string file) : file_(std::move(file)) {}
+  DuplicateKeyChecker(std::string file, const std::vector<SequenceBound>& bounds)
+      : file_(std::move(file)), bounds_(bounds) {
+    for (const SequenceBound& b : bounds_)
+      bounded_depth_ = std::max<std::size_t>(
+          bounded_depth_,
+          1 + static_cast<std::size_t>(std::count(b.path.begin(), b.path.end(), '.')));
+  }
 
   void OnDocumentStart(const YAML::Mark& /*mark*/) override {}
   void OnDocumentEnd() override {}
@@ -81,7 +91,14 @@ class DuplicateKeyChecker final : public YAML::EventHandler {
   void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/,
                        YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {
     node(mark, nullptr);
+    const SequenceBound* bound = nullptr;
+    if (frames_.size() <= bounded_depth_) {
+      const std::string at = path();
+      for (const SequenceBound& b : bounds_)
+        if (b.path == at) bound = &b;
+    }
     frames_.emplace_back(false);
+    frames_.back().bound = bound;
   }
   void OnSequenceEnd() override { frames_.pop_back(); }
   void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
@@ -99,6 +116,7 @@ class DuplicateKeyChecker final : public YAML::EventHandler {
     std::string key = "?";            // the key whose value comes next (maps)
     std::size_t index = 0;            // the index of the next item (sequences)
     std::map<std::string, int> seen;  // key -> its line (0-based)
+    const SequenceBound* bound = nullptr;
   };
 
   std::string path() const {
@@ -115,6 +133,13 @@ class DuplicateKeyChecker final : public YAML::EventHandler {
     if (frames_.empty()) return;
     Frame& parent = frames_.back();
     if (!parent.is_map) {
+      if (parent.bound && parent.index == parent.bound->max_items) {
+        const SequenceBound& b = *parent.bound;
+        throw ConfigError(fmt::format(
+            "{}:{}: {}: more than {} = {} {} (raise it in {}); not read "
+            "further",
+            file_, mark.line + 1, b.path, b.limit, b.max_items, b.items, b.raise_where));
+      }
       ++parent.index;
       return;
     }
@@ -135,23 +160,35 @@ class DuplicateKeyChecker final : public YAML::EventHandler {
   }
 
   std::string file_;
+  const std::vector<SequenceBound>& bounds_;
+  std::size_t bounded_depth_ = 0;  // the most maps above a bounded sequence
   std::vector<Frame> frames_;
 };
 
 }  // namespace
 
-void reject_duplicate_keys(const std::string& text, const std::string& file) {
+void reject_duplicate_keys(const std::string& text, const std::string& file,
+                           const std::vector<SequenceBound>& bounds) {
   std::istringstream in(text);
   YAML::Parser parser(in);
-  DuplicateKeyChecker checker(file);
+  DuplicateKeyChecker checker(file, bounds);
   parser.HandleNextDocument(checker);  // YAML::Load reads the first document only
 }
 
-YAML::Node parse_yaml_text(const std::string& text, const std::string& file) {
+YAML::Node parse_yaml_text(const std::string& text, const std::string& file,
+                           const std::vector<SequenceBound>& bounds) {
   YAML::Node root;
   try {
+    // The event pass first: it holds no tree, so a bound it enforces costs no memory.
+    reject_duplicate_keys(text, file, bounds);
     root = YAML::Load(text);
-    reject_duplicate_keys(text, file);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp stops at 500 nested levels with the message "bad file".
+    throw ConfigError(
+        fmt::format("{}:{}: lists or mappings nested {} levels deep, as deep as "
+                    "the YAML reader goes; no scenario, campaign or model needs "
+                    "more than a few",
+                    file, e.mark.line + 1, e.depth()));
   } catch (const YAML::Exception& e) {
     std::ostringstream msg;
     msg << file << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
@@ -177,8 +214,8 @@ std::string read_input_file(const std::string& file) {
   return text;
 }
 
-YAML::Node load_yaml_file(const std::string& file) {
-  return parse_yaml_text(read_input_file(file), file);
+YAML::Node load_yaml_file(const std::string& file, const std::vector<SequenceBound>& bounds) {
+  return parse_yaml_text(read_input_file(file), file, bounds);
 }
 
 double parse_number(const YAML::Node& value, const std::string& where) {
@@ -308,6 +345,9 @@ std::string YamlMap::string(const std::string& key, const std::string& fallback)
   const std::optional<YAML::Node> v = get(key);
   if (!v) return fallback;
   if (!v->IsScalar()) fail(key, "expected a string");
+  if (v->Scalar().size() > kMaxTextBytes)
+    fail(key, fmt::format("{} bytes of text, more than the {} any name, label or path needs",
+                          v->Scalar().size(), kMaxTextBytes));
   // Text goes on into JSON and CSV files, which hold UTF-8 only: a bad byte is an error here,
   // with the file and line, not a failed write after the flights.
   if (const std::size_t bad = first_invalid_utf8(v->Scalar()); bad != std::string::npos) {

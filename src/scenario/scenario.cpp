@@ -399,8 +399,29 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   return parse_scenario_node(parse_yaml_text(text, file), file);
 }
 
+YAML::Node load_scenario_tree(const std::string& file, bool limits_overridden) {
+  const std::string text = config::read_input_file(file);
+  std::vector<config::SequenceBound> bounds;
+  if (!limits_overridden) {
+    // Where the file does not name a limit, the default holds for certain: a list past it is
+    // refused while the text is parsed (a list of 10⁶ waypoints in a fraction of a second, not
+    // after a tree of gigabytes). A file that names the limit, even in a comment, is parsed whole
+    // and checked against its own value as before.
+    const ScenarioLimits defaults;
+    const std::string raise = "the scenario's limits section";
+    if (text.find("max_waypoints") == std::string::npos)
+      bounds.push_back({"waypoints.list", static_cast<std::size_t>(defaults.max_waypoints),
+                        "limits.max_waypoints", "waypoints", raise});
+    if (text.find("max_places") == std::string::npos)
+      bounds.push_back({std::string(kPlacesSection.key) + ".list",
+                        static_cast<std::size_t>(defaults.max_places), "limits.max_places",
+                        "places", raise});
+  }
+  return config::parse_yaml_text(text, file, bounds);
+}
+
 Scenario load_scenario(const std::string& file) {
-  return parse_scenario_node(load_yaml_file(file), file);
+  return parse_scenario_node(load_scenario_tree(file), file);
 }
 
 Scenario paper_scenario() {
@@ -415,7 +436,13 @@ std::unique_ptr<Disturbance> build_disturbance(const Scenario& scenario) {
     std::size_t i = 0;
     for (const auto& item : scenario.disturbances) {
       YamlMap map(item, scenario.file, "disturbances[" + std::to_string(i++) + "]");
-      sum->add(build_disturbance_term(map));
+      std::unique_ptr<Disturbance> term = build_disturbance_term(map);
+      try {
+        term->check_horizon(scenario.sim.end.horizon());
+      } catch (const std::invalid_argument& e) {
+        map.fail_here(e.what());
+      }
+      sum->add(std::move(term));
     }
   }
   return sum;

@@ -137,11 +137,6 @@ std::string describe_waypoint(const std::vector<Waypoint>& w, std::size_t i, dou
 // Angle between z_b and z_g; D33 = cos(tilt).
 double tilt_of(const PlantState& s) { return std::acos(std::clamp(s.D_bg(2, 2), -1.0, 1.0)); }
 
-// The longest the flight can last, s: its fixed duration or its time limit.
-double flight_horizon(const EndCondition& end) {
-  return end.mode == EndCondition::Mode::FixedDuration ? end.duration : end.time_limit;
-}
-
 // The observer's record of one step: the state, the command and what the guidance saw.
 void fill_record(StepRecord& record, double t, const PlantState& state,
                  const GuidanceCommand& command, const GuidanceInput& input,
@@ -247,7 +242,7 @@ RunResult simulate(const SimulationConfig& config, Guidance& guidance, Disturban
   MeasurementModel& sensor = measurement ? *measurement : perfect;
 
   const double T = config.step;
-  const double horizon = flight_horizon(config.end);
+  const double horizon = config.end.horizon();
   const auto max_steps = static_cast<std::size_t>(std::llround(horizon / T));
 
   PlantState state = initial_plant_state(config);

@@ -129,11 +129,8 @@ DrydenWind::DrydenWind(const DrydenParams& dryden, const DragParams& drag)
   axes_.col(2) = Vector3::UnitZ();
 }
 
-void DrydenWind::reset(std::uint64_t seed, double duration) {
+std::size_t DrydenWind::sample_count(double duration) const {
   const double dt = dryden_.sample_time;
-  const double V = dryden_.effective_airspeed();
-  const Vector3 L = dryden_.length_scales();
-  const Vector3 sigma = dryden_.intensities();
   // One sample past the end so that every RK4 stage of the last step can interpolate. Counted
   // as a double and bounded before the conversion: a sample_time of 1e-300 s made the count
   // overflow (a bad_alloc, or silently a series too short to cover the flight).
@@ -145,7 +142,17 @@ void DrydenWind::reset(std::uint64_t seed, double duration) {
          "natural choice)";
     throw std::invalid_argument(e.str());
   }
-  const auto n = static_cast<std::size_t>(count);
+  return static_cast<std::size_t>(count);
+}
+
+void DrydenWind::check_horizon(double duration) const { (void)sample_count(duration); }
+
+void DrydenWind::reset(std::uint64_t seed, double duration) {
+  const double dt = dryden_.sample_time;
+  const double V = dryden_.effective_airspeed();
+  const Vector3 L = dryden_.length_scales();
+  const Vector3 sigma = dryden_.intensities();
+  const std::size_t n = sample_count(duration);
   gusts_.assign(n, Vector3::Zero());
 
   SeededRandom rng(derive_seed(seed, 0x647279ULL));

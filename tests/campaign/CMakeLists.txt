@@ -3,7 +3,8 @@
 # the quick mode of every shipped experiment.
 add_executable(wayguide_campaign_tests
   guidance_contract_test.cpp disturbance_test.cpp campaign_test.cpp global_term_test.cpp
-  shard_test.cpp registered_law_test.cpp envelope_test.cpp example_law/proportional_guidance.cpp)
+  shard_test.cpp registered_law_test.cpp envelope_test.cpp field_walk_test.cpp
+  example_law/proportional_guidance.cpp)
 wayguide_test_program(wayguide_campaign_tests)
 target_link_libraries(wayguide_campaign_tests PRIVATE wayguide_cli GTest::gtest_main)
 # A law registered from the test binary, listed the way the libraries' are (cmake/plugins.cmake).

@@ -170,3 +170,37 @@ def test_a_dry_run_estimates_the_campaigns_time_from_a_sample_of_each_law():
     assert cpu >= 1 and wall <= cpu, r.stderr
     laws = re.findall(r"(\S+) [0-9.e+-]+ ms", m.group(3))
     assert laws == ["agsmc", "unsupervised", "mpc", "mpc-do"], m.group(3)
+
+
+def test_an_interrupted_campaign_report_leaves_the_earlier_one(tmp_path):
+    """Ctrl-C while the report's figures are drawn: the report folder and report.html are the
+    earlier ones, byte for byte, and no part of the new report is left beside them."""
+    import signal
+
+    out = tmp_path / "c"
+    r = subprocess.run([str(BINARY), "campaign", SOURCE / "experiments/paper/campaign.yaml",
+                        "--quick", "-q", "--no-plots", "-o", out],
+                       capture_output=True, text=True, check=False)
+    assert r.returncode == 0, r.stderr
+    script = [os.environ.get("WAYGUIDE_TEST_PYTHON", "/usr/bin/python3"),
+              str(SOURCE / "tools" / "campaign_report.py"), str(out)]
+    assert subprocess.run(script, capture_output=True, check=False).returncode == 0
+
+    def snapshot():
+        files = sorted(p for p in tmp_path.rglob("*") if p.is_file() and "trajectories" not in p.parts)
+        return {p.relative_to(tmp_path): p.read_bytes() for p in files}
+
+    before = snapshot()
+    # A new title changes tables.md, which is written before the first figure.
+    p = subprocess.Popen(script + ["--title", "another title"], stderr=subprocess.PIPE, text=True)
+    seen = []
+    for line in p.stderr:
+        seen.append(line)
+        if "plotting 1/" in line:
+            p.send_signal(signal.SIGINT)
+            break
+    rest = p.stderr.read()
+    assert p.wait(timeout=60) == 130, "".join(seen) + rest
+    assert "interrupted" in rest, rest
+    assert snapshot() == before
+    assert not [q for q in out.iterdir() if ".partial" in q.name]

@@ -12,10 +12,12 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
 #include "wayguide/app/campaign.hpp"
+#include "wayguide/config/messages.hpp"
 #include "wayguide/config/subprocess.hpp"
 #include "wayguide/config/yaml_util.hpp"
 #include "wayguide/scenario/guidance_registry.hpp"
@@ -143,6 +145,91 @@ TEST(ScenarioLimits, TheCommandExitsNonZeroAtOnceAndWritesNothing) {
   EXPECT_NE(s.str().find("limits.max_steps"), std::string::npos) << s.str();
   EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
+}
+
+// A list far past the default limit is refused at the limit, while the file is parsed: a line
+// that cannot be parsed after the 100 001st waypoint is never reached. (The yaml-cpp tree of 10⁶
+// waypoints took 23 s and 2.7 GB before it was refused; now 0.5 s and 60 MB in a Release build.)
+TEST(ScenarioLimits, AListPastTheDefaultLimitIsRefusedThereBeforeTheRestIsRead) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("wayguide_biglist_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string text = paper_text();
+  const std::string list = "  list:                    # [x, y, z, ψ]\n";
+  const auto at = text.find(list);
+  ASSERT_NE(at, std::string::npos);
+  std::string items;
+  for (int i = 0; i <= 100000; ++i) items += "    - [1, 2, 1, 0]\n";
+  items += "    - [1, 2, {unclosed\n";
+  text.insert(at + list.size(), items);
+  const int first_item_line = line_of(text, list) + 1;
+  std::ofstream(dir / "big.yaml") << text;
+  std::ofstream(dir / "named.yaml") << "# limits.max_waypoints is not raised, only named\n" << text;
+
+  const std::string big = (dir / "big.yaml").string();
+  try {
+    (void)load_scenario(big);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              big + ":" + std::to_string(first_item_line + 100000) +
+                  ": waypoints.list: more than limits.max_waypoints = 100000 waypoints (raise it "
+                  "in the scenario's limits section); not read further");
+  }
+  // A file that names the limit is read whole: the broken line is what it reports.
+  try {
+    (void)load_scenario((dir / "named.yaml").string());
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos) << e.what();
+  }
+  // So is the file when `wayguide run --set` changes a limit; without it, the bound holds.
+  SpawnOptions to_file;
+  to_file.stderr_file = dir / "err.txt";
+  const auto stderr_of = [&](std::vector<std::string> args) {
+    EXPECT_EQ(run_program(args, to_file), 2);
+    std::ifstream err(dir / "err.txt");
+    std::stringstream s;
+    s << err.rdbuf();
+    return s.str();
+  };
+  const std::string out = (dir / "out").string();
+  EXPECT_NE(stderr_of({WAYGUIDE_BINARY, "run", big, "--no-plots", "-o", out})
+                .find("more than limits.max_waypoints = 100000"),
+            std::string::npos);
+  EXPECT_NE(stderr_of({WAYGUIDE_BINARY, "run", big, "--set", "limits.max_waypoints=200000",
+                       "--no-plots", "-o", out})
+                .find("YAML syntax error"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+// yaml-cpp stops at 500 nested levels (it recursed without a bound before its 0.7) and calls
+// that "bad file"; the message says what is wrong, with the line.
+TEST(ScenarioLimits, AValueNestedPastFiveHundredLevelsNamesTheLineAndTheDepth) {
+  const std::string nested = std::string(100000, '[') + std::string(100000, ']');
+  try {
+    (void)parse_scenario("seed: 1\nname: " + nested + "\n", "deep.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex(R"(^deep\.yaml:2: lists or mappings )"
+                                                       R"(nested 500 levels deep)")))
+        << e.what();
+  }
+}
+
+// A 100 MB scenario name was read and echoed whole on stderr: text values are bounded where they
+// are read, and what a message echoes is cut to a readable length.
+TEST(ScenarioLimits, TextPastFourKilobytesIsRefusedAndEchoesAreCut) {
+  expect_scenario_error(edited("name: paper", "name: " + std::string(5000, 'x')),
+                        R"(^bad\.yaml:3: name: 5000 bytes of text, more than the 4096 )");
+  EXPECT_NO_THROW(parse_scenario(edited("name: paper", "name: " + std::string(4096, 'x')), "ok"));
+  EXPECT_EQ(config::shortened("short"), "short");
+  EXPECT_EQ(config::shortened(std::string(100, 'a'), 10), "aaaaaaaaaa... (100 bytes)");
+  // Never inside a character: "é" is two bytes.
+  EXPECT_EQ(config::shortened("abcdefghé" + std::string(20, 'z'), 9), "abcdefgh... (30 bytes)");
 }
 
 // ---- duplicate keys ---------------------------------------------------------------------------

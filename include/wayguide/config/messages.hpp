@@ -32,6 +32,10 @@ void warning(const std::string& text);
 /// Printable ASCII and well-formed UTF-8 pass unchanged.
 std::string printable(std::string_view text);
 
+/// printable(text) cut after `most` bytes of `text` (at a character's end) with "... (N bytes)"
+/// appended, for echoing a name or a value that may be of any length.
+std::string shortened(std::string_view text, std::size_t most = 80);
+
 /// For the length of a scope, `sink` receives the messages; the previous one is restored after.
 class ScopedMessageSink {
  public:

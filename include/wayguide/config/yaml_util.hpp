@@ -32,7 +32,7 @@ class YamlMap {
   double positive(const std::string& key, double fallback);     ///< > 0
   double nonnegative(const std::string& key, double fallback);  ///< >= 0
   bool boolean(const std::string& key, bool fallback);
-  /// Text, checked to be UTF-8 (it may reach JSON and CSV outputs).
+  /// Text, checked to be UTF-8 (it may reach JSON and CSV outputs) and at most kMaxTextBytes.
   std::string string(const std::string& key, const std::string& fallback);
   std::string choice(const std::string& key, const std::string& fallback,
                      std::initializer_list<const char*> allowed);
@@ -69,6 +69,9 @@ class YamlMap {
   std::vector<std::string> used_;
 };
 
+/// The longest text value (a name, a label, a path) a file may give: 4096 bytes, PATH_MAX.
+inline constexpr std::size_t kMaxTextBytes = 4096;
+
 /// The most an input file (a scenario, campaign, model or mission file) may hold: 64 MiB, some
 /// twenty times a scenario of 10⁵ waypoints. Larger is refused before it is parsed, so that a
 /// device (/dev/zero, /dev/urandom) or a wrong file ends in an error, not a hang or an
@@ -79,9 +82,20 @@ inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;
 /// Throws ConfigError "FILE: cannot open the file" or "FILE: larger than 64 MiB ...".
 std::string read_input_file(const std::string& file);
 
-/// Loads a YAML file (read_input_file); a syntax error or a duplicate key names the file and
-/// line.
-YAML::Node load_yaml_file(const std::string& file);
+/// A most number of items for the sequence at a path of mappings (`waypoints.list`), checked
+/// while the text is parsed: a list far past its limit is refused after `max_items` items, before
+/// the rest is read or a tree is built for it.
+struct SequenceBound {
+  std::string path;         ///< keys from the root, joined by '.'
+  std::size_t max_items;    ///< the most items allowed
+  std::string limit;        ///< the limit's name in messages ("limits.max_waypoints")
+  std::string items;        ///< what an item is, plural ("waypoints")
+  std::string raise_where;  ///< where the limit is raised ("the scenario's limits section")
+};
+
+/// Loads a YAML file (read_input_file); a syntax error, a duplicate key or a sequence past its
+/// bound names the file and line.
+YAML::Node load_yaml_file(const std::string& file, const std::vector<SequenceBound>& bounds = {});
 
 /// The length of the well-formed UTF-8 sequence that starts at `text[i]` (1 for ASCII; RFC 3629:
 /// no overlong forms, no UTF-16 surrogates, nothing past U+10FFFF), 0 where none starts there.
@@ -93,11 +107,13 @@ std::size_t first_invalid_utf8(const std::string& text);
 /// Parses YAML text (`file` names it in messages). A syntax error is a ConfigError with the
 /// line; so is a key given twice in one mapping (yaml-cpp would keep the first silently), with
 /// both lines and the key's path.
-YAML::Node parse_yaml_text(const std::string& text, const std::string& file);
+YAML::Node parse_yaml_text(const std::string& text, const std::string& file,
+                           const std::vector<SequenceBound>& bounds = {});
 
 /// Throws ConfigError for the first mapping in the first document of `text` that has a key
 /// twice (file, both lines, the key's path); a syntax error is a YAML::Exception.
-void reject_duplicate_keys(const std::string& text, const std::string& file);
+void reject_duplicate_keys(const std::string& text, const std::string& file,
+                           const std::vector<SequenceBound>& bounds = {});
 
 /// Reads a number from a scalar node, accepting `pi`-expressions such as "pi/6" or "-2*pi/3".
 double parse_number(const YAML::Node& value, const std::string& where);

@@ -101,6 +101,13 @@ MeasurementParams read_measurement(config::YamlMap map);
 /// allow: a ConfigError naming the file, the line and the key.
 Scenario load_scenario(const std::string& file);
 
+/// The YAML tree of a scenario file, for a caller that edits it before parse_scenario_node. A
+/// `waypoints.list` or `places.list` past the default limit is refused while the file is parsed
+/// (file, line, the limit), unless the file names that limit or `limits_overridden` says that the
+/// caller changes `limits` (a `--set limits...`): then the whole tree is read and its own limits
+/// are checked by parse_scenario_node.
+YAML::Node load_scenario_tree(const std::string& file, bool limits_overridden = false);
+
 /// Parses a scenario from YAML text (`file` is used in messages and to resolve relative paths).
 Scenario parse_scenario(const std::string& text, const std::string& file);
 

@@ -44,6 +44,9 @@ struct EndCondition {
   double duration = 40.0;     ///< s
   double hold_time = 2.0;     ///< s
   double time_limit = 120.0;  ///< s
+
+  /// The longest the flight can last, s: its fixed duration or its time limit.
+  double horizon() const { return mode == Mode::FixedDuration ? duration : time_limit; }
 };
 
 /// Bounds past which a run is declared diverged.

@@ -110,6 +110,8 @@ class DrydenWind final : public Disturbance {
   DrydenWind(const DrydenParams& dryden, const DragParams& drag);
   Wrench wrench(double t, const PlantState& state) const override;
   void reset(std::uint64_t seed, double duration) override;
+  /// Refuses a flight that needs more than 10^7 gust samples (duration / sample_time).
+  void check_horizon(double duration) const override;
 
   /// Wind velocity (ground, m/s) at t: the mean plus the gusts.
   Vector3 wind_g(double t) const;
@@ -122,6 +124,9 @@ class DrydenWind final : public Disturbance {
   DragParams drag_;
   Matrix3 axes_ = Matrix3::Identity();  ///< columns: u, v, w directions in ground
   std::vector<Vector3> gusts_;
+
+  /// The samples a flight of `duration` s needs (one past the end); throws past 10^7.
+  std::size_t sample_count(double duration) const;
 };
 
 /// Σ_k a_k sin(ω_k t + φ_k) on each force axis (ground, N) and torque axis (body, N m). With

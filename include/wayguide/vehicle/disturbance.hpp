@@ -24,6 +24,11 @@ class Disturbance {
     (void)seed;
     (void)duration;
   }
+
+  /// Throws std::invalid_argument, saying why, when a flight of `duration` s would ask more of
+  /// this disturbance than it can hold (a sampled series too long for memory). The scenario
+  /// reader calls it, so that the error names the file and the term before anything flies.
+  virtual void check_horizon(double duration) const { (void)duration; }
 };
 
 /// No disturbance at all.
