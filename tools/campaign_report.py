@@ -34,6 +34,7 @@ from collections import OrderedDict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign_stats as stats  # noqa: E402
+from campaign_stats import number, ranked  # noqa: E402,F401
 import wayguide_style as style  # noqa: E402
 
 # (column, label, unit) of the metrics the tables show, lower is better for all.
@@ -56,15 +57,6 @@ BOX_METRICS = ["rms_tracking_error_m", "max_tracking_error_m", "command_total_va
 def read_runs(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
-
-
-def number(text):
-    if text is None or text == "":
-        return math.nan
-    try:
-        return float(text)
-    except ValueError:
-        return math.nan
 
 
 def mean_std_worst(values):
@@ -113,15 +105,6 @@ def aggregate(runs, rank_metric="rms_tracking_error_m"):
             row["rank"] = rank
         out.extend(rows)
     return out
-
-
-def ranked(summary):
-    """The summary rows in rank order within each (scenario, setting) group, the groups in the
-    campaign's order."""
-    order = OrderedDict()
-    for row in summary:
-        order.setdefault((row["scenario"], row["setting"]), []).append(row)
-    return [row for rows in order.values() for row in sorted(rows, key=lambda r: r["rank"])]
 
 
 def column_decimals(summary):

@@ -14,9 +14,30 @@ the same seeds.
 import math
 import random
 import zlib
+from collections import OrderedDict
 
 RESAMPLES = 2000
 LEVEL = 0.95
+
+
+
+def number(text):
+    """A CSV cell as a float; an empty or non-numeric cell is NaN."""
+    if text is None or text == "":
+        return math.nan
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def ranked(summary):
+    """The summary rows in rank order within each (scenario, setting) group, the groups in the
+    campaign's order."""
+    order = OrderedDict()
+    for row in summary:
+        order.setdefault((row["scenario"], row["setting"]), []).append(row)
+    return [row for rows in order.values() for row in sorted(rows, key=lambda r: r["rank"])]
 
 
 def _rng(name):

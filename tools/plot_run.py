@@ -30,6 +30,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import wayguide_style as style  # noqa: E402
+from run_columns import GAIN_COLUMNS, column, defined, gain_kind  # noqa: E402,F401
 
 
 def load(path):
@@ -52,14 +53,6 @@ def _is_number(text):
         return True
     except ValueError:
         return False
-
-
-def column(d, name):
-    return d[name] if name in d else np.full(len(d["t"]), np.nan)
-
-
-def defined(a):
-    return a.size and not np.all(np.isnan(a))
 
 
 def read_waypoints(root, runs):
@@ -108,23 +101,6 @@ def read_summary(root):
     if body and body[0] and body[0][0].startswith("["):  # a units row
         body = body[1:]
     return header, body
-
-
-def gain_kind(d):
-    """'kappa' (switching gains κ), 'alpha' (super-twisting's α) or None."""
-    if defined(column(d, "kappa1")):
-        return "kappa"
-    if defined(column(d, "alpha_xy")):
-        return "alpha"
-    return None
-
-
-GAIN_COLUMNS = {
-    "kappa": [("kappa1", "κ1 (x–y)", "m/s²"), ("kappa2", "κ2 (z)", "m/s²"),
-              ("kappa3", "κ3 (ψ)", "rad/s²")],
-    "alpha": [("alpha_xy", "α (x–y)", "m^(1/2)/s^(3/2)"), ("alpha_z", "α (z)", "m^(1/2)/s^(3/2)"),
-              ("alpha_psi", "α (ψ)", "rad^(1/2)/s^(3/2)")],
-}
 
 
 def fig2(name, d, figures, formats):

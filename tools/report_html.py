@@ -22,7 +22,9 @@ import plotly.graph_objects as go
 from plotly.offline import get_plotlyjs
 from plotly.subplots import make_subplots
 
+import campaign_stats as stats
 import wayguide_style as style
+from run_columns import GAIN_COLUMNS, column, gain_kind
 
 MAX_POINTS = 2500  # per curve: a long flight is thinned for the browser, never the figures
 
@@ -303,18 +305,16 @@ def time_series(runs):
     rows = [("‖r − η‖ [m]", lambda d: tracking_error_of(d), None),
             ("r̄1 [m]", lambda d: d["command_x"], None), ("r̄2 [m]", lambda d: d["command_y"], None),
             ("r̄3 [m]", lambda d: d["command_z"], None), ("ψ̄ [rad]", lambda d: d["command_psi"], None)]
-    import plot_run
-
     for kind in ("kappa", "alpha"):
-        if any(plot_run.gain_kind(runs[law]) == kind for law in laws):
-            for key, label, unit in plot_run.GAIN_COLUMNS[kind]:
-                rows.append((f"{label} [{unit}]", lambda d, key=key: plot_run.column(d, key), kind))
+        if any(gain_kind(runs[law]) == kind for law in laws):
+            for key, label, unit in GAIN_COLUMNS[kind]:
+                rows.append((f"{label} [{unit}]", lambda d, key=key: column(d, key), kind))
     fig = make_subplots(rows=len(rows), cols=1, shared_xaxes=True, vertical_spacing=0.012,
                         subplot_titles=None)
     for r, (label, get, kind) in enumerate(rows, start=1):
         for law in laws:
             d = runs[law]
-            if kind and plot_run.gain_kind(d) != kind:
+            if kind and gain_kind(d) != kind:
                 continue
             y = get(d)
             s = thin(len(y))
@@ -359,8 +359,6 @@ def write_campaign_report(path, name, runs, summary, metrics, box_metrics, traje
     """runs: runs.csv rows; summary: campaign_report.aggregate(); metrics: (column, label, unit);
     trajectories: {(scenario, setting, seed): [(method, {column: array})]}; summary_cells(row)
     gives the table cells of one summary row (the Markdown table's)."""
-    import campaign_report as cr
-
     page = Page(f"wayguide campaign: {name}")
     methods = style.sorted_laws(dict.fromkeys(r["guidance"] for r in runs))
     page.raw(f"<h1>wayguide campaign: {html.escape(name)}</h1>")
@@ -379,7 +377,7 @@ def write_campaign_report(path, name, runs, summary, metrics, box_metrics, traje
         if table:
             page.table(header, table, text_columns=(1,))
 
-    for row in cr.ranked(summary):
+    for row in stats.ranked(summary):
         g = (row["scenario"], row["setting"])
         if g != group:
             flush()
@@ -400,7 +398,7 @@ def write_campaign_report(path, name, runs, summary, metrics, box_metrics, traje
             for r in runs:
                 if r["guidance"] != m:
                     continue
-                v = cr.number(r.get(metric, ""))
+                v = stats.number(r.get(metric, ""))
                 if math.isfinite(v):
                     xs.append(r["setting"])
                     ys.append(v)
@@ -420,7 +418,7 @@ def write_campaign_report(path, name, runs, summary, metrics, box_metrics, traje
         fig = make_subplots(rows=1, cols=2, subplot_titles=("mean RMS error [m]", "success [%]"))
         rows = [s for s in summary if s["parameter"] == p]
         for m in methods:
-            pts = sorted((cr.number(s["value"]), s["rms_tracking_error_m_mean"], s["success_rate"])
+            pts = sorted((stats.number(s["value"]), s["rms_tracking_error_m_mean"], s["success_rate"])
                          for s in rows if s["guidance"] == m)
             if not pts:
                 continue

@@ -34,7 +34,7 @@ std::string quoted(const std::string& s) {
   return e.c_str();
 }
 
-// CSV columns follow io's scheme (docs/files.md): snake_case names, the fourth channel `psi`, and
+// CSV columns follow the result files' scheme (docs/files.md): snake_case names, the fourth channel `psi`, and
 // the units in a sidecar NAME.units.json rather than in the header.
 const char* kColumnChannels[4] = {"x", "y", "z", "psi"};
 

@@ -24,7 +24,7 @@ enum ExitCode : int {
   kExitFailed =
       1,           ///< the command ran, but a flight, fit or plan failed, or a file was not written
   kExitUsage = 2,  ///< a bad command line or bad input (scenario, campaign, log): nothing ran
-  // 130 and 143: stopped by SIGINT or SIGTERM (io/interrupt.hpp).
+  // 130 and 143: stopped by SIGINT or SIGTERM (wayguide/app/interrupt.hpp).
 };
 
 /// The options every command has, with one meaning everywhere.

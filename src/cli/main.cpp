@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   const wayguide::cli::Plugins plugins = wayguide::cli::make_plugins();
   wayguide::cli::add_commands(app, plugins);
   // One table of exit codes for every command (README.md): 0 done, 1 failed, 2 bad command line
-  // or bad input, 130/143 stopped by a signal (io/interrupt.cpp ends the process itself).
+  // or bad input, 130/143 stopped by a signal (src/app/interrupt.cpp ends the process itself).
   using wayguide::cli::kExitFailed;
   using wayguide::cli::kExitOk;
   using wayguide::cli::kExitUsage;

@@ -28,7 +28,8 @@ InnerLoopOutput CascadedInnerLoop::compute(const PlantState& s, const GuidanceCo
   // Desired attitude D̄ = R3(ψ̄) R2(ᾱ2) R1(ᾱ1) with ᾱ2 = asin(z̄1), ᾱ1 = atan2(−z̄2, z̄3). The
   // rows of R2 R1 follow from z̄ without trigonometry: row 3 is z̄ itself, and with
   // c2 = ‖(z̄2, z̄3)‖, s1 = −z̄2/c2, c1 = z̄3/c2 the others are (c2, s2 s1, −s2 c1), (0, c1, s1).
-  const double c2 = std::hypot(z_bar.y(), z_bar.z());
+  // z̄ is a unit vector: a plain square root cannot overflow here, and costs less than hypot.
+  const double c2 = std::sqrt(z_bar.y() * z_bar.y() + z_bar.z() * z_bar.z());
   const double s2 = z_bar.x();
   const double s1 = c2 > 0.0 ? -z_bar.y() / c2 : 0.0;
   const double c1 = c2 > 0.0 ? z_bar.z() / c2 : 1.0;

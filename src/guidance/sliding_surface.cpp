@@ -1,5 +1,6 @@
 #include "wayguide/guidance/sliding_surface.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wayguide {
@@ -17,16 +18,39 @@ GlobalSlidingSurface::GlobalSlidingSurface(const Eigen::Vector4d& slopes,
 
 void GlobalSlidingSurface::reset(const TrackingErrors& initial) {
   sigma0_ = slopes_.cwiseProduct(initial.position) + initial.rate;
+  // The next evaluation starts from exp(), and the factor is found again: a flight after a
+  // reset gives the same numbers as the first.
+  last_t_ = -1.0;
+  last_step_ = 0.0;
+  calls_since_anchor_ = 0;
+  last_decay_ = step_factor_ = Eigen::Vector3d::Ones();
+}
+
+Eigen::Vector3d GlobalSlidingSurface::exact_decay(double t) const {
+  if (decay_ == DecayEvaluation::Vectorised) return Eigen::Vector3d((-lambda_.array() * t).exp());
+  Eigen::Vector3d decay;
+  for (int g = 0; g < 3; ++g) decay[g] = std::exp(-lambda_[g] * t);
+  return decay;
 }
 
 SlidingSurfaceSample GlobalSlidingSurface::evaluate(const TrackingErrors& e, double t) const {
   Eigen::Vector3d decay = Eigen::Vector3d::Zero();
   if (global_) {
-    if (decay_ == DecayEvaluation::Vectorised) {
-      decay = Eigen::Vector3d((-lambda_.array() * t).exp());
+    const double step = t - last_t_;
+    const bool same_step = last_t_ >= 0.0 && step > 0.0 &&
+                           std::abs(step - last_step_) <= 1e-9 * std::max(1.0, std::abs(t));
+    if (same_step && ++calls_since_anchor_ < kAnchorCalls) {
+      decay = last_decay_.cwiseProduct(step_factor_);
     } else {
-      for (int g = 0; g < 3; ++g) decay[g] = std::exp(-lambda_[g] * t);
+      decay = exact_decay(t);
+      calls_since_anchor_ = 0;
+      if (last_t_ >= 0.0 && step > 0.0 && !same_step) {
+        last_step_ = step;
+        step_factor_ = exact_decay(step);
+      }
     }
+    last_t_ = t;
+    last_decay_ = decay;
   }
   SlidingSurfaceSample out;
   for (int j = 0; j < 4; ++j) {

@@ -28,6 +28,68 @@ SinusoidalDisturbance::SinusoidalDisturbance(const SinusoidAxes& force_g,
       throw std::invalid_argument(
           "sinusoidal disturbance: amplitude, frequency and phase must be finite");
   }
+  // The paper's axes share frequency and phase: two phasors serve all six.
+  for (int axis = 0; axis < 6; ++axis) {
+    const SinusoidAxes& a = axis < 3 ? force_ : torque_;
+    const double omega = a.angular_frequency[axis % 3];
+    const double phase = a.phase[axis % 3];
+    std::size_t i = 0;
+    while (i < phasors_.size() && !(phasors_[i].omega == omega && phasors_[i].phase == phase)) ++i;
+    if (i == phasors_.size()) phasors_.push_back({omega, phase});
+    axis_phasor_[axis] = static_cast<int>(i);
+  }
+}
+
+void SinusoidalDisturbance::reset(std::uint64_t /*seed*/, double /*duration*/) {
+  // The next step starts from exact values: a flight after a reset gives the same numbers.
+  next_t_ = std::numeric_limits<double>::quiet_NaN();
+  steps_since_anchor_ = 0;
+  for (double& t : prepared_t_) t = std::numeric_limits<double>::quiet_NaN();
+}
+
+Wrench SinusoidalDisturbance::from_phasors() const {
+  Wrench w;
+  for (int i = 0; i < 3; ++i) {
+    w.force_g[i] = force_.amplitude[i] * phasors_[static_cast<std::size_t>(axis_phasor_[i])].s;
+    w.torque_b[i] =
+        torque_.amplitude[i] * phasors_[static_cast<std::size_t>(axis_phasor_[3 + i])].s;
+  }
+  return w;
+}
+
+void SinusoidalDisturbance::begin_step(double t, double dt) const {
+  const double half = 0.5 * dt;  // the plant's stage times, computed as it computes them
+  if (dt != step_dt_) {
+    step_dt_ = dt;
+    for (Phasor& p : phasors_) {
+      p.sin_half = std::sin(p.omega * half);
+      p.cos_half = std::cos(p.omega * half);
+    }
+    next_t_ = std::numeric_limits<double>::quiet_NaN();
+  }
+  // The step follows the last one when it starts where that one ended (k T and (k − 1) T + T
+  // may differ in their last bit); otherwise, and every kAnchorSteps, start from sin and cos.
+  const bool follows = std::abs(t - next_t_) <= 1e-9 * std::max(1.0, std::abs(t));
+  if (!follows || ++steps_since_anchor_ >= kAnchorSteps) {
+    steps_since_anchor_ = 0;
+    for (Phasor& p : phasors_) {
+      p.s = std::sin(p.omega * t + p.phase);
+      p.c = std::cos(p.omega * t + p.phase);
+    }
+  }
+  const double times[3] = {t, t + half, t + dt};
+  for (int stage = 0; stage < 3; ++stage) {
+    if (stage > 0) {
+      for (Phasor& p : phasors_) {
+        const double s = p.s * p.cos_half + p.c * p.sin_half;
+        p.c = p.c * p.cos_half - p.s * p.sin_half;
+        p.s = s;
+      }
+    }
+    prepared_t_[stage] = times[stage];
+    prepared_[stage] = from_phasors();
+  }
+  next_t_ = t + dt;
 }
 
 SinusoidalDisturbance SinusoidalDisturbance::paper() {
@@ -45,13 +107,9 @@ Wrench SinusoidalDisturbance::evaluate(double t) const {
 }
 
 Wrench SinusoidalDisturbance::wrench(double t, const PlantState& /*state*/) const {
-  for (int i = 0; i < 2; ++i)
-    if (cached_t_[i] == t) return cached_[i];
-  cached_t_[next_slot_] = t;
-  cached_[next_slot_] = evaluate(t);
-  const Wrench& w = cached_[next_slot_];
-  next_slot_ ^= 1;
-  return w;
+  for (int i = 0; i < 3; ++i)
+    if (prepared_t_[i] == t) return prepared_[i];
+  return evaluate(t);
 }
 
 Wrench ConstantDisturbance::wrench(double /*t*/, const PlantState& /*state*/) const {
@@ -120,6 +178,10 @@ Wrench SumDisturbance::wrench(double t, const PlantState& state) const {
     total.torque_b += w.torque_b;
   }
   return total;
+}
+
+void SumDisturbance::begin_step(double t, double dt) const {
+  for (const auto& term : terms_) term->begin_step(t, dt);
 }
 
 void SumDisturbance::reset(std::uint64_t seed, double duration) {

@@ -32,12 +32,9 @@ namespace {
   // The thrust acts along the body z axis, whose ground coordinates are the third row of D.
   const Vector3 thrust_g = produced[0] * state.D_bg.row(2).transpose();
   d.v_g = (thrust_g + disturbance.force_g) / params.mass - Vector3(0.0, 0.0, params.gravity);
-  const Vector3& w = state.w_b;
-  Matrix3 w_cross;
-  w_cross << 0.0, -w.z(), w.y(),  //
-      w.z(), 0.0, -w.x(),         //
-      -w.y(), w.x(), 0.0;
-  d.D_bg = -w_cross * state.D_bg;
+  // Ḋ = −[ω×] D, column by column: −ω × c = c × ω. The same products and sums as the 3×3
+  // product with its zeros, without the multiplications by zero (bit for bit the same).
+  for (int j = 0; j < 3; ++j) d.D_bg.col(j) = state.D_bg.col(j).cross(state.w_b);
   d.w_b = (Jw.cross(state.w_b) + torque).cwiseQuotient(J);
   const double inv_tau = 1.0 / params.rotor.time_constant;
   for (std::size_t i = 0; i < kRotorCount; ++i)
@@ -73,6 +70,7 @@ MultirotorPlant::MultirotorPlant(const VehicleParams& params)
                                             const Disturbance& disturbance,
                                             PlantState& state) const {
   const Eigen::Matrix4d& A = mixer_.allocation();
+  disturbance.begin_step(t, dt);
   const double half = 0.5 * dt;
   const double stage_offset[4] = {0.0, half, half, dt};
   const auto f = [&](int stage, const PlantState& s) {

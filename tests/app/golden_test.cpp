@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -124,6 +126,84 @@ TEST(Golden, PaperScenarioFlightsAreBitIdentical) {
       continue;
     }
     EXPECT_EQ(block, it->second) << "the paper scenario flown by " << law << " changed";
+  }
+}
+
+// The position every 10th step, at full precision, of every law's paper flight as recorded in
+// tests/data/golden/paper-trajectory.txt: a change meant to move the last bits of the flights
+// (a faster evaluation of the same model) must keep every law within 1e-12 m of it. The file
+// was written by the code whose trajectory_hash values it names; regenerate it only for a
+// change of the model, with WAYGUIDE_UPDATE_TRAJECTORY=1.
+const std::filesystem::path kTrajectory =
+    std::filesystem::path(WAYGUIDE_TEST_DATA_DIR) / "golden" / "paper-trajectory.txt";
+
+class PositionSampler final : public StepObserver {
+ public:
+  void on_step(const StepRecord& r) override {
+    if (steps_++ % 10 == 0) positions_.push_back(r.state.r_g);
+  }
+  const std::vector<Vector3>& positions() const { return positions_; }
+
+ private:
+  std::size_t steps_ = 0;
+  std::vector<Vector3> positions_;
+};
+
+std::map<std::string, std::vector<Vector3>> read_trajectories() {
+  std::ifstream in(kTrajectory);
+  std::map<std::string, std::vector<Vector3>> out;
+  std::string line, law;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("law ", 0) == 0) {
+      law = line.substr(4);
+      continue;
+    }
+    std::istringstream row(line);
+    Vector3 r;
+    row >> r.x() >> r.y() >> r.z();
+    out[law].push_back(r);
+  }
+  return out;
+}
+
+TEST(Golden, PaperFlightsStayWithinATrillionthOfAMetreOfTheRecordedTrajectory) {
+  const scenario::Scenario scenario = scenario::paper_scenario();
+  const scenario::GuidanceRegistry registry = cli::make_registry();
+  std::map<std::string, std::vector<Vector3>> actual;
+  for (const std::string& law : registry.names()) {
+    PositionSampler sampler;
+    (void)app::run_guidance(scenario, law, registry, &sampler);
+    actual[law] = sampler.positions();
+  }
+  if (std::getenv("WAYGUIDE_UPDATE_TRAJECTORY") != nullptr) {
+    std::ofstream out(kTrajectory);
+    out << "# The paper scenario's position (x y z, m) every 10th step of each law, at full\n"
+           "# precision; tests/app/golden_test.cpp keeps every flight within 1e-12 m of it.\n";
+    for (const auto& [law, positions] : actual) {
+      out << "law " << law << "\n";
+      for (const Vector3& r : positions) out << fmt::format("{} {} {}\n", r.x(), r.y(), r.z());
+    }
+    GTEST_SKIP() << "wrote " << kTrajectory;
+  }
+  const std::map<std::string, std::vector<Vector3>> recorded = read_trajectories();
+  ASSERT_FALSE(recorded.empty()) << "no recorded trajectory at " << kTrajectory;
+  for (const auto& [law, positions] : actual) {
+    const auto it = recorded.find(law);
+    if (it == recorded.end()) continue;  // a law added since: the bit-exact test holds it
+    ASSERT_EQ(positions.size(), it->second.size()) << law;
+    double worst = 0.0;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const double e = (positions[i] - it->second[i]).norm();
+      if (!(e <= worst)) {
+        worst = e;
+        at = i;
+      }
+    }
+    std::printf("%-14s at most %.3g m from the recorded trajectory\n", law.c_str(), worst);
+    EXPECT_LE(worst, 1e-12) << law << ": " << worst << " m from the recorded trajectory at step "
+                            << 10 * at;
   }
 }
 

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "wayguide/guidance/sliding_surface.hpp"
 
@@ -45,6 +47,36 @@ TEST(GlobalSlidingSurface, WithoutTheGlobalTermIsSigma) {
   const SlidingSurfaceSample out = surface.evaluate(some_errors(1.0), 0.0);
   EXPECT_EQ(out.s, out.sigma);
   EXPECT_EQ(out.global_rate, Eigen::Vector4d::Zero());
+}
+
+// e^{−λt} by its per-step factor: within 1e-12 (relative) of exp() over a long flight at a
+// constant step (anchored every kAnchorCalls calls), exact after a change of step or
+// a reset, and the same numbers after a reset as before it.
+TEST(GlobalSlidingSurface, TheDecayByItsStepFactorStaysWithinRoundingOfExp) {
+  const Eigen::Vector3d lambda(1.0, 2.0, 0.5);
+  GlobalSlidingSurface surface({1.0, 2.0, 0.5, 3.0}, lambda, true,
+                               GlobalSlidingSurface::DecayEvaluation::Vectorised);
+  const TrackingErrors e0 = some_errors(1.0);
+  const TrackingErrors zero = some_errors(0.0);
+  std::vector<double> first;
+  for (int pass = 0; pass < 2; ++pass) {
+    surface.reset(e0);
+    double worst = 0.0;
+    for (int k = 0; k < 4000; ++k) {
+      const double t = k * 0.01 + (k > 3000 ? 0.5 * (k - 3000) * 0.01 : 0.0);  // a new step
+      const SlidingSurfaceSample out = surface.evaluate(zero, t);
+      for (int j = 0; j < 4; ++j) {
+        const int g = j < 2 ? 0 : j - 1;
+        const double exact = -std::exp(-lambda[g] * t) * surface.initial_sigma()[j];
+        worst = std::max(worst, std::abs(out.s[j] - exact) / std::max(1e-300, std::abs(exact)));
+        if (pass == 0) first.push_back(out.s[j]);
+        else ASSERT_EQ(out.s[j], first[static_cast<std::size_t>(4 * k + j)]) << "step " << k;
+      }
+    }
+    // The step found from rounded times (t − t_prev at t = 30 s is off by up to 3.6e-15 s) and
+    // 256 factors between anchors: 3.1e-13 relative measured.
+    EXPECT_LT(worst, 2e-12);
+  }
 }
 
 }  // namespace

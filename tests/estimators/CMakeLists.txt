@@ -25,6 +25,6 @@ gtest_discover_tests(wayguide_estimators_tests DISCOVERY_TIMEOUT 60
   TEST_FILTER "${WAYGUIDE_ACCURACY_TESTS}" PROPERTIES LABELS accuracy)
 add_test(NAME IdentificationClosedLoop.SharedIdentifiedFlight
   COMMAND wayguide_estimators_tests "--gtest_filter=IdentificationClosedLoop.*")
-# The closed-loop tests fly the 6-DOF simulator and log through io's timeseries writer;
+# The closed-loop tests fly the 6-DOF simulator and log through app's timeseries writer;
 # The command test drives `wayguide identify` through wayguide_cli (src/cli).
 target_link_libraries(wayguide_estimators_tests PRIVATE wayguide_cli)

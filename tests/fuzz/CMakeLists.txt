@@ -20,7 +20,7 @@ function(wayguide_fuzz_target name)
   set_property(GLOBAL APPEND PROPERTY WAYGUIDE_FUZZ_TARGETS ${name})
 endfunction()
 
-# io readers.
+# config, scenario and app readers.
 wayguide_fuzz_target(fuzz_scenario fuzz_scenario.cpp)
 target_link_libraries(fuzz_scenario PRIVATE wayguide_scenario)
 wayguide_fuzz_target(fuzz_model_file fuzz_model_file.cpp)

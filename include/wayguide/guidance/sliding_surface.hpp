@@ -55,8 +55,14 @@ class GlobalSlidingSurface {
   /// Stores σ(0) from the errors at the start of the flight.
   void reset(const TrackingErrors& initial);
 
-  /// σ, s and the global term at time `t` (s since the start of the flight).
+  /// σ, s and the global term at time `t` (s since the start of the flight). e^{−λt} follows
+  /// from the previous call's by a factor e^{−λΔt} while calls come at a constant step Δt
+  /// (exactly again every kAnchorCalls calls, and after a reset or a change of step): exp()'s
+  /// number to within about 1e-12 relative (the rounding of the times and of the factors).
   SlidingSurfaceSample evaluate(const TrackingErrors& errors, double t) const;
+
+  /// Calls between exact evaluations of e^{−λt}.
+  static constexpr int kAnchorCalls = 256;
 
   const Eigen::Vector4d& slopes() const { return slopes_; }
   const Eigen::Vector4d& initial_sigma() const { return sigma0_; }
@@ -67,6 +73,14 @@ class GlobalSlidingSurface {
   bool global_;
   DecayEvaluation decay_;
   Eigen::Vector4d sigma0_ = Eigen::Vector4d::Zero();
+
+  Eigen::Vector3d exact_decay(double t) const;
+  // e^{−λt} at the last call, and the factor of its step (a cache of the flight in progress).
+  mutable double last_t_ = -1.0;
+  mutable double last_step_ = 0.0;
+  mutable int calls_since_anchor_ = 0;
+  mutable Eigen::Vector3d last_decay_ = Eigen::Vector3d::Ones();
+  mutable Eigen::Vector3d step_factor_ = Eigen::Vector3d::Ones();
 };
 
 /// The signals a law on this surface logs for it: s1_x, s1_y, s2, s3 (in that order).

@@ -42,21 +42,44 @@ class SinusoidalDisturbance final : public Disturbance {
   /// docs/model.md §6 defaults.
   static SinusoidalDisturbance paper();
   Wrench wrench(double t, const PlantState& state) const override;
+  void reset(std::uint64_t seed, double duration) override;
+  /// Prepares the wrench at t, t + dt/2 and t + dt. Each distinct (ω, φ) is one phasor
+  /// (sin, cos) turned by ω dt/2 twice a step, from exact values at the first step, after a
+  /// jump in time and every kAnchorSteps steps: sin()'s wrench to within the rounding of ω t
+  /// (5e-13 N after 1000 s at 7.3 rad/s), without its calls. Another time is evaluated with sin().
+  void begin_step(double t, double dt) const override;
   const SinusoidAxes& force() const { return force_; }
   const SinusoidAxes& torque() const { return torque_; }
 
+  /// Steps between exact evaluations of the phasors.
+  static constexpr int kAnchorSteps = 256;
+
  private:
   Wrench evaluate(double t) const;
+  Wrench from_phasors() const;
+
+  // One sinusoid sin(ω t + φ) that one or more of the six axes share.
+  struct Phasor {
+    double omega = 0.0;
+    double phase = 0.0;
+    double sin_half = 0.0;  // sin, cos of ω dt/2
+    double cos_half = 1.0;
+    double s = 0.0;  // sin, cos of ω t + φ now
+    double c = 1.0;
+  };
 
   SinusoidAxes force_;
   SinusoidAxes torque_;
-  // RK4 asks for t, t + T/2 (twice) and t + T, and the next step starts at t + T: remembering
-  // the last two times cuts the sines from 24 to 12 a step. A pure cache: the wrench is the same
-  // with or without it. Not shared between threads (every run builds its own disturbance).
-  mutable double cached_t_[2] = {std::numeric_limits<double>::quiet_NaN(),
-                                 std::numeric_limits<double>::quiet_NaN()};
-  mutable Wrench cached_[2];
-  mutable int next_slot_ = 0;
+  // Not shared between threads (every run builds its own disturbance).
+  mutable std::vector<Phasor> phasors_;
+  int axis_phasor_[6] = {};  // force x, y, z, torque x, y, z → index into phasors_
+  mutable double step_dt_ = 0.0;
+  mutable double next_t_ = std::numeric_limits<double>::quiet_NaN();  // t + dt of the last step
+  mutable int steps_since_anchor_ = 0;
+  mutable double prepared_t_[3] = {std::numeric_limits<double>::quiet_NaN(),
+                                   std::numeric_limits<double>::quiet_NaN(),
+                                   std::numeric_limits<double>::quiet_NaN()};
+  mutable Wrench prepared_[3];
 };
 
 /// A constant wrench.
@@ -132,6 +155,7 @@ class SumDisturbance final : public Disturbance {
   void add(std::unique_ptr<Disturbance> term) { terms_.push_back(std::move(term)); }
   Wrench wrench(double t, const PlantState& state) const override;
   void reset(std::uint64_t seed, double duration) override;
+  void begin_step(double t, double dt) const override;
   std::size_t size() const { return terms_.size(); }
 
  private:

@@ -16,8 +16,17 @@ class Disturbance {
 
   /// Disturbance force (ground, N) and torque (body, N m) at time `t` (s) in state `state`.
   /// Called at every RK4 stage, so it must be a pure function of its arguments once `reset` has
-  /// run: the same (t, state) gives the same wrench.
+  /// run (and, within a step, once `begin_step` has): the same (t, state) gives the same wrench.
   virtual Wrench wrench(double t, const PlantState& state) const = 0;
+
+  /// Told by the plant before the stages of each RK4 step from `t` to `t + dt` (at t, t + dt/2
+  /// and t + dt): a disturbance may prepare those times' values cheaply here (the sinusoid
+  /// advances its phases by rotation instead of calling sin). A value so prepared may differ
+  /// from a direct evaluation in its last bits; a flight stays deterministic.
+  virtual void begin_step(double t, double dt) const {
+    (void)t;
+    (void)dt;
+  }
 
   /// Prepares a flight of `duration` s with the given seed (random disturbances draw here).
   virtual void reset(std::uint64_t seed, double duration) {
