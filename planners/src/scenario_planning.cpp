@@ -29,7 +29,7 @@ Place read_place(const YAML::Node& item, const std::string& file, std::size_t in
     for (std::size_t j = 0; j < 3; ++j)
       place.pose.position_g[static_cast<Eigen::Index>(j)] =
           config::parse_number(item[j], where + "[" + std::to_string(j) + "]");
-    place.pose.heading = config::parse_number(item[3], where + "[3]");
+    place.pose.heading = config::parse_heading(item[3], where + "[3]");
     return place;
   }
   config::YamlMap map(item, file, path);
@@ -38,7 +38,7 @@ Place read_place(const YAML::Node& item, const std::string& file, std::size_t in
   if (!map.has("position")) map.fail_here("a place needs a position [x, y, z]");
   const Eigen::VectorXd p = map.vector("position", Eigen::VectorXd::Zero(3), 3);
   place.pose.position_g = p;
-  place.pose.heading = map.number("heading", 0.0);
+  place.pose.heading = map.heading("heading", 0.0);
   map.finish();
   return place;
 }

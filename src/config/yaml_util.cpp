@@ -16,6 +16,13 @@
 namespace wayguide::config {
 namespace {
 
+std::string heading_error(double value) {
+  return fmt::format(
+      "a heading of {:g} rad is past the ±{:g} rad a heading may have (a double "
+      "holds no direction to a nanoradian there); give it within [-pi, pi]",
+      value, kMaxHeadingRad);
+}
+
 std::string join_path(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
@@ -218,6 +225,12 @@ YAML::Node load_yaml_file(const std::string& file, const std::vector<SequenceBou
   return parse_yaml_text(read_input_file(file), file, bounds);
 }
 
+double parse_heading(const YAML::Node& value, const std::string& where) {
+  const double v = parse_number(value, where);
+  if (!(std::abs(v) <= kMaxHeadingRad)) throw ConfigError(where + ": " + heading_error(v));
+  return v;
+}
+
 double parse_number(const YAML::Node& value, const std::string& where) {
   if (!value.IsScalar()) throw ConfigError(where + ": expected a number");
   const std::string& text = value.Scalar();
@@ -309,6 +322,14 @@ double YamlMap::to_number(const YAML::Node& value, const std::string& key) const
 double YamlMap::number(const std::string& key, double fallback) {
   const std::optional<YAML::Node> v = get(key);
   return v ? to_number(*v, key) : fallback;
+}
+
+double YamlMap::heading(const std::string& key, double fallback) {
+  const std::optional<YAML::Node> v = get(key);
+  if (!v) return fallback;
+  const double value = to_number(*v, key);
+  if (!(std::abs(value) <= kMaxHeadingRad)) fail(key, heading_error(value));
+  return value;
 }
 
 double YamlMap::positive(const std::string& key, double fallback) {

@@ -70,7 +70,7 @@ std::vector<Waypoint> read_waypoint_list(YamlMap& map, const std::string& key,
     for (std::size_t j = 0; j < 3; ++j)
       w.position_g[static_cast<Eigen::Index>(j)] =
           parse_number(item[j], where + "[" + std::to_string(j) + "]");
-    w.heading = parse_number(item[3], where + "[3]");
+    w.heading = config::parse_heading(item[3], where + "[3]");
     list.push_back(w);
   }
   return list;
@@ -246,7 +246,7 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
     sc.sim.end.hold_time = s.nonnegative("hold_time", sc.sim.end.hold_time);
     sc.sim.end.time_limit = s.positive("time_limit", sc.sim.end.time_limit);
     sc.sim.initial_position = vec3(s, "initial_position", Vector3::Zero());
-    sc.sim.initial_heading = s.number("initial_heading", 0.0);
+    sc.sim.initial_heading = s.heading("initial_heading", 0.0);
     sc.sim.initial_position_offset = vec3(s, "initial_position_offset", Vector3::Zero());
     sc.sim.initial_velocity = vec3(s, "initial_velocity", Vector3::Zero());
     if (s.has("initial_attitude"))

@@ -130,5 +130,19 @@ TEST(ScenarioPlaces, BadInputIsAConfigErrorNamingTheKey) {
             std::string::npos);
 }
 
+// A place heading of 1e308 was accepted and `wayguide plan` wrote NaN into the WPL it exported.
+TEST(ScenarioPlaces, AHeadingPastAMillionRadiansIsRefusedWithThePlace) {
+  const std::string head =
+      "simulation: {end: after_last_waypoint}\n"
+      "environment:\n  bounds: {min: [-1, -1, 0], max: [5, 5, 3]}\n";
+  const std::string listed = config_error(head + "places: {list: [[3, 3, 1, 1e308]]}\n");
+  EXPECT_NE(listed.find("places.list[0][3]: a heading of 1e+308 rad is past the"),
+            std::string::npos)
+      << listed;
+  const std::string named =
+      config_error(head + "places: {list: [{name: P, position: [3, 3, 1], heading: -2e6}]}\n");
+  EXPECT_NE(named.find("heading: a heading of -2e+06 rad"), std::string::npos) << named;
+}
+
 }  // namespace
 }  // namespace wayguide::planners

@@ -232,6 +232,15 @@ TEST(ScenarioLimits, TextPastFourKilobytesIsRefusedAndEchoesAreCut) {
   EXPECT_EQ(config::shortened("abcdefghé" + std::string(20, 'z'), 9), "abcdefgh... (30 bytes)");
 }
 
+TEST(ScenarioLimits, AHeadingPastAMillionRadiansIsRefused) {
+  expect_scenario_error(edited("[1, 0, 0, pi/6]", "[1, 0, 0, 1e308]"),
+                        R"(waypoints\.list\[4\]\[3\]: a heading of 1e\+308 rad is past the )"
+                        R"(±1e\+06 rad a heading may have)");
+  expect_scenario_error(edited("initial_heading: 0.0", "initial_heading: -1.5e6"),
+                        R"(simulation\.initial_heading: a heading of -1\.5e\+06 rad)");
+  EXPECT_NO_THROW(parse_scenario(edited("initial_heading: 0.0", "initial_heading: 1e6"), "ok"));
+}
+
 // ---- duplicate keys ---------------------------------------------------------------------------
 
 TEST(DuplicateKeys, ASecondMassIsAnErrorWithBothLines) {

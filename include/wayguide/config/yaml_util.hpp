@@ -31,6 +31,7 @@ class YamlMap {
   double number(const std::string& key, double fallback);
   double positive(const std::string& key, double fallback);     ///< > 0
   double nonnegative(const std::string& key, double fallback);  ///< >= 0
+  double heading(const std::string& key, double fallback);      ///< parse_heading
   bool boolean(const std::string& key, bool fallback);
   /// Text, checked to be UTF-8 (it may reach JSON and CSV outputs) and at most kMaxTextBytes.
   std::string string(const std::string& key, const std::string& fallback);
@@ -117,5 +118,12 @@ void reject_duplicate_keys(const std::string& text, const std::string& file,
 
 /// Reads a number from a scalar node, accepting `pi`-expressions such as "pi/6" or "-2*pi/3".
 double parse_number(const YAML::Node& value, const std::string& where);
+
+/// The largest |heading| a file may give, rad: past 10⁶ rad a double no longer holds an angle to
+/// a nanoradian, so a heading of 1e308 names no direction.
+inline constexpr double kMaxHeadingRad = 1e6;
+
+/// parse_number for a heading: also refused past ±kMaxHeadingRad, saying why.
+double parse_heading(const YAML::Node& value, const std::string& where);
 
 }  // namespace wayguide::config
