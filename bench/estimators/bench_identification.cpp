@@ -55,4 +55,17 @@ static void BM_IdentifyFeedforwardIntegralDelayLag(benchmark::State& state) {
 }
 BENCHMARK(BM_IdentifyFeedforwardIntegralDelayLag)->Arg(60)->Unit(benchmark::kMillisecond);
 
+// `--model auto`: the twelve candidate structures fitted and scored on the validation part.
+static void BM_IdentifyAuto(benchmark::State& state) {
+  const est::FlightRecord log = make_log(static_cast<double>(state.range(0)));
+  const auto parts = est::split_for_validation(log, 0.3);
+  est::IdentifyOptions o;
+  for (auto _ : state) {
+    est::StructureSelection selection;
+    benchmark::DoNotOptimize(est::identify_best_structure(parts.first, parts.second, o, selection));
+  }
+  state.counters["log_s"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_IdentifyAuto)->Arg(15)->Arg(60)->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();
