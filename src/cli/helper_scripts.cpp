@@ -1,5 +1,6 @@
 #include "helper_scripts.hpp"
 
+#include <cstdlib>
 #include <system_error>
 
 #include "wayguide/config/messages.hpp"
@@ -20,16 +21,26 @@ std::filesystem::path helper_script(const std::string& name) {
   return {};
 }
 
+std::string plotting_interpreter() {
+  const char* chosen = std::getenv("WAYGUIDE_PYTHON");
+  return chosen != nullptr && *chosen != '\0' ? chosen : "/usr/bin/python3";
+}
+
 bool run_plotting_script(const std::string& name, const std::vector<std::string>& args,
                          const std::string& complete, bool quiet) {
   const std::filesystem::path script = helper_script(name);
-  if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) {
-    config::warning("no figures: /usr/bin/python3 or tools/" + name + " is missing; " + complete +
-                    " are complete");
+  const std::string python = plotting_interpreter();
+  std::error_code ec;
+  if (script.empty() || !std::filesystem::exists(python, ec)) {
+    config::warning("no figures: " + config::shortened(python, 200) + " or tools/" + name +
+                    " is missing; " + complete + " are complete" +
+                    (std::getenv("WAYGUIDE_PYTHON") != nullptr
+                         ? " (the interpreter is WAYGUIDE_PYTHON's)"
+                         : ""));
     return false;
   }
   // An argument vector, never a shell command line: no path can be read as shell syntax.
-  std::vector<std::string> argv = {"/usr/bin/python3", script.string()};
+  std::vector<std::string> argv = {python, script.string()};
   argv.insert(argv.end(), args.begin(), args.end());
   if (quiet) argv.emplace_back("--quiet");  // its progress only: its errors still show
   int rc = 0;

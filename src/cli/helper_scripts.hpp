@@ -15,7 +15,11 @@ namespace wayguide::cli {
 /// binary when there is one, else from the source tree's `tools/`. Empty when neither exists.
 std::filesystem::path helper_script(const std::string& name);
 
-/// Runs `/usr/bin/python3 tools/<name> ARGS... [--quiet]`. Returns false, after a warning
+/// The interpreter the scripts run with: $WAYGUIDE_PYTHON when set (a venv's or conda's python
+/// with matplotlib and plotly), else Debian's /usr/bin/python3.
+std::string plotting_interpreter();
+
+/// Runs `PYTHON tools/<name> ARGS... [--quiet]` (plotting_interpreter()). Returns false, after a warning
 /// (config::warning) that ends with "; <complete> are complete", when the interpreter or the
 /// script is missing, cannot start or fails. `quiet` silences the script's progress, not its
 /// errors.

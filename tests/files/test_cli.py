@@ -204,3 +204,25 @@ def test_an_interrupted_campaign_report_leaves_the_earlier_one(tmp_path):
     assert "interrupted" in rest, rest
     assert snapshot() == before
     assert not [q for q in out.iterdir() if ".partial" in q.name]
+
+
+def test_the_figures_are_drawn_by_the_interpreter_wayguide_python_names(tmp_path):
+    """A venv's or conda's python draws the figures when WAYGUIDE_PYTHON names it; a missing one
+    is a warning that names it, and the results stay whole."""
+    marker = tmp_path / "used"
+    wrapper = tmp_path / "python"
+    wrapper.write_text(f"#!/bin/sh\ntouch '{marker}'\nexec /usr/bin/python3 \"$@\"\n")
+    wrapper.chmod(0o755)
+    env = dict(os.environ, WAYGUIDE_PYTHON=str(wrapper))
+    r = subprocess.run([str(BINARY), "run", "--set", "simulation.duration=1", "-o", tmp_path / "a"],
+                       env=env, capture_output=True, text=True, check=False)
+    assert r.returncode in (0, 1), r.stderr
+    assert marker.exists(), r.stderr
+    assert any((tmp_path / "a" / "figures").glob("*.png")), r.stderr
+    env["WAYGUIDE_PYTHON"] = str(tmp_path / "absent")
+    r = subprocess.run([str(BINARY), "run", "--set", "simulation.duration=1", "-o", tmp_path / "b"],
+                       env=env, capture_output=True, text=True, check=False)
+    assert r.returncode in (0, 1), r.stderr
+    assert f"no figures: {tmp_path / 'absent'}" in r.stderr, r.stderr
+    assert "WAYGUIDE_PYTHON" in r.stderr, r.stderr
+    assert (tmp_path / "b" / "summary.csv").exists()
