@@ -471,17 +471,14 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
   // Every combination is parsed, and every law built on it, before anything flies.
   // A scenario file's lists are bounded by the default limits while it is read, unless a setting
   // or --quick may change the limits or the lists themselves.
-  const auto changes_lists = [](const std::string& path) {
-    return path.rfind("limits", 0) == 0 || path.rfind("waypoints", 0) == 0 ||
-           path.rfind(scenario::kPlacesSection.key, 0) == 0;
+  const auto changes_lists = [](const auto& kv) {
+    return scenario::changes_bounded_lists(kv.first);
   };
   const bool lists_may_change =
       quick_waypoints.has_value() ||
       std::any_of(settings.begin(), settings.end(), [&](const Setting& s) {
-        return std::any_of(s.set.begin(), s.set.end(),
-                           [&](const auto& kv) { return changes_lists(kv.first); }) ||
-               std::any_of(s.scale.begin(), s.scale.end(),
-                           [&](const auto& kv) { return changes_lists(kv.first); });
+        return std::any_of(s.set.begin(), s.set.end(), changes_lists) ||
+               std::any_of(s.scale.begin(), s.scale.end(), changes_lists);
       });
   std::size_t index = 0;
   for (const std::string& scenario_file : scenario_files) {

@@ -55,12 +55,14 @@ YAML::Node without_marks(const YAML::Node& node) {
 // read and validated as one: a bad value is the scenario's error, naming the key.
 scenario::Scenario scenario_with_overrides(const RunArgs& args) {
   const std::string file = args.scenario.empty() ? scenario::paper_scenario().file : args.scenario;
-  const bool sets_limits = std::any_of(args.set.begin(), args.set.end(), [](const std::string& a) {
-    return a.rfind("limits", 0) == 0;
-  });
+  // A --set that may change the limits or the lists: the file is read whole, then checked.
+  const bool lists_may_change =
+      std::any_of(args.set.begin(), args.set.end(), [](const std::string& assignment) {
+        return scenario::changes_bounded_lists(assignment.substr(0, assignment.find('=')));
+      });
   YAML::Node root = args.scenario.empty()
                         ? config::parse_yaml_text(scenario::paper_scenario().yaml, file)
-                        : scenario::load_scenario_tree(args.scenario, sets_limits);
+                        : scenario::load_scenario_tree(args.scenario, lists_may_change);
   if (args.set.empty()) {
     scenario::Scenario sc = scenario::parse_scenario_node(root, file);
     if (args.scenario.empty()) sc.directory = ".";

@@ -325,11 +325,9 @@ double YamlMap::number(const std::string& key, double fallback) {
 }
 
 double YamlMap::heading(const std::string& key, double fallback) {
-  const std::optional<YAML::Node> v = get(key);
-  if (!v) return fallback;
-  const double value = to_number(*v, key);
-  if (!(std::abs(value) <= kMaxHeadingRad)) fail(key, heading_error(value));
-  return value;
+  const double v = number(key, fallback);
+  if (!(std::abs(v) <= kMaxHeadingRad)) fail(key, heading_error(v));
+  return v;
 }
 
 double YamlMap::positive(const std::string& key, double fallback) {

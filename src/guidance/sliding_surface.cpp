@@ -37,14 +37,15 @@ SlidingSurfaceSample GlobalSlidingSurface::evaluate(const TrackingErrors& e, dou
   Eigen::Vector3d decay = Eigen::Vector3d::Zero();
   if (global_) {
     const double step = t - last_t_;
-    const bool same_step = last_t_ >= 0.0 && step > 0.0 &&
-                           std::abs(step - last_step_) <= 1e-9 * std::max(1.0, std::abs(t));
+    const bool stepped = last_t_ >= 0.0 && step > 0.0;  // forward from an earlier call
+    const bool same_step =
+        stepped && std::abs(step - last_step_) <= 1e-9 * std::max(1.0, std::abs(t));
     if (same_step && ++calls_since_anchor_ < kAnchorCalls) {
       decay = last_decay_.cwiseProduct(step_factor_);
     } else {
       decay = exact_decay(t);
       calls_since_anchor_ = 0;
-      if (last_t_ >= 0.0 && step > 0.0 && !same_step) {
+      if (stepped && !same_step) {
         last_step_ = step;
         step_factor_ = exact_decay(step);
       }

@@ -399,10 +399,10 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   return parse_scenario_node(parse_yaml_text(text, file), file);
 }
 
-YAML::Node load_scenario_tree(const std::string& file, bool limits_overridden) {
+YAML::Node load_scenario_tree(const std::string& file, bool lists_may_change) {
   const std::string text = config::read_input_file(file);
   std::vector<config::SequenceBound> bounds;
-  if (!limits_overridden) {
+  if (!lists_may_change) {
     // Where the file does not name a limit, the default holds for certain: a list past it is
     // refused while the text is parsed (a list of 10⁶ waypoints in a fraction of a second, not
     // after a tree of gigabytes). A file that names the limit, even in a comment, is parsed whole
@@ -418,6 +418,15 @@ YAML::Node load_scenario_tree(const std::string& file, bool limits_overridden) {
                         "places", raise});
   }
   return config::parse_yaml_text(text, file, bounds);
+}
+
+bool changes_bounded_lists(const std::string& path) {
+  for (const std::string& section :
+       {std::string("limits"), std::string("waypoints"), std::string(kPlacesSection.key)})
+    if (path.compare(0, section.size(), section) == 0 &&
+        (path.size() == section.size() || path[section.size()] == '.'))
+      return true;
+  return false;
 }
 
 Scenario load_scenario(const std::string& file) {

@@ -202,6 +202,15 @@ TEST(ScenarioLimits, AListPastTheDefaultLimitIsRefusedThereBeforeTheRestIsRead) 
                        "--no-plots", "-o", out})
                 .find("YAML syntax error"),
             std::string::npos);
+  // A --set that replaces the list may make the file's list irrelevant: read whole too.
+  EXPECT_NE(stderr_of({WAYGUIDE_BINARY, "run", big, "--set", "waypoints.list=[[0, 0, 1, 0]]",
+                       "--no-plots", "-o", out})
+                .find("YAML syntax error"),
+            std::string::npos);
+  EXPECT_TRUE(scenario::changes_bounded_lists("places.list"));
+  EXPECT_TRUE(scenario::changes_bounded_lists("limits"));
+  EXPECT_FALSE(scenario::changes_bounded_lists("limits_of_something"));
+  EXPECT_FALSE(scenario::changes_bounded_lists("vehicle.mass"));
   EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }

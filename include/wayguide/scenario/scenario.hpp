@@ -103,10 +103,14 @@ Scenario load_scenario(const std::string& file);
 
 /// The YAML tree of a scenario file, for a caller that edits it before parse_scenario_node. A
 /// `waypoints.list` or `places.list` past the default limit is refused while the file is parsed
-/// (file, line, the limit), unless the file names that limit or `limits_overridden` says that the
-/// caller changes `limits` (a `--set limits...`): then the whole tree is read and its own limits
-/// are checked by parse_scenario_node.
-YAML::Node load_scenario_tree(const std::string& file, bool limits_overridden = false);
+/// (file, line, the limit), unless the file names that limit or `lists_may_change` says that the
+/// caller's overrides may change them (changes_bounded_lists): then the whole tree is read and
+/// its own limits are checked by parse_scenario_node.
+YAML::Node load_scenario_tree(const std::string& file, bool lists_may_change = false);
+
+/// Whether an override at the dotted `path` (a `--set`, a campaign setting) may change what
+/// load_scenario_tree bounds: the limits, or the waypoint and place lists themselves.
+bool changes_bounded_lists(const std::string& path);
 
 /// Parses a scenario from YAML text (`file` is used in messages and to resolve relative paths).
 Scenario parse_scenario(const std::string& text, const std::string& file);
