@@ -11,7 +11,7 @@ target_include_directories(wayguide_estimators PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(wayguide_estimators
   PUBLIC wayguide_core
-  PRIVATE wayguide_config Ceres::ceres yaml-cpp)
+  PRIVATE wayguide_config Ceres::ceres yaml-cpp Threads::Threads)
 if(DEFINED WAYGUIDE_WARNINGS)
   target_compile_options(wayguide_estimators PRIVATE ${WAYGUIDE_WARNINGS})
 endif()

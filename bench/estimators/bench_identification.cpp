@@ -49,9 +49,14 @@ static void BM_IdentifyFeedforwardIntegralDelayLag(benchmark::State& state) {
   const auto parts = est::split_for_validation(log, 0.3);
   est::IdentifyOptions o;
   o.model = {est::ModelStructure::FeedforwardIntegral, true, true};
+  int iterations = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(est::identify(parts.first, parts.second, o));
+    const est::Identification id = est::identify(parts.first, parts.second, o);
+    iterations = 0;
+    for (const auto& c : id.channels) iterations += c.iterations;
+    benchmark::DoNotOptimize(id);
   }
+  state.counters["solver_iterations"] = iterations;
 }
 BENCHMARK(BM_IdentifyFeedforwardIntegralDelayLag)->Arg(60)->Unit(benchmark::kMillisecond);
 
@@ -67,5 +72,24 @@ static void BM_IdentifyAuto(benchmark::State& state) {
   state.counters["log_s"] = static_cast<double>(state.range(0));
 }
 BENCHMARK(BM_IdentifyAuto)->Arg(15)->Arg(60)->Unit(benchmark::kMillisecond);
+
+// Each candidate of `--model auto` alone (index into candidate_structures()), to see where its
+// time goes.
+static void BM_IdentifyCandidate(benchmark::State& state) {
+  const est::FlightRecord log = make_log(15.0);
+  const auto parts = est::split_for_validation(log, 0.3);
+  est::IdentifyOptions o;
+  o.model = est::candidate_structures()[static_cast<std::size_t>(state.range(0))];
+  state.SetLabel(est::describe(o.model));
+  int iterations = 0;
+  for (auto _ : state) {
+    const est::Identification id = est::identify(parts.first, parts.second, o);
+    iterations = 0;
+    for (const auto& c : id.channels) iterations += c.iterations;
+    benchmark::DoNotOptimize(id);
+  }
+  state.counters["solver_iterations"] = iterations;
+}
+BENCHMARK(BM_IdentifyCandidate)->DenseRange(0, 11)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

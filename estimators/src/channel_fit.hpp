@@ -43,6 +43,7 @@ void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Inde
   State x;
   for (int i = 0; i < kStateCount; ++i) x[i] = x0[i];
   const T delay_steps = p[kDelay] / d.dt;
+  const bool delay_varies = has_derivative(delay_steps);
   const T h = T(d.dt);
   const auto advance = [](const State& s, const State& k, const T& a) {
     State out;
@@ -56,10 +57,21 @@ void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Inde
   };
   q_out[0] = x[kQ];
   for (Eigen::Index k = b; k + 1 < e; ++k) {
-    const T s0 = T(static_cast<double>(k)) - delay_steps;
-    // The setpoint at the stages' nodes 0, ½, ½, 1 of the step.
-    const ChannelInput<T> in[3] = {input_at(d, s0), input_at(d, T(s0 + 0.5)),
-                                   input_at(d, T(s0 + 1.0))};
+    // The setpoint at the stages' nodes 0, ½, ½, 1 of the step; in doubles where the delay has
+    // no derivative (a structure without one, or a pass of the autodiff that does not take it).
+    ChannelInput<T> in[3];
+    if (delay_varies) {
+      const T s0 = T(static_cast<double>(k)) - delay_steps;
+      in[0] = input_at(d, s0);
+      in[1] = input_at(d, T(s0 + 0.5));
+      in[2] = input_at(d, T(s0 + 1.0));
+    } else {
+      const double s0 = static_cast<double>(k) - scalar(delay_steps);
+      for (int node = 0; node < 3; ++node) {
+        const ChannelInput<double> v = input_at(d, s0 + 0.5 * node);
+        in[node] = {T(v.u), T(v.u_dot), T(v.u_ddot)};
+      }
+    }
     const auto f = [&](int stage, const State& xs) {
       State dx;
       const int node = (stage + 1) / 2;  // the stage's node: 0, ½, ½, 1 of the step

@@ -20,6 +20,13 @@ double scalar(const ceres::Jet<T, N>& x) {
   return x.a;
 }
 
+/// Whether `x` carries a derivative (a Jet's infinitesimal part is not zero).
+inline bool has_derivative(double /*x*/) { return false; }
+template <typename T, int N>
+bool has_derivative(const ceres::Jet<T, N>& x) {
+  return !x.v.isZero();
+}
+
 /// One channel's signals on a uniform grid, raw and smoothed.
 struct ChannelData {
   double dt = 0.0;

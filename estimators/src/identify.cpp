@@ -132,6 +132,9 @@ void IdentifyOptions::validate() const {
     throw std::invalid_argument("identify: max_iterations must be >= 1, got " +
                                 std::to_string(max_iterations));
   }
+  if (jobs < 1) {
+    throw std::invalid_argument("identify: jobs must be >= 1, got " + std::to_string(jobs));
+  }
   if (!(rho_quantile_level > 0.0 && rho_quantile_level < 1.0)) {
     throw std::invalid_argument("identify: rho_quantile_level must be in (0, 1), got " +
                                 std::to_string(rho_quantile_level));

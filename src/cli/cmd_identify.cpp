@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -55,6 +56,7 @@ struct IdentifyArgs {
   double disturbance_cutoff = 1.0;
   bool sinusoid = false;
   int disturbance_sinusoids = 0;
+  int jobs = 0;  ///< 0: the number of cores
   bool list_topics = false;
   std::vector<double> validate_window;
   double max_log_mb = static_cast<double>(est::kDefaultMaxLogBytes) / (1024.0 * 1024.0);
@@ -238,6 +240,8 @@ est::IdentifyOptions identify_options(const IdentifyArgs& a, bool automatic) {
   opt.fit_disturbance_sinusoid = a.sinusoid;
   opt.disturbance_sinusoids = a.disturbance_sinusoids;
   opt.verbose = a.common.verbose;
+  opt.jobs =
+      a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   return opt;
 }
 
@@ -431,6 +435,10 @@ void add_identify_command(CLI::App& app, const Plugins& /*plugins*/) {
                   "(for a closed-loop log whose guidance rejects a periodic disturbance)")
       ->check(CLI::Range(0, est::kMaxDisturbanceSinusoids))
       ->capture_default_str();
+  cmd->add_option("-j,--jobs", a->jobs,
+                  "Threads --model auto fits its candidate structures on (default: the number of "
+                  "cores); the model is the same at any count")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--max-log-mb", a->max_log_mb,
                   "Largest log file to read, MiB (a larger one is refused before it is read)")
       ->capture_default_str();

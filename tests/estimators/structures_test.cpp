@@ -95,18 +95,76 @@ TEST(StructureSelection, FindsTheLagThatMadeTheLog) {
   EXPECT_NEAR(fit.channels[0].value[kLag], 0.3, 0.05);
 }
 
-TEST(StructureSelection, KeepsThePaperStructureWhenItMadeTheLog) {
+// A log the paper structure made, k = 3, c = 4.5 in every channel, split for validation.
+std::pair<FlightRecord, FlightRecord> paper_log(double seconds) {
   SyntheticFlight s;
   for (auto& t : s.truth) t = testing::paper_parameters(3.0, 4.5);
-  s.duration = 20.0;
-  const FlightRecord log = make_synthetic_flight(s);
-  const auto [id, val] = split_for_validation(log, 0.3);
+  s.duration = seconds;
+  return split_for_validation(make_synthetic_flight(s), 0.3);
+}
+
+TEST(StructureSelection, KeepsThePaperStructureWhenItMadeTheLog) {
+  const auto [id, val] = paper_log(20.0);
   StructureSelection sel;
   const Identification fit = identify_best_structure(id, val, IdentifyOptions{}, sel);
   // A lag or delay the log does not have only fits noise: the criterion's penalty (p ln N)
   // keeps the two gains alone.
   EXPECT_EQ(describe(fit.model), "paper");
   EXPECT_NEAR(fit.channels[0].value[kStiffness], 3.0, 0.15);
+}
+
+// The candidates are fitted on threads, each into its own row: the table and the model are the
+// same, bit for bit, at any thread count.
+TEST(StructureSelection, TheTableAndTheModelAreTheSameAtAnyThreadCount) {
+  const auto [id, val] = paper_log(15.0);
+  IdentifyOptions one;
+  IdentifyOptions three;
+  three.jobs = 3;
+  StructureSelection sel1;
+  StructureSelection sel3;
+  const Identification fit1 = identify_best_structure(id, val, one, sel1);
+  const Identification fit3 = identify_best_structure(id, val, three, sel3);
+  ASSERT_EQ(sel1.candidates.size(), sel3.candidates.size());
+  EXPECT_EQ(sel1.chosen, sel3.chosen);
+  for (std::size_t i = 0; i < sel1.candidates.size(); ++i) {
+    const StructureCandidate& a = sel1.candidates[i];
+    const StructureCandidate& b = sel3.candidates[i];
+    EXPECT_EQ(describe(a.model), describe(b.model));
+    EXPECT_EQ(a.fitted, b.fitted);
+    EXPECT_EQ(a.reason, b.reason);
+    if (a.fitted) EXPECT_EQ(a.criterion, b.criterion) << describe(a.model);
+  }
+  for (int c = 0; c < 4; ++c) {
+    for (int i = 0; i < kParameterCount; ++i) {
+      EXPECT_EQ(fit1.channels[c].value[i], fit3.channels[c].value[i]);
+      if (fit1.channels[c].estimated[i]) {
+        EXPECT_EQ(fit1.channels[c].standard_error[i], fit3.channels[c].standard_error[i]);
+      }
+    }
+  }
+  EXPECT_EQ(fit1.disturbance.rho, fit3.disturbance.rho);
+  IdentifyOptions none;
+  none.jobs = 0;
+  EXPECT_THROW(identify_best_structure(id, val, none, sel1), std::invalid_argument);
+}
+
+// A parameter whose optimum is on its bound (a delay of zero in a log without one) is held there
+// once the solve reaches it, instead of being projected back onto it step after step: the fit
+// takes a few iterations, not tens (the plain bounded solve took 55, 38 and 48 on three of
+// these channels), and ends exactly on the bound.
+TEST(Identification, AParameterWhoseOptimumIsOnItsBoundIsHeldThereInAFewIterations) {
+  const auto [id, val] = paper_log(15.0);
+  IdentifyOptions o;
+  o.model = {ModelStructure::Paper, true, false};
+  const Identification fit = identify(id, val, o);
+  int on_bound = 0;
+  for (const ChannelFit& ch : fit.channels) {
+    ASSERT_TRUE(ch.identified) << ch.name << ": " << ch.reason;
+    EXPECT_LE(ch.iterations, 12) << ch.name << ": " << ch.solver_report;
+    EXPECT_NEAR(ch.value[kStiffness], 3.0, 0.3) << ch.name;
+    on_bound += ch.value[kDelay] == 0.0 ? 1 : 0;
+  }
+  EXPECT_GE(on_bound, 2);
 }
 
 TEST(Identification, LogShorterThanOneShootingSegmentIsAnError) {

@@ -65,6 +65,9 @@ struct IdentifyOptions {
   /// Keep Ceres' full report per channel (ChannelFit::solver_report) and let its log through
   /// (set_solver_logging); otherwise only the brief report is kept.
   bool verbose = false;
+  /// Threads identify_best_structure() screens its candidates on (≥ 1); the result is the same,
+  /// bit for bit, at any count.
+  int jobs = 1;
 
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
@@ -224,8 +227,10 @@ std::vector<ModelOptions> candidate_structures();
 
 /// identify() with each of candidate_structures() (`options.model` is ignored), keeping the one
 /// that identifies the most channels and, among those, has the smallest criterion (ties: the
-/// simpler). `selection` receives the table. Throws IdentificationError, naming each structure
-/// and why, when none gives a model.
+/// simpler). The candidates are screened with at most 25 iterations per channel; the one kept is
+/// fitted again with `options.max_iterations` (its row scored on that fit; should it fail, the
+/// next best is). `selection` receives the table. Throws IdentificationError, naming each
+/// structure and why, when none gives a model.
 Identification identify_best_structure(const FlightRecord& identification,
                                        const FlightRecord& validation,
                                        const IdentifyOptions& options,
