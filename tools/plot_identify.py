@@ -181,6 +181,9 @@ def structures(rows, folder, formats):
     labels = []
     for row in rows:
         name = row["structure"]
+        lines = row.get("disturbance_sinusoids", "0")
+        if lines and lines != "0":
+            name += f", {lines} disturbance line{'s' if lines != '1' else ''}"
         if row.get("fitted") != "1":
             name += "  (no model)"
         labels.append(("★ " if row.get("chosen") == "1" else "") + name)
@@ -193,7 +196,7 @@ def structures(rows, folder, formats):
     ax.set_xlabel("validation tracking-error NRMSE (smaller is better)")
     ax.legend(ncol=4, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.0 + 0.5 / len(rows)),
               frameon=False)
-    fig.suptitle("structures tried by --model auto (★ chosen: most channels, smallest criterion)",
+    fig.suptitle("structures and disturbance lines tried (★ chosen: most channels, smallest criterion)",
                  fontsize=9, y=0.995)
     return style.finish(fig, folder, "structures", formats)
 

@@ -60,11 +60,14 @@ static void BM_IdentifyFeedforwardIntegralDelayLag(benchmark::State& state) {
 }
 BENCHMARK(BM_IdentifyFeedforwardIntegralDelayLag)->Arg(60)->Unit(benchmark::kMillisecond);
 
-// `--model auto`: the twelve candidate structures fitted and scored on the validation part.
+// `wayguide identify`'s default: the twelve candidate structures, and the paper structure with
+// one to three disturbance lines, fitted and scored on the validation part.
 static void BM_IdentifyAuto(benchmark::State& state) {
   const est::FlightRecord log = make_log(static_cast<double>(state.range(0)));
   const auto parts = est::split_for_validation(log, 0.3);
   est::IdentifyOptions o;
+  // As `wayguide identify` does by default: the disturbance model's lines chosen too.
+  o.max_disturbance_sinusoids = est::kDefaultMaxDisturbanceSinusoids;
   for (auto _ : state) {
     est::StructureSelection selection;
     benchmark::DoNotOptimize(est::identify_best_structure(parts.first, parts.second, o, selection));

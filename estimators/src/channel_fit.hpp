@@ -34,11 +34,13 @@ T disturbance_at(const T* w, int sinusoids, const T& tau) {
 }
 
 /// RK4 (the core's rk4_step) over samples [b, e) from `x0`; writes q at each sample into `q_out`
-/// (e − b values). With `disturbance` (IdentifyOptions::disturbance_sinusoids lines), `k d(t)`
-/// acts on the acceleration (through the lag, when there is one).
+/// (e − b values). With `disturbance` (IdentifyOptions::disturbance_sinusoids lines), `k d(τ)`
+/// acts on the acceleration (through the lag, when there is one), at τ = `tau0` + t − t(0) of
+/// the record (`tau0` = 0: the disturbance model's time origin is this record's start).
 template <typename T>
 void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Index b, Eigen::Index e,
-                      bool lag, T* q_out, const T* disturbance = nullptr, int sinusoids = 0) {
+                      bool lag, T* q_out, const T* disturbance = nullptr, int sinusoids = 0,
+                      double tau0 = 0.0) {
   using State = std::array<T, kStateCount>;
   State x;
   for (int i = 0; i < kStateCount; ++i) x[i] = x0[i];
@@ -56,7 +58,20 @@ void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Inde
     return out;
   };
   q_out[0] = x[kQ];
+  // k d at the step's nodes; the end of one step is the start of the next, so each step
+  // evaluates the lines' sines twice, not at each of its four stages.
+  T kd[3] = {T(0.0), T(0.0), T(0.0)};
+  const auto kd_at = [&](Eigen::Index k, int node) {
+    const double tau = tau0 + d.t(k) - d.t(0) + 0.5 * node * d.dt;
+    return p[kStiffness] * disturbance_at(disturbance, sinusoids, T(tau));
+  };
+  if (disturbance != nullptr && b + 1 < e) kd[2] = kd_at(b, 0);
   for (Eigen::Index k = b; k + 1 < e; ++k) {
+    if (disturbance != nullptr) {
+      kd[0] = kd[2];
+      kd[1] = kd_at(k, 1);
+      kd[2] = kd_at(k, 2);
+    }
     // The setpoint at the stages' nodes 0, ½, ½, 1 of the step; in doubles where the delay has
     // no derivative (a structure without one, or a pass of the autodiff that does not take it).
     ChannelInput<T> in[3];
@@ -77,10 +92,8 @@ void simulate_segment(const T* p, const T* x0, const ChannelData& d, Eigen::Inde
       const int node = (stage + 1) / 2;  // the stage's node: 0, ½, ½, 1 of the step
       channel_derivative(p, xs.data(), in[node], lag, dx.data());
       if (disturbance != nullptr) {
-        const double tau = d.t(k) - d.t(0) + 0.5 * node * d.dt;
-        const T kd = p[kStiffness] * disturbance_at(disturbance, sinusoids, T(tau));
-        if (lag) dx[kA] += kd / p[kLag];
-        else dx[kQDot] += kd;
+        if (lag) dx[kA] += kd[node] / p[kLag];
+        else dx[kQDot] += kd[node];
       }
       return dx;
     };
@@ -111,10 +124,20 @@ struct Bounds {
 };
 Bounds parameter_bounds(int i, const IdentifyOptions& o);
 
-/// Estimates the initial state of a free run over the whole record, parameters fixed.
-std::array<double, kStateCount> estimate_initial_state(const ChannelData& d,
-                                                       const ParameterVector& p,
-                                                       const ModelOptions& m, double z0_guess);
+/// A fitted disturbance model as simulate_segment() takes it: `[a, a_1, b_1, ω_1, …]`, and the
+/// τ of a record starting at `t0` (τ = 0 at the model's time origin).
+struct DisturbanceLines {
+  std::vector<double> lines;
+  int sinusoids = 0;
+  double tau0 = 0.0;
+};
+DisturbanceLines disturbance_lines_of(const DisturbanceModel& model, double t0);
+
+/// Estimates the initial state of a free run over the whole record, parameters fixed (and the
+/// disturbance model, when given, acting).
+std::array<double, kStateCount> estimate_initial_state(
+    const ChannelData& d, const ParameterVector& p, const ModelOptions& m, double z0_guess,
+    const DisturbanceLines* disturbance = nullptr);
 
 /// The output-error fit of one channel. With `disturbance` (`[a, a_1, b_1, ω_1, …]`, the start
 /// of the disturbance model), the model's parameters are fitted with the gains, each ω_j within

@@ -132,6 +132,11 @@ void IdentifyOptions::validate() const {
     throw std::invalid_argument("identify: max_iterations must be >= 1, got " +
                                 std::to_string(max_iterations));
   }
+  if (max_disturbance_sinusoids < 0 || max_disturbance_sinusoids > kMaxDisturbanceSinusoids) {
+    throw std::invalid_argument("identify: max_disturbance_sinusoids must be in [0, " +
+                                std::to_string(kMaxDisturbanceSinusoids) + "], got " +
+                                std::to_string(max_disturbance_sinusoids));
+  }
   if (jobs < 1) {
     throw std::invalid_argument("identify: jobs must be >= 1, got " + std::to_string(jobs));
   }
@@ -164,7 +169,7 @@ std::array<FitQuality, 4> fit_quality(const Prediction& p) {
   return out;
 }
 
-Prediction predict(const Identification& fit, const FlightRecord& record) {
+Prediction predict(const Identification& fit, const FlightRecord& record, bool continuing) {
   const double cutoff_hz = fit.smoothing_cutoff_hz;
   check_uniform(record);
   Prediction p;
@@ -179,9 +184,14 @@ Prediction predict(const Identification& fit, const FlightRecord& record) {
     }
     const ChannelData d = channel_data(record, c, cutoff_hz);
     const ParameterVector& theta = fit.channels[c].value;
-    const auto x0 = estimate_initial_state(d, theta, fit.model, 0.0);
+    const std::optional<DisturbanceModel>& model = fit.channels[c].disturbance_model;
+    std::optional<detail::DisturbanceLines> lines;
+    if (continuing && model) lines = detail::disturbance_lines_of(*model, d.t(0));
+    const auto x0 = estimate_initial_state(d, theta, fit.model, 0.0, lines ? &*lines : nullptr);
     Eigen::VectorXd q(d.n);
-    simulate_segment(theta.data(), x0.data(), d, 0, d.n, fit.model.lag, q.data());
+    simulate_segment(theta.data(), x0.data(), d, 0, d.n, fit.model.lag, q.data(),
+                     lines ? lines->lines.data() : nullptr, lines ? lines->sinusoids : 0,
+                     lines ? lines->tau0 : 0.0);
     p.predicted.col(c) = q;
   }
   return p;
@@ -285,7 +295,7 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
   // A fitted channel that does not predict is not a model either: one whose stiffness or damping
   // sits at its bound (the optimum lies outside what the model can be), or whose prediction of
   // the validation part's tracking error is worse than predicting none at all.
-  out.validation_prediction = predict(out, validation);
+  out.validation_prediction = predict(out, validation, /*continuing=*/true);
   const auto q = fit_quality(out.validation_prediction);
   for (int c = 0; c < 4; ++c) {
     ChannelFit& ch = out.channels[c];

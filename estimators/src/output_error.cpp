@@ -53,12 +53,16 @@ struct InitialStateCost {
   const ChannelData* data;
   ParameterVector parameters;
   bool lag;
+  DisturbanceLines disturbance;  ///< none when `disturbance.lines` is empty
 
   template <typename T>
   bool operator()(T const* const* x0, T* residuals) const {
     T p[kParameterCount];
     for (int i = 0; i < kParameterCount; ++i) p[i] = T(parameters[static_cast<std::size_t>(i)]);
-    simulate_segment(p, x0[0], *data, 0, data->n, lag, residuals);
+    std::vector<T> lines(disturbance.lines.begin(), disturbance.lines.end());
+    simulate_segment(p, x0[0], *data, 0, data->n, lag, residuals,
+                     lines.empty() ? nullptr : lines.data(), disturbance.sinusoids,
+                     disturbance.tau0);
     for (Eigen::Index k = 0; k < data->n; ++k) residuals[k] -= data->q(k);
     return true;
   }
@@ -270,13 +274,27 @@ Bounds parameter_bounds(int i, const IdentifyOptions& o) {
   }
 }
 
+DisturbanceLines disturbance_lines_of(const DisturbanceModel& model, double t0) {
+  // A sin(ω τ + φ) = A cos φ sin ω τ + A sin φ cos ω τ.
+  DisturbanceLines out;
+  out.lines.push_back(model.offset);
+  for (const Sinusoid& s : model.sinusoids) {
+    out.lines.insert(out.lines.end(), {s.amplitude * std::cos(s.phase),
+                                       s.amplitude * std::sin(s.phase), s.angular_frequency});
+  }
+  out.sinusoids = static_cast<int>(model.sinusoids.size());
+  out.tau0 = t0 - model.time_origin;
+  return out;
+}
+
 std::array<double, kStateCount> estimate_initial_state(const ChannelData& d,
                                                        const ParameterVector& p,
-                                                       const ModelOptions& m, double z0_guess) {
+                                                       const ModelOptions& m, double z0_guess,
+                                                       const DisturbanceLines* disturbance) {
   std::array<double, kStateCount> x0{d.q(0), d.qd_f(0), z0_guess, d.qdd_f(0)};
   ceres::Problem problem;
-  auto* cost = new ceres::DynamicAutoDiffCostFunction<InitialStateCost, 4>(
-      new InitialStateCost{&d, p, m.lag});
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<InitialStateCost, 4>(new InitialStateCost{
+      &d, p, m.lag, disturbance != nullptr ? *disturbance : DisturbanceLines{}});
   cost->AddParameterBlock(kStateCount);
   cost->SetNumResiduals(static_cast<int>(d.n));
   problem.AddResidualBlock(cost, nullptr, x0.data());
@@ -672,6 +690,7 @@ ChannelFit fit_channel(const ChannelData& d, int c, const IdentifyOptions& o,
   z0_out = sp.z0();
   if (!disturbance.empty()) {
     DisturbanceModel model;
+    model.time_origin = d.t(0);
     model.offset = sp.lines()[0];
     for (std::size_t at = 1; at + 2 < disturbance.size(); at += 3) {
       const double* line = sp.lines() + at;

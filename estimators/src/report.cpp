@@ -245,6 +245,8 @@ std::string model_yaml(const Identification& fit, const ReportContext& ctx) {
       o << "    disturbance_model:  # fitted with the gains: offset + sum of amplitude sin(w t + "
            "phase)\n"
         << "      offset: " << num(dm.offset) << "\n"
+        << "      time_origin: " << num(dm.time_origin)
+        << "  # s, the log's time at which the sinusoids have their phase\n"
         << "      sinusoids:\n";
       for (const Sinusoid& s : dm.sinusoids) {
         o << "        - {amplitude: " << num(s.amplitude)
@@ -311,23 +313,18 @@ std::map<std::string, std::string> render_outputs(const Identification& fit,
 }
 
 std::map<std::string, std::string> selection_outputs(const StructureSelection& selection) {
-  const std::vector<std::pair<std::string, std::string>> columns = {{"structure", ""},
-                                                                    {"chosen", "1"},
-                                                                    {"fitted", "1"},
-                                                                    {"identified_channels", "1"},
-                                                                    {"parameters", "1"},
-                                                                    {"criterion", "1"},
-                                                                    {"nrmse_tracking_x", "1"},
-                                                                    {"nrmse_tracking_y", "1"},
-                                                                    {"nrmse_tracking_z", "1"},
-                                                                    {"nrmse_tracking_psi", "1"},
-                                                                    {"reason", ""}};
+  const std::vector<std::pair<std::string, std::string>> columns = {
+      {"structure", ""},         {"disturbance_sinusoids", "1"}, {"chosen", "1"},
+      {"fitted", "1"},           {"identified_channels", "1"},   {"parameters", "1"},
+      {"criterion", "1"},        {"nrmse_tracking_x", "1"},      {"nrmse_tracking_y", "1"},
+      {"nrmse_tracking_z", "1"}, {"nrmse_tracking_psi", "1"},    {"reason", ""}};
   std::ostringstream o;
   o << header_of(columns);
   for (std::size_t i = 0; i < selection.candidates.size(); ++i) {
     const StructureCandidate& c = selection.candidates[i];
-    o << describe(c.model) << "," << (i == selection.chosen ? 1 : 0) << "," << (c.fitted ? 1 : 0)
-      << "," << c.identified_channels << "," << c.parameters << "," << cell(c.criterion);
+    o << describe(c.model) << "," << c.disturbance_sinusoids << ","
+      << (i == selection.chosen ? 1 : 0) << "," << (c.fitted ? 1 : 0) << ","
+      << c.identified_channels << "," << c.parameters << "," << cell(c.criterion);
     for (double e : c.nrmse_tracking_error) o << "," << cell(e);
     // Free text in an unquoted cell: its commas and quotes become semicolons and apostrophes,
     // so that every CSV reader splits the row alike.

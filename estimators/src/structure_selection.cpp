@@ -5,7 +5,9 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -14,6 +16,8 @@
 
 namespace wayguide::estimators {
 namespace {
+
+constexpr const char* kChannelName[4] = {"x", "y", "z", "heading"};
 
 /// Levenberg–Marquardt iterations per channel a candidate is screened with. The structures that
 /// trade parameters along a flat valley (feed-forward against a lag) otherwise crawl to the
@@ -28,19 +32,30 @@ void score(StructureCandidate& cand, const Identification& fit) {
   cand.identified_channels = 0;
   cand.parameters = 0;
   cand.nrmse_tracking_error.fill(std::numeric_limits<double>::quiet_NaN());
+  cand.stiffness_relative_error.fill(std::numeric_limits<double>::quiet_NaN());
   const auto free = free_parameters(cand.model);
-  const int p = static_cast<int>(std::count(free.begin(), free.end(), true));
+  // The disturbance model's offset and three numbers a line (amplitude, phase, frequency).
+  const int lines = cand.disturbance_sinusoids;
+  const int p = static_cast<int>(std::count(free.begin(), free.end(), true)) +
+                (lines > 0 ? 1 + 3 * lines : 0);
   const auto n = static_cast<double>(fit.validation_prediction.t.size());
   for (int c = 0; c < 4; ++c) {
     const ChannelFit& ch = fit.channels[c];
     if (!ch.identified) continue;
     const double e = ch.validation.nrmse_tracking_error;
     cand.nrmse_tracking_error[c] = e;
+    cand.stiffness_relative_error[c] = ch.standard_error[kStiffness] / ch.value[kStiffness];
     ++cand.identified_channels;
     cand.parameters += p;
     // A channel the validation cannot score (no tracking error at all) adds its penalty only.
     cand.criterion += (std::isfinite(e) && e > 0.0 ? n * std::log(e * e) : 0.0) + std::log(n) * p;
   }
+}
+
+void fail(StructureCandidate& cand, const IdentificationError& e) {
+  cand.fitted = false;
+  cand.reason = e.what();
+  cand.criterion = std::numeric_limits<double>::quiet_NaN();
 }
 
 /// The best fitted candidate: the most channels, then the smallest criterion, then the simpler.
@@ -76,27 +91,31 @@ std::vector<ModelOptions> candidate_structures() {
   return out;
 }
 
-Identification identify_best_structure(const FlightRecord& identification,
-                                       const FlightRecord& validation,
-                                       const IdentifyOptions& options,
-                                       StructureSelection& selection) {
-  selection = {};
-  const auto fail = [](StructureCandidate& cand, const IdentificationError& e) {
-    cand.fitted = false;
-    cand.reason = e.what();
-    cand.criterion = std::numeric_limits<double>::quiet_NaN();
-  };
-  options.validate();
-  const std::vector<ModelOptions> structures = candidate_structures();
-  selection.candidates.resize(structures.size());
-  std::vector<std::exception_ptr> errors(structures.size());
-  // Each candidate is fitted alone into its own row, so the order the threads take them in
-  // changes nothing; an error other than "no model" is rethrown, the first in the table's order.
-  const auto screen = [&](std::size_t i) {
-    StructureCandidate& cand = selection.candidates[i];
-    cand.model = structures[i];
+std::string describe(const StructureCandidate& candidate) {
+  std::string out = describe(candidate.model);
+  const int n = candidate.disturbance_sinusoids;
+  if (n > 0) out += ", " + std::to_string(n) + " disturbance line" + (n > 1 ? "s" : "");
+  return out;
+}
+
+namespace {
+
+/// Fits each of `todo` (structure, lines) into a new row of `selection`, on `options.jobs`
+/// threads: each candidate into its own row, so the order the threads take them in changes
+/// nothing. An error other than "no model" is rethrown, the first in the table's order.
+void screen(const FlightRecord& identification, const FlightRecord& validation,
+            const IdentifyOptions& options, const std::vector<std::pair<ModelOptions, int>>& todo,
+            StructureSelection& selection) {
+  const std::size_t first = selection.candidates.size();
+  selection.candidates.resize(first + todo.size());
+  std::vector<std::exception_ptr> errors(todo.size());
+  const auto fit = [&](std::size_t i) {
+    StructureCandidate& cand = selection.candidates[first + i];
+    cand.model = todo[i].first;
+    cand.disturbance_sinusoids = todo[i].second;
     IdentifyOptions o = options;
-    o.model = structures[i];
+    o.model = cand.model;
+    o.disturbance_sinusoids = cand.disturbance_sinusoids;
     o.max_iterations = std::min(options.max_iterations, kScreeningIterations);
     try {
       score(cand, identify(identification, validation, o));
@@ -108,38 +127,112 @@ Identification identify_best_structure(const FlightRecord& identification,
   };
   std::atomic<std::size_t> next{0};
   const auto worker = [&] {
-    for (std::size_t i = next++; i < structures.size(); i = next++) screen(i);
+    for (std::size_t i = next++; i < todo.size(); i = next++) fit(i);
   };
   std::vector<std::thread> threads;
-  const auto extra =
-      std::min<std::size_t>(static_cast<std::size_t>(options.jobs), structures.size());
-  for (std::size_t t = 1; t < extra; ++t) threads.emplace_back(worker);
+  const auto count = std::min<std::size_t>(static_cast<std::size_t>(options.jobs), todo.size());
+  for (std::size_t t = 1; t < count; ++t) threads.emplace_back(worker);
   worker();
   for (std::thread& t : threads) t.join();
   for (const std::exception_ptr& e : errors) {
     if (e) std::rethrow_exception(e);
   }
-  // The chosen structure fitted again to convergence, its row scored on that fit; should that
-  // fit fail, the next best is tried.
+}
+
+/// Lines that make a gain less determined are collinear with the setpoint's own response (a
+/// periodic reference: the lines then fit the dynamics, and the gains that are left predict
+/// nothing on another flight), not a disturbance the setpoint holds the image of, which leaves
+/// the gains better determined. A candidate with lines under which some channel's stiffness has
+/// a relative standard error more than kLineInflation times the one without (`without`) gives
+/// no model.
+constexpr double kLineInflation = 1.5;
+void refuse_collinear_lines(const StructureCandidate& without,
+                            std::vector<StructureCandidate>::iterator begin,
+                            std::vector<StructureCandidate>::iterator end) {
+  if (!without.fitted) return;
+  for (auto it = begin; it != end; ++it) {
+    if (!it->fitted) continue;
+    for (int c = 0; c < 4; ++c) {
+      const double ratio = it->stiffness_relative_error[c] / without.stiffness_relative_error[c];
+      if (!(ratio > kLineInflation)) continue;  // NaN: not identified with or without
+      std::ostringstream why;
+      why << "the lines make channel " << kChannelName[c] << "'s stiffness " << ratio
+          << "x less determined than without them (relative standard error "
+          << it->stiffness_relative_error[c] << " against " << without.stiffness_relative_error[c]
+          << "): they are collinear with the setpoint's response, not a disturbance";
+      it->fitted = false;
+      it->reason = why.str();
+      it->criterion = std::numeric_limits<double>::quiet_NaN();
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+Identification identify_best_structure(const FlightRecord& identification,
+                                       const FlightRecord& validation,
+                                       const IdentifyOptions& options,
+                                       StructureSelection& selection,
+                                       const std::vector<ModelOptions>& structures) {
+  options.validate();
+  if (structures.empty()) throw std::invalid_argument("identify_best_structure: no structure");
+  selection = {};
+  const int lines = options.max_disturbance_sinusoids > 0 ? 0 : options.disturbance_sinusoids;
+  std::vector<std::pair<ModelOptions, int>> todo;
+  todo.reserve(structures.size());
+  for (const ModelOptions& m : structures) todo.emplace_back(m, lines);
+  screen(identification, validation, options, todo, selection);
+  if (options.max_disturbance_sinusoids > 0) {
+    // The lines on the first structure alone: a richer structure with lines trades its extra
+    // parameters against them (on the paper mission's own log, paper+delay with two lines
+    // predicted x 9 % better than paper with two, with a stiffness of 14 ± 6 against 2.8 ± 0.1,
+    // and a κ(0) from its ρ̂ past what the inner loops tolerate).
+    todo.clear();
+    for (int n = 1; n <= options.max_disturbance_sinusoids; ++n) {
+      todo.emplace_back(structures.front(), n);
+    }
+    screen(identification, validation, options, todo, selection);
+    refuse_collinear_lines(selection.candidates.front(),
+                           selection.candidates.end() - options.max_disturbance_sinusoids,
+                           selection.candidates.end());
+  }
+  // The chosen candidate fitted again to convergence and its row scored on that fit, until the
+  // best row is one so fitted (a refit that loses a channel hands the choice on); a refit that
+  // fails leaves its row without a model.
+  std::map<std::size_t, Identification> converged;
   while (const std::optional<std::size_t> chosen = best_candidate(selection.candidates)) {
+    if (const auto it = converged.find(*chosen); it != converged.end()) {
+      selection.chosen = *chosen;
+      return std::move(it->second);
+    }
     StructureCandidate& cand = selection.candidates[*chosen];
     IdentifyOptions o = options;
     o.model = cand.model;
+    o.disturbance_sinusoids = cand.disturbance_sinusoids;
     try {
       Identification fit = identify(identification, validation, o);
       score(cand, fit);
-      selection.chosen = *chosen;
-      return fit;
+      converged.emplace(*chosen, std::move(fit));
     } catch (const IdentificationError& e) {
       fail(cand, e);
     }
   }
   std::string failures;
   for (const StructureCandidate& cand : selection.candidates) {
-    failures +=
-        std::string(failures.empty() ? "" : "; ") + describe(cand.model) + ": " + cand.reason;
+    failures += std::string(failures.empty() ? "" : "; ") + describe(cand) + ": " + cand.reason;
   }
   throw IdentificationError("no model structure gives a model: " + failures);
+}
+
+Identification identify_as_asked(const FlightRecord& identification, const FlightRecord& validation,
+                                 const IdentifyOptions& options, bool choose_structure,
+                                 StructureSelection& selection, bool& selected) {
+  selected = choose_structure || options.max_disturbance_sinusoids > 0;
+  if (!selected) return identify(identification, validation, options);
+  return identify_best_structure(
+      identification, validation, options, selection,
+      choose_structure ? candidate_structures() : std::vector<ModelOptions>{options.model});
 }
 
 }  // namespace wayguide::estimators

@@ -120,7 +120,8 @@ def main():
             log = os.path.join(d, "log_flight", "agsmc", "timeseries.csv")
             ex_log = os.path.join(d, "excitation_flight", "excitation", "timeseries.csv")
             rc, text = run([a.wayguide, "identify", ex_log, "--window", "3,60", "--model", "paper",
-                            "--no-motion-detect", "--rho-from", log, "--out", ident, "-q"])
+                            "--disturbance-sinusoids", "0", "--no-motion-detect", "--rho-from", log,
+                            "--out", ident, "-q"])
             base = {"noise_level": level, "seed": seed, "log_flight": first["status"]}
             if rc != 0:
                 rows.append(dict(base, design="identify_failed", status="-", reason=text.strip()))
@@ -130,7 +131,7 @@ def main():
             # The bound as identify computed it before: max ‖d̂‖ from the fit's 4 Hz smoothing.
             old_ident = os.path.join(d, "ident_4hz")
             run([a.wayguide, "identify", ex_log, "--window", "3,60", "--model", "paper",
-                 "--no-motion-detect",
+                 "--disturbance-sinusoids", "0", "--no-motion-detect",
                  "--rho-from", log, "--disturbance-cutoff", "4", "--out", old_ident, "-q"])
             with open(os.path.join(old_ident, "model.yaml")) as f:
                 model["rho_old"] = yaml.safe_load(f)["rho_max"]

@@ -304,14 +304,17 @@ py::object identify(const std::string& log, const std::string& format_in, const 
       opt.model.delay = delay;
       opt.model.lag = lag;
     }
-    opt.disturbance_sinusoids = disturbance_sinusoids;
+    // -1: the lines chosen with the structure, as the command's default.
+    if (disturbance_sinusoids < 0)
+      opt.max_disturbance_sinusoids = est::kDefaultMaxDisturbanceSinusoids;
+    else opt.disturbance_sinusoids = disturbance_sinusoids;
     opt.disturbance_cutoff_hz = disturbance_cutoff_hz;
     const est::FlightRecord raw = est::read_flight_log(log, format, std::nullopt);
     const auto [id_part, val_part] = est::preprocess(raw, pre);
     est::StructureSelection selection;
-    est::Identification fit = automatic
-                                  ? est::identify_best_structure(id_part, val_part, opt, selection)
-                                  : est::identify(id_part, val_part, opt);
+    bool selected = false;
+    est::Identification fit =
+        est::identify_as_asked(id_part, val_part, opt, automatic, selection, selected);
     if (!validate.empty()) {
       est::PreprocessOptions whole = pre;
       whole.t_begin = -std::numeric_limits<double>::infinity();
@@ -323,7 +326,7 @@ py::object identify(const std::string& log, const std::string& format_in, const 
     const est::ReportContext context{log, format, validate};
     if (!out_dir.empty()) {
       auto outputs = est::render_outputs(fit, context);
-      if (automatic) outputs.merge(est::selection_outputs(selection));
+      if (selected) outputs.merge(est::selection_outputs(selection));
       est::write_outputs(out_dir, outputs);
     }
     yaml = est::model_yaml(fit, context);

@@ -197,7 +197,8 @@ def identify(log: PathLike, format: _Optional[str] = None, model: str = "auto", 
              delay: bool = False, lag: bool = False,
              window: _Optional[_Tuple[float, float]] = None, detect_motion: bool = True,
              validate: _Optional[PathLike] = None, out: _Optional[PathLike] = None,
-             disturbance_sinusoids: int = 0, disturbance_cutoff: float = 1.0) -> dict:
+             disturbance_sinusoids: _Optional[int] = None,
+             disturbance_cutoff: float = 1.0) -> dict:
     """Identifies the reduced closed-loop model from a flight log, as ``wayguide identify`` does,
     and returns model.yaml as a dict (per channel x, y, z, heading: stiffness, damping, their
     standard errors and fit qualities; rho). ``format``: wayguide, csv, acsl, nanobench or ulog
@@ -205,7 +206,8 @@ def identify(log: PathLike, format: _Optional[str] = None, model: str = "auto", 
     delay and lag, chosen by validation error), paper, feedforward or feedforward-integral;
     ``window``: (t0, t1) in the log's time, s; ``disturbance_sinusoids``: fit the gains with a
     disturbance of an offset and that many sinusoids (a closed-loop log whose guidance rejected a
-    periodic disturbance; ``--disturbance-sinusoids``), ``disturbance_cutoff``: the smoothing of
+    periodic disturbance; ``--disturbance-sinusoids``; None, the default: 0 to 3, chosen with the
+    structure on the validation part), ``disturbance_cutoff``: the smoothing of
     d̂, Hz (``--disturbance-cutoff``). ``out`` also writes the
     folder ``wayguide identify`` writes (model.yaml, which a scenario takes as
     ``guidance_model.from_file``)."""
@@ -213,10 +215,13 @@ def identify(log: PathLike, format: _Optional[str] = None, model: str = "auto", 
         raise RuntimeError("this build has no estimators (configure with Ceres)")
     if window is not None:
         window = (float(window[0]), float(window[1]))
+    if disturbance_sinusoids is not None and int(disturbance_sinusoids) < 0:
+        raise ValueError(f"disturbance_sinusoids must be >= 0 or None, got {disturbance_sinusoids}")
     return _wayguide._identify(_os.fspath(log), format or "", model, bool(delay), bool(lag),
                                window, bool(detect_motion),
                                _os.fspath(validate) if validate else "",
-                               _os.fspath(out) if out else "", int(disturbance_sinusoids),
+                               _os.fspath(out) if out else "",
+                               -1 if disturbance_sinusoids is None else int(disturbance_sinusoids),
                                float(disturbance_cutoff))
 
 

@@ -55,7 +55,7 @@ struct IdentifyArgs {
   double confidence = 0.90;
   double disturbance_cutoff = 1.0;
   bool sinusoid = false;
-  int disturbance_sinusoids = 0;
+  std::string disturbance_sinusoids = "auto";
   int jobs = 0;  ///< 0: the number of cores
   bool list_topics = false;
   std::vector<double> validate_window;
@@ -189,7 +189,7 @@ void print_selection(std::ostream& out, const est::StructureSelection& sel) {
          "better):\n";
   for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
     const est::StructureCandidate& c = sel.candidates[i];
-    out << (i == sel.chosen ? "  * " : "    ") << est::describe(c.model) << ": ";
+    out << (i == sel.chosen ? "  * " : "    ") << est::describe(c) << ": ";
     if (!c.fitted) {
       out << "no model (" << c.reason << ")\n";
       continue;
@@ -238,7 +238,11 @@ est::IdentifyOptions identify_options(const IdentifyArgs& a, bool automatic) {
   opt.rho_confidence = a.confidence;
   opt.disturbance_cutoff_hz = a.disturbance_cutoff;
   opt.fit_disturbance_sinusoid = a.sinusoid;
-  opt.disturbance_sinusoids = a.disturbance_sinusoids;
+  if (a.disturbance_sinusoids == "auto") {
+    opt.max_disturbance_sinusoids = est::kDefaultMaxDisturbanceSinusoids;
+  } else {
+    opt.disturbance_sinusoids = std::stoi(a.disturbance_sinusoids);  // checked by the option
+  }
   opt.verbose = a.common.verbose;
   opt.jobs =
       a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
@@ -306,9 +310,9 @@ int identify(const IdentifyArgs& a, bool& writing) {
   const est::FlightRecord raw = read(a.log, a, format);
   const auto [id_part, val_part] = est::preprocess(raw, pre);
   est::StructureSelection selection;
-  est::Identification fit = automatic
-                                ? est::identify_best_structure(id_part, val_part, opt, selection)
-                                : est::identify(id_part, val_part, opt);
+  bool selected = false;
+  est::Identification fit =
+      est::identify_as_asked(id_part, val_part, opt, automatic, selection, selected);
   if (!a.validate.empty()) {
     const est::FlightRecord other = read(a.validate, a, format);
     // The other flight is trimmed as the log was: its own window, then (with motion detection)
@@ -336,7 +340,7 @@ int identify(const IdentifyArgs& a, bool& writing) {
     if (!a.rho_from.empty()) manifest.extra["rho_from"] = a.rho_from;
     outputs["manifest.json"] = app::manifest_json(manifest);
   }
-  if (automatic) outputs.merge(est::selection_outputs(selection));
+  if (selected) outputs.merge(est::selection_outputs(selection));
   const std::string out = a.common.out;
   // The folder is replaced as one unit (app::ResultFolder): the files and figures go into a
   // staging folder beside it, renamed into place when all are written. A full disk, a failure or
@@ -352,7 +356,7 @@ int identify(const IdentifyArgs& a, bool& writing) {
   // (stdout).
   for (const auto& w : fit.warnings) std::cerr << "warning: " << config::printable(w) << "\n";
   if (!a.common.quiet) {
-    print_fit(a, fit, automatic ? &selection : nullptr);
+    print_fit(a, fit, selected ? &selection : nullptr);
     std::cerr << "wrote " << out << "/model.yaml\n";
   }
   if (!a.common.no_plots)
@@ -431,9 +435,12 @@ void add_identify_command(CLI::App& app, const Plugins& /*plugins*/) {
       ->capture_default_str();
   cmd->add_flag("--sinusoid", a->sinusoid, "Fit a sinusoid to each channel of d^(t)");
   cmd->add_option("--disturbance-sinusoids", a->disturbance_sinusoids,
-                  "Fit the gains together with a disturbance of an offset and N sinusoids "
-                  "(for a closed-loop log whose guidance rejects a periodic disturbance)")
-      ->check(CLI::Range(0, est::kMaxDisturbanceSinusoids))
+                  "Fit the gains together with a disturbance of an offset and N sinusoids (for a "
+                  "closed-loop log whose guidance rejects a periodic disturbance); auto: N from "
+                  "0 to " +
+                      std::to_string(est::kDefaultMaxDisturbanceSinusoids) +
+                      ", chosen with the structure on the validation part")
+      ->check(CLI::IsMember({"auto"}) | CLI::Range(0, est::kMaxDisturbanceSinusoids))
       ->capture_default_str();
   cmd->add_option("-j,--jobs", a->jobs,
                   "Threads --model auto fits its candidate structures on (default: the number of "

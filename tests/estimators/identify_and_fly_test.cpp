@@ -2,7 +2,7 @@
 // the paper scenario with sensor noise, identify on that flight's timeseries.csv (what the
 // guidance saw), fly again on the identified model with κ(0) from ρ̂. The log is closed-loop
 // data: the AGSMC's command cancels the disturbance, so the gains fitted alone come out biased,
-// and the fit estimates the disturbance with them (`--disturbance-sinusoids`)
+// and the fit estimates the disturbance with them: the default chooses how many lines
 // (docs/identification.md, "Identify and fly on the mission's own log").
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -73,17 +73,13 @@ fs::path fresh_directory(const std::string& name) {
   return dir;
 }
 
-// The x gains on one log, fitted with or without the disturbance model.
-std::vector<std::string> identify_args(const fs::path& dir, const std::string& out) {
-  return {"identify",
-          (dir / "run" / "agsmc" / "timeseries.csv").string(),
-          "--model",
-          "paper",
-          "--disturbance-cutoff",
-          "0.5",
-          "--no-plots",
-          "--out",
-          (dir / out).string()};
+// The log's identification with `extra` options.
+std::vector<std::string> identify_args(const fs::path& dir, const std::string& out,
+                                       const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {"identify", (dir / "run" / "agsmc" / "timeseries.csv").string(),
+                                   "--no-plots", "--out", (dir / out).string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
 }
 
 TEST(IdentifyAndFly, TheMissionsOwnNoisyLogGivesAModelThatCompletesTheMission) {
@@ -96,14 +92,29 @@ TEST(IdentifyAndFly, TheMissionsOwnNoisyLogGivesAModelThatCompletesTheMission) {
   // The gains alone: the x stiffness comes out near a third of what an excitation flight gives
   // (3.13, docs/identification.md), because the command holds the cancelled disturbance.
   std::string err;
-  ASSERT_EQ(run_cli(identify_args(dir, "alone"), &err), 0) << err;
+  ASSERT_EQ(
+      run_cli(identify_args(dir, "alone", {"--model", "paper", "--disturbance-sinusoids", "0"}),
+              &err),
+      0)
+      << err;
   const scenario::IdentifiedModel alone =
       scenario::load_model_file((dir / "alone" / "model.yaml").string());
   EXPECT_LT(alone.gains.stiffness[0], 1.5);
 
-  std::vector<std::string> args = identify_args(dir, "ident");
-  args.insert(args.end(), {"--disturbance-sinusoids", "2"});
-  ASSERT_EQ(run_cli(args, &err), 0) << err;
+  // The defaults, nothing else: the structure and the disturbance model's lines are chosen on the
+  // validation part, where the lines, continued in time, predict the tracking error.
+  ASSERT_EQ(run_cli(identify_args(dir, "ident"), &err), 0) << err;
+  // structures.csv: structure, disturbance_sinusoids, chosen, fitted, identified_channels, ...
+  std::istringstream table(read(dir / "ident" / "structures.csv"));
+  std::string line;
+  std::string chosen;
+  while (std::getline(table, line)) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (cells.size() > 4 && cells[2] == "1") chosen = cells[0] + "," + cells[1] + "," + cells[4];
+  }
+  EXPECT_EQ(chosen, "paper,2,4");  // two lines, every channel
   const std::string model = read(dir / "ident" / "model.yaml");
   // Every channel, the heading too: its setpoint barely moves (it holds π/6), which left the
   // gains alone undetermined, but it holds the image of the yaw torque the guidance rejects.
@@ -130,7 +141,9 @@ TEST(IdentifyAndFly, TheMissionsOwnNoisyLogGivesAModelThatCompletesTheMission) {
     EXPECT_GT(m.channel_rho[c], truth[c] / 2.0);
     EXPECT_LT(m.channel_rho[c], truth[c] * 2.0);
   }
-  EXPECT_TRUE(m.warnings.empty());
+  for (const std::string& w : m.warnings) {
+    EXPECT_NE(w.find("is not white"), std::string::npos) << w;  // the only warning allowed
+  }
 
   std::ofstream(dir / "ident.yaml") << paper_scenario(
       "name: identified\nseed: 1001\nguidance_model: {from_file: ident/model.yaml}\n",

@@ -42,25 +42,29 @@ TEST(IdentifyCommand, WritesModelAndFiguresFromAWayguideLog) {
   EXPECT_EQ(rc, 0);
   EXPECT_TRUE(fs::exists(dir / "out" / "model.yaml"));
   EXPECT_TRUE(fs::exists(dir / "out" / "validation.csv"));
-  // --model auto (the default): every structure tried, one row each, exactly one chosen, and
-  // the one model.yaml holds.
+  // --model auto (the default): every structure tried, one row each, then the paper structure
+  // with one to three disturbance lines; exactly one chosen, and the one model.yaml holds.
   {
     std::ifstream in(dir / "out" / "structures.csv");
     std::string line;
     std::getline(in, line);
-    EXPECT_EQ(line.rfind("structure,chosen,fitted,", 0), 0u) << line;
+    EXPECT_EQ(line.rfind("structure,disturbance_sinusoids,chosen,fitted,", 0), 0u) << line;
     int rows = 0;
     int chosen = 0;
     std::string chosen_name;
     while (std::getline(in, line)) {
       ++rows;
       const auto comma = line.find(',');
-      if (line.compare(comma, 3, ",1,") == 0) {
+      const auto lines_end = line.find(',', comma + 1);
+      EXPECT_EQ(line.substr(comma + 1, lines_end - comma - 1),
+                std::to_string(std::max(0, rows - 12)))
+          << line;
+      if (line.compare(lines_end, 3, ",1,") == 0) {
         ++chosen;
         chosen_name = line.substr(0, comma);
       }
     }
-    EXPECT_EQ(rows, 12);
+    EXPECT_EQ(rows, 15);
     EXPECT_EQ(chosen, 1);
     std::ifstream model(dir / "out" / "model.yaml");
     std::stringstream text;

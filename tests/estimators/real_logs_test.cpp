@@ -114,6 +114,31 @@ Identification least_squares_model(const Identification& fit) {
   return ls;
 }
 
+// The Crazyflie flies a circle at 1 rad/s, which its validation part continues: disturbance
+// lines at that frequency "predict" it better, but they are the setpoint's own response (the x
+// stiffness falls from 5.7 ± 0.2 to 2.2 ± 0.5 with three), and the choice refuses them because
+// they leave the gains less determined.
+TEST(RealLogs, LinesAtAPeriodicReferencesFrequencyAreRefusedAsCollinear) {
+  const Half h = nanobench_half(3.0, 32.0);
+  IdentifyOptions o;
+  o.max_disturbance_sinusoids = kDefaultMaxDisturbanceSinusoids;
+  StructureSelection sel;
+  const Identification fit =
+      identify_best_structure(h.parts.first, h.parts.second, o, sel, {ModelOptions{}});
+  ASSERT_EQ(sel.candidates.size(), 4u);
+  EXPECT_EQ(sel.chosen, 0u);
+  EXPECT_EQ(sel.candidates[0].disturbance_sinusoids, 0);
+  for (std::size_t i = 1; i < 4; ++i) {
+    EXPECT_EQ(sel.candidates[i].disturbance_sinusoids, static_cast<int>(i));
+    EXPECT_FALSE(sel.candidates[i].fitted);
+    EXPECT_NE(sel.candidates[i].reason.find("collinear with the setpoint's response"),
+              std::string::npos)
+        << sel.candidates[i].reason;
+  }
+  EXPECT_FALSE(fit.channels[0].disturbance_model.has_value());
+  EXPECT_NEAR(fit.channels[0].value[kStiffness], 5.66, 0.05);
+}
+
 TEST(RealLogs, TwoPartsOfTheNanobenchFlightAgreeWithinTheirStandardErrors) {
   const Half a = nanobench_half(3.0, 18.0);
   const Half b = nanobench_half(18.0, 33.0);

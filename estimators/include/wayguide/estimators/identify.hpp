@@ -68,6 +68,10 @@ struct IdentifyOptions {
   /// Threads identify_best_structure() screens its candidates on (≥ 1); the result is the same,
   /// bit for bit, at any count.
   int jobs = 1;
+  /// identify_best_structure() chooses the disturbance model's number of lines too, from 0 to
+  /// this many (≤ kMaxDisturbanceSinusoids), by the same criterion as the structure;
+  /// `disturbance_sinusoids` is then ignored. 0: the lines are `disturbance_sinusoids`.
+  int max_disturbance_sinusoids = 0;
 
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
@@ -90,6 +94,8 @@ struct Sinusoid {
 struct DisturbanceModel {
   double offset = 0.0;
   std::vector<Sinusoid> sinusoids;
+  /// The log's time, s, at which each sinusoid has its `phase` (the identification part's start).
+  double time_origin = 0.0;
   /// The gains fitted alone, without the disturbance model, for comparison (NaN when that fit
   /// failed, and `without_failed` says why).
   double stiffness_without = 0.0;
@@ -202,7 +208,8 @@ Identification identify(const FlightRecord& identification, const FlightRecord& 
 /// One structure tried by identify_best_structure().
 struct StructureCandidate {
   ModelOptions model;
-  bool fitted = false;  ///< whether identify() returned a model; `reason` says why not
+  int disturbance_sinusoids = 0;  ///< the disturbance model's lines it was fitted with
+  bool fitted = false;            ///< whether identify() returned a model; `reason` says why not
   std::string reason;
   int identified_channels = 0;
   int parameters = 0;  ///< free parameters over the identified channels
@@ -211,6 +218,10 @@ struct StructureCandidate {
   /// information criterion on the validation record; smaller is better). NaN when not fitted.
   double criterion = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 4> nrmse_tracking_error{
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  /// Each identified channel's stiffness standard error over its value (NaN otherwise).
+  std::array<double, 4> stiffness_relative_error{
       std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
       std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
 };
@@ -225,19 +236,40 @@ struct StructureSelection {
 /// feedforward-integral, each without and with delay, lag, and both.
 std::vector<ModelOptions> candidate_structures();
 
-/// identify() with each of candidate_structures() (`options.model` is ignored), keeping the one
-/// that identifies the most channels and, among those, has the smallest criterion (ties: the
-/// simpler). The candidates are screened with at most 25 iterations per channel; the one kept is
-/// fitted again with `options.max_iterations` (its row scored on that fit; should it fail, the
-/// next best is). `selection` receives the table. Throws IdentificationError, naming each
-/// structure and why, when none gives a model.
-Identification identify_best_structure(const FlightRecord& identification,
-                                       const FlightRecord& validation,
-                                       const IdentifyOptions& options,
-                                       StructureSelection& selection);
+/// identify() with each of `structures` (`options.model` is ignored), keeping the one that
+/// identifies the most channels and, among those, has the smallest criterion (ties: the
+/// simpler). With `options.max_disturbance_sinusoids` = M > 0 the disturbance model's lines are
+/// chosen with it: the first structure (the simplest) is also tried with 1 … M lines, the others
+/// without (a richer structure with lines trades its extra parameters against them). The
+/// candidates are screened with at most 25
+/// iterations per channel; the one kept is fitted again with `options.max_iterations` (its row
+/// scored on that fit; should it fail, the next best is). `selection` receives the table, in the
+/// order tried. Throws IdentificationError, naming each candidate and why, when none gives a
+/// model.
+Identification identify_best_structure(
+    const FlightRecord& identification, const FlightRecord& validation,
+    const IdentifyOptions& options, StructureSelection& selection,
+    const std::vector<ModelOptions>& structures = candidate_structures());
+
+/// "paper", "feedforward+lag, 2 disturbance lines", ...
+std::string describe(const StructureCandidate& candidate);
+
+/// The most disturbance lines `wayguide identify` tries when it chooses them itself.
+inline constexpr int kDefaultMaxDisturbanceSinusoids = 3;
+
+/// What `wayguide identify` fits: with `choose_structure` (`--model auto`) or lines to choose
+/// (`options.max_disturbance_sinusoids` > 0), identify_best_structure() over every candidate
+/// structure or over `options.model` alone, filling `selection` and returning true in
+/// `selected`; otherwise identify() with `options` as they are.
+Identification identify_as_asked(const FlightRecord& identification, const FlightRecord& validation,
+                                 const IdentifyOptions& options, bool choose_structure,
+                                 StructureSelection& selection, bool& selected);
 
 /// The prediction of `record` by the fitted channels (initial state estimated per channel).
-Prediction predict(const Identification& fit, const FlightRecord& record);
+/// With `continuing` (`record` is a part of the identified flight, on the same clock: its
+/// validation part), the disturbance models fitted with the gains act too, continued in time;
+/// on another flight their phase means nothing and they are left out.
+Prediction predict(const Identification& fit, const FlightRecord& record, bool continuing = false);
 
 /// NRMSEs of a prediction, per channel.
 std::array<FitQuality, 4> fit_quality(const Prediction& prediction);
