@@ -58,7 +58,10 @@ struct Outcome {
   std::string model;       // model.yaml, when written
 };
 
-Outcome identify_csv(const std::string& name, const std::string& csv, bool window = true) {
+// `lines`: --disturbance-sinusoids (the gains alone unless a test asks for the default's
+// choice, which fits the structure four times).
+Outcome identify_csv(const std::string& name, const std::string& csv, bool window = true,
+                     const std::string& lines = "0") {
   const fs::path dir = temp_dir(name);
   std::ofstream(dir / "timeseries.csv", std::ios::binary) << csv;
   Outcome o;
@@ -67,6 +70,8 @@ Outcome identify_csv(const std::string& name, const std::string& csv, bool windo
                                    "--no-motion-detect",
                                    "--model",
                                    "paper",
+                                   "--disturbance-sinusoids",
+                                   lines,
                                    "-q",
                                    "--no-plots",
                                    "--out",
@@ -116,6 +121,9 @@ TEST(IdentifyFailClosed, ACleanLogGivesAFiniteModel) {
 TEST(IdentifyFailClosed, AnOutlierOf1e300FailsOrStaysFinite) {
   // Line 1500 (t = 15 s), column 1: r_x.
   expect_fail_closed(identify_csv("outlier", with_cell(good_csv(), 1500, 1, "1e300")));
+  // The same through the default's choice of disturbance lines.
+  expect_fail_closed(
+      identify_csv("outlier_lines", with_cell(good_csv(), 1500, 1, "1e300"), true, "auto"));
   // The setpoint too (column command_x).
   const std::string header = good_csv().substr(0, good_csv().find('\n'));
   std::size_t cmd_x = 0;

@@ -141,7 +141,8 @@ TEST(IdentifyCommand, FullDiskWritesNothingAndLeavesNoTemporaries) {
   std::ofstream(dir / "timeseries.csv") << testing::excitation_flight_csv(f);
   const auto identify = [&dir](const std::string& out) {
     return run_cli({"identify", (dir / "timeseries.csv").string(), "--window", "3,30",
-                    "--no-motion-detect", "--model", "paper", "-q", "--out", (dir / out).string()});
+                    "--no-motion-detect", "--model", "paper", "--disturbance-sinusoids", "0", "-q",
+                    "--out", (dir / out).string()});
   };
   ASSERT_EQ(identify("ok"), 0);
   const std::uintmax_t model_size = fs::file_size(dir / "ok" / "model.yaml");

@@ -67,9 +67,11 @@ fs::path temp_dir(const std::string& name) {
 // bound unflagged, and nothing says "nan" or lets the solver's log through.
 TEST(RealLogs, AcslFlightIsIdentifiedPerChannelFromTheCli) {
   const fs::path dir = temp_dir("acsl");
+  // The gains alone (the lines' choice is tested on its own; under the sanitizers it triples
+  // this test's time).
   const Cli r = run_cli({"identify", kData + "/acsl-x8/log_20240613_115633_flight.log", "--format",
-                         "acsl", "--model", "feedforward-integral", "--window", "9.6,28.5", "--out",
-                         (dir / "out").string()});
+                         "acsl", "--model", "feedforward-integral", "--disturbance-sinusoids", "0",
+                         "--window", "9.6,28.5", "--out", (dir / "out").string()});
   ASSERT_EQ(r.rc, 0) << r.err;
   const std::string model = read(dir / "out" / "model.yaml");
   EXPECT_EQ(r.err.find("nan"), std::string::npos) << r.err;

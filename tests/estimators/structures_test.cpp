@@ -117,13 +117,19 @@ TEST(StructureSelection, KeepsThePaperStructureWhenItMadeTheLog) {
 // same, bit for bit, at any thread count.
 TEST(StructureSelection, TheTableAndTheModelAreTheSameAtAnyThreadCount) {
   const auto [id, val] = paper_log(15.0);
+  // The paper structure's four variants and one disturbance line: five candidates, on one
+  // thread and on three.
+  const std::vector<ModelOptions> all = candidate_structures();
+  const std::vector<ModelOptions> structures(all.begin(), all.begin() + 4);
   IdentifyOptions one;
-  IdentifyOptions three;
+  one.max_disturbance_sinusoids = 1;
+  IdentifyOptions three = one;
   three.jobs = 3;
   StructureSelection sel1;
   StructureSelection sel3;
-  const Identification fit1 = identify_best_structure(id, val, one, sel1);
-  const Identification fit3 = identify_best_structure(id, val, three, sel3);
+  const Identification fit1 = identify_best_structure(id, val, one, sel1, structures);
+  const Identification fit3 = identify_best_structure(id, val, three, sel3, structures);
+  EXPECT_EQ(sel1.candidates.size(), 5u);
   ASSERT_EQ(sel1.candidates.size(), sel3.candidates.size());
   EXPECT_EQ(sel1.chosen, sel3.chosen);
   for (std::size_t i = 0; i < sel1.candidates.size(); ++i) {
