@@ -16,6 +16,20 @@ static est::FlightRecord make_log(double seconds) {
   return est::testing::make_synthetic_flight(s);
 }
 
+// identify() in the benchmark's loop, its solver iterations over the channels as a counter.
+static void identify_counting_iterations(
+    benchmark::State& state, const std::pair<est::FlightRecord, est::FlightRecord>& parts,
+    const est::IdentifyOptions& o) {
+  int iterations = 0;
+  for (auto _ : state) {
+    const est::Identification id = est::identify(parts.first, parts.second, o);
+    iterations = 0;
+    for (const auto& c : id.channels) iterations += c.iterations;
+    benchmark::DoNotOptimize(id);
+  }
+  state.counters["solver_iterations"] = iterations;
+}
+
 static void BM_IdentifyPaper(benchmark::State& state) {
   const est::FlightRecord log = make_log(static_cast<double>(state.range(0)));
   const auto parts = est::split_for_validation(log, 0.3);
@@ -49,14 +63,7 @@ static void BM_IdentifyFeedforwardIntegralDelayLag(benchmark::State& state) {
   const auto parts = est::split_for_validation(log, 0.3);
   est::IdentifyOptions o;
   o.model = {est::ModelStructure::FeedforwardIntegral, true, true};
-  int iterations = 0;
-  for (auto _ : state) {
-    const est::Identification id = est::identify(parts.first, parts.second, o);
-    iterations = 0;
-    for (const auto& c : id.channels) iterations += c.iterations;
-    benchmark::DoNotOptimize(id);
-  }
-  state.counters["solver_iterations"] = iterations;
+  identify_counting_iterations(state, parts, o);
 }
 BENCHMARK(BM_IdentifyFeedforwardIntegralDelayLag)->Arg(60)->Unit(benchmark::kMillisecond);
 
@@ -84,14 +91,7 @@ static void BM_IdentifyCandidate(benchmark::State& state) {
   est::IdentifyOptions o;
   o.model = est::candidate_structures()[static_cast<std::size_t>(state.range(0))];
   state.SetLabel(est::describe(o.model));
-  int iterations = 0;
-  for (auto _ : state) {
-    const est::Identification id = est::identify(parts.first, parts.second, o);
-    iterations = 0;
-    for (const auto& c : id.channels) iterations += c.iterations;
-    benchmark::DoNotOptimize(id);
-  }
-  state.counters["solver_iterations"] = iterations;
+  identify_counting_iterations(state, parts, o);
 }
 BENCHMARK(BM_IdentifyCandidate)->DenseRange(0, 11)->Unit(benchmark::kMillisecond);
 

@@ -59,9 +59,11 @@ struct InitialStateCost {
   bool operator()(T const* const* x0, T* residuals) const {
     T p[kParameterCount];
     for (int i = 0; i < kParameterCount; ++i) p[i] = T(parameters[static_cast<std::size_t>(i)]);
-    std::vector<T> lines(disturbance.lines.begin(), disturbance.lines.end());
+    // The lines as T, on the stack: this runs at every evaluation of the solve.
+    std::array<T, 1 + 3 * kMaxDisturbanceSinusoids> lines;
+    for (std::size_t i = 0; i < disturbance.lines.size(); ++i) lines[i] = T(disturbance.lines[i]);
     simulate_segment(p, x0[0], *data, 0, data->n, lag, residuals,
-                     lines.empty() ? nullptr : lines.data(), disturbance.sinusoids,
+                     disturbance.lines.empty() ? nullptr : lines.data(), disturbance.sinusoids,
                      disturbance.tau0);
     for (Eigen::Index k = 0; k < data->n; ++k) residuals[k] -= data->q(k);
     return true;
@@ -275,6 +277,9 @@ Bounds parameter_bounds(int i, const IdentifyOptions& o) {
 }
 
 DisturbanceLines disturbance_lines_of(const DisturbanceModel& model, double t0) {
+  if (model.sinusoids.size() > static_cast<std::size_t>(kMaxDisturbanceSinusoids)) {
+    throw std::invalid_argument("disturbance_lines_of: more than kMaxDisturbanceSinusoids lines");
+  }
   // A sin(ω τ + φ) = A cos φ sin ω τ + A sin φ cos ω τ.
   DisturbanceLines out;
   out.lines.push_back(model.offset);

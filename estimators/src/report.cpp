@@ -10,13 +10,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "channel_signals.hpp"
 #include "wayguide/config/atomic_file.hpp"
 #include "wayguide/config/number_format.hpp"
 
 namespace wayguide::estimators {
 namespace {
 
-const char* kChannelNames[4] = {"x", "y", "z", "heading"};
+using detail::kChannelNames;
 const char* kUnits[4] = {"m", "m", "m", "rad"};
 
 // The shortest text that reads back to the same double: model.yaml gives the guidance exactly

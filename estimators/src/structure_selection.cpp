@@ -12,12 +12,13 @@
 #include <thread>
 #include <vector>
 
+#include "channel_signals.hpp"
 #include "wayguide/estimators/identify.hpp"
 
 namespace wayguide::estimators {
 namespace {
 
-constexpr const char* kChannelName[4] = {"x", "y", "z", "heading"};
+using detail::kChannelNames;
 
 /// Levenberg–Marquardt iterations per channel a candidate is screened with. The structures that
 /// trade parameters along a flat valley (feed-forward against a lag) otherwise crawl to the
@@ -52,9 +53,10 @@ void score(StructureCandidate& cand, const Identification& fit) {
   }
 }
 
-void fail(StructureCandidate& cand, const IdentificationError& e) {
+/// Marks `cand` as giving no model, for `reason`.
+void fail(StructureCandidate& cand, const std::string& reason) {
   cand.fitted = false;
-  cand.reason = e.what();
+  cand.reason = reason;
   cand.criterion = std::numeric_limits<double>::quiet_NaN();
 }
 
@@ -100,19 +102,19 @@ std::string describe(const StructureCandidate& candidate) {
 
 namespace {
 
-/// Fits each of `todo` (structure, lines) into a new row of `selection`, on `options.jobs`
+/// Fits each of `to_fit` (structure, lines) into a new row of `selection`, on `options.jobs`
 /// threads: each candidate into its own row, so the order the threads take them in changes
 /// nothing. An error other than "no model" is rethrown, the first in the table's order.
 void screen(const FlightRecord& identification, const FlightRecord& validation,
-            const IdentifyOptions& options, const std::vector<std::pair<ModelOptions, int>>& todo,
+            const IdentifyOptions& options, const std::vector<std::pair<ModelOptions, int>>& to_fit,
             StructureSelection& selection) {
   const std::size_t first = selection.candidates.size();
-  selection.candidates.resize(first + todo.size());
-  std::vector<std::exception_ptr> errors(todo.size());
+  selection.candidates.resize(first + to_fit.size());
+  std::vector<std::exception_ptr> errors(to_fit.size());
   const auto fit = [&](std::size_t i) {
     StructureCandidate& cand = selection.candidates[first + i];
-    cand.model = todo[i].first;
-    cand.disturbance_sinusoids = todo[i].second;
+    cand.model = to_fit[i].first;
+    cand.disturbance_sinusoids = to_fit[i].second;
     IdentifyOptions o = options;
     o.model = cand.model;
     o.disturbance_sinusoids = cand.disturbance_sinusoids;
@@ -120,17 +122,17 @@ void screen(const FlightRecord& identification, const FlightRecord& validation,
     try {
       score(cand, identify(identification, validation, o));
     } catch (const IdentificationError& e) {
-      fail(cand, e);
+      fail(cand, e.what());
     } catch (...) {
       errors[i] = std::current_exception();
     }
   };
   std::atomic<std::size_t> next{0};
   const auto worker = [&] {
-    for (std::size_t i = next++; i < todo.size(); i = next++) fit(i);
+    for (std::size_t i = next++; i < to_fit.size(); i = next++) fit(i);
   };
   std::vector<std::thread> threads;
-  const auto count = std::min<std::size_t>(static_cast<std::size_t>(options.jobs), todo.size());
+  const auto count = std::min<std::size_t>(static_cast<std::size_t>(options.jobs), to_fit.size());
   for (std::size_t t = 1; t < count; ++t) threads.emplace_back(worker);
   worker();
   for (std::thread& t : threads) t.join();
@@ -156,13 +158,11 @@ void refuse_collinear_lines(const StructureCandidate& without,
       const double ratio = it->stiffness_relative_error[c] / without.stiffness_relative_error[c];
       if (!(ratio > kLineInflation)) continue;  // NaN: not identified with or without
       std::ostringstream why;
-      why << "the lines make channel " << kChannelName[c] << "'s stiffness " << ratio
+      why << "the lines make channel " << kChannelNames[c] << "'s stiffness " << ratio
           << "x less determined than without them (relative standard error "
           << it->stiffness_relative_error[c] << " against " << without.stiffness_relative_error[c]
           << "): they are collinear with the setpoint's response, not a disturbance";
-      it->fitted = false;
-      it->reason = why.str();
-      it->criterion = std::numeric_limits<double>::quiet_NaN();
+      fail(*it, why.str());
       break;
     }
   }
@@ -179,20 +179,20 @@ Identification identify_best_structure(const FlightRecord& identification,
   if (structures.empty()) throw std::invalid_argument("identify_best_structure: no structure");
   selection = {};
   const int lines = options.max_disturbance_sinusoids > 0 ? 0 : options.disturbance_sinusoids;
-  std::vector<std::pair<ModelOptions, int>> todo;
-  todo.reserve(structures.size());
-  for (const ModelOptions& m : structures) todo.emplace_back(m, lines);
-  screen(identification, validation, options, todo, selection);
+  std::vector<std::pair<ModelOptions, int>> to_fit;
+  to_fit.reserve(structures.size());
+  for (const ModelOptions& m : structures) to_fit.emplace_back(m, lines);
+  screen(identification, validation, options, to_fit, selection);
   if (options.max_disturbance_sinusoids > 0) {
     // The lines on the first structure alone: a richer structure with lines trades its extra
     // parameters against them (on the paper mission's own log, paper+delay with two lines
     // predicted x 9 % better than paper with two, with a stiffness of 14 ± 6 against 2.8 ± 0.1,
     // and a κ(0) from its ρ̂ past what the inner loops tolerate).
-    todo.clear();
+    to_fit.clear();
     for (int n = 1; n <= options.max_disturbance_sinusoids; ++n) {
-      todo.emplace_back(structures.front(), n);
+      to_fit.emplace_back(structures.front(), n);
     }
-    screen(identification, validation, options, todo, selection);
+    screen(identification, validation, options, to_fit, selection);
     refuse_collinear_lines(selection.candidates.front(),
                            selection.candidates.end() - options.max_disturbance_sinusoids,
                            selection.candidates.end());
@@ -215,7 +215,7 @@ Identification identify_best_structure(const FlightRecord& identification,
       score(cand, fit);
       converged.emplace(*chosen, std::move(fit));
     } catch (const IdentificationError& e) {
-      fail(cand, e);
+      fail(cand, e.what());
     }
   }
   std::string failures;
