@@ -362,25 +362,24 @@ void InitialConditionDraws::apply(std::uint64_t seed, SimulationConfig& sim) con
   }
 }
 
-Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool quick,
-                        const GuidanceRegistry& registry) {
-  if (!root.IsMap()) throw ConfigError(file + ": a campaign is a YAML mapping");
-  YamlMap top(root, file, "");
-  Campaign c;
-  c.file = file;
-  c.quick = quick;
-  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
-  c.name = top.string("name", std::filesystem::path(file).parent_path().filename().string());
-  c.description = top.string("description", "");
+namespace {
 
-  std::vector<std::string> scenario_files;
+/// `scenarios:`, each path relative to the campaign's folder `dir`.
+std::vector<std::string> read_scenario_files(YamlMap& top, const std::filesystem::path& dir) {
+  std::vector<std::string> out;
   for (const YAML::Node& n : top.sequence("scenarios")) {
     if (!n.IsScalar()) top.fail("scenarios", "expected a list of scenario file paths");
     std::filesystem::path p = n.Scalar();
     if (p.is_relative()) p = dir / p;
-    scenario_files.push_back(p.lexically_normal().string());
+    out.push_back(p.lexically_normal().string());
   }
-  if (scenario_files.empty()) top.fail("scenarios", "expected at least one scenario file");
+  if (out.empty()) top.fail("scenarios", "expected at least one scenario file");
+  return out;
+}
+
+/// `methods:` (each a law of this build), then the `optional_methods:` this build has.
+std::vector<std::string> read_methods(YamlMap& top, const std::string& file,
+                                      const GuidanceRegistry& registry) {
   std::vector<std::string> methods = read_names(top, "methods");
   if (methods.empty()) top.fail("methods", "expected at least one guidance law");
   for (const std::string& m : methods)
@@ -399,6 +398,137 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
                    "' is not in this build; left out of the campaign");
     }
   }
+  return methods;
+}
+
+/// Which runs record their trajectory: the seed and the settings (or sweeps) of `trajectories:`.
+struct TrajectoryChoice {
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> settings;
+};
+
+TrajectoryChoice read_trajectories(YamlMap& top, const std::vector<std::uint64_t>& seeds,
+                                   const std::vector<Setting>& settings) {
+  TrajectoryChoice out;
+  if (top.has("trajectories")) {
+    YamlMap t = top.map("trajectories");
+    out.seed = t.unsigned_integer("seed", seeds.front());
+    out.settings = read_names(t, "settings");
+    t.finish();
+  } else {
+    top.node("trajectories");
+    out.seed = seeds.front();
+    out.settings = {settings.front().name};
+  }
+  return out;
+}
+
+/// What `--quick` changes in each scenario.
+struct QuickChanges {
+  std::optional<double> duration;
+  std::optional<std::uint64_t> waypoints;
+};
+
+/// The `quick:` section: with `quick`, it trims the seeds, settings and methods and says what
+/// to shorten in each scenario; without, its keys are only marked read.
+QuickChanges apply_quick(YamlMap& q, bool quick, std::vector<std::uint64_t>& seeds,
+                         std::vector<Setting>& settings, std::vector<std::string>& methods,
+                         TrajectoryChoice& trajectories) {
+  QuickChanges out;
+  if (!quick) {
+    for (const char* k : {"seeds", "duration", "waypoints", "settings", "methods"}) q.node(k);
+    return out;
+  }
+  if (q.has("seeds")) {
+    const std::uint64_t n = q.unsigned_integer("seeds", 2);
+    if (n == 0) q.fail("seeds", "must be >= 1");
+    if (seeds.size() > n) seeds.resize(n);
+  }
+  if (q.has("duration")) out.duration = q.positive("duration", 10.0);
+  if (q.has("waypoints")) {
+    out.waypoints = q.unsigned_integer("waypoints", 1);
+    if (*out.waypoints == 0) q.fail("waypoints", "must be >= 1");
+  }
+  const std::vector<std::string> only = read_names(q, "settings");
+  std::vector<Setting> kept;
+  for (const Setting& s : settings)
+    if (selected(only, s)) kept.push_back(s);
+  if (kept.empty()) q.fail("settings", "selects none of the campaign's settings");
+  // Moved, never copy-assigned: YAML::Node's copy assignment writes into the node it refers to.
+  settings = std::move(kept);
+  const std::vector<std::string> only_methods = read_names(q, "methods");
+  if (!only_methods.empty()) methods = only_methods;
+  if (!trajectories.seed ||
+      std::find(seeds.begin(), seeds.end(), *trajectories.seed) == seeds.end())
+    trajectories.seed = seeds.front();
+  return out;
+}
+
+/// The number of runs, known before any scenario is parsed or any run is made, against
+/// limits.max_runs.
+void check_run_count(YamlMap& top, std::size_t scenarios, std::size_t settings, std::size_t methods,
+                     std::size_t seeds, std::uint64_t max_runs) {
+  const long double runs = static_cast<long double>(scenarios) *
+                           static_cast<long double>(settings) * static_cast<long double>(methods) *
+                           static_cast<long double>(seeds);
+  if (runs > static_cast<long double>(max_runs))
+    top.fail(top.has("seeds") ? "seeds" : "settings",
+             fmt::format("{} scenarios x {} settings x {} methods x {} seeds = {:.4g} runs, more "
+                         "than limits.max_runs = {} (raise it in the campaign's limits section "
+                         "to allow more)",
+                         scenarios, settings, methods, seeds, static_cast<double>(runs), max_runs));
+}
+
+/// One combination: `setting` and the quick changes applied to a copy of `original`, parsed,
+/// and every law built on it.
+CampaignCombination make_combination(const YAML::Node& original, const std::string& scenario_file,
+                                     const Setting& s, const QuickChanges& quick,
+                                     const std::vector<std::string>& methods,
+                                     const GuidanceRegistry& registry) {
+  const std::string where = s.where + ": setting '" + s.name + "'";
+  YAML::Node tree = YAML::Clone(original);
+  for (const auto& [path, value] : s.set) set_yaml_path(tree, path, value, where);
+  for (const auto& [path, factor] : s.scale) scale_yaml_path(tree, path, factor, where);
+  if (quick.waypoints) keep_first_waypoints(tree, *quick.waypoints);
+  if (quick.duration) set_duration(tree, *quick.duration, where);
+  YAML::Emitter emitter;
+  emitter << tree;
+  CampaignCombination combo;
+  combo.scenario_file = scenario_file;
+  combo.setting = s.name;
+  combo.parameter = s.parameter;
+  combo.value = s.value;
+  combo.yaml = emitter.c_str();
+  combo.measurement = s.measurement;
+  combo.initial = s.initial;
+  Scenario sc;
+  try {
+    sc = parse_scenario(combo.yaml, scenario_file);
+    check_initial_draws(sc.sim, s.initial);
+    for (const std::string& m : methods) (void)build_guidance(sc, m, registry);
+  } catch (const std::exception& e) {
+    throw ConfigError(where + " on " + scenario_file + ": " + e.what());
+  }
+  combo.scenario = sc.name;
+  combo.resolved = std::make_shared<const SharedScenario>(std::move(sc));
+  return combo;
+}
+
+}  // namespace
+
+Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool quick,
+                        const GuidanceRegistry& registry) {
+  if (!root.IsMap()) throw ConfigError(file + ": a campaign is a YAML mapping");
+  YamlMap top(root, file, "");
+  Campaign c;
+  c.file = file;
+  c.quick = quick;
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  c.name = top.string("name", std::filesystem::path(file).parent_path().filename().string());
+  c.description = top.string("description", "");
+
+  const std::vector<std::string> scenario_files = read_scenario_files(top, dir);
+  std::vector<std::string> methods = read_methods(top, file, registry);
   std::uint64_t max_runs = kDefaultMaxCampaignRuns;
   {
     YamlMap l = top.map("limits");
@@ -408,65 +538,13 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
   }
   std::vector<std::uint64_t> seeds = read_seeds(top, "seeds", max_runs);
   std::vector<Setting> settings = read_settings(top);
-
-  std::optional<std::uint64_t> trajectory_seed;
-  std::vector<std::string> trajectory_settings;
-  if (top.has("trajectories")) {
-    YamlMap t = top.map("trajectories");
-    trajectory_seed = t.unsigned_integer("seed", seeds.front());
-    trajectory_settings = read_names(t, "settings");
-    t.finish();
-  } else {
-    top.node("trajectories");
-    trajectory_seed = seeds.front();
-    trajectory_settings = {settings.front().name};
-  }
-
-  std::optional<double> duration;
-  std::optional<std::uint64_t> quick_waypoints;
+  TrajectoryChoice trajectories = read_trajectories(top, seeds, settings);
   YamlMap q = top.map("quick");
-  if (quick) {
-    if (q.has("seeds")) {
-      const std::uint64_t n = q.unsigned_integer("seeds", 2);
-      if (n == 0) q.fail("seeds", "must be >= 1");
-      if (seeds.size() > n) seeds.resize(n);
-    }
-    if (q.has("duration")) duration = q.positive("duration", 10.0);
-    if (q.has("waypoints")) {
-      quick_waypoints = q.unsigned_integer("waypoints", 1);
-      if (*quick_waypoints == 0) q.fail("waypoints", "must be >= 1");
-    }
-    const std::vector<std::string> only = read_names(q, "settings");
-    std::vector<Setting> kept;
-    for (const Setting& s : settings)
-      if (selected(only, s)) kept.push_back(s);
-    if (kept.empty()) q.fail("settings", "selects none of the campaign's settings");
-    // Moved, never copy-assigned: YAML::Node's copy assignment writes into the node it refers to.
-    settings = std::move(kept);
-    const std::vector<std::string> only_methods = read_names(q, "methods");
-    if (!only_methods.empty()) methods = only_methods;
-    if (!trajectory_seed || std::find(seeds.begin(), seeds.end(), *trajectory_seed) == seeds.end())
-      trajectory_seed = seeds.front();
-  } else {
-    for (const char* k : {"seeds", "duration", "waypoints", "settings", "methods"}) q.node(k);
-  }
+  const QuickChanges changes = apply_quick(q, quick, seeds, settings, methods, trajectories);
   q.finish();
   top.finish();
-
-  // The number of runs is known now, before any scenario is parsed or any run is made.
-  {
-    const long double runs = static_cast<long double>(scenario_files.size()) *
-                             static_cast<long double>(settings.size()) *
-                             static_cast<long double>(methods.size()) *
-                             static_cast<long double>(seeds.size());
-    if (runs > static_cast<long double>(max_runs))
-      top.fail(top.has("seeds") ? "seeds" : "settings",
-               fmt::format("{} scenarios x {} settings x {} methods x {} seeds = {:.4g} runs, more "
-                           "than limits.max_runs = {} (raise it in the campaign's limits section "
-                           "to allow more)",
-                           scenario_files.size(), settings.size(), methods.size(), seeds.size(),
-                           static_cast<double>(runs), max_runs));
-  }
+  check_run_count(top, scenario_files.size(), settings.size(), methods.size(), seeds.size(),
+                  max_runs);
 
   // Every combination is parsed, and every law built on it, before anything flies.
   // A scenario file's lists are bounded by the default limits while it is read, unless a setting
@@ -475,47 +553,25 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
     return scenario::changes_bounded_lists(kv.first);
   };
   const bool lists_may_change =
-      quick_waypoints.has_value() ||
+      changes.waypoints.has_value() ||
       std::any_of(settings.begin(), settings.end(), [&](const Setting& s) {
         return std::any_of(s.set.begin(), s.set.end(), changes_lists) ||
                std::any_of(s.scale.begin(), s.scale.end(), changes_lists);
       });
+  const auto records_trajectory = [&](const Setting& s) {
+    const auto& names = trajectories.settings;
+    return std::find(names.begin(), names.end(), s.name) != names.end() ||
+           std::find(names.begin(), names.end(), s.group) != names.end();
+  };
   std::size_t index = 0;
   for (const std::string& scenario_file : scenario_files) {
     const YAML::Node original = scenario::load_scenario_tree(scenario_file, lists_may_change);
     for (const Setting& s : settings) {
-      const std::string where = s.where + ": setting '" + s.name + "'";
-      YAML::Node tree = YAML::Clone(original);
-      for (const auto& [path, value] : s.set) set_yaml_path(tree, path, value, where);
-      for (const auto& [path, factor] : s.scale) scale_yaml_path(tree, path, factor, where);
-      if (quick_waypoints) keep_first_waypoints(tree, *quick_waypoints);
-      if (duration) set_duration(tree, *duration, where);
-      YAML::Emitter emitter;
-      emitter << tree;
-      CampaignCombination combo;
-      combo.scenario_file = scenario_file;
-      combo.setting = s.name;
-      combo.parameter = s.parameter;
-      combo.value = s.value;
-      combo.yaml = emitter.c_str();
-      combo.measurement = s.measurement;
-      combo.initial = s.initial;
-      Scenario sc;
-      try {
-        sc = parse_scenario(combo.yaml, scenario_file);
-        check_initial_draws(sc.sim, s.initial);
-        for (const std::string& m : methods) (void)build_guidance(sc, m, registry);
-      } catch (const std::exception& e) {
-        throw ConfigError(where + " on " + scenario_file + ": " + e.what());
-      }
-      combo.scenario = sc.name;
-      combo.resolved = std::make_shared<const SharedScenario>(std::move(sc));
-      c.combinations.push_back(combo);
+      c.combinations.push_back(
+          make_combination(original, scenario_file, s, changes, methods, registry));
+      const CampaignCombination& combo = c.combinations.back();
       const std::size_t ci = c.combinations.size() - 1;
-      const bool traj_setting = std::find(trajectory_settings.begin(), trajectory_settings.end(),
-                                          s.name) != trajectory_settings.end() ||
-                                std::find(trajectory_settings.begin(), trajectory_settings.end(),
-                                          s.group) != trajectory_settings.end();
+      const bool traj_setting = records_trajectory(s);
       for (const std::string& m : methods) {
         for (std::uint64_t seed : seeds) {
           CampaignRun r;
@@ -523,7 +579,7 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file, bool qu
           r.combination = ci;
           r.method = m;
           r.seed = seed;
-          r.record_trajectory = traj_setting && trajectory_seed && seed == *trajectory_seed;
+          r.record_trajectory = traj_setting && trajectories.seed && seed == *trajectories.seed;
           r.hash = fnv1a_hex(combo.yaml + "\n" + m + "\n" + std::to_string(seed) + "\n" +
                              measurement_text(combo.measurement) +
                              (combo.initial.any() ? "\n" + combo.initial.text() : ""));
