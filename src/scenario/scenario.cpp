@@ -217,106 +217,89 @@ MeasurementParams read_measurement(YamlMap m) {
   return read_section<MeasurementParams>(std::move(m));
 }
 
-Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
-  Scenario sc;
-  sc.file = file;
-  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
-  sc.directory = dir.empty() ? "." : dir.string();
-  if (!root.IsMap()) throw ConfigError(file + ": a scenario is a YAML mapping of sections");
-  sc.yaml = YAML::Dump(root) + "\n";
-  YamlMap top(root, file, "");
+namespace {
 
-  sc.name = top.string("name", std::filesystem::path(file).stem().string());
-  sc.sim.seed = top.unsigned_integer("seed", 1);
-  if (top.has("limits")) sc.limits = read_section<ScenarioLimits>(top.map("limits"));
-  else top.node("limits");
+/// Which of `simulation:`'s end keys the file gives (a mission file may set the others).
+struct EndGiven {
+  bool end = false;
+  bool time_limit = false;
+};
 
-  bool end_given = false;
-  bool time_limit_given = false;
-  {
-    YamlMap s = top.map("simulation");
-    end_given = s.has("end");
-    time_limit_given = s.has("time_limit");
-    sc.sim.step = s.positive("step", 0.01);
-    const std::string end =
-        s.choice("end", "fixed_duration", {"fixed_duration", "after_last_waypoint"});
-    sc.sim.end.mode = end == "fixed_duration" ? EndCondition::Mode::FixedDuration
-                                              : EndCondition::Mode::AfterLastWaypoint;
-    sc.sim.end.duration = s.positive("duration", sc.sim.end.duration);
-    sc.sim.end.hold_time = s.nonnegative("hold_time", sc.sim.end.hold_time);
-    sc.sim.end.time_limit = s.positive("time_limit", sc.sim.end.time_limit);
-    sc.sim.initial_position = vec3(s, "initial_position", Vector3::Zero());
-    sc.sim.initial_heading = s.heading("initial_heading", 0.0);
-    sc.sim.initial_position_offset = vec3(s, "initial_position_offset", Vector3::Zero());
-    sc.sim.initial_velocity = vec3(s, "initial_velocity", Vector3::Zero());
-    if (s.has("initial_attitude"))
-      sc.sim.initial_attitude = vec3(s, "initial_attitude", Vector3::Zero());
-    sc.sim.initial_rates = vec3(s, "initial_rates", Vector3::Zero());
-    s.finish();
-    if (sc.sim.step > 0.1) s.fail("step", "must be <= 0.1 s for the inner loops to be stable");
-    check_step_count(s, sc.sim.end, sc.sim.step, sc.limits.max_steps);
-    sc.sim.divergence = read_section<DivergenceParams>(top.map("divergence"));
-    // A start beyond a divergence bound would end the flight at its first step.
-    if (!(sc.sim.initial_position_offset.norm() < sc.sim.divergence.max_tracking_error))
-      s.fail(
-          "initial_position_offset",
-          fmt::format("its length {} m must be below divergence.max_tracking_error = {} m",
-                      sc.sim.initial_position_offset.norm(), sc.sim.divergence.max_tracking_error));
-    if (sc.sim.initial_attitude &&
-        !(initial_tilt(*sc.sim.initial_attitude) < sc.sim.divergence.max_tilt))
-      s.fail("initial_attitude",
-             fmt::format("it tilts the vehicle by {} rad, not below divergence.max_tilt = {} rad",
-                         initial_tilt(*sc.sim.initial_attitude), sc.sim.divergence.max_tilt));
+/// `simulation:` and `divergence:`, with the checks between them.
+EndGiven read_simulation(YamlMap& top, Scenario& sc) {
+  YamlMap s = top.map("simulation");
+  const EndGiven given{s.has("end"), s.has("time_limit")};
+  sc.sim.step = s.positive("step", 0.01);
+  const std::string end =
+      s.choice("end", "fixed_duration", {"fixed_duration", "after_last_waypoint"});
+  sc.sim.end.mode = end == "fixed_duration" ? EndCondition::Mode::FixedDuration
+                                            : EndCondition::Mode::AfterLastWaypoint;
+  sc.sim.end.duration = s.positive("duration", sc.sim.end.duration);
+  sc.sim.end.hold_time = s.nonnegative("hold_time", sc.sim.end.hold_time);
+  sc.sim.end.time_limit = s.positive("time_limit", sc.sim.end.time_limit);
+  sc.sim.initial_position = vec3(s, "initial_position", Vector3::Zero());
+  sc.sim.initial_heading = s.heading("initial_heading", 0.0);
+  sc.sim.initial_position_offset = vec3(s, "initial_position_offset", Vector3::Zero());
+  sc.sim.initial_velocity = vec3(s, "initial_velocity", Vector3::Zero());
+  if (s.has("initial_attitude"))
+    sc.sim.initial_attitude = vec3(s, "initial_attitude", Vector3::Zero());
+  sc.sim.initial_rates = vec3(s, "initial_rates", Vector3::Zero());
+  s.finish();
+  if (sc.sim.step > 0.1) s.fail("step", "must be <= 0.1 s for the inner loops to be stable");
+  check_step_count(s, sc.sim.end, sc.sim.step, sc.limits.max_steps);
+  sc.sim.divergence = read_section<DivergenceParams>(top.map("divergence"));
+  // A start beyond a divergence bound would end the flight at its first step.
+  if (!(sc.sim.initial_position_offset.norm() < sc.sim.divergence.max_tracking_error))
+    s.fail(
+        "initial_position_offset",
+        fmt::format("its length {} m must be below divergence.max_tracking_error = {} m",
+                    sc.sim.initial_position_offset.norm(), sc.sim.divergence.max_tracking_error));
+  if (sc.sim.initial_attitude &&
+      !(initial_tilt(*sc.sim.initial_attitude) < sc.sim.divergence.max_tilt))
+    s.fail("initial_attitude",
+           fmt::format("it tilts the vehicle by {} rad, not below divergence.max_tilt = {} rad",
+                       initial_tilt(*sc.sim.initial_attitude), sc.sim.divergence.max_tilt));
+  return given;
+}
+
+/// `reference:`: the pole, and the speed, acceleration and jerk limits together.
+void read_reference(YamlMap& top, Scenario& sc) {
+  YamlMap r = top.map("reference");
+  config::read_fields(r, sc.sim.reference);  // the pole
+  // Limits are given together; one given, the others take these defaults.
+  if (r.has("max_speed") || r.has("max_acceleration") || r.has("max_jerk")) {
+    sc.sim.reference.max_speed = r.positive("max_speed", kDefaultMaxSpeed);
+    sc.sim.reference.max_acceleration = r.positive("max_acceleration", kDefaultMaxAcceleration);
+    sc.sim.reference.max_jerk = r.positive("max_jerk", kDefaultMaxJerk);
   }
-  sc.sim.vehicle = read_vehicle(top.map("vehicle"));
-  if (top.has("controller_vehicle"))
-    sc.sim.controller_vehicle = read_vehicle(top.map("controller_vehicle"));
-  else top.node("controller_vehicle");
-  sc.sim.inner_loop = read_section<InnerLoopGains>(top.map("inner_loop"));
-  {
-    YamlMap r = top.map("reference");
-    config::read_fields(r, sc.sim.reference);  // the pole
-    // Limits are given together; one given, the others take these defaults.
-    if (r.has("max_speed") || r.has("max_acceleration") || r.has("max_jerk")) {
-      sc.sim.reference.max_speed = r.positive("max_speed", kDefaultMaxSpeed);
-      sc.sim.reference.max_acceleration = r.positive("max_acceleration", kDefaultMaxAcceleration);
-      sc.sim.reference.max_jerk = r.positive("max_jerk", kDefaultMaxJerk);
-    }
-    r.finish();
-    try {
-      sc.sim.reference.validate();
-    } catch (const std::invalid_argument& e) {
-      r.fail_here(e.what());
-    }
+  r.finish();
+  try {
+    sc.sim.reference.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail_here(e.what());
   }
-  {
-    YamlMap w = top.map("waypoints");
-    config::read_fields(w, sc.sim.supervisor);  // acceptance_radius, heading_tolerance
-    sc.sim.waypoints = read_waypoint_list(w, "list", sc.limits.max_waypoints);
-    const bool has_places = root[kPlacesSection.key].IsDefined();
-    if (w.has("from_mission")) {
-      if (w.has("list"))
-        w.fail("from_mission", "give waypoints.list or waypoints.from_mission, not both");
-      fly_mission_file(sc, w, end_given, time_limit_given);
-    } else if (sc.sim.waypoints.empty() && !has_places) {
-      w.fail("list",
-             "the waypoint list is empty (give waypoints.list, waypoints.from_mission, or places "
-             "to plan)");
-    }
-    w.finish();
+}
+
+/// `waypoints:`: the acceptance settings and the list, or a mission file to fly.
+void read_waypoints(YamlMap& top, const YAML::Node& root, Scenario& sc, const EndGiven& given) {
+  YamlMap w = top.map("waypoints");
+  config::read_fields(w, sc.sim.supervisor);  // acceptance_radius, heading_tolerance
+  sc.sim.waypoints = read_waypoint_list(w, "list", sc.limits.max_waypoints);
+  const bool has_places = root[kPlacesSection.key].IsDefined();
+  if (w.has("from_mission")) {
+    if (w.has("list"))
+      w.fail("from_mission", "give waypoints.list or waypoints.from_mission, not both");
+    fly_mission_file(sc, w, given.end, given.time_limit);
+  } else if (sc.sim.waypoints.empty() && !has_places) {
+    w.fail("list",
+           "the waypoint list is empty (give waypoints.list, waypoints.from_mission, or places "
+           "to plan)");
   }
-  if (top.has("measurement")) sc.measurement = read_measurement(top.map("measurement"));
-  else top.node("measurement");
-  if (top.has("environment")) sc.sim.environment = read_environment(top.map("environment"));
-  else top.node("environment");
+  w.finish();
+}
 
-  // Disturbances: validated now by building them once, built again for every run.
-  sc.disturbances = top.node("disturbances");
-  if (sc.disturbances && !sc.disturbances.IsSequence())
-    top.fail("disturbances", "expected a list of disturbances, each with a type");
-  sc.file = file;
-  (void)build_disturbance(sc);
-
+/// `guidance_model:`: the gains the guidance designs on and ρ̂, from a model file or given.
+void read_guidance_model(YamlMap& top, Scenario& sc) {
   // The gains the guidance designs on: the inner loop's by default (docs/model.md §3).
   sc.guidance_model.stiffness << sc.sim.inner_loop.K3, sc.sim.inner_loop.K1.z();
   sc.guidance_model.damping << sc.sim.inner_loop.K4, sc.sim.inner_loop.K2.z();
@@ -348,42 +331,85 @@ Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
   } else {
     top.node("guidance_model");
   }
+}
 
-  {
-    YamlMap g = top.map("guidance");
-    const std::vector<YAML::Node> laws = g.sequence("laws");
-    for (const auto& law : laws) {
-      if (!law.IsScalar()) g.fail("laws", "expected a list of guidance names");
-      sc.guidance_names.push_back(law.Scalar());
-    }
-    if (sc.guidance_names.empty())
-      sc.guidance_names = {AgsmcGuidance::kName, UnsupervisedGuidance::kName};
-    YAML::Node params(YAML::NodeType::Map);
-    if (root["guidance"] && root["guidance"].IsMap()) {
-      for (const auto& item : root["guidance"]) {
-        if (!item.first.IsScalar()) g.fail_here("guidance law names must be plain text");
-        const std::string& key = item.first.Scalar();
-        if (key == "laws") continue;
-        if (!item.second.IsMap() && !item.second.IsNull())
-          g.fail(key, "the parameters of a guidance law are a mapping");
-        params[key] = item.second;
-        g.node(key);
-      }
-    }
-    sc.guidance_params = params;
-    g.finish();
+/// `guidance:`: the laws to fly and each law's parameters, kept as given.
+void read_guidance(YamlMap& top, const YAML::Node& root, Scenario& sc) {
+  YamlMap g = top.map("guidance");
+  const std::vector<YAML::Node> laws = g.sequence("laws");
+  for (const auto& law : laws) {
+    if (!law.IsScalar()) g.fail("laws", "expected a list of guidance names");
+    sc.guidance_names.push_back(law.Scalar());
   }
+  if (sc.guidance_names.empty())
+    sc.guidance_names = {AgsmcGuidance::kName, UnsupervisedGuidance::kName};
+  YAML::Node params(YAML::NodeType::Map);
+  if (root["guidance"] && root["guidance"].IsMap()) {
+    for (const auto& item : root["guidance"]) {
+      if (!item.first.IsScalar()) g.fail_here("guidance law names must be plain text");
+      const std::string& key = item.first.Scalar();
+      if (key == "laws") continue;
+      if (!item.second.IsMap() && !item.second.IsNull())
+        g.fail(key, "the parameters of a guidance law are a mapping");
+      params[key] = item.second;
+      g.node(key);
+    }
+  }
+  sc.guidance_params = params;
+  g.finish();
+}
 
-  {
-    YAML::Node extra(YAML::NodeType::Map);
-    for (const ScenarioSection& section : kExtensionSections) {
-      if (root[section.key]) {
-        extra[section.key] = root[section.key];
-        top.node(section.key);
-      }
+/// The sections other parts of wayguide read (places, obstacles, ...), kept as given.
+void read_extension_sections(YamlMap& top, const YAML::Node& root, Scenario& sc) {
+  YAML::Node extra(YAML::NodeType::Map);
+  for (const ScenarioSection& section : kExtensionSections) {
+    if (root[section.key]) {
+      extra[section.key] = root[section.key];
+      top.node(section.key);
     }
-    sc.extra = extra;
   }
+  sc.extra = extra;
+}
+
+}  // namespace
+
+Scenario parse_scenario_node(const YAML::Node& root, const std::string& file) {
+  Scenario sc;
+  sc.file = file;
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  sc.directory = dir.empty() ? "." : dir.string();
+  if (!root.IsMap()) throw ConfigError(file + ": a scenario is a YAML mapping of sections");
+  sc.yaml = YAML::Dump(root) + "\n";
+  YamlMap top(root, file, "");
+
+  sc.name = top.string("name", std::filesystem::path(file).stem().string());
+  sc.sim.seed = top.unsigned_integer("seed", 1);
+  if (top.has("limits")) sc.limits = read_section<ScenarioLimits>(top.map("limits"));
+  else top.node("limits");
+
+  const EndGiven given = read_simulation(top, sc);
+  sc.sim.vehicle = read_vehicle(top.map("vehicle"));
+  if (top.has("controller_vehicle"))
+    sc.sim.controller_vehicle = read_vehicle(top.map("controller_vehicle"));
+  else top.node("controller_vehicle");
+  sc.sim.inner_loop = read_section<InnerLoopGains>(top.map("inner_loop"));
+  read_reference(top, sc);
+  read_waypoints(top, root, sc, given);
+  if (top.has("measurement")) sc.measurement = read_measurement(top.map("measurement"));
+  else top.node("measurement");
+  if (top.has("environment")) sc.sim.environment = read_environment(top.map("environment"));
+  else top.node("environment");
+
+  // Disturbances: validated now by building them once, built again for every run.
+  sc.disturbances = top.node("disturbances");
+  if (sc.disturbances && !sc.disturbances.IsSequence())
+    top.fail("disturbances", "expected a list of disturbances, each with a type");
+  sc.file = file;
+  (void)build_disturbance(sc);
+
+  read_guidance_model(top, sc);
+  read_guidance(top, root, sc);
+  read_extension_sections(top, root, sc);
   top.finish();
 
   try {
